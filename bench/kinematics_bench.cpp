@@ -1,0 +1,2 @@
+// Placeholder until the kinematics module lands.
+#include <benchmark/benchmark.h>

@@ -1,0 +1,33 @@
+# Helpers that give every sarpd target the same shape:
+#   sarpd_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)  -> sarpd_<name>, alias sarpd::<name>
+#   sarpd_add_test(NAME SOURCES ... DEPS ...)                            -> a GoogleTest binary in CTest
+# Public headers live in include/sarpd/<module>/, sources and their *_test.cpp in src/<module>/.
+
+function(sarpd_set_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast
+                                           -Woverloaded-virtual -Wnull-dereference)
+  if(SARPD_WERROR)
+    target_compile_options(${target} PRIVATE -Werror)
+  endif()
+endfunction()
+
+function(sarpd_add_module name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  add_library(sarpd_${name} ${ARG_SOURCES})
+  add_library(sarpd::${name} ALIAS sarpd_${name})
+  target_include_directories(sarpd_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_link_libraries(sarpd_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
+  target_compile_features(sarpd_${name} PUBLIC cxx_std_20)
+  sarpd_set_warnings(sarpd_${name})
+endfunction()
+
+function(sarpd_add_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_DEPS} sarpd::testing GTest::gtest GTest::gmock
+                                        GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
+  sarpd_set_warnings(${name})
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+endfunction()

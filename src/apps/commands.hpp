@@ -1,0 +1,14 @@
+#pragma once
+
+// Each module adds its subcommands to the `sarpd` program through one function here.
+// A subcommand's callback does its work and throws sarpd::Error on bad input; main() turns that
+// into one line on stderr and exit code 2.
+
+#include <CLI/CLI.hpp>
+
+namespace sarpd::apps {
+
+void addKinematicsCommands(CLI::App& app);
+void addCameraCommands(CLI::App& app);
+
+}  // namespace sarpd::apps

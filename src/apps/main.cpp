@@ -1,0 +1,48 @@
+#include <cstdio>
+#include <exception>
+
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+
+#include "commands.hpp"
+#include "version.hpp"
+
+namespace {
+
+// Exit codes: 0 success, 2 bad input or usage (a message on stderr), 1 an unexpected failure.
+constexpr int kExitBadInput = 2;
+constexpr int kExitInternal = 1;
+
+int run(int argc, char** argv) {
+  CLI::App app{
+      "sarpd: stereoscopic augmented-reality predictive display for surgical robots "
+      "teleoperated under delay",
+      "sarpd"};
+  app.set_version_flag("--version", std::string("sarpd ") + sarpd::apps::kVersion);
+  app.require_subcommand(1);
+  sarpd::apps::addKinematicsCommands(app);
+  sarpd::apps::addCameraCommands(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints help, version or the parse error
+    return code == 0 ? 0 : kExitBadInput;
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(argc, argv);
+  } catch (const sarpd::Error& e) {
+    std::fputs(fmt::format("sarpd: error: {}\n", e.what()).c_str(), stderr);
+    return kExitBadInput;
+  } catch (const std::exception& e) {
+    std::fputs(fmt::format("sarpd: internal error: {}\n", e.what()).c_str(), stderr);
+    return kExitInternal;
+  }
+}

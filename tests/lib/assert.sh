@@ -1,0 +1,33 @@
+# Small assertions for the CLI tests (sourced). Each failure prints what was expected and exits 1.
+set -euo pipefail
+SARPD="$1"
+DATA="$2"
+WORK="$(mktemp -d)"
+trap 'rm -rf "$WORK"' EXIT
+
+fail() { echo "FAIL: $*" >&2; exit 1; }
+
+# expect_exit CODE CMD...: runs CMD, stores stdout/stderr in $WORK/out, $WORK/err
+expect_exit() {
+  local want="$1"; shift
+  set +e
+  "$@" >"$WORK/out" 2>"$WORK/err"
+  local got=$?
+  set -e
+  [ "$got" -eq "$want" ] || fail "'$*' exited $got, expected $want; stderr: $(cat "$WORK/err")"
+}
+
+expect_stderr_contains() {
+  grep -qF -- "$1" "$WORK/err" || fail "stderr lacks '$1': $(cat "$WORK/err")"
+}
+
+expect_stdout_contains() {
+  grep -qF -- "$1" "$WORK/out" || fail "stdout lacks '$1': $(head -c 2000 "$WORK/out")"
+}
+
+# stderr must be exactly one line (the CLI's contract for errors)
+expect_one_line_stderr() {
+  local n
+  n=$(wc -l <"$WORK/err")
+  [ "$n" -eq 1 ] || fail "stderr has $n lines, expected 1: $(cat "$WORK/err")"
+}
