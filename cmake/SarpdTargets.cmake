@@ -6,7 +6,8 @@
 function(sarpd_set_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast
-                                           -Woverloaded-virtual -Wnull-dereference)
+                                           -Woverloaded-virtual)
+  # Not -Wnull-dereference: GCC 12 reports false positives in std::vector at -O2 and above.
   if(SARPD_WERROR)
     target_compile_options(${target} PRIVATE -Werror)
   endif()
@@ -29,5 +30,6 @@ function(sarpd_add_test name)
                                         GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   sarpd_set_warnings(${name})
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS unit)
+  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
+                       PROPERTIES LABELS unit)
 endfunction()

@@ -7,3 +7,8 @@ foreach(script IN LISTS SARPD_CLI_TESTS)
            COMMAND bash "${script}" "$<TARGET_FILE:sarpd>" "${SARPD_DATA_DIR}")
   set_tests_properties(cli.${test_name} PROPERTIES LABELS integration)
 endforeach()
+
+# Lint: formatting is checked like any other test.
+add_test(NAME lint.clang_format COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_format.sh"
+                                        "${PROJECT_SOURCE_DIR}")
+set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
