@@ -1,4 +1,12 @@
-# Placeholder until the camera module lands: an empty interface library so the tree configures.
-add_library(sarpd_camera INTERFACE)
-add_library(sarpd::camera ALIAS sarpd_camera)
-target_link_libraries(sarpd_camera INTERFACE sarpd::geometry)
+sarpd_add_module(camera
+  SOURCES camera_model.cpp stereo_rig.cpp distortion_maps.cpp calibration_checks.cpp
+          camera_info.cpp camera_info_yaml.cpp opencv_stereo_file.cpp
+  PUBLIC_DEPS sarpd::geometry sarpd::common opencv_core opencv_imgproc opencv_calib3d
+  PRIVATE_DEPS yaml-cpp fmt::fmt)
+
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(camera_test
+    SOURCES camera_model_test.cpp stereo_rig_test.cpp distortion_maps_test.cpp
+            camera_info_test.cpp camera_info_yaml_test.cpp opencv_stereo_file_test.cpp
+    DEPS sarpd::camera sarpd::geometry opencv_core opencv_imgproc opencv_calib3d)
+endif()
