@@ -1,4 +1,14 @@
-# Placeholder until the kinematics module lands: an empty interface library so the tree configures.
-add_library(sarpd_kinematics INTERFACE)
-add_library(sarpd::kinematics ALIAS sarpd_kinematics)
-target_link_libraries(sarpd_kinematics INTERFACE sarpd::geometry)
+# Modified-DH chains, dVRK arm and tool definitions (built in, or read from dVRK's JSON), PSM
+# forward and inverse kinematics, tool geometry and keypoints.
+sarpd_add_module(kinematics
+  SOURCES dh.cpp psm_frames.cpp psm.cpp builtin.cpp ik.cpp dvrk_json.cpp tool_geometry.cpp
+          tool_track_config.cpp
+  PUBLIC_DEPS sarpd::geometry sarpd::common
+  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt opencv_core)
+
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(kinematics_test
+    SOURCES dh_test.cpp psm_test.cpp builtin_test.cpp ik_test.cpp dvrk_json_test.cpp
+            tool_geometry_test.cpp tool_track_config_test.cpp
+    DEPS sarpd::kinematics sarpd::geometry opencv_core fmt::fmt)
+endif()
