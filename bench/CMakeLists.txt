@@ -6,3 +6,18 @@ target_link_libraries(sarpd-bench-kinematics PRIVATE sarpd::kinematics benchmark
 set_target_properties(sarpd-bench-kinematics PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                         "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-kinematics)
+
+#   build/release/sarpd-bench-teleop       one 1 kHz console cycle for two arms
+add_executable(sarpd-bench-teleop teleop_bench.cpp)
+target_link_libraries(sarpd-bench-teleop PRIVATE sarpd::teleop benchmark::benchmark
+                                                 benchmark::benchmark_main)
+set_target_properties(sarpd-bench-teleop PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-teleop)
+
+#   build/release/sarpd-bench-camera       projection with Jacobians, distortion maps
+add_executable(sarpd-bench-camera camera_bench.cpp)
+target_link_libraries(sarpd-bench-camera PRIVATE sarpd::camera benchmark::benchmark
+                                                 benchmark::benchmark_main)
+target_compile_definitions(sarpd-bench-camera PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
+set_target_properties(sarpd-bench-camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-camera)
