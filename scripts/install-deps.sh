@@ -12,6 +12,7 @@ packages=(
   libspdlog-dev libfmt-dev
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
+  python3  # the CLI tests check JSON output with an independent Python reference
 )
 
 missing=()
