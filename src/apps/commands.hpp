@@ -10,5 +10,6 @@ namespace sarpd::apps {
 
 void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);
+void addRenderCommands(CLI::App& app);
 
 }  // namespace sarpd::apps

@@ -24,6 +24,7 @@ int run(int argc, char** argv) {
   app.require_subcommand(1);
   sarpd::apps::addKinematicsCommands(app);
   sarpd::apps::addCameraCommands(app);
+  sarpd::apps::addRenderCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

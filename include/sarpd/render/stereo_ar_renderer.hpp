@@ -1,0 +1,99 @@
+#pragma once
+
+// The stereo AR compositor (paper §II-B, DESIGN.md §4). Per eye and frame:
+//  1. the endoscope image (uploaded through pixel buffer objects) is copied into the eye's target;
+//  2. where the tools are (each part's bounding box, in slices, projected into the pinhole
+//     canvas), the tools are drawn depth-tested with Blinn-Phong into the canvas framebuffer,
+//     scissored to those rectangles;
+//  3. over the display pixels that sample those rectangles (a block table of the distortion map),
+//     a composite shader samples the canvas through the distortion map and blends the tools over
+//     the image with their opacity, plus an optional dotted red outline along the mask's edge.
+// The rest of the frame is the plain image. The four distortion maps are computed and uploaded
+// once, at construction. docs/render.md has the details and the measured frame rates.
+//
+// Needs a current GlContext on the calling thread (and that context must outlive the renderer).
+// Per-frame problems are statuses (ToolStatus); configuration errors throw sarpd::Error.
+
+#include <array>
+#include <memory>
+#include <span>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/camera/camera_model.hpp>
+#include <sarpd/camera/stereo_rig.hpp>
+#include <sarpd/render/render_options.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+
+namespace sarpd::render {
+
+enum class Eye : int { kLeft = 0, kRight = 1 };
+
+/// How both eyes go into one image or window.
+enum class OutputLayout : int { kLeftOnly = 0, kRightOnly = 1, kSideBySide = 2, kAnaglyph = 3 };
+
+struct FrameReport {
+  std::vector<ToolStatus> tools;  ///< one per ToolFrameInput given
+  /// Display pixels composited this frame (both eyes), for profiling the scissoring.
+  long long composited_pixels = 0;
+};
+
+class StereoArRenderer {
+ public:
+  /// A stereo endoscope: both images must have the calibration's size.
+  explicit StereoArRenderer(const camera::StereoRig& rig,
+                            const StereoArRendererOptions& options = {});
+  /// A mono camera: one eye (the left).
+  explicit StereoArRenderer(const camera::CameraModel& camera,
+                            const StereoArRendererOptions& options = {});
+  ~StereoArRenderer();
+  StereoArRenderer(StereoArRenderer&&) noexcept;
+  StereoArRenderer& operator=(StereoArRenderer&&) noexcept;
+  StereoArRenderer(const StereoArRenderer&) = delete;
+  StereoArRenderer& operator=(const StereoArRenderer&) = delete;
+
+  [[nodiscard]] int eyeCount() const;
+  [[nodiscard]] int width(Eye eye = Eye::kLeft) const;
+  [[nodiscard]] int height(Eye eye = Eye::kLeft) const;
+
+  /// Uploads a tool's parts (each validated: a bad mesh throws sarpd::Error naming the part);
+  /// returns its index, the position of its ToolFrameInput in render().
+  std::size_t addTool(std::span<const ToolPartMesh> parts);
+  [[nodiscard]] std::size_t toolCount() const;
+
+  /// The endoscope images (CV_8UC3 BGR), uploaded through PBOs. Throws sarpd::Error when one is
+  /// empty, not CV_8UC3, or not the calibration's size; `right` is ignored for a mono camera.
+  void setImages(const cv::Mat& left, const cv::Mat& right = cv::Mat());
+
+  /// The HUD image (premultiplied BGRA, hud.hpp's renderHud) drawn at the top-left corner of each
+  /// eye from now on; an empty image removes it. Uploaded only here.
+  void setHud(const cv::Mat& bgra_premultiplied);
+
+  /// Draws both eyes into their offscreen targets. No glFinish: call finish() to wait.
+  FrameReport render(std::span<const ToolFrameInput> tools);
+
+  /// Waits until the GPU has finished (for latency measurements).
+  static void finish();
+
+  /// One eye's last render as a CV_8UC3 BGR image (through a PBO).
+  [[nodiscard]] cv::Mat readEye(Eye eye);
+  /// Both eyes in one image: side by side (2W x H), anaglyph or one eye (W x H).
+  [[nodiscard]] cv::Mat readLayout(OutputLayout layout);
+  /// Draws the layout into framebuffer `fbo` (0: a window's) of the given size; flip_y for a
+  /// window, whose rows run bottom-up. The caller swaps buffers.
+  void present(OutputLayout layout, unsigned int fbo, int target_width, int target_height,
+               bool flip_y);
+
+  /// The pinhole canvas of an eye (for tests).
+  [[nodiscard]] const camera::CameraModel& camera(Eye eye) const;
+  [[nodiscard]] const camera::Intrinsics& canvasIntrinsics(Eye eye) const;
+  [[nodiscard]] const Eigen::Matrix4f& canvasProjection(Eye eye) const;
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace sarpd::render

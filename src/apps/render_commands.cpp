@@ -1,0 +1,212 @@
+// `sarpd bench render`: frame rate and latency of the stereo AR compositor against a bare
+// upload-and-draw of the same images.
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+
+#include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/error.hpp>
+#include <sarpd/kinematics/builtin.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/render/gl_context.hpp>
+#include <sarpd/render/stereo_ar_renderer.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+
+#include "commands.hpp"
+
+namespace sarpd::apps {
+
+namespace {
+
+using geometry::Pose;
+using geometry::Vec3;
+
+struct BenchRenderArgs {
+  std::string size = "1920x1080";
+  int frames = 200;
+  int warmup = 10;
+  std::string calibration = SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  double canvas_scale = 1.0;
+  bool json = false;
+};
+
+cv::Size parseSize(const std::string& text) {
+  int w = 0;
+  int h = 0;
+  char x = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w <= 0 ||
+      h <= 0) {
+    throw Error("--size: expected WIDTHxHEIGHT, e.g. 1920x1080, got '" + text + "'");
+  }
+  return {w, h};
+}
+
+/// The rig's intrinsics scaled to another image size (same lenses, resampled sensor): pixel
+/// centres map as (u + 0.5) * s - 0.5; distortion acts on normalised coordinates and is unchanged.
+camera::CameraModel scaled(const camera::CameraModel& c, cv::Size size) {
+  const double sx = static_cast<double>(size.width) / c.width;
+  const double sy = static_cast<double>(size.height) / c.height;
+  camera::CameraModel out = c;
+  out.width = size.width;
+  out.height = size.height;
+  out.K.fx = c.K.fx * sx;
+  out.K.fy = c.K.fy * sy;
+  out.K.cx = (c.K.cx + 0.5) * sx - 0.5;
+  out.K.cy = (c.K.cy + 0.5) * sy - 0.5;
+  return out;
+}
+
+/// T_cam_base that puts the tool's wrist-pitch point at p_cam with the shaft running back along
+/// shaft_dir_cam (from the wrist towards the RCM).
+Pose placeTool(const kinematics::PsmFk& fk, const Vec3& p_cam, const Vec3& shaft_dir_cam) {
+  const Vec3 z = -shaft_dir_cam.normalized();
+  const Vec3 x = z.unitOrthogonal();
+  Pose T_cam_roll = Pose::Identity();
+  T_cam_roll.linear().col(0) = x;
+  T_cam_roll.linear().col(1) = z.cross(x);
+  T_cam_roll.linear().col(2) = z;
+  T_cam_roll.translation() = p_cam;
+  return T_cam_roll * fk.link(kinematics::PsmLink::kRoll).inverse();
+}
+
+struct Timing {
+  double fps = 0.0;
+  double latency_ms = 0.0;
+};
+
+template <typename Frame>
+Timing timeFrames(int warmup, int frames, Frame&& frame) {
+  for (int i = 0; i < warmup; ++i)
+    frame(i);
+  double total = 0.0;
+  for (int i = 0; i < frames; ++i) {
+    // A frame "arrives" here; it is displayed when the GPU has finished drawing it.
+    const auto t0 = std::chrono::steady_clock::now();
+    frame(i);
+    render::StereoArRenderer::finish();
+    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  }
+  return {frames / total, 1e3 * total / frames};
+}
+
+void benchRender(const BenchRenderArgs& args) {
+  if (args.frames < 1) throw Error("--frames: must be at least 1");
+  if (args.warmup < 0) throw Error("--warmup: must be >= 0");
+  const cv::Size size = parseSize(args.size);
+  camera::StereoRig rig = camera::readOpenCvStereoCalibration(args.calibration, 1e-3);
+  const bool native = rig.left.width == size.width && rig.left.height == size.height;
+  rig.left = scaled(rig.left, size);
+  rig.right = scaled(rig.right, size);
+
+  render::GlContext context({.width = 2 * size.width, .height = size.height});
+  render::StereoArRendererOptions options;
+  options.canvas_scale = args.canvas_scale;
+  render::StereoArRenderer renderer(rig, options);
+
+  const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
+                            kinematics::builtinTool("LND400006"));
+  const std::vector<render::ToolPartMesh> parts = render::buildToolMeshes(psm.tool().geometry);
+  renderer.addTool(parts);
+  renderer.addTool(parts);
+  const std::vector<double> q1{0.1, -0.1, 0.12, 0.3, 0.4, -0.3};
+  const std::vector<double> q2{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4};
+  std::vector<render::ToolFrameInput> tools(2);
+  tools[0].fk = psm.fk(q1, 0.6);
+  tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.018, 0.006, 0.12), Vec3(0.5, -0.45, 0.75));
+  tools[0].colour_rgb = {0.85F, 0.85F, 0.9F};
+  tools[1].fk = psm.fk(q2, 0.3);
+  tools[1].T_cam_base = placeTool(tools[1].fk, Vec3(-0.02, 0.008, 0.125), Vec3(-0.5, -0.4, 0.75));
+  tools[1].colour_rgb = {0.6F, 0.8F, 1.0F};
+  for (auto& t : tools) {
+    t.alpha = 0.6F;
+    t.outline = true;
+  }
+
+  // Two different image pairs, alternated, so no frame reuses the last upload.
+  std::vector<cv::Mat> images(4, cv::Mat(size, CV_8UC3));
+  cv::RNG rng(7);
+  for (auto& image : images) {
+    image = cv::Mat(size, CV_8UC3);
+    rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  }
+  const auto upload = [&](int i) {
+    const auto k = static_cast<std::size_t>(2 * (i % 2));
+    renderer.setImages(images[k], images[k + 1]);
+  };
+
+  // The display: both eyes side by side in a window-like framebuffer (rows bottom-up, so the
+  // present is a flipped draw, as a real window needs).
+  render::GlContext& screen = context;
+  const auto display = [&] {
+    renderer.present(render::OutputLayout::kSideBySide, screen.defaultFramebuffer(), 2 * size.width,
+                     size.height, true);
+  };
+  const Timing passthrough = timeFrames(args.warmup, args.frames, [&](int i) {
+    upload(i);
+    renderer.render({});
+    display();
+  });
+  long long pixels = 0;
+  const Timing ar = timeFrames(args.warmup, args.frames, [&](int i) {
+    upload(i);
+    const render::FrameReport report = renderer.render(tools);
+    pixels = report.composited_pixels;
+    display();
+    for (const auto status : report.tools) {
+      if (status != render::ToolStatus::kDrawn) throw Error("bench render: a tool was not drawn");
+    }
+  });
+
+  nlohmann::json out;
+  out["passthrough_fps"] = passthrough.fps;
+  out["ar_fps"] = ar.fps;
+  out["ratio"] = passthrough.fps / ar.fps;
+  out["passthrough_latency_ms"] = passthrough.latency_ms;
+  out["ar_latency_ms"] = ar.latency_ms;
+  out["gl_renderer"] = context.renderer();
+  out["gl_platform"] = context.platform();
+  out["size"] = fmt::format("{}x{}", size.width, size.height);
+  out["frames"] = args.frames;
+  out["canvas_scale"] = args.canvas_scale;
+  out["composited_fraction"] =
+      static_cast<double>(pixels) / (2.0 * static_cast<double>(size.area()));
+  out["calibration"] = native ? "recorded da Vinci rig"
+                              : "recorded da Vinci rig (720x576) scaled to the requested size";
+  if (args.json) {
+    std::cout << out.dump() << '\n';
+  } else {
+    std::cout << out.dump(2) << '\n';
+  }
+}
+
+}  // namespace
+
+void addRenderCommands(CLI::App& app) {
+  CLI::App* bench =
+      app.get_subcommands([](CLI::App* s) { return s->get_name() == "bench"; }).empty()
+          ? app.add_subcommand("bench", "benchmarks")
+          : app.get_subcommand("bench");
+  bench->require_subcommand(1);
+  auto args = std::make_shared<BenchRenderArgs>();
+  CLI::App* sub = bench->add_subcommand(
+      "render", "stereo AR compositor frame rate against a plain image pass-through (headless)");
+  sub->add_option("--size", args->size, "per-eye image size WIDTHxHEIGHT (default 1920x1080)");
+  sub->add_option("--frames", args->frames, "timed frames per mode (default 200)");
+  sub->add_option("--warmup", args->warmup, "untimed frames first (default 10)");
+  sub->add_option("--calibration", args->calibration,
+                  "OpenCV stereo calibration, T in mm (default: the recorded da Vinci rig)");
+  sub->add_option("--canvas-scale", args->canvas_scale,
+                  "pinhole pass resolution relative to the display (default 1)");
+  sub->add_flag("--json", args->json, "print one JSON object on one line");
+  sub->callback([args] { benchRender(*args); });
+}
+
+}  // namespace sarpd::apps

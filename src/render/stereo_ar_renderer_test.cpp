@@ -1,0 +1,430 @@
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+#include <gtest/gtest.h>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core/eigen.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/error.hpp>
+#include <sarpd/kinematics/builtin.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/render/gl_check.hpp>
+#include <sarpd/render/gl_context.hpp>
+#include <sarpd/render/hud.hpp>
+#include <sarpd/render/mesh_loader.hpp>
+#include <sarpd/render/stereo_ar_renderer.hpp>
+
+namespace sarpd::render {
+namespace {
+
+using geometry::Pose;
+using geometry::Vec3;
+namespace fs = std::filesystem;
+
+const fs::path kData = SARPD_TEST_DATA_DIR;
+const fs::path kGolden = SARPD_RENDER_GOLDEN_DIR;
+
+camera::StereoRig davinciRig() {
+  return camera::readOpenCvStereoCalibration(kData / "davinci-tooltrack" / "out_camera_data.xml",
+                                             1e-3);
+}
+
+kinematics::PsmFk identityFk() {
+  kinematics::PsmFk fk;
+  for (auto& T : fk.T_base_link)
+    T = Pose::Identity();
+  return fk;
+}
+
+cv::Mat noise(const camera::CameraModel& c, int seed) {
+  cv::Mat image(c.height, c.width, CV_8UC3);
+  cv::RNG rng(static_cast<std::uint64_t>(seed));
+  rng.fill(image, cv::RNG::UNIFORM, 0, 256);
+  return image;
+}
+
+/// T_cam_base putting the wrist-pitch point at p_cam, the shaft running back along shaft_dir.
+Pose placeTool(const kinematics::PsmFk& fk, const Vec3& p_cam, const Vec3& shaft_dir) {
+  const Vec3 z = -shaft_dir.normalized();
+  const Vec3 x = z.unitOrthogonal();
+  Pose T_cam_roll = Pose::Identity();
+  T_cam_roll.linear().col(0) = x;
+  T_cam_roll.linear().col(1) = z.cross(x);
+  T_cam_roll.linear().col(2) = z;
+  T_cam_roll.translation() = p_cam;
+  return T_cam_roll * fk.link(kinematics::PsmLink::kRoll).inverse();
+}
+
+class RendererTest : public ::testing::Test {
+ protected:
+  RendererTest() : context_({.width = 16, .height = 16}), rig_(davinciRig()), renderer_(rig_) {}
+
+  /// Two LND tools in view of both eyes.
+  std::vector<ToolFrameInput> addTwoTools(float alpha, bool outline) {
+    const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
+                              kinematics::builtinTool("LND400006"));
+    const auto parts = buildToolMeshes(psm.tool().geometry);
+    renderer_.addTool(parts);
+    renderer_.addTool(parts);
+    std::vector<ToolFrameInput> tools(2);
+    tools[0].fk = psm.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
+    tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.010, 0.004, 0.08), Vec3(0.5, -0.45, 0.75));
+    tools[0].colour_rgb = {0.9F, 0.9F, 0.9F};
+    tools[1].fk = psm.fk(std::vector<double>{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4}, 0.3);
+    tools[1].T_cam_base =
+        placeTool(tools[1].fk, Vec3(-0.012, 0.006, 0.085), Vec3(-0.5, -0.4, 0.75));
+    tools[1].colour_rgb = {0.5F, 0.8F, 1.0F};
+    for (auto& t : tools) {
+      t.alpha = alpha;
+      t.outline = outline;
+    }
+    return tools;
+  }
+
+  GlContext context_;
+  camera::StereoRig rig_;
+  StereoArRenderer renderer_;
+};
+
+// Small camera-facing squares at random points; after the pinhole pass and the distortion, each
+// one's centroid must sit where cv::projectPoints puts its centre, in both eyes.
+void checkMarkers(StereoArRenderer& renderer_, const camera::StereoRig& rig_) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  const double half = 0.0004;  // 0.8 mm squares: about 8 px at 8 cm
+  std::vector<Vec3> centres;
+  Mesh markers;
+  // A jittered grid, so that markers never touch.
+  for (int gy = 0; gy < 4; ++gy) {
+    for (int gx = 0; gx < 5; ++gx) {
+      const double z = 0.07 + 0.04 * u01(rng);
+      const double x = (-0.7 + 0.35 * gx + 0.1 * (u01(rng) - 0.5)) * z * 0.35;
+      const double y = (-0.5 + 0.33 * gy + 0.1 * (u01(rng) - 0.5)) * z * 0.3;
+      const Vec3 c(x, y, z);
+      centres.push_back(c);
+      // Square perpendicular to the ray through its centre.
+      const Vec3 n = c.normalized();
+      const Vec3 a = n.unitOrthogonal() * half;
+      const Vec3 b = n.cross(a);
+      const auto base = static_cast<std::uint32_t>(markers.positions.size());
+      for (const Vec3& p : std::vector<Vec3>{c - a - b, c + a - b, c + a + b, c - a + b}) {
+        markers.positions.push_back(p.cast<float>());
+        markers.normals.push_back((-n).cast<float>());
+      }
+      for (const std::uint32_t i : {0U, 1U, 2U, 0U, 2U, 3U})
+        markers.indices.push_back(base + i);
+    }
+  }
+  const std::vector<ToolPartMesh> parts{{"markers", kinematics::PsmLink::kTip, markers}};
+  renderer_.addTool(parts);
+  ToolFrameInput input;
+  input.fk = identityFk();
+  input.alpha = 1.0F;
+  input.colour_rgb = {1.0F, 1.0F, 1.0F};
+  const cv::Mat black(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(0));
+  renderer_.setImages(black, black);
+  const FrameReport report = renderer_.render(std::vector<ToolFrameInput>{input});
+  ASSERT_EQ(report.tools[0], ToolStatus::kDrawn);
+
+  std::vector<cv::Point3d> object;
+  for (const Vec3& c : centres)
+    object.emplace_back(c.x(), c.y(), c.z());
+  for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+    const camera::CameraModel& cam = eye == Eye::kLeft ? rig_.left : rig_.right;
+    const Pose T = eye == Eye::kLeft ? Pose::Identity() : rig_.T_right_left;
+    cv::Mat R;
+    cv::Mat K;
+    cv::eigen2cv(Eigen::Matrix3d(T.linear()), R);
+    cv::eigen2cv(cam.K.matrix(), K);
+    cv::Mat rvec;
+    cv::Rodrigues(R, rvec);
+    const cv::Mat tvec =
+        (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
+    const cv::Mat D(1, 5, CV_64F, const_cast<double*>(cam.D.k.data()));
+    std::vector<cv::Point2d> expected;
+    cv::projectPoints(object, rvec, tvec, K, D, expected);
+    cv::Mat gray;
+    cv::cvtColor(renderer_.readEye(eye), gray, cv::COLOR_BGR2GRAY);
+    int checked = 0;
+    for (std::size_t i = 0; i < expected.size(); ++i) {
+      const cv::Point2d e = expected[i];
+      const int r = 14;
+      if (e.x < r || e.y < r || e.x >= gray.cols - r || e.y >= gray.rows - r) continue;
+      double sum = 0.0;
+      double sx = 0.0;
+      double sy = 0.0;
+      for (int y = static_cast<int>(e.y) - r; y <= static_cast<int>(e.y) + r; ++y) {
+        for (int x = static_cast<int>(e.x) - r; x <= static_cast<int>(e.x) + r; ++x) {
+          const double v = gray.at<std::uint8_t>(y, x);
+          sum += v;
+          sx += v * x;
+          sy += v * y;
+        }
+      }
+      ASSERT_GT(sum, 255.0 * 20) << "marker " << i << " not rendered near " << e;
+      EXPECT_NEAR(sx / sum, e.x, 0.5) << "eye " << static_cast<int>(eye) << " marker " << i;
+      EXPECT_NEAR(sy / sum, e.y, 0.5) << "eye " << static_cast<int>(eye) << " marker " << i;
+      ++checked;
+    }
+    EXPECT_GE(checked, 15);
+  }
+  EXPECT_NO_THROW(checkGl("markers"));
+}
+
+TEST_F(RendererTest, MarkersLandWhereOpenCvProjectsThem) {
+  checkMarkers(renderer_, rig_);
+}
+
+TEST_F(RendererTest, AlphaZeroLeavesTheImageBitExact) {
+  auto tools = addTwoTools(0.0F, false);
+  const cv::Mat left = noise(rig_.left, 1);
+  const cv::Mat right = noise(rig_.right, 2);
+  renderer_.setImages(left, right);
+  const FrameReport report = renderer_.render(tools);
+  ASSERT_EQ(report.tools[0], ToolStatus::kDrawn);
+  ASSERT_EQ(report.tools[1], ToolStatus::kDrawn);
+  EXPECT_GT(report.composited_pixels, 10000);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kRight), right, cv::NORM_INF), 0.0);
+  // The same scene with some opacity does change the image (the tools are in view).
+  for (auto& t : tools)
+    t.alpha = 0.5F;
+  renderer_.render(tools);
+  EXPECT_GT(cv::countNonZero(cv::Mat(renderer_.readEye(Eye::kLeft) != left).reshape(1)), 5000);
+}
+
+TEST_F(RendererTest, AlphaOneShowsOnlyTheToolWhereItCovers) {
+  const auto tools = addTwoTools(1.0F, false);
+  const cv::Mat a_left = noise(rig_.left, 3);
+  const cv::Mat a_right = noise(rig_.right, 4);
+  const cv::Mat b_left = noise(rig_.left, 5);
+  const cv::Mat b_right = noise(rig_.right, 6);
+  for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+    const cv::Mat& a = eye == Eye::kLeft ? a_left : a_right;
+    const cv::Mat& b = eye == Eye::kLeft ? b_left : b_right;
+    renderer_.setImages(a_left, a_right);
+    renderer_.render(tools);
+    const cv::Mat out_a = renderer_.readEye(eye);
+    renderer_.setImages(b_left, b_right);
+    renderer_.render(tools);
+    const cv::Mat out_b = renderer_.readEye(eye);
+    // Changed somewhere in either render: the tools' footprint (edges included).
+    cv::Mat changed_a;
+    cv::Mat changed_b;
+    cv::cvtColor(cv::Mat(out_a != a), changed_a, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(cv::Mat(out_b != b), changed_b, cv::COLOR_BGR2GRAY);
+    const cv::Mat footprint = (changed_a > 0) | (changed_b > 0);
+    cv::Mat interior;
+    cv::erode(footprint, interior, cv::Mat::ones(5, 5, CV_8U));
+    ASSERT_GT(cv::countNonZero(interior), 5000);
+    // Inside: the tool only, whatever the image behind it.
+    cv::Mat differ;
+    cv::cvtColor(cv::Mat(out_a != out_b), differ, cv::COLOR_BGR2GRAY);
+    // (Thin gaps inside the footprint, e.g. between the jaws, show the image partly: allow a
+    // few pixels in a thousand.)
+    EXPECT_LE(cv::countNonZero(differ & interior), cv::countNonZero(interior) / 1000);
+    // Outside the footprint: the image itself.
+    cv::Mat outside;
+    cv::dilate(footprint, outside, cv::Mat::ones(3, 3, CV_8U));
+    outside = outside == 0;
+    cv::Mat diff_outside;
+    cv::cvtColor(cv::Mat(out_a != a), diff_outside, cv::COLOR_BGR2GRAY);
+    EXPECT_EQ(cv::countNonZero(diff_outside & outside), 0);
+  }
+}
+
+TEST_F(RendererTest, OutlineIsDottedRed) {
+  auto tools = addTwoTools(0.0F, true);
+  const cv::Mat gray(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(128));
+  renderer_.setImages(gray, gray);
+  renderer_.render(tools);
+  const cv::Mat out = renderer_.readEye(Eye::kLeft);
+  cv::Mat red;
+  cv::inRange(out, cv::Scalar(0, 0, 255), cv::Scalar(0, 0, 255), red);
+  cv::Mat changed;
+  cv::cvtColor(cv::Mat(out != gray), changed, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(red), 200);
+  // alpha = 0: only the outline changes anything.
+  EXPECT_EQ(cv::countNonZero(changed), cv::countNonZero(red));
+  tools[0].outline = false;
+  tools[1].outline = false;
+  renderer_.render(tools);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), gray, cv::NORM_INF), 0.0);
+}
+
+TEST_F(RendererTest, LayoutsCombineTheEyes) {
+  const auto tools = addTwoTools(0.7F, true);
+  renderer_.setImages(noise(rig_.left, 7), noise(rig_.right, 8));
+  renderer_.render(tools);
+  const cv::Mat left = renderer_.readEye(Eye::kLeft);
+  const cv::Mat right = renderer_.readEye(Eye::kRight);
+  cv::Mat expected;
+  cv::hconcat(left, right, expected);
+  EXPECT_EQ(cv::norm(renderer_.readLayout(OutputLayout::kSideBySide), expected, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(renderer_.readLayout(OutputLayout::kRightOnly), right, cv::NORM_INF), 0.0);
+  std::vector<cv::Mat> l;
+  std::vector<cv::Mat> r;
+  cv::split(left, l);
+  cv::split(right, r);
+  cv::Mat anaglyph;
+  cv::merge(std::vector<cv::Mat>{r[0], r[1], l[2]}, anaglyph);  // BGR: red from the left eye
+  EXPECT_EQ(cv::norm(renderer_.readLayout(OutputLayout::kAnaglyph), anaglyph, cv::NORM_INF), 0.0);
+}
+
+TEST_F(RendererTest, HudIsBlendedIntoTheCorner) {
+  const cv::Mat black(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(0));
+  renderer_.setImages(black, black);
+  const cv::Mat hud = renderHud({"delay 250 ms", "fps 60.0"});
+  renderer_.setHud(hud);
+  renderer_.render({});
+  const cv::Mat out = renderer_.readEye(Eye::kLeft);
+  // Premultiplied over black: the HUD's own colour, at (8, 8).
+  cv::Mat hud_bgr;
+  cv::cvtColor(hud, hud_bgr, cv::COLOR_BGRA2BGR);
+  const cv::Mat corner = out(cv::Rect(8, 8, hud.cols, hud.rows));
+  EXPECT_EQ(cv::norm(corner, hud_bgr, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::countNonZero(out(cv::Rect(0, 200, 720, 376)).reshape(1)), 0);
+  renderer_.setHud(cv::Mat());
+  renderer_.render({});
+  EXPECT_EQ(cv::countNonZero(renderer_.readEye(Eye::kLeft).reshape(1)), 0);
+}
+
+TEST_F(RendererTest, GoldenImages) {
+  const auto tools = addTwoTools(0.6F, true);
+  // A smooth test pattern, so the golden PNGs stay small.
+  cv::Mat pattern(rig_.left.height, rig_.left.width, CV_8UC3);
+  for (int y = 0; y < pattern.rows; ++y) {
+    for (int x = 0; x < pattern.cols; ++x) {
+      pattern.at<cv::Vec3b>(y, x) =
+          cv::Vec3b(static_cast<std::uint8_t>(x / 3), static_cast<std::uint8_t>(y / 3),
+                    static_cast<std::uint8_t>(((x / 40 + y / 40) % 2) * 60 + 40));
+    }
+  }
+  renderer_.setImages(pattern, pattern);
+  renderer_.render(tools);
+  const bool regenerate = std::getenv("SARPD_REGENERATE_GOLDEN") != nullptr;
+  for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+    const fs::path file =
+        kGolden / (eye == Eye::kLeft ? "two_tools_left.png" : "two_tools_right.png");
+    const cv::Mat out = renderer_.readEye(eye);
+    if (regenerate) {
+      fs::create_directories(kGolden);
+      ASSERT_TRUE(cv::imwrite(file.string(), out));
+      continue;
+    }
+    const cv::Mat golden = cv::imread(file.string(), cv::IMREAD_COLOR);
+    ASSERT_FALSE(golden.empty()) << file
+                                 << " missing: run with SARPD_REGENERATE_GOLDEN=1 to write it";
+    ASSERT_EQ(golden.size(), out.size());
+    cv::Mat diff;
+    cv::absdiff(golden, out, diff);
+    // Drivers may differ in the last bit of filtering: allow small differences, few large ones.
+    EXPECT_LT(cv::mean(diff)[0] + cv::mean(diff)[1] + cv::mean(diff)[2], 1.0) << file;
+    cv::Mat large;
+    cv::cvtColor(diff, large, cv::COLOR_BGR2GRAY);
+    EXPECT_LT(cv::countNonZero(large > 24), out.total() / 500) << file;
+  }
+  if (regenerate) GTEST_SKIP() << "golden images written to " << kGolden;
+}
+
+TEST_F(RendererTest, BadImagesAreClearErrors) {
+  const cv::Mat good = noise(rig_.left, 1);
+  const cv::Mat small(100, 100, CV_8UC3, cv::Scalar::all(0));
+  try {
+    renderer_.setImages(good, small);
+    FAIL() << "accepted a 100x100 right image";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("right image is 100x100"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(renderer_.setImages(cv::Mat(), good), Error);
+  EXPECT_THROW(renderer_.setImages(good, cv::Mat(good.size(), CV_8UC1)), Error);
+  EXPECT_NO_THROW(checkGl("after bad images"));
+}
+
+TEST_F(RendererTest, RenderBeforeImagesIsAnError) {
+  EXPECT_THROW(renderer_.render({}), Error);
+}
+
+TEST_F(RendererTest, NanPoseSkipsThatToolOnly) {
+  auto tools = addTwoTools(1.0F, true);
+  tools[0].fk.T_base_link[static_cast<std::size_t>(kinematics::PsmLink::kJaw1)].translation().x() =
+      std::numeric_limits<double>::quiet_NaN();
+  tools.push_back(tools[1]);  // a third input with no tool behind it
+  renderer_.setImages(noise(rig_.left, 1), noise(rig_.right, 2));
+  const FrameReport report = renderer_.render(tools);
+  EXPECT_EQ(report.tools[0], ToolStatus::kInvalidPose);
+  EXPECT_EQ(report.tools[1], ToolStatus::kDrawn);
+  EXPECT_EQ(report.tools[2], ToolStatus::kUnknownTool);
+  tools[1].visible = false;
+  tools[0].T_cam_base.translation().z() = std::numeric_limits<double>::infinity();
+  const FrameReport hidden = renderer_.render(tools);
+  EXPECT_EQ(hidden.tools[0], ToolStatus::kInvalidPose);
+  EXPECT_EQ(hidden.tools[1], ToolStatus::kHidden);
+  EXPECT_NO_THROW(checkGl("after NaN poses"));
+}
+
+TEST_F(RendererTest, ToolBehindTheCameraIsOutOfView) {
+  auto tools = addTwoTools(1.0F, false);
+  tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.0, 0.0, -0.5), Vec3(0.0, 0.0, -1.0));
+  const cv::Mat left = noise(rig_.left, 1);
+  renderer_.setImages(left, noise(rig_.right, 2));
+  tools.resize(1);
+  const FrameReport report = renderer_.render(tools);
+  EXPECT_EQ(report.tools[0], ToolStatus::kOutOfView);
+  EXPECT_EQ(report.composited_pixels, 0);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), left, cv::NORM_INF), 0.0);
+}
+
+TEST_F(RendererTest, BadMeshesFailAtLoadTime) {
+  Mesh broken;
+  broken.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
+  broken.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  broken.indices = {0, 1, 7};  // out of range
+  const std::vector<ToolPartMesh> parts{{"broken_jaw", kinematics::PsmLink::kJaw1, broken}};
+  try {
+    renderer_.addTool(parts);
+    FAIL() << "accepted a bad mesh";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("broken_jaw"), std::string::npos) << e.what();
+  }
+  const std::vector<ToolPartMesh> empty{{"nothing", kinematics::PsmLink::kJaw1, Mesh{}}};
+  EXPECT_THROW(renderer_.addTool(empty), Error);
+  EXPECT_THROW((void)loadMesh(kData / "meshes" / "corrupt_garbage.stl"), Error);
+  EXPECT_EQ(renderer_.toolCount(), 0U);
+  EXPECT_NO_THROW(checkGl("after bad meshes"));
+}
+
+TEST(StereoArRendererMono, OneEye) {
+  GlContext context({.width = 16, .height = 16});
+  const camera::StereoRig rig = davinciRig();
+  StereoArRenderer renderer(rig.left);
+  EXPECT_EQ(renderer.eyeCount(), 1);
+  const cv::Mat left = noise(rig.left, 9);
+  renderer.setImages(left);
+  renderer.render({});
+  EXPECT_EQ(cv::norm(renderer.readEye(Eye::kLeft), left, cv::NORM_INF), 0.0);
+  EXPECT_THROW((void)renderer.readEye(Eye::kRight), Error);
+}
+
+TEST(StereoArRendererOptions, ValidateNamesTheField) {
+  StereoArRendererOptions options;
+  options.far_m = options.near_m;
+  try {
+    options.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("far_m"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace sarpd::render

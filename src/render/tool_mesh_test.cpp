@@ -1,0 +1,194 @@
+#include <filesystem>
+#include <numbers>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/kinematics/builtin.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+
+#include "mesh_test_util.hpp"
+
+namespace sarpd::render {
+namespace {
+
+using kinematics::ClevisShape;
+using kinematics::JawShape;
+using kinematics::PsmLink;
+using kinematics::ShaftShape;
+using test::expectBounds;
+using test::expectGoodSolid;
+
+constexpr double kPi = std::numbers::pi;
+
+std::string errorOf(const auto& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(ToolMesh, OptionsValidate) {
+  EXPECT_NO_THROW(ToolMeshOptions{}.validate());
+  for (const int n : {0, 7, 2000}) {
+    const std::string message = errorOf([n] { ToolMeshOptions{n}.validate(); });
+    EXPECT_NE(message.find("ToolMeshOptions.radial_segments"), std::string::npos) << message;
+  }
+  const kinematics::ToolGeometry g = kinematics::builtinTool("LND400006").geometry;
+  EXPECT_THROW((void)buildToolMeshes(g, ToolMeshOptions{3}), Error);
+}
+
+TEST(ToolMesh, ShaftIsACappedCylinder) {
+  const ShaftShape shaft{0.004, 0.35, 0.001};
+  const Mesh coarse = shaftMesh(shaft, 24);
+  expectGoodSolid(coarse);
+  expectBounds(coarse, Eigen::Vector3d(-0.004, -0.004, 0.001 - 0.35),
+               Eigen::Vector3d(0.004, 0.004, 0.001));
+  const double cylinder = kPi * 0.004 * 0.004 * 0.35;
+  EXPECT_NEAR(signedVolume(coarse), cylinder, 0.02 * cylinder);
+  EXPECT_NEAR(signedVolume(shaftMesh(shaft, 64)), cylinder, 0.01 * cylinder);
+  EXPECT_NE(errorOf([] {
+              (void)shaftMesh(ShaftShape{0.0, 0.3, 0.0}, 24);
+            }).find("ShaftShape.radius"),
+            std::string::npos);
+}
+
+TEST(ToolMesh, ClevisIsABlockWithRoundedEdges) {
+  const ClevisShape clevis;  // x from -2.5 mm to 10.6 mm, 6.8 mm along y, 7.5 mm along z
+  const Mesh m = clevisMesh(clevis, 24);
+  expectGoodSolid(m);
+  expectBounds(m,
+               Eigen::Vector3d(clevis.x_begin, -0.5 * clevis.width_yaw, -0.5 * clevis.width_pitch),
+               Eigen::Vector3d(clevis.x_end, 0.5 * clevis.width_yaw, 0.5 * clevis.width_pitch));
+  // Rounded rectangle: the full rectangle less the four corner squares' parts outside their arcs.
+  const double r = clevisEdgeRadius(clevis);
+  EXPECT_NEAR(r, 0.25 * 0.0068, 1e-12);
+  const double volume = (clevis.width_yaw * clevis.width_pitch - (4.0 - kPi) * r * r) *
+                        (clevis.x_end - clevis.x_begin);
+  EXPECT_NEAR(signedVolume(m), volume, 0.01 * volume);
+  // The flat faces stay flat: the vertex at the middle of the +y face has normal +y.
+  bool found_flat_y = false;
+  for (std::size_t i = 0; i < m.positions.size(); ++i) {
+    if (std::abs(m.positions[i].y() - 0.5F * static_cast<float>(clevis.width_yaw)) < 1e-7F &&
+        m.normals[i].y() > 0.999F) {
+      found_flat_y = true;
+    }
+  }
+  EXPECT_TRUE(found_flat_y);
+}
+
+TEST(ToolMesh, JawIsATaperedWedgeOnItsSide) {
+  for (const double side : {1.0, -1.0}) {
+    SCOPED_TRACE(side);
+    const JawShape jaw{0.0102, 0.003, 0.0015, 0.0013, side};
+    const Mesh m = jawMesh(jaw);
+    expectGoodSolid(m);
+    EXPECT_EQ(m.triangleCount(), 12U);
+    const double y0 = side > 0 ? 0.0 : -0.0013;
+    expectBounds(m, Eigen::Vector3d(-0.0015, y0, 0.0),
+                 Eigen::Vector3d(0.0015, y0 + 0.0013, 0.0102));
+    // A trapezoid (widths 3 and 1.5 mm over 10.2 mm) times the thickness.
+    const double volume = 0.5 * (0.003 + 0.0015) * 0.0102 * 0.0013;
+    EXPECT_NEAR(signedVolume(m), volume, 1e-6 * volume);
+    // The tip is tip_width wide: every vertex at z = length has |x| = tip_width / 2.
+    for (const Eigen::Vector3f& p : m.positions) {
+      if (p.z() > 0.0102F - 1e-7F) {
+        EXPECT_NEAR(std::abs(p.x()), 0.00075, 1e-7);
+      }
+    }
+  }
+  EXPECT_NE(errorOf([] {
+              (void)jawMesh(JawShape{0.01, 0.003, 0.001, 0.0, 1.0});
+            }).find("JawShape.thickness"),
+            std::string::npos);
+  EXPECT_NE(errorOf([] {
+              (void)jawMesh(JawShape{0.01, 0.003, 0.001, 0.001, 0.5});
+            }).find("JawShape.side"),
+            std::string::npos);
+}
+
+TEST(ToolMesh, EveryBuiltinToolHasOneGoodMeshPerPartOnItsLink) {
+  for (const std::string& name : kinematics::builtinToolNames()) {
+    SCOPED_TRACE(name);
+    const kinematics::ToolDefinition tool = kinematics::builtinTool(name);
+    const std::vector<ToolPartMesh> parts = buildToolMeshes(tool.geometry);
+    ASSERT_EQ(parts.size(), tool.geometry.parts.size());
+    ASSERT_EQ(parts.size(), 4U);  // shaft, clevis, two jaws
+    for (std::size_t i = 0; i < parts.size(); ++i) {
+      const kinematics::ToolPart& part = tool.geometry.parts[i];
+      SCOPED_TRACE(part.name);
+      EXPECT_EQ(parts[i].name, part.name);
+      EXPECT_EQ(parts[i].link, part.link);
+      expectGoodSolid(parts[i].mesh_link);
+    }
+    const auto link_of = [&](const std::string& part) {
+      for (const ToolPartMesh& p : parts) {
+        if (p.name == part) return p.link;
+      }
+      ADD_FAILURE() << "no part " << part;
+      return PsmLink::kTip;
+    };
+    EXPECT_EQ(link_of("shaft"), PsmLink::kRoll);
+    EXPECT_EQ(link_of("clevis"), PsmLink::kWristPitch);
+    EXPECT_EQ(link_of("jaw_1"), PsmLink::kJaw1);
+    EXPECT_EQ(link_of("jaw_2"), PsmLink::kJaw2);
+    for (const ToolPartMesh& p : parts) {
+      const auto [lo, hi] = bounds(p.mesh_link);
+      if (p.name == "shaft") {  // 8 mm instruments
+        EXPECT_NEAR(lo.x(), -0.004, 1e-7);
+        EXPECT_NEAR(hi.x(), 0.004, 1e-7);
+        EXPECT_NEAR(lo.y(), -0.004, 1e-7);
+        EXPECT_NEAR(hi.y(), 0.004, 1e-7);
+        EXPECT_LT(lo.z(), -0.1F);  // the tube runs up the shaft along -z
+        EXPECT_NEAR(hi.z(), 0.0, 1e-7);
+      } else if (p.name.starts_with("jaw")) {
+        EXPECT_NEAR(lo.z(), 0.0, 1e-7);
+        EXPECT_NEAR(hi.z(), tool.jaw_length, 1e-7);
+        // jaw_1 lies at y >= 0 and jaw_2 at y <= 0, so the closed jaws meet at y = 0.
+        if (p.name == "jaw_1") {
+          EXPECT_NEAR(lo.y(), 0.0, 1e-7);
+        } else {
+          EXPECT_NEAR(hi.y(), 0.0, 1e-7);
+        }
+      } else {
+        // The clevis reaches from behind the pitch axis to past the yaw axis at x = a6.
+        EXPECT_LT(lo.x(), 0.0F);
+        EXPECT_GT(hi.x(), tool.joints[2].a);
+      }
+    }
+  }
+}
+
+TEST(ToolMesh, MeshRefIsLoadedScaledAndPlaced) {
+  kinematics::ToolGeometry g = kinematics::builtinTool("LND400006").geometry;
+  kinematics::MeshRef ref;
+  ref.path = std::filesystem::path(SARPD_TEST_DATA_DIR) / "meshes" / "box_10x20x30_mm_ascii.stl";
+  ref.scale = 0.001;
+  ref.T_link_mesh.linear() =
+      Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  ref.T_link_mesh.translation() = Eigen::Vector3d(0.1, 0.2, 0.3);
+  g.parts[1].mesh = ref;  // the clevis
+  const std::vector<ToolPartMesh> parts = buildToolMeshes(g);
+  ASSERT_EQ(parts.size(), 4U);
+  EXPECT_EQ(parts[1].name, "clevis");
+  EXPECT_EQ(parts[1].link, PsmLink::kWristPitch);
+  const Mesh& m = parts[1].mesh_link;
+  EXPECT_EQ(m.triangleCount(), 12U);
+  expectGoodSolid(m);
+  // The box [0, 10] x [0, 20] x [0, 30] mm turned 90 degrees about z: (x, y, z) -> (-y, x, z).
+  expectBounds(m, Eigen::Vector3d(0.1 - 0.02, 0.2, 0.3), Eigen::Vector3d(0.1, 0.2 + 0.01, 0.33),
+               1e-6);
+  EXPECT_NEAR(signedVolume(m), 6e-6, 1e-10);
+  // Parts without a MeshRef are still the parametric shapes.
+  EXPECT_EQ(parts[0].mesh_link.triangleCount(), shaftMesh(ShaftShape{}, 24).triangleCount());
+
+  g.parts[1].mesh->path = ref.path.parent_path() / "missing.stl";
+  const std::string message = errorOf([&] { (void)buildToolMeshes(g); });
+  EXPECT_NE(message.find("missing.stl"), std::string::npos) << message;
+}
+
+}  // namespace
+}  // namespace sarpd::render
