@@ -40,7 +40,7 @@ add_subdirectory(src/camera)
 add_subdirectory(src/kinematics)
 add_subdirectory(src/teleop)
 add_subdirectory(src/render)
-
+add_subdirectory(src/sim)
 if(SARPD_BUILD_TESTS)
   add_subdirectory(testing)
 endif()
