@@ -2,7 +2,7 @@ sarpd_add_module(camera
   SOURCES camera_model.cpp stereo_rig.cpp distortion_maps.cpp calibration_checks.cpp
           camera_info.cpp camera_info_yaml.cpp opencv_stereo_file.cpp
   PUBLIC_DEPS sarpd::geometry sarpd::common opencv_core opencv_imgproc opencv_calib3d
-  PRIVATE_DEPS yaml-cpp fmt::fmt)
+  PRIVATE_DEPS sarpd::file_storage yaml-cpp fmt::fmt)
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(camera_test

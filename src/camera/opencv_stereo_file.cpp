@@ -12,6 +12,7 @@
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/file_storage.hpp>
 
 #include "calibration_checks.hpp"
 
@@ -25,28 +26,6 @@ void requireUnit(double metres_per_unit) {
         fmt::format("OpenCV stereo calibration: metres_per_unit must be finite and "
                     "positive, got {}",
                     metres_per_unit));
-}
-
-std::string oneLine(std::string s) {
-  std::replace(s.begin(), s.end(), '\n', ' ');
-  while (!s.empty() && s.back() == ' ')
-    s.pop_back();
-  return s;
-}
-
-// The parser's own words from a cv::Exception, without OpenCV's source paths: "line 19:
-// Mismatched closing tag". OpenCV 4.6 puts a parse error's description in `func` and the
-// function name in `err`; take whichever names the file.
-std::string describeCvError(const cv::Exception& e, const std::string& file) {
-  std::string text = e.err;
-  if (e.func.rfind(file, 0) == 0) text = e.func;
-  if (text.rfind(file + "(", 0) == 0) {
-    const std::size_t close = text.find("): ", file.size());
-    if (close != std::string::npos)
-      text = "line " + text.substr(file.size() + 1, close - file.size() - 1) + ": " +
-             text.substr(close + 3);
-  }
-  return oneLine(text);
 }
 
 class StorageReader {
@@ -170,18 +149,7 @@ std::string lowerExtension(const std::filesystem::path& path) {
 StereoRig readOpenCvStereoCalibration(const std::filesystem::path& path, double metres_per_unit) {
   requireUnit(metres_per_unit);
   const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw Error::inFile(file, "", "cannot open file (no such file)");
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(file, cv::FileStorage::READ))
-      throw Error::inFile(file, "", "cannot open or parse as an OpenCV FileStorage file");
-  } catch (const cv::Exception& e) {
-    throw Error::inFile(
-        file, "", fmt::format("malformed OpenCV FileStorage file: {}", describeCvError(e, file)));
-  }
+  cv::FileStorage fs = openFileStorageForReading(path);
 
   // FileNode accessors may throw on odd content too; everything a reader throws is about this file.
   try {

@@ -6,3 +6,9 @@ sarpd_add_module(common
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(common_test SOURCES error_test.cpp DEPS sarpd::common)
 endif()
+
+# OpenCV FileStorage opening, apart from sarpd::common so that only its users link OpenCV.
+sarpd_add_module(file_storage
+  SOURCES file_storage.cpp
+  PUBLIC_DEPS sarpd::common opencv_core
+  PRIVATE_DEPS fmt::fmt)

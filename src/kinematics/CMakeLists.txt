@@ -4,7 +4,7 @@ sarpd_add_module(kinematics
   SOURCES dh.cpp psm_frames.cpp psm.cpp builtin.cpp ik.cpp dvrk_json.cpp tool_geometry.cpp
           tool_track_config.cpp
   PUBLIC_DEPS sarpd::geometry sarpd::common
-  PRIVATE_DEPS nlohmann_json::nlohmann_json fmt::fmt opencv_core)
+  PRIVATE_DEPS sarpd::file_storage nlohmann_json::nlohmann_json fmt::fmt opencv_core)
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(kinematics_test

@@ -5,6 +5,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/file_storage.hpp>
 #include <sarpd/kinematics/tool_track_config.hpp>
 
 namespace sarpd::kinematics {
@@ -12,18 +13,7 @@ namespace sarpd::kinematics {
 std::vector<ToolKeypoint> readToolTrackKeypoints(const std::filesystem::path& file,
                                                  std::string_view prefix) {
   const std::string name = file.string();
-  if (!std::filesystem::is_regular_file(file)) throw Error::inFile(name, "", "cannot open file");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(name, cv::FileStorage::READ)) throw Error::inFile(name, "", "cannot open file");
-  } catch (const cv::Exception& e) {
-    // e.what() spans lines; the message alone is what the user can act on.
-    std::string message = e.msg;
-    for (char& c : message) {
-      if (c == '\n') c = ' ';
-    }
-    throw Error::inFile(name, "", fmt::format("not an OpenCV FileStorage file: {}", message));
-  }
+  const cv::FileStorage fs = openFileStorageForReading(file);
   std::vector<ToolKeypoint> out;
   for (const std::string_view key : toolTrackKeypointNames()) {
     const std::string field = fmt::format("{}{}", prefix, key);

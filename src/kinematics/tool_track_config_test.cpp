@@ -153,7 +153,7 @@ TEST_F(ToolTrackConfigBadInput, EachProblemNamesFileAndKey) {
   expectError(write("broken.xml",
                     "<?xml version=\"1.0\"?>\n<opencv_storage>\n<a>1 2\n"
                     "</opencv_storage>\n"),
-              "lnd_", "", "not an OpenCV FileStorage file");
+              "lnd_", "", "malformed OpenCV FileStorage file");
   std::string text = "<?xml version=\"1.0\"?>\n<opencv_storage>\n";
   for (const std::string_view name : toolTrackKeypointNames()) {
     text += "<t_" + std::string(name) + ">" + (name == "logo_s_deep" ? "1. 2." : "1. 2. 3.") +

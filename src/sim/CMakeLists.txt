@@ -4,7 +4,7 @@ sarpd_add_module(sim
   SOURCES minimum_jerk.cpp peg_transfer_setup.cpp peg_transfer_operator.cpp davinci_recording.cpp
           davinci_replay.cpp
   PUBLIC_DEPS sarpd::teleop sarpd::kinematics sarpd::geometry sarpd::common
-  PRIVATE_DEPS opencv_core fmt::fmt)
+  PRIVATE_DEPS sarpd::file_storage opencv_core fmt::fmt)
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_test

@@ -8,6 +8,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/file_storage.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/sim/davinci_recording.hpp>
 
@@ -15,36 +16,6 @@ namespace sarpd::sim {
 namespace {
 
 constexpr double kMetresPerMm = 1e-3;
-
-std::string oneLine(std::string s) {
-  for (char& c : s)
-    if (c == '\n' || c == '\r') c = ' ';
-  while (!s.empty() && s.back() == ' ')
-    s.pop_back();
-  return s;
-}
-
-/// Opens an OpenCV FileStorage file for reading; every failure names the file.
-cv::FileStorage openStorage(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec))
-    throw Error::inFile(file, "", "cannot open file (no such file)");
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
-  cv::FileStorage fs;
-  try {
-    if (!fs.open(file, cv::FileStorage::READ))
-      throw Error::inFile(file, "", "cannot open or parse as an OpenCV FileStorage file");
-  } catch (const cv::Exception& e) {
-    // OpenCV 4.6 puts a parse error's description (with the line) in func and the parser
-    // function's name in err, or the reverse: give whichever names the file, else both.
-    const std::string where = e.func.find(file) != std::string::npos ? e.func : e.err;
-    const std::string what = where.empty() ? e.msg : where;
-    throw Error::inFile(file, "",
-                        fmt::format("malformed OpenCV FileStorage file: {}", oneLine(what)));
-  }
-  return fs;
-}
 
 std::optional<double> number(const cv::FileNode& node) {
   if (node.isInt()) return static_cast<double>(static_cast<int>(node));
@@ -148,7 +119,7 @@ DavinciRecording readDavinciRecording(const std::filesystem::path& kinematics_fi
   DavinciRecording rec;
   rec.arm_key = std::string(arm_key);
   {
-    const cv::FileStorage fs = openStorage(kinematics_file);
+    const cv::FileStorage fs = openFileStorageForReading(kinematics_file);
     const Reader reader(kinematics_file.string());
     try {
       const int frames = reader.count(fs, "frame_count");
@@ -168,7 +139,7 @@ DavinciRecording readDavinciRecording(const std::filesystem::path& kinematics_fi
       throw reader.error("", fmt::format("unreadable content: {}", oneLine(e.err)));
     }
   }
-  const cv::FileStorage fs = openStorage(handeye_file);
+  const cv::FileStorage fs = openFileStorageForReading(handeye_file);
   const Reader reader(handeye_file.string());
   const std::string key = fmt::format("bHc_{}", arm_key);
   try {

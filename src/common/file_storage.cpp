@@ -1,0 +1,53 @@
+#include <algorithm>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/common/file_storage.hpp>
+
+namespace sarpd {
+
+std::string oneLine(std::string s) {
+  std::replace(s.begin(), s.end(), '\n', ' ');
+  while (!s.empty() && s.back() == ' ')
+    s.pop_back();
+  return s;
+}
+
+std::string describeCvError(const cv::Exception& e, const std::string& file) {
+  // OpenCV 4.6 puts a parse error's description ("<file>(<line>): <message>") in `func` and the
+  // parser function's name in `err`, or the reverse: take whichever names the file.
+  std::string text = e.err;
+  if (e.func.rfind(file, 0) == 0) text = e.func;
+  if (text.rfind(file + "(", 0) == 0) {
+    const std::size_t close = text.find("): ", file.size());
+    if (close != std::string::npos) {
+      text = "line " + text.substr(file.size() + 1, close - file.size() - 1) + ": " +
+             text.substr(close + 3);
+    }
+  }
+  if (text.empty()) text = e.msg;
+  return oneLine(text);
+}
+
+cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error::inFile(file, "", "cannot open file (no such file)");
+  }
+  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
+  cv::FileStorage fs;
+  try {
+    if (!fs.open(file, cv::FileStorage::READ)) {
+      throw Error::inFile(file, "", "cannot open or parse as an OpenCV FileStorage file");
+    }
+  } catch (const cv::Exception& e) {
+    throw Error::inFile(
+        file, "", fmt::format("malformed OpenCV FileStorage file: {}", describeCvError(e, file)));
+  }
+  return fs;
+}
+
+}  // namespace sarpd
