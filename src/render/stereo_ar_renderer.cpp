@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <epoxy/gl.h>
@@ -47,6 +48,12 @@ Rect clip(const Rect& r, int width, int height) {
   return {std::clamp(r.x0, 0, width), std::clamp(r.y0, 0, height), std::clamp(r.x1, 0, width),
           std::clamp(r.y1, 0, height)};
 }
+
+/// The pinhole pass writes each tool's code (index + 1) into the canvas alpha, and the composite
+/// looks up its opacity and outline flag in uniform arrays of this size (composite.frag.glsl).
+/// One RGBA8 target instead of colour + mask halves what the tool pass writes and what the
+/// composite fetches.
+constexpr std::size_t kMaxTools = 15;
 
 struct ToolPartGl {
   std::string name;
@@ -130,8 +137,7 @@ struct EyeGl {
   float map_offset = 0.0F;  // fixed-point code of a zero offset
   GlTexture output;
   GlFramebuffer output_fbo;
-  GlTexture canvas_colour;
-  GlTexture canvas_mask;
+  GlTexture canvas_colour;  // lit tool colour (rgb), tool code (a): see kMaxTools
   GlRenderbuffer canvas_depth;
   GlFramebuffer canvas_fbo;
 };
@@ -329,15 +335,13 @@ struct StereoArRenderer::Impl {
       eye.output_fbo.requireComplete("eye output");
       const int cw = eye.canvas.width;
       const int ch = eye.canvas.height;
-      eye.canvas_colour = GlTexture::create2d(cw, ch, GL_RGBA8, GL_LINEAR);
-      eye.canvas_mask = GlTexture::create2d(cw, ch, GL_RGBA8, GL_LINEAR);
+      eye.canvas_colour = GlTexture::create2d(cw, ch, GL_RGBA8, GL_NEAREST);
       eye.canvas_depth = GlRenderbuffer::create(cw, ch, GL_DEPTH_COMPONENT24);
       eye.canvas_fbo = GlFramebuffer::create();
       eye.canvas_fbo.attachTexture(GL_COLOR_ATTACHMENT0, eye.canvas_colour);
-      eye.canvas_fbo.attachTexture(GL_COLOR_ATTACHMENT1, eye.canvas_mask);
       eye.canvas_fbo.attachRenderbuffer(GL_DEPTH_ATTACHMENT, eye.canvas_depth);
-      const GLenum buffers[] = {GL_COLOR_ATTACHMENT0, GL_COLOR_ATTACHMENT1};
-      glDrawBuffers(2, buffers);
+      const GLenum buffers[] = {GL_COLOR_ATTACHMENT0};
+      glDrawBuffers(1, buffers);
       eye.canvas_fbo.requireComplete("pinhole canvas");
       glClearColor(0.0F, 0.0F, 0.0F, 0.0F);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -477,19 +481,22 @@ struct StereoArRenderer::Impl {
     tool_program.set("u_ambient", options.ambient);
     tool_program.set("u_specular", options.specular);
     tool_program.set("u_shininess", options.shininess);
-    for (const Rect& r : canvas_rects) {
-      scissor(r);
-      for (const std::size_t t : in_view) {
-        const ToolFrameInput& input = inputs[t];
-        tool_program.set("u_colour", input.colour_rgb);
-        tool_program.set("u_alpha", std::clamp(input.alpha, 0.0F, 1.0F));
-        tool_program.set("u_outline", input.outline ? 1.0F : 0.0F);
-        const geometry::Pose T_eye_base = eye.T_eye_left * input.T_cam_base;
-        for (const auto& part : tools[t].parts) {
-          tool_program.set("u_model_view",
-                           glViewFromVisionPose(T_eye_base * input.fk.link(part.link)));
-          part.mesh.draw();
-        }
+    // Each part once, scissored to the bounding rectangle of all: the rectangles cover every
+    // part's projection, so nothing lands outside what was cleared. (Drawing every tool in every
+    // rectangle repeated the vertex work once per rectangle.)
+    Rect all;
+    for (const Rect& r : canvas_rects)
+      all = unite(all, r);
+    scissor(all);
+    for (const std::size_t t : in_view) {
+      const ToolFrameInput& input = inputs[t];
+      tool_program.set("u_colour", input.colour_rgb);
+      tool_program.set("u_tool_code", static_cast<float>(t + 1) / 255.0F);
+      const geometry::Pose T_eye_base = eye.T_eye_left * input.T_cam_base;
+      for (const auto& part : tools[t].parts) {
+        tool_program.set("u_model_view",
+                         glViewFromVisionPose(T_eye_base * input.fk.link(part.link)));
+        part.mesh.draw();
       }
     }
     for (const std::size_t t : in_view)
@@ -504,7 +511,15 @@ struct StereoArRenderer::Impl {
     composite_program.set("u_image", 0);
     composite_program.set("u_map", 1);
     composite_program.set("u_canvas", 2);
-    composite_program.set("u_mask", 3);
+    // Per tool code (0: no tool): opacity and outline flag, looked up per canvas texel.
+    std::array<float, kMaxTools + 1> tool_alpha{};
+    std::array<float, kMaxTools + 1> tool_outline{};
+    for (const std::size_t t : in_view) {
+      tool_alpha[t + 1] = std::clamp(inputs[t].alpha, 0.0F, 1.0F);
+      tool_outline[t + 1] = inputs[t].outline ? 1.0F : 0.0F;
+    }
+    glUniform1fv(composite_program.location("u_tool_alpha"), kMaxTools + 1, tool_alpha.data());
+    glUniform1fv(composite_program.location("u_tool_outline"), kMaxTools + 1, tool_outline.data());
     composite_program.set("u_canvas_size", Eigen::Vector2f(static_cast<float>(eye.canvas.width),
                                                            static_cast<float>(eye.canvas.height)));
     composite_program.set("u_map_scale", eye.map_scale);
@@ -517,7 +532,6 @@ struct StereoArRenderer::Impl {
     eye.image.bind(0);
     eye.map.bind(1);
     eye.canvas_colour.bind(2);
-    eye.canvas_mask.bind(3);
     long long pixels = 0;
     for (const Rect& r : display_rects) {
       scissor(r);
@@ -598,6 +612,9 @@ const Eigen::Matrix4f& StereoArRenderer::canvasProjection(Eye eye) const {
 
 std::size_t StereoArRenderer::addTool(std::span<const ToolPartMesh> parts) {
   if (parts.empty()) throw Error("StereoArRenderer::addTool: the tool has no parts");
+  if (impl_->tools.size() >= kMaxTools) {
+    throw Error("StereoArRenderer::addTool: at most " + std::to_string(kMaxTools) + " tools");
+  }
   ToolGl tool;
   for (const auto& part : parts) {
     tool.parts.push_back({part.name, part.link, GlMesh(part.mesh_link, part.name)});

@@ -22,9 +22,9 @@ struct StereoArRendererOptions {
   /// bilinearly. 1 keeps a canvas pixel about as large as a display pixel.
   double canvas_scale = 1.0;
   /// Extra pixels around each tool's projected bounding box before scissoring.
-  int bbox_margin_px = 4;
+  int bbox_margin_px = 1;
   /// Block size of the table that maps a canvas rectangle to the display pixels that sample it.
-  int block_px = 16;
+  int block_px = 8;
   double outline_offset_px = 1.5;  ///< outline width, display pixels (about)
   double outline_dash_px = 4.0;    ///< dash length of the dotted outline, display pixels
   Eigen::Vector3f outline_rgb{1.0F, 0.0F, 0.0F};  ///< the paper's red highlight

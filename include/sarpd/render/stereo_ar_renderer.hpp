@@ -3,8 +3,8 @@
 // The stereo AR compositor (paper §II-B, DESIGN.md §4). Per eye and frame:
 //  1. the endoscope image (uploaded through pixel buffer objects) is copied into the eye's target;
 //  2. where the tools are (each part's bounding box, in slices, projected into the pinhole
-//     canvas), the tools are drawn depth-tested with Blinn-Phong into the canvas framebuffer,
-//     scissored to those rectangles;
+//     canvas), those rectangles are cleared and the tools are drawn once each, depth-tested
+//     with per-vertex Blinn-Phong, into the canvas framebuffer;
 //  3. over the display pixels that sample those rectangles (a block table of the distortion map),
 //     a composite shader samples the canvas through the distortion map and blends the tools over
 //     the image with their opacity, plus an optional dotted red outline along the mask's edge.
@@ -58,7 +58,8 @@ class StereoArRenderer {
   [[nodiscard]] int height(Eye eye = Eye::kLeft) const;
 
   /// Uploads a tool's parts (each validated: a bad mesh throws sarpd::Error naming the part);
-  /// returns its index, the position of its ToolFrameInput in render().
+  /// returns its index, the position of its ToolFrameInput in render(). At most 15 tools (each
+  /// is a code in the pinhole canvas's alpha); a 16th throws sarpd::Error.
   std::size_t addTool(std::span<const ToolPartMesh> parts);
   [[nodiscard]] std::size_t toolCount() const;
 
