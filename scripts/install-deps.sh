@@ -14,6 +14,8 @@ packages=(
   # Assimp for STL/OBJ/DAE meshes; Xvfb for window tests without a display
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev
   libassimp-dev xvfb xauth
+  # the demo's report: PLplot for PNG plots (pngcairo device)
+  libplplot-dev plplot-driver-cairo
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3  # the CLI tests check JSON output with an independent Python reference

@@ -6,8 +6,46 @@ sarpd_add_module(sim
   PUBLIC_DEPS sarpd::teleop sarpd::kinematics sarpd::geometry sarpd::common
   PRIVATE_DEPS sarpd::file_storage opencv_core fmt::fmt)
 
+# The simulated endoscope's images (issue 5): scene state, camera effects, the GL renderer with its
+# own shaders (embedded at build time), the procedural tissue texture.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+include(EmbedShaders)
+set(SARPD_SIM_SHADERS shaders/endoscope.vert.glsl shaders/endoscope.frag.glsl)
+list(TRANSFORM SARPD_SIM_SHADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
+set(SARPD_SIM_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/sim_embedded_shaders.hpp")
+sarpd_embed_shaders(OUTPUT "${SARPD_SIM_SHADER_HEADER}" NAMESPACE sarpd::sim::shaders
+                    SOURCES ${SARPD_SIM_SHADERS})
+target_sources(sarpd_sim PRIVATE scene_state.cpp image_effects.cpp tissue_texture.cpp
+                                 endoscope_renderer.cpp "${SARPD_SIM_SHADER_HEADER}")
+target_link_libraries(sarpd_sim PUBLIC sarpd::render sarpd::camera opencv_core
+                      PRIVATE opencv_imgproc PkgConfig::EPOXY)
+target_include_directories(sarpd_sim PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
+
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_test
     SOURCES minimum_jerk_test.cpp peg_transfer_operator_test.cpp davinci_recording_test.cpp
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
+  # GL tests (headless EGL): the endoscope images and the camera effects.
+  sarpd_add_test(sim_image_test
+    SOURCES endoscope_renderer_test.cpp image_effects_test.cpp
+    DEPS sarpd::sim sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY opencv_core
+         opencv_imgproc opencv_imgcodecs opencv_calib3d)
+endif()
+
+# The demo's outputs (issue 5): silhouette IoU, per-frame metrics and their summary, metrics.json,
+# report.md with PLplot plots, the demo video. Plain data in, files out: a module apart from
+# sarpd_sim, so that it builds and tests without the simulator (and without GL).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+sarpd_add_module(sim_report
+  SOURCES silhouette.cpp metrics.cpp report.cpp video_writer.cpp
+  PUBLIC_DEPS sarpd::teleop sarpd::common opencv_core nlohmann_json::nlohmann_json
+  PRIVATE_DEPS PkgConfig::PLPLOT opencv_imgproc opencv_imgcodecs opencv_videoio fmt::fmt
+               spdlog::spdlog)
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(sim_report_test
+    SOURCES silhouette_test.cpp metrics_test.cpp report_test.cpp video_writer_test.cpp
+    DEPS sarpd::sim_report opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+         nlohmann_json::nlohmann_json)
 endif()

@@ -1,0 +1,145 @@
+#pragma once
+
+// The demo's per-frame measurements and their summary (DESIGN §7), as plain data: the simulator
+// fills one FrameMetrics per displayed frame; MetricsAccumulator keeps them and computes mean,
+// median, p95, min and max per quantity; metricsJson() turns the summary into metrics.json.
+// Nothing here knows the simulator: the same code serves `sarpd demo` and `sarpd replay`.
+//
+// Every measurement is optional: a quantity that was not measured in a frame (tracking off, the
+// tool out of view in both silhouettes, no prediction yet during the first delay) is nullopt, and
+// a quantity never measured in the whole run is JSON null, never NaN. Units are SI (metres,
+// seconds, radians); metricsJson converts to mm, ms and degrees and says so in the key names.
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include <sarpd/teleop/clock.hpp>
+
+namespace sarpd::sim {
+
+using teleop::TimeNs;
+
+/// One tool in one displayed frame.
+struct ToolFrameMetrics {
+  /// IoU of the predicted silhouette drawn at master time t with the true silhouette the camera
+  /// shows once those commands have executed (maskIoU; nullopt when both are empty).
+  std::optional<double> prediction_iou;
+  /// |predicted tip - true tip at execution|, m.
+  std::optional<double> prediction_tip_error;
+  /// |tip from the corrected (tracked) kinematics - true tip|, m; nullopt when tracking is off.
+  std::optional<double> tracking_tip_error;
+  /// |tip from kinematics with the calibrated hand-eye only - true tip|, m.
+  std::optional<double> kinematics_only_tip_error;
+  /// Mean reprojection error of the tool's keypoints under the corrected kinematics, px.
+  std::optional<double> reprojection_error;
+  /// Opacity of the predicted overlay, [0, 1] (eq. 7-8).
+  std::optional<double> opacity;
+};
+
+/// One displayed frame.
+struct FrameMetrics {
+  TimeNs t = 0;                           ///< master-side time of the displayed frame
+  int frame = 0;                          ///< frame index
+  std::vector<ToolFrameMetrics> tools;    ///< one entry per tool, in RunInfo::tool_names order
+  std::optional<double> render_fps;       ///< stereo AR display, frames per second
+  std::optional<double> passthrough_fps;  ///< passthrough display of the same frames
+  std::optional<double> display_latency;  ///< a frame's arrival to its display, s
+  std::optional<double> handeye_error_translation;  ///< estimated vs true hand-eye, m
+  std::optional<double> handeye_error_rotation;     ///< estimated vs true hand-eye, rad
+};
+
+/// What a run was: the settings metrics.json and report.md repeat so that a file says what it
+/// measured.
+struct RunInfo {
+  std::string scenario;
+  std::uint64_t seed = 0;
+  double delay_s = 0.0;
+  bool prediction_enabled = true;
+  bool tracking_enabled = true;
+  std::vector<std::string> tool_names;  ///< e.g. {"PSM1", "PSM2"}; missing ones are "tool<i>"
+};
+
+/// Statistics of one quantity over the summarised frames (all tools pooled, or one tool).
+/// Percentiles interpolate linearly between the closest ranks of the sorted samples x_0..x_{n-1}:
+/// p(q) = x_i + f (x_{i+1} - x_i) with i + f = q (n - 1) (numpy's default); median = p(0.5).
+struct Statistics {
+  std::size_t count = 0;
+  double mean = 0.0;
+  double median = 0.0;
+  double p95 = 0.0;
+  double min = 0.0;
+  double max = 0.0;
+};
+
+/// Statistics of `samples`; nullopt when there are none. Throws sarpd::Error on a non-finite value
+/// (the accumulator never passes one).
+[[nodiscard]] std::optional<Statistics> computeStatistics(std::vector<double> samples);
+
+/// One quantity, pooled over tools and per tool (per_tool[i] for tool i).
+struct QuantitySummary {
+  std::optional<Statistics> all;
+  std::vector<std::optional<Statistics>> per_tool;
+  /// Samples that were present but not finite (NaN, inf): left out of the statistics and counted
+  /// here, so a broken measurement is visible instead of silently dropped.
+  std::size_t non_finite = 0;
+};
+
+struct MetricsSummary {
+  std::size_t frames = 0;             ///< frames added in total
+  std::size_t frames_summarised = 0;  ///< frames at or after summary_from
+  std::size_t tools = 0;              ///< largest tool count of any frame
+  TimeNs first_t = 0;                 ///< earliest frame time (0 when there are no frames)
+  TimeNs last_t = 0;                  ///< latest frame time
+  TimeNs summary_from = 0;            ///< first_t + warmup
+  QuantitySummary prediction_iou;
+  QuantitySummary prediction_tip_error;       ///< m
+  QuantitySummary tracking_tip_error;         ///< m
+  QuantitySummary kinematics_only_tip_error;  ///< m
+  QuantitySummary reprojection_error;         ///< px
+  QuantitySummary opacity;
+  QuantitySummary render_fps;  ///< per-frame quantities have no per_tool entries
+  QuantitySummary passthrough_fps;
+  QuantitySummary display_latency;            ///< s
+  QuantitySummary handeye_error_translation;  ///< m
+  QuantitySummary handeye_error_rotation;     ///< rad
+};
+
+struct MetricsOptions {
+  /// Frames earlier than this many seconds after the first frame are kept (and plotted) but left
+  /// out of the summary, e.g. 1 s to skip the start-up before the first delayed frame arrives.
+  double warmup_s = 0.0;
+
+  /// Throws sarpd::Error naming MetricsOptions.warmup_s unless it is finite and >= 0.
+  void validate() const;
+};
+
+/// Collects the frames of a run and summarises them.
+class MetricsAccumulator {
+ public:
+  /// Validates the options (throws sarpd::Error).
+  explicit MetricsAccumulator(MetricsOptions options = {});
+
+  /// Adds one frame. Frames may come in any order; the summary does not depend on it.
+  void add(FrameMetrics frame);
+
+  [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
+  [[nodiscard]] const MetricsOptions& options() const { return options_; }
+
+  [[nodiscard]] MetricsSummary summary() const;
+
+ private:
+  MetricsOptions options_;
+  std::vector<FrameMetrics> frames_;
+};
+
+/// metrics.json's content. Keys are sorted (nlohmann::json objects are ordered maps) and every
+/// number is rounded to 6 decimals in the key's unit, so the same input gives the same text byte
+/// for byte. Keys are listed in docs/metrics.md.
+[[nodiscard]] nlohmann::json metricsJson(const MetricsSummary& summary, const RunInfo& run);
+
+}  // namespace sarpd::sim

@@ -1,0 +1,49 @@
+#pragma once
+
+// What the simulated endoscope sees at one frame, as plain data: the TRUE link poses of each tool,
+// the TRUE hand-eye, and the scene objects, all handed in by the simulated world. The renderer
+// keeps no state between frames apart from its meshes.
+
+#include <cstdint>
+#include <vector>
+
+#include <sarpd/geometry/types.hpp>
+#include <sarpd/kinematics/psm_frames.hpp>
+#include <sarpd/render/mesh.hpp>
+#include <sarpd/sim/peg_transfer_setup.hpp>
+
+namespace sarpd::sim {
+
+/// One tool as the camera truly sees it.
+struct ToolSceneState {
+  kinematics::PsmFk fk;                ///< link poses in the tool's base frame (true joints)
+  Pose T_cam_base = Pose::Identity();  ///< TRUE hand-eye, left camera <- base
+  bool visible = true;                 ///< false: not drawn, empty mask (e.g. an arm not in use)
+};
+
+struct SceneState {
+  /// Selects the noise of this frame: same seed and frame index, same images.
+  std::uint64_t frame_index = 0;
+  std::vector<ToolSceneState> tools;  ///< in the order the renderer's tool meshes were given
+  /// Board frame (origin at the centre of the top face, z towards the camera) in the left camera
+  /// frame. The tissue background lies under the board, in this frame too.
+  Pose T_cam_board = Pose::Identity();
+  std::vector<Pose> T_cam_peg;   ///< each peg's base centre, z along the peg (up)
+  std::vector<Pose> T_cam_ring;  ///< each ring's centre, z along its axis
+};
+
+/// The meshes of the scene objects, each in its own frame (scene_meshes.hpp).
+struct SceneMeshes {
+  render::Mesh board;  ///< board frame; may be empty (no board drawn)
+  render::Mesh peg;    ///< peg frame; may be empty
+  render::Mesh ring;   ///< ring frame; may be empty
+};
+
+/// Board, peg and ring meshes matching a peg-transfer layout (its peg and ring sizes).
+[[nodiscard]] SceneMeshes sceneMeshesForLayout(const PegTransferLayout& layout);
+
+/// The static part of the scene from a layout: the board under the pegs, the pegs, the rings at
+/// their start; no tools, frame 0. The world moves the rings and adds the tools.
+[[nodiscard]] SceneState sceneStateForLayout(const PegTransferLayout& layout);
+
+}  // namespace sarpd::sim

@@ -1,0 +1,218 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <set>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/metrics.hpp>
+#include <sarpd/teleop/clock.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+using nlohmann::json;
+using Field = std::optional<double> ToolFrameMetrics::*;
+using FrameField = std::optional<double> FrameMetrics::*;
+
+// Linear interpolation between closest ranks of sorted samples (numpy's default percentile).
+double percentileOfSorted(const std::vector<double>& x, double q) {
+  const double h = q * static_cast<double>(x.size() - 1);
+  const auto i = static_cast<std::size_t>(std::floor(h));
+  if (i + 1 >= x.size()) return x.back();
+  const double f = h - static_cast<double>(i);
+  return x[i] + f * (x[i + 1] - x[i]);
+}
+
+// Sorts finite samples into `finite`; counts the others.
+struct Samples {
+  std::vector<double> finite;
+  std::size_t non_finite = 0;
+
+  void add(const std::optional<double>& v) {
+    if (!v) return;
+    if (std::isfinite(*v))
+      finite.push_back(*v);
+    else
+      ++non_finite;
+  }
+};
+
+std::optional<Statistics> statisticsOf(Samples s) {
+  return computeStatistics(std::move(s.finite));
+}
+
+std::string toolName(const RunInfo& run, std::size_t i) {
+  return i < run.tool_names.size() ? run.tool_names[i] : fmt::format("tool{}", i);
+}
+
+// Rounded to 6 decimals, so that the text does not show the last bits of a sum, which depend on
+// the summation order and are noise anyway.
+json rounded(double v) {
+  return std::round(v * 1e6) / 1e6;
+}
+
+// "<prefix>_mean", "_median", "_p95", "_min", "_max" (null when never measured), "_count".
+void putStatistics(json& out, const std::string& prefix, const std::optional<Statistics>& s,
+                   double scale) {
+  auto put = [&](const char* name, double Statistics::*member) {
+    out[prefix + "_" + name] = s ? rounded((*s).*member * scale) : json(nullptr);
+  };
+  put("mean", &Statistics::mean);
+  put("median", &Statistics::median);
+  put("p95", &Statistics::p95);
+  put("min", &Statistics::min);
+  put("max", &Statistics::max);
+  out[prefix + "_count"] = s ? s->count : std::size_t{0};
+}
+
+void putQuantity(json& out, const std::string& prefix, const QuantitySummary& q, double scale,
+                 const RunInfo& run) {
+  putStatistics(out, prefix, q.all, scale);
+  out[prefix + "_non_finite"] = q.non_finite;
+  for (std::size_t i = 0; i < q.per_tool.size(); ++i)
+    putStatistics(out["per_tool"][toolName(run, i)], prefix, q.per_tool[i], scale);
+}
+
+}  // namespace
+
+std::optional<Statistics> computeStatistics(std::vector<double> samples) {
+  if (samples.empty()) return std::nullopt;
+  for (const double v : samples)
+    if (!std::isfinite(v)) throw Error("computeStatistics: a sample is not finite");
+  std::sort(samples.begin(), samples.end());
+  Statistics s;
+  s.count = samples.size();
+  double sum = 0.0;
+  for (const double v : samples)
+    sum += v;  // sorted order: the same sum for any input order
+  s.mean = sum / static_cast<double>(samples.size());
+  s.median = percentileOfSorted(samples, 0.5);
+  s.p95 = percentileOfSorted(samples, 0.95);
+  s.min = samples.front();
+  s.max = samples.back();
+  return s;
+}
+
+void MetricsOptions::validate() const {
+  if (!std::isfinite(warmup_s) || warmup_s < 0.0)
+    throw Error::inOptions("MetricsOptions", "warmup_s",
+                           fmt::format("must be finite and >= 0, got {}", warmup_s));
+}
+
+MetricsAccumulator::MetricsAccumulator(MetricsOptions options) : options_(options) {
+  options_.validate();
+}
+
+void MetricsAccumulator::add(FrameMetrics frame) {
+  frames_.push_back(std::move(frame));
+}
+
+MetricsSummary MetricsAccumulator::summary() const {
+  MetricsSummary out;
+  out.frames = frames_.size();
+  if (frames_.empty()) return out;
+  out.first_t = std::numeric_limits<TimeNs>::max();
+  out.last_t = std::numeric_limits<TimeNs>::min();
+  for (const FrameMetrics& f : frames_) {
+    out.first_t = std::min(out.first_t, f.t);
+    out.last_t = std::max(out.last_t, f.t);
+    out.tools = std::max(out.tools, f.tools.size());
+  }
+  out.summary_from = out.first_t + teleop::secondsToNs(options_.warmup_s);
+
+  std::vector<const FrameMetrics*> used;
+  for (const FrameMetrics& f : frames_)
+    if (f.t >= out.summary_from) used.push_back(&f);
+  out.frames_summarised = used.size();
+
+  auto perTool = [&](Field field) {
+    Samples all;
+    std::vector<Samples> each(out.tools);
+    for (const FrameMetrics* f : used)
+      for (std::size_t i = 0; i < f->tools.size(); ++i) {
+        all.add(f->tools[i].*field);
+        each[i].add(f->tools[i].*field);
+      }
+    QuantitySummary q;
+    q.non_finite = all.non_finite;
+    q.all = statisticsOf(std::move(all));
+    for (Samples& s : each)
+      q.per_tool.push_back(statisticsOf(std::move(s)));
+    return q;
+  };
+  auto perFrame = [&](FrameField field) {
+    Samples all;
+    for (const FrameMetrics* f : used)
+      all.add(f->*field);
+    QuantitySummary q;
+    q.non_finite = all.non_finite;
+    q.all = statisticsOf(std::move(all));
+    return q;
+  };
+
+  out.prediction_iou = perTool(&ToolFrameMetrics::prediction_iou);
+  out.prediction_tip_error = perTool(&ToolFrameMetrics::prediction_tip_error);
+  out.tracking_tip_error = perTool(&ToolFrameMetrics::tracking_tip_error);
+  out.kinematics_only_tip_error = perTool(&ToolFrameMetrics::kinematics_only_tip_error);
+  out.reprojection_error = perTool(&ToolFrameMetrics::reprojection_error);
+  out.opacity = perTool(&ToolFrameMetrics::opacity);
+  out.render_fps = perFrame(&FrameMetrics::render_fps);
+  out.passthrough_fps = perFrame(&FrameMetrics::passthrough_fps);
+  out.display_latency = perFrame(&FrameMetrics::display_latency);
+  out.handeye_error_translation = perFrame(&FrameMetrics::handeye_error_translation);
+  out.handeye_error_rotation = perFrame(&FrameMetrics::handeye_error_rotation);
+  return out;
+}
+
+json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < summary.tools; ++i)
+    if (!names.insert(toolName(run, i)).second)
+      throw Error(fmt::format("metricsJson: tool name \"{}\" appears twice", toolName(run, i)));
+
+  constexpr double kMm = 1e3;
+  constexpr double kMs = 1e3;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  json j;
+  j["scenario"] = run.scenario;
+  j["seed"] = run.seed;
+  j["delay_s"] = rounded(run.delay_s);
+  j["prediction_enabled"] = run.prediction_enabled;
+  j["tracking_enabled"] = run.tracking_enabled;
+  j["frames"] = summary.frames;
+  j["frames_summarised"] = summary.frames_summarised;
+  j["duration_s"] = rounded(teleop::nsToSeconds(summary.last_t - summary.first_t));
+  j["warmup_s"] = rounded(teleop::nsToSeconds(summary.summary_from - summary.first_t));
+  j["tools"] = json::array();
+  for (std::size_t i = 0; i < summary.tools; ++i)
+    j["tools"].push_back(toolName(run, i));
+
+  json& prediction = j["prediction"];
+  prediction["per_tool"] = json::object();
+  putQuantity(prediction, "iou", summary.prediction_iou, 1.0, run);
+  putQuantity(prediction, "tip_error_mm", summary.prediction_tip_error, kMm, run);
+  putQuantity(prediction, "opacity", summary.opacity, 1.0, run);
+
+  json& tracking = j["tracking"];
+  tracking["per_tool"] = json::object();
+  putQuantity(tracking, "tip_error_mm", summary.tracking_tip_error, kMm, run);
+  putQuantity(tracking, "reprojection_error_px", summary.reprojection_error, 1.0, run);
+  putQuantity(tracking, "handeye_error_mm", summary.handeye_error_translation, kMm, run);
+  putQuantity(tracking, "handeye_error_deg", summary.handeye_error_rotation, kDeg, run);
+
+  json& kinematics_only = j["kinematics_only"];
+  kinematics_only["per_tool"] = json::object();
+  putQuantity(kinematics_only, "tip_error_mm", summary.kinematics_only_tip_error, kMm, run);
+
+  json& render = j["render"];
+  putQuantity(render, "fps", summary.render_fps, 1.0, run);
+  putQuantity(render, "passthrough_fps", summary.passthrough_fps, 1.0, run);
+  putQuantity(render, "latency_ms", summary.display_latency, kMs, run);
+  return j;
+}
+
+}  // namespace sarpd::sim

@@ -1,0 +1,176 @@
+#include <cmath>
+#include <limits>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/metrics.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+using nlohmann::json;
+
+constexpr TimeNs kMs = 1'000'000;
+
+TEST(Statistics, HandComputed) {
+  // Sorted: 1 2 3 4 10. mean 20/5 = 4; median 3; p95: h = 0.95 * 4 = 3.8 -> 4 + 0.8 * 6 = 8.8.
+  const auto s = computeStatistics({10.0, 2.0, 4.0, 1.0, 3.0});
+  ASSERT_TRUE(s.has_value());
+  EXPECT_EQ(s->count, 5u);
+  EXPECT_DOUBLE_EQ(s->mean, 4.0);
+  EXPECT_DOUBLE_EQ(s->median, 3.0);
+  EXPECT_NEAR(s->p95, 8.8, 1e-12);
+  EXPECT_DOUBLE_EQ(s->min, 1.0);
+  EXPECT_DOUBLE_EQ(s->max, 10.0);
+}
+
+TEST(Statistics, EvenCountMedianAndSingleSample) {
+  // 1 2 3 4: median (2 + 3) / 2; p95: h = 2.85 -> 3 + 0.85 * 1.
+  const auto s = computeStatistics({4.0, 1.0, 3.0, 2.0});
+  EXPECT_DOUBLE_EQ(s->median, 2.5);
+  EXPECT_NEAR(s->p95, 3.85, 1e-12);
+  const auto one = computeStatistics({7.0});
+  EXPECT_DOUBLE_EQ(one->median, 7.0);
+  EXPECT_DOUBLE_EQ(one->p95, 7.0);
+  EXPECT_FALSE(computeStatistics({}).has_value());
+  EXPECT_THROW((void)computeStatistics({1.0, std::nan("")}), Error);
+}
+
+FrameMetrics frame(int i, TimeNs t, double iou0, double iou1) {
+  FrameMetrics f;
+  f.frame = i;
+  f.t = t;
+  f.tools.resize(2);
+  f.tools[0].prediction_iou = iou0;
+  f.tools[1].prediction_iou = iou1;
+  f.tools[0].prediction_tip_error = 0.001 * (i + 1);  // 1, 2, 3 ... mm
+  f.tools[0].kinematics_only_tip_error = 0.010;
+  f.render_fps = 30.0 + i;
+  return f;
+}
+
+TEST(MetricsAccumulator, PoolsToolsAndFiltersWarmup) {
+  MetricsOptions options;
+  options.warmup_s = 1.0;
+  MetricsAccumulator acc(options);
+  acc.add(frame(0, 500 * kMs, 0.0, 0.0));  // before warm-up ends (first = 500 ms): excluded
+  acc.add(frame(1, 1500 * kMs, 0.8, 0.6));
+  acc.add(frame(2, 2000 * kMs, 1.0, 0.4));
+  acc.add(frame(3, 1200 * kMs, 0.9, 0.5));
+  const MetricsSummary s = acc.summary();
+  EXPECT_EQ(s.frames, 4u);
+  EXPECT_EQ(s.frames_summarised, 2u);  // 1500 and 2000 ms; 1200 ms < 500 + 1000 ms
+  EXPECT_EQ(s.tools, 2u);
+  // Pooled IoU over frames 1 and 2: 0.8 0.6 1.0 0.4 -> mean 0.7.
+  ASSERT_TRUE(s.prediction_iou.all.has_value());
+  EXPECT_DOUBLE_EQ(s.prediction_iou.all->mean, 0.7);
+  EXPECT_EQ(s.prediction_iou.all->count, 4u);
+  ASSERT_EQ(s.prediction_iou.per_tool.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.prediction_iou.per_tool[0]->mean, 0.9);
+  EXPECT_DOUBLE_EQ(s.prediction_iou.per_tool[1]->mean, 0.5);
+  EXPECT_FALSE(s.tracking_tip_error.all.has_value());
+  EXPECT_FALSE(s.prediction_tip_error.per_tool[1].has_value());
+  EXPECT_DOUBLE_EQ(s.render_fps.all->mean, 31.5);  // frames 1 and 2: 31, 32
+}
+
+TEST(MetricsAccumulator, NonFiniteSamplesAreCountedNotUsed) {
+  MetricsAccumulator acc;
+  FrameMetrics f = frame(0, 0, 0.5, 0.5);
+  f.tools[1].prediction_iou = std::numeric_limits<double>::quiet_NaN();
+  acc.add(f);
+  const MetricsSummary s = acc.summary();
+  EXPECT_EQ(s.prediction_iou.non_finite, 1u);
+  EXPECT_EQ(s.prediction_iou.all->count, 1u);
+  EXPECT_FALSE(s.prediction_iou.per_tool[1].has_value());
+  const std::string text = metricsJson(s, {}).dump();
+  EXPECT_EQ(text.find("NaN"), std::string::npos);
+  EXPECT_EQ(text.find("nan"), std::string::npos);
+}
+
+TEST(MetricsOptions, Validate) {
+  MetricsOptions o;
+  o.warmup_s = -1.0;
+  EXPECT_THROW(o.validate(), Error);
+  EXPECT_THROW(MetricsAccumulator{o}, Error);
+  try {
+    o.validate();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("MetricsOptions.warmup_s"), std::string::npos);
+  }
+}
+
+RunInfo run() {
+  RunInfo r;
+  r.scenario = "peg-transfer";
+  r.seed = 42;
+  r.delay_s = 1.0;
+  r.tracking_enabled = false;
+  r.tool_names = {"PSM1", "PSM2"};
+  return r;
+}
+
+MetricsSummary sampleSummary() {
+  MetricsAccumulator acc;
+  for (int i = 0; i < 5; ++i)
+    acc.add(frame(i, i * 40 * kMs, 0.9, 0.7));
+  return acc.summary();
+}
+
+TEST(MetricsJson, StableKeysUnitsAndNulls) {
+  const json j = metricsJson(sampleSummary(), run());
+  for (const char* key :
+       {"/prediction/iou_mean", "/prediction/tip_error_mm_mean", "/tracking/tip_error_mm_mean",
+        "/kinematics_only/tip_error_mm_mean", "/render/fps_mean", "/frames", "/delay_s",
+        "/scenario", "/seed", "/prediction/iou_median", "/prediction/iou_p95",
+        "/prediction/iou_max", "/prediction/per_tool/PSM1/iou_mean",
+        "/prediction/per_tool/PSM2/iou_mean"})
+    EXPECT_TRUE(j.contains(json::json_pointer(key))) << key;
+  EXPECT_EQ(j["scenario"], "peg-transfer");
+  EXPECT_EQ(j["seed"], 42u);
+  EXPECT_EQ(j["frames"], 5u);
+  EXPECT_DOUBLE_EQ(j["delay_s"].get<double>(), 1.0);
+  // Pooled IoU: five 0.9 and five 0.7 -> 0.8. Tip error: 1..5 mm -> 3 mm (m converted to mm).
+  EXPECT_NEAR(j["prediction"]["iou_mean"].get<double>(), 0.8, 1e-9);
+  EXPECT_NEAR(j["prediction"]["tip_error_mm_mean"].get<double>(), 3.0, 1e-9);
+  EXPECT_NEAR(j["prediction"]["tip_error_mm_max"].get<double>(), 5.0, 1e-9);
+  EXPECT_NEAR(j["kinematics_only"]["tip_error_mm_mean"].get<double>(), 10.0, 1e-9);
+  EXPECT_NEAR(j["render"]["fps_mean"].get<double>(), 32.0, 1e-9);
+  // Never measured: null, with a zero count.
+  EXPECT_TRUE(j["tracking"]["tip_error_mm_mean"].is_null());
+  EXPECT_TRUE(j["tracking"]["tip_error_mm_p95"].is_null());
+  EXPECT_EQ(j["tracking"]["tip_error_mm_count"], 0u);
+  EXPECT_TRUE(j["render"]["latency_ms_mean"].is_null());
+  EXPECT_TRUE(j["prediction"]["per_tool"]["PSM2"]["tip_error_mm_mean"].is_null());
+}
+
+TEST(MetricsJson, ByteIdenticalForIdenticalInputInAnyOrder) {
+  MetricsAccumulator forward, backward;
+  for (int i = 0; i < 50; ++i)
+    forward.add(frame(i, i * 33 * kMs, 0.1 * (i % 7), 0.3));
+  for (int i = 49; i >= 0; --i)
+    backward.add(frame(i, i * 33 * kMs, 0.1 * (i % 7), 0.3));
+  const std::string a = metricsJson(forward.summary(), run()).dump(2);
+  const std::string b = metricsJson(forward.summary(), run()).dump(2);
+  const std::string c = metricsJson(backward.summary(), run()).dump(2);
+  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, c);
+}
+
+TEST(MetricsJson, EmptyRunIsAllNull) {
+  const json j = metricsJson(MetricsAccumulator{}.summary(), run());
+  EXPECT_EQ(j["frames"], 0u);
+  EXPECT_TRUE(j["prediction"]["iou_mean"].is_null());
+  EXPECT_TRUE(j["render"]["fps_mean"].is_null());
+}
+
+TEST(MetricsJson, DuplicateToolNamesThrow) {
+  RunInfo r = run();
+  r.tool_names = {"PSM1", "PSM1"};
+  EXPECT_THROW((void)metricsJson(sampleSummary(), r), Error);
+}
+
+}  // namespace
+}  // namespace sarpd::sim
