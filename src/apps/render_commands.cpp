@@ -15,6 +15,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/psm.hpp>
+#include <sarpd/kinematics/tool_placement.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/render/stereo_ar_renderer.hpp>
 #include <sarpd/render/tool_mesh.hpp>
@@ -64,19 +65,6 @@ camera::CameraModel scaled(const camera::CameraModel& c, cv::Size size) {
   return out;
 }
 
-/// T_cam_base that puts the tool's wrist-pitch point at p_cam with the shaft running back along
-/// shaft_dir_cam (from the wrist towards the RCM).
-Pose placeTool(const kinematics::PsmFk& fk, const Vec3& p_cam, const Vec3& shaft_dir_cam) {
-  const Vec3 z = -shaft_dir_cam.normalized();
-  const Vec3 x = z.unitOrthogonal();
-  Pose T_cam_roll = Pose::Identity();
-  T_cam_roll.linear().col(0) = x;
-  T_cam_roll.linear().col(1) = z.cross(x);
-  T_cam_roll.linear().col(2) = z;
-  T_cam_roll.translation() = p_cam;
-  return T_cam_roll * fk.link(kinematics::PsmLink::kRoll).inverse();
-}
-
 struct Timing {
   double fps = 0.0;
   double latency_ms = 0.0;
@@ -120,10 +108,12 @@ void benchRender(const BenchRenderArgs& args) {
   const std::vector<double> q2{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4};
   std::vector<render::ToolFrameInput> tools(2);
   tools[0].fk = psm.fk(q1, 0.6);
-  tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.018, 0.006, 0.12), Vec3(0.5, -0.45, 0.75));
+  tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+      tools[0].fk, Vec3(0.018, 0.006, 0.12), Vec3(0.5, -0.45, 0.75));
   tools[0].colour_rgb = {0.85F, 0.85F, 0.9F};
   tools[1].fk = psm.fk(q2, 0.3);
-  tools[1].T_cam_base = placeTool(tools[1].fk, Vec3(-0.02, 0.008, 0.125), Vec3(-0.5, -0.4, 0.75));
+  tools[1].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+      tools[1].fk, Vec3(-0.02, 0.008, 0.125), Vec3(-0.5, -0.4, 0.75));
   tools[1].colour_rgb = {0.6F, 0.8F, 1.0F};
   for (auto& t : tools) {
     t.alpha = 0.6F;

@@ -17,6 +17,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/psm.hpp>
+#include <sarpd/kinematics/tool_placement.hpp>
 #include <sarpd/render/gl_check.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/render/hud.hpp>
@@ -52,18 +53,6 @@ cv::Mat noise(const camera::CameraModel& c, int seed) {
   return image;
 }
 
-/// T_cam_base putting the wrist-pitch point at p_cam, the shaft running back along shaft_dir.
-Pose placeTool(const kinematics::PsmFk& fk, const Vec3& p_cam, const Vec3& shaft_dir) {
-  const Vec3 z = -shaft_dir.normalized();
-  const Vec3 x = z.unitOrthogonal();
-  Pose T_cam_roll = Pose::Identity();
-  T_cam_roll.linear().col(0) = x;
-  T_cam_roll.linear().col(1) = z.cross(x);
-  T_cam_roll.linear().col(2) = z;
-  T_cam_roll.translation() = p_cam;
-  return T_cam_roll * fk.link(kinematics::PsmLink::kRoll).inverse();
-}
-
 class RendererTest : public ::testing::Test {
  protected:
   RendererTest() : context_({.width = 16, .height = 16}), rig_(davinciRig()), renderer_(rig_) {}
@@ -77,11 +66,12 @@ class RendererTest : public ::testing::Test {
     renderer_.addTool(parts);
     std::vector<ToolFrameInput> tools(2);
     tools[0].fk = psm.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-    tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.010, 0.004, 0.08), Vec3(0.5, -0.45, 0.75));
+    tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+        tools[0].fk, Vec3(0.010, 0.004, 0.08), Vec3(0.5, -0.45, 0.75));
     tools[0].colour_rgb = {0.9F, 0.9F, 0.9F};
     tools[1].fk = psm.fk(std::vector<double>{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4}, 0.3);
-    tools[1].T_cam_base =
-        placeTool(tools[1].fk, Vec3(-0.012, 0.006, 0.085), Vec3(-0.5, -0.4, 0.75));
+    tools[1].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+        tools[1].fk, Vec3(-0.012, 0.006, 0.085), Vec3(-0.5, -0.4, 0.75));
     tools[1].colour_rgb = {0.5F, 0.8F, 1.0F};
     for (auto& t : tools) {
       t.alpha = alpha;
@@ -374,7 +364,8 @@ TEST_F(RendererTest, NanPoseSkipsThatToolOnly) {
 
 TEST_F(RendererTest, ToolBehindTheCameraIsOutOfView) {
   auto tools = addTwoTools(1.0F, false);
-  tools[0].T_cam_base = placeTool(tools[0].fk, Vec3(0.0, 0.0, -0.5), Vec3(0.0, 0.0, -1.0));
+  tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(tools[0].fk, Vec3(0.0, 0.0, -0.5),
+                                                               Vec3(0.0, 0.0, -1.0));
   const cv::Mat left = noise(rig_.left, 1);
   renderer_.setImages(left, noise(rig_.right, 2));
   tools.resize(1);

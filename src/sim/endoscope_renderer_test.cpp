@@ -20,6 +20,7 @@
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/ik.hpp>
 #include <sarpd/kinematics/psm.hpp>
+#include <sarpd/kinematics/tool_placement.hpp>
 #include <sarpd/render/gl_check.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/endoscope_renderer.hpp>
@@ -80,19 +81,6 @@ Pose translation(const Vec3& p) {
   return T;
 }
 
-/// T_cam_base putting the roll frame's origin (the wrist pitch point) at p_cam with the shaft
-/// running back along shaft_dir.
-Pose placeTool(const kinematics::PsmFk& fk, const Vec3& p_cam, const Vec3& shaft_dir) {
-  const Vec3 z = -shaft_dir.normalized();
-  const Vec3 x = z.unitOrthogonal();
-  Pose T_cam_roll = Pose::Identity();
-  T_cam_roll.linear().col(0) = x;
-  T_cam_roll.linear().col(1) = z.cross(x);
-  T_cam_roll.linear().col(2) = z;
-  T_cam_roll.translation() = p_cam;
-  return T_cam_roll * fk.link(kinematics::PsmLink::kRoll).inverse();
-}
-
 std::optional<Vec2> centroid(const cv::Mat& mask) {
   const cv::Moments m = cv::moments(mask, true);
   if (m.m00 <= 0.0) return std::nullopt;
@@ -147,7 +135,8 @@ TEST_F(EndoscopeRendererTest, JawTipMarkerLandsWhereOpenCvProjectsIt) {
     SceneState scene = scene_;
     ToolSceneState tool;
     tool.fk = psm_.fk(joints[i], 0.5);
-    tool.T_cam_base = placeTool(tool.fk, wrists[i], Vec3(0.4, -0.5, -0.75));
+    tool.T_cam_base =
+        kinematics::cameraFromBasePlacingWrist(tool.fk, wrists[i], Vec3(0.4, -0.5, -0.75));
     scene.tools = {tool};
     const SimFrame frame = renderer.render(scene);
     ASSERT_EQ(frame.tool_status[0], ToolRenderStatus::kDrawn);
@@ -173,7 +162,8 @@ TEST_F(EndoscopeRendererTest, FullToolReachesItsJawTips) {
   SceneState scene = scene_;
   ToolSceneState tool;
   tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-  tool.T_cam_base = placeTool(tool.fk, Vec3(0.005, 0.002, 0.09), Vec3(0.4, -0.5, -0.75));
+  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
+                                                           Vec3(0.4, -0.5, -0.75));
   scene.tools = {tool};
   const SimFrame frame = renderer.render(scene);
   for (const Vec3& p_base : {tool.fk.p_jaw_1_tip_base, tool.fk.p_jaw_2_tip_base}) {
@@ -295,7 +285,8 @@ TEST_F(EndoscopeRendererTest, SameSeedAndFrameGiveTheSameImages) {
   SceneState scene = scene_;
   ToolSceneState tool;
   tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-  tool.T_cam_base = placeTool(tool.fk, Vec3(0.005, 0.002, 0.09), Vec3(0.4, -0.5, -0.75));
+  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
+                                                           Vec3(0.4, -0.5, -0.75));
   scene.tools = {tool};
   scene.frame_index = 3;
   const SimFrame fa = a.render(scene);

@@ -1,7 +1,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 
@@ -12,29 +11,12 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/report.hpp>
+#include <sarpd/testing/files.hpp>
 
 namespace sarpd::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh folder under the system's temp folder, removed at the end.
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("sarpd_report_test_" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 std::string readAll(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
@@ -102,8 +84,8 @@ void expectPlot(const fs::path& file, const ReportOptions& options) {
 }
 
 TEST(Report, WritesMarkdownAndPlots) {
-  TempDir tmp;
-  const fs::path dir = tmp.path() / "out" / "nested";  // created by writeReport
+  const fs::path tmp = sarpd::testing::testDirectory();
+  const fs::path dir = tmp / "out" / "nested";  // created by writeReport
   const auto f = frames(true);
   const ReportOptions options;
   const ReportFiles files = writeReport(dir, summaryOf(f), f, runInfo(), options);
@@ -129,22 +111,22 @@ TEST(Report, WritesMarkdownAndPlots) {
 }
 
 TEST(Report, UnmeasuredQuantitiesAndEmptyRun) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   const auto f = frames(false);
-  writeReport(tmp.path(), summaryOf(f), f, runInfo());
-  EXPECT_NE(readAll(tmp.path() / "report.md").find("| tracking tip error (mm) | n/a |"),
+  writeReport(tmp, summaryOf(f), f, runInfo());
+  EXPECT_NE(readAll(tmp / "report.md").find("| tracking tip error (mm) | n/a |"),
             std::string::npos);
   // No frames at all: still a complete report with (empty) plots.
-  const fs::path empty = tmp.path() / "empty";
+  const fs::path empty = tmp / "empty";
   writeReport(empty, summaryOf({}), {}, runInfo());
   EXPECT_FALSE(cv::imread((empty / "fps.png").string()).empty());
   EXPECT_TRUE(fs::exists(empty / "report.md"));
 }
 
 TEST(Report, UnwritableFolderThrowsNamingItAndLeavesNoReport) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   // A folder below a regular file can be neither created nor written (even by root).
-  const fs::path blocker = tmp.path() / "not_a_folder";
+  const fs::path blocker = tmp / "not_a_folder";
   std::ofstream(blocker) << "x";
   const fs::path dir = blocker / "report";
   const auto f = frames(true);
@@ -156,7 +138,7 @@ TEST(Report, UnwritableFolderThrowsNamingItAndLeavesNoReport) {
   }
   EXPECT_FALSE(fs::exists(dir / "report.md"));
   // Only the blocker itself is in the temp folder.
-  EXPECT_EQ(std::distance(fs::directory_iterator(tmp.path()), fs::directory_iterator{}), 1);
+  EXPECT_EQ(std::distance(fs::directory_iterator(tmp), fs::directory_iterator{}), 1);
 }
 
 TEST(Report, OptionsValidate) {
@@ -171,17 +153,17 @@ TEST(Report, OptionsValidate) {
 }
 
 TEST(MetricsJsonFile, WritesAtomicallyAndDeterministically) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   const auto f = frames(true);
   const nlohmann::json j = metricsJson(summaryOf(f), runInfo());
-  writeMetricsJson(tmp.path() / "a.json", j);
-  writeMetricsJson(tmp.path() / "b.json", metricsJson(summaryOf(frames(true)), runInfo()));
-  const std::string a = readAll(tmp.path() / "a.json");
-  EXPECT_EQ(a, readAll(tmp.path() / "b.json"));
+  writeMetricsJson(tmp / "a.json", j);
+  writeMetricsJson(tmp / "b.json", metricsJson(summaryOf(frames(true)), runInfo()));
+  const std::string a = readAll(tmp / "a.json");
+  EXPECT_EQ(a, readAll(tmp / "b.json"));
   EXPECT_EQ(nlohmann::json::parse(a), j);
   EXPECT_EQ(a.back(), '\n');
-  EXPECT_FALSE(fs::exists(tmp.path() / "a.json.partial"));
-  const fs::path bad = tmp.path() / "a.json" / "c.json";  // below a regular file
+  EXPECT_FALSE(fs::exists(tmp / "a.json.partial"));
+  const fs::path bad = tmp / "a.json" / "c.json";  // below a regular file
   EXPECT_THROW(writeMetricsJson(bad, j), Error);
 }
 

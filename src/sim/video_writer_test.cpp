@@ -1,6 +1,5 @@
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -10,28 +9,12 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/video_writer.hpp>
+#include <sarpd/testing/files.hpp>
 
 namespace sarpd::sim {
 namespace {
 
 namespace fs = std::filesystem;
-
-class TempDir {
- public:
-  TempDir() {
-    std::random_device rd;
-    path_ = fs::temp_directory_path() / ("sarpd_video_test_" + std::to_string(rd()));
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  [[nodiscard]] const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
 
 // A moving bright square on a dark background, so that frames differ.
 cv::Mat frameAt(int i, cv::Size size) {
@@ -41,9 +24,9 @@ cv::Mat frameAt(int i, cv::Size size) {
 }
 
 TEST(VideoWriter, WritesMp4ThatReadsBack) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   const cv::Size size(320, 240);
-  const fs::path path = tmp.path() / "demo.mp4";
+  const fs::path path = tmp / "demo.mp4";
   VideoWriter w;
   w.open(path, 30.0, size);
   ASSERT_TRUE(w.isOpen());
@@ -56,7 +39,7 @@ TEST(VideoWriter, WritesMp4ThatReadsBack) {
   const fs::path written = w.close();
   EXPECT_EQ(written, path);
   EXPECT_FALSE(w.isOpen());
-  EXPECT_FALSE(fs::exists(tmp.path() / "demo.partial.mp4"));
+  EXPECT_FALSE(fs::exists(tmp / "demo.partial.mp4"));
 
   cv::VideoCapture cap(written.string());
   ASSERT_TRUE(cap.isOpened());
@@ -79,9 +62,9 @@ TEST(VideoWriter, WritesMp4ThatReadsBack) {
 }
 
 TEST(VideoWriter, WrongFrameThrowsAndWritesNothing) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   VideoWriter w;
-  w.open(tmp.path() / "demo.mp4", 25.0, {64, 48});
+  w.open(tmp / "demo.mp4", 25.0, {64, 48});
   EXPECT_THROW(w.write(cv::Mat(48, 65, CV_8UC3, cv::Scalar::all(0))), Error);
   EXPECT_THROW(w.write(cv::Mat(48, 64, CV_8UC1, cv::Scalar::all(0))), Error);
   EXPECT_THROW(w.write(cv::Mat()), Error);
@@ -91,19 +74,19 @@ TEST(VideoWriter, WrongFrameThrowsAndWritesNothing) {
 }
 
 TEST(VideoWriter, DestroyedWithoutCloseLeavesNothing) {
-  TempDir tmp;
+  const fs::path tmp = sarpd::testing::testDirectory();
   {
     VideoWriter w;
-    w.open(tmp.path() / "demo.mp4", 25.0, {64, 48});
+    w.open(tmp / "demo.mp4", 25.0, {64, 48});
     for (int i = 0; i < 5; ++i)
       w.write(frameAt(i, {64, 48}));
   }
-  EXPECT_TRUE(fs::is_empty(tmp.path()));
+  EXPECT_TRUE(fs::is_empty(tmp));
 }
 
 TEST(VideoWriter, UnwritablePathThrowsNamingIt) {
-  TempDir tmp;
-  const fs::path blocker = tmp.path() / "file";
+  const fs::path tmp = sarpd::testing::testDirectory();
+  const fs::path blocker = tmp / "file";
   std::ofstream(blocker) << "x";
   const fs::path path = blocker / "demo.mp4";
   VideoWriter w;
@@ -114,9 +97,9 @@ TEST(VideoWriter, UnwritablePathThrowsNamingIt) {
     EXPECT_NE(std::string(e.what()).find(path.string()), std::string::npos) << e.what();
   }
   EXPECT_FALSE(w.isOpen());
-  EXPECT_THROW(w.open(tmp.path() / "missing" / "demo.mp4", 30.0, {64, 48}), Error);
-  EXPECT_THROW(w.open(tmp.path() / "demo.mp4", 0.0, {64, 48}), Error);
-  EXPECT_THROW(w.open(tmp.path() / "demo.mp4", 30.0, {0, 48}), Error);
+  EXPECT_THROW(w.open(tmp / "missing" / "demo.mp4", 30.0, {64, 48}), Error);
+  EXPECT_THROW(w.open(tmp / "demo.mp4", 0.0, {64, 48}), Error);
+  EXPECT_THROW(w.open(tmp / "demo.mp4", 30.0, {0, 48}), Error);
   EXPECT_THROW(w.write(frameAt(0, {64, 48})), Error);  // not open
   EXPECT_THROW((void)w.close(), Error);
 }
