@@ -11,5 +11,6 @@ namespace sarpd::apps {
 void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);
 void addRenderCommands(CLI::App& app);
+void addDemoCommands(CLI::App& app);
 
 }  // namespace sarpd::apps

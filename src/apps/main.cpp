@@ -25,6 +25,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addKinematicsCommands(app);
   sarpd::apps::addCameraCommands(app);
   sarpd::apps::addRenderCommands(app);
+  sarpd::apps::addDemoCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

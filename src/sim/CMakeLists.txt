@@ -49,3 +49,15 @@ if(SARPD_BUILD_TESTS)
     DEPS sarpd::sim_report opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
          nlohmann_json::nlohmann_json)
 endif()
+
+# The lock-step simulator pipeline behind `sarpd demo` (issue 5): operator -> mapping -> delay ->
+# simulated PSMs -> endoscope -> delay -> predictor -> AR display, with the per-frame metrics.
+sarpd_add_module(sim_pipeline
+  SOURCES lockstep_pipeline.cpp
+  PUBLIC_DEPS sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop opencv_core
+  PRIVATE_DEPS sarpd::camera sarpd::kinematics opencv_imgproc fmt::fmt)
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(sim_pipeline_test
+    SOURCES lockstep_pipeline_test.cpp
+    DEPS sarpd::sim_pipeline sarpd::sim_report nlohmann_json::nlohmann_json)
+endif()

@@ -1,0 +1,121 @@
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/lockstep_pipeline.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+LockstepPipelineOptions shortRun() {
+  LockstepPipelineOptions o;
+  o.delay_s = 1.0;
+  o.duration_s = 3.0;
+  o.handeye_error_mm = 0.0;
+  o.handeye_error_deg = 0.0;
+  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  return o;
+}
+
+/// metrics.json without the wall-clock measurements, which depend on the machine.
+nlohmann::json withoutTiming(nlohmann::json j) {
+  j.erase("render");
+  return j;
+}
+
+TEST(LockstepPipelineOptions, ValidateNamesTheField) {
+  const auto message = [](const LockstepPipelineOptions& o) {
+    try {
+      o.validate();
+    } catch (const Error& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_EQ(message(shortRun()), "");
+  LockstepPipelineOptions o = shortRun();
+  o.delay_s = -1.0;
+  EXPECT_NE(message(o).find("delay_s"), std::string::npos) << message(o);
+  o = shortRun();
+  o.duration_s = 0.0;
+  EXPECT_NE(message(o).find("duration_s"), std::string::npos);
+  o = shortRun();
+  o.frame_rate_hz = std::nan("");
+  EXPECT_NE(message(o).find("frame_rate_hz"), std::string::npos);
+  o = shortRun();
+  o.control_rate_hz = 50.0;
+  EXPECT_NE(message(o).find("control_rate_hz"), std::string::npos);
+  o = shortRun();
+  o.handeye_error_mm = -1.0;
+  EXPECT_NE(message(o).find("handeye_error_mm"), std::string::npos);
+  o = shortRun();
+  o.handeye_error_deg = 1e3;
+  EXPECT_NE(message(o).find("handeye_error_deg"), std::string::npos);
+  o = shortRun();
+  o.calibration.clear();
+  EXPECT_NE(message(o).find("calibration"), std::string::npos);
+  EXPECT_THROW(LockstepPipeline{o}, Error);
+}
+
+// The timing of the whole loop: with the true hand-eye the predicted silhouette drawn at console
+// time t must match the one the camera shows d/2 later (the predictor runs the slave's servo
+// step), so the IoU is near 1 once predictions meet executed commands. A prediction shifted by
+// one control period or one frame would lose overlap on the moving tools.
+TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIouAndSameSeedSameMetrics) {
+  const LockstepPipeline pipeline(shortRun());
+  int video_frames = 0;
+  cv::Size size;
+  const LockstepResult a = pipeline.run([&](const cv::Mat& frame, double progress) {
+    ++video_frames;
+    size = frame.size();
+    EXPECT_GE(progress, 0.0);
+    EXPECT_LE(progress, 1.0);
+  });
+  // Frames arrive from d/2 on at 30 Hz: (3 - 0.5) s * 30 + 1.
+  EXPECT_EQ(a.frames.size(), 76u);
+  EXPECT_EQ(video_frames, 76);
+  EXPECT_EQ(size, cv::Size(2 * 720, 576 + 288));
+  ASSERT_TRUE(a.summary.prediction_iou.all.has_value());
+  EXPECT_GE(a.summary.prediction_iou.all->mean, 0.9);
+  // Stricter: every frame agrees (a prediction compared two frames too early gave min 0.93).
+  EXPECT_GE(a.summary.prediction_iou.all->min, 0.99);
+  std::printf("prediction IoU mean %.4f min %.4f over %zu samples; tip error mean %.3f mm\n",
+              a.summary.prediction_iou.all->mean, a.summary.prediction_iou.all->min,
+              a.summary.prediction_iou.all->count, 1e3 * a.summary.prediction_tip_error.all->mean);
+  // The predictor runs the slave's servo step on the same targets: the same tip.
+  ASSERT_TRUE(a.summary.prediction_tip_error.all.has_value());
+  EXPECT_LT(a.summary.prediction_tip_error.all->max, 1e-9);
+  // The tools do move in that time: the prediction is more than the opacity threshold (5.3 mm)
+  // away from the delayed image's tools at some frame, so the IoU is not that of still tools.
+  ASSERT_TRUE(a.summary.opacity.all.has_value());
+  EXPECT_GT(a.summary.opacity.all->max, 0.05);
+  // Kinematics only: with the true hand-eye there is no error.
+  ASSERT_TRUE(a.summary.kinematics_only_tip_error.all.has_value());
+  EXPECT_LT(a.summary.kinematics_only_tip_error.all->max, 1e-9);
+
+  const LockstepResult b = pipeline.run();
+  EXPECT_EQ(withoutTiming(metricsJson(a.summary, a.run)).dump(),
+            withoutTiming(metricsJson(b.summary, b.run)).dump());
+}
+
+// With the default calibrated hand-eye 8 mm / 4 deg off, the calibrated kinematics put the tip
+// millimetres away and the predicted silhouette overlaps the true one less.
+TEST(LockstepPipeline, HandEyeErrorShowsInKinematicsOnlyTipError) {
+  LockstepPipelineOptions o = shortRun();
+  o.duration_s = 1.5;
+  o.warmup_s = 0.0;
+  o.handeye_error_mm = 8.0;
+  o.handeye_error_deg = 4.0;
+  const LockstepResult r = LockstepPipeline(o).run();
+  ASSERT_TRUE(r.summary.kinematics_only_tip_error.all.has_value());
+  // Never zero; at most the translation plus the rotation times the RCM-to-tip distance (well
+  // under 0.2 m).
+  EXPECT_GT(r.summary.kinematics_only_tip_error.all->min, 1e-4);
+  EXPECT_LT(r.summary.kinematics_only_tip_error.all->max, 8e-3 + 0.2 * 4.0 * 3.14159 / 180.0);
+}
+
+}  // namespace
+}  // namespace sarpd::sim
