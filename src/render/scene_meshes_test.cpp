@@ -5,6 +5,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/scene_meshes.hpp>
+#include <sarpd/testing/errors.hpp>
 
 #include "mesh_test_util.hpp"
 
@@ -16,14 +17,7 @@ using test::expectGoodSolid;
 
 constexpr double kPi = std::numbers::pi;
 
-std::string errorOf(const auto& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using sarpd::testing::errorOf;
 
 TEST(SceneMeshes, PegBoardOptionsValidateNamesTheField) {
   EXPECT_NO_THROW(PegBoardOptions{}.validate());

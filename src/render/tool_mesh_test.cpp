@@ -7,6 +7,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/testing/errors.hpp>
 
 #include "mesh_test_util.hpp"
 
@@ -22,14 +23,7 @@ using test::expectGoodSolid;
 
 constexpr double kPi = std::numbers::pi;
 
-std::string errorOf(const auto& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.what();
-  }
-  return "";
-}
+using sarpd::testing::errorOf;
 
 TEST(ToolMesh, OptionsValidate) {
   EXPECT_NO_THROW(ToolMeshOptions{}.validate());
