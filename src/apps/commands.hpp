@@ -8,6 +8,11 @@
 
 namespace sarpd::apps {
 
+/// The recorded da Vinci stereo calibration shipped in data/ (T in mm): the default rig of the
+/// commands that need one.
+inline constexpr const char* kDefaultCalibrationFile =
+    SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+
 void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);
 void addRenderCommands(CLI::App& app);

@@ -36,7 +36,7 @@ struct DemoArgs {
   bool no_prediction = false;
   bool no_tracking = false;
   bool realtime = false;
-  std::string calibration = SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  std::string calibration = kDefaultCalibrationFile;
 };
 
 /// A text progress bar: redrawn in place on a terminal, else one line per 10 %.

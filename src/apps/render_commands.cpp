@@ -33,7 +33,7 @@ struct BenchRenderArgs {
   std::string size = "1920x1080";
   int frames = 200;
   int warmup = 10;
-  std::string calibration = SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  std::string calibration = kDefaultCalibrationFile;
   double canvas_scale = 1.0;
   bool json = false;
 };
