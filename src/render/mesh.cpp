@@ -158,24 +158,34 @@ bool isClosed(const Mesh& mesh) {
 
 Mesh prismMesh(std::span<const ProfilePoint> profile, double z_begin, double z_end) {
   if (z_end < z_begin) std::swap(z_begin, z_end);  // the windings below assume z grows
+  const std::array<double, 2> rings{z_begin, z_end};
+  return prismMesh(profile, rings);
+}
+
+Mesh prismMesh(std::span<const ProfilePoint> profile, std::span<const double> z_rings) {
+  if (z_rings.size() < 2 || !std::is_sorted(z_rings.begin(), z_rings.end()))
+    throw Error("prismMesh: needs at least two rings in increasing z");
   Mesh m;
   const std::size_t n = profile.size();
-  // Sides: two rings of smooth vertices; quad i joins profile points i and i+1.
-  const std::uint32_t bottom = nextIndex(m);
-  for (const ProfilePoint& q : profile) {
-    addVertex(m, Eigen::Vector3d(q.p.x(), q.p.y(), z_begin),
-              Eigen::Vector3d(q.n.x(), q.n.y(), 0.0));
+  // Sides: one ring of smooth vertices per z; quad i of a band joins profile points i and i+1.
+  std::vector<std::uint32_t> ring_start;
+  for (const double z : z_rings) {
+    ring_start.push_back(nextIndex(m));
+    for (const ProfilePoint& q : profile)
+      addVertex(m, Eigen::Vector3d(q.p.x(), q.p.y(), z), Eigen::Vector3d(q.n.x(), q.n.y(), 0.0));
   }
-  const std::uint32_t top = nextIndex(m);
-  for (const ProfilePoint& q : profile) {
-    addVertex(m, Eigen::Vector3d(q.p.x(), q.p.y(), z_end), Eigen::Vector3d(q.n.x(), q.n.y(), 0.0));
+  for (std::size_t r = 0; r + 1 < ring_start.size(); ++r) {
+    const std::uint32_t bottom = ring_start[r];
+    const std::uint32_t top = ring_start[r + 1];
+    for (std::uint32_t i = 0; i < n; ++i) {
+      const std::uint32_t j = static_cast<std::uint32_t>((i + 1) % n);
+      // Counter-clockwise profile, z up: (i, j, top j) faces outward.
+      addTriangle(m, bottom + i, bottom + j, top + j);
+      addTriangle(m, bottom + i, top + j, top + i);
+    }
   }
-  for (std::uint32_t i = 0; i < n; ++i) {
-    const std::uint32_t j = static_cast<std::uint32_t>((i + 1) % n);
-    // Counter-clockwise profile, z up: (i, j, top j) faces outward.
-    addTriangle(m, bottom + i, bottom + j, top + j);
-    addTriangle(m, bottom + i, top + j, top + i);
-  }
+  const double z_begin = z_rings.front();
+  const double z_end = z_rings.back();
   // Caps: flat fans, with their own vertices for the flat normal (positions equal the rings').
   const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
   const std::uint32_t top_cap = nextIndex(m);
@@ -194,6 +204,12 @@ Mesh prismMesh(std::span<const ProfilePoint> profile, double z_begin, double z_e
 }
 
 Mesh cylinderMesh(double radius, double z_begin, double z_end, int segments) {
+  if (z_end < z_begin) std::swap(z_begin, z_end);
+  const std::array<double, 2> rings{z_begin, z_end};
+  return cylinderMesh(radius, rings, segments);
+}
+
+Mesh cylinderMesh(double radius, std::span<const double> z_rings, int segments) {
   std::vector<ProfilePoint> circle;
   circle.reserve(static_cast<std::size_t>(segments));
   for (int i = 0; i < segments; ++i) {
@@ -201,7 +217,7 @@ Mesh cylinderMesh(double radius, double z_begin, double z_end, int segments) {
     const Eigen::Vector2d n(std::cos(a), std::sin(a));
     circle.push_back({radius * n, n});
   }
-  return prismMesh(circle, z_begin, z_end);
+  return prismMesh(circle, z_rings);
 }
 
 Mesh boxMesh(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
@@ -215,16 +231,24 @@ Mesh boxMesh(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
   return hexahedronMesh(c);
 }
 
-Mesh hexahedronMesh(const std::array<Eigen::Vector3d, 8>& c) {
+Mesh hexahedronMesh(const std::array<Eigen::Vector3d, 8>& c, int segments) {
+  if (segments < 1)
+    throw Error(fmt::format("hexahedronMesh: segments must be >= 1, got {}", segments));
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : c)
     centre += p / 8.0;
   Mesh m;
   addFlatFace(m, {c[0], c[1], c[2], c[3]}, centre);
   addFlatFace(m, {c[4], c[5], c[6], c[7]}, centre);
+  // Corner i of the cut at s / segments between the two faces (the same expression for both
+  // strips that share it, so their vertices coincide exactly).
+  const auto at = [&](std::size_t i, int s) {
+    return Eigen::Vector3d(c[i] + (c[i + 4] - c[i]) * (static_cast<double>(s) / segments));
+  };
   for (std::size_t i = 0; i < 4; ++i) {
     const std::size_t j = (i + 1) % 4;
-    addFlatFace(m, {c[i], c[j], c[j + 4], c[i + 4]}, centre);
+    for (int s = 0; s < segments; ++s)
+      addFlatFace(m, {at(i, s), at(j, s), at(j, s + 1), at(i, s + 1)}, centre);
   }
   return m;
 }

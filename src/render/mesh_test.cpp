@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <vector>
 
 #include <gtest/gtest.h>
 
@@ -169,6 +171,41 @@ TEST(Mesh, PrismAcceptsEitherZOrder) {
   const Mesh m = cylinderMesh(1.0, 2.0, -1.0, 16);
   expectGoodSolid(m);
   expectBounds(m, Eigen::Vector3d(-1, -1, -1), Eigen::Vector3d(1, 1, 2), 1e-6);
+}
+
+TEST(Mesh, PrismRingsSplitTheSidesOnly) {
+  const std::vector<double> rings{-0.3, -0.1, -0.02, 0.0};
+  const Mesh m = cylinderMesh(0.004, rings, 24);
+  expectGoodSolid(m);
+  // Three bands of 2 * 24 triangles, two caps of 22.
+  EXPECT_EQ(m.triangleCount(), 3U * 48U + 2U * 22U);
+  EXPECT_NEAR(signedVolume(m), signedVolume(cylinderMesh(0.004, -0.3, 0.0, 24)), 1e-12);
+  const std::vector<double> decreasing{0.0, -0.1};
+  EXPECT_THROW((void)cylinderMesh(0.004, decreasing, 24), Error);
+  const std::vector<double> one{0.0};
+  EXPECT_THROW((void)cylinderMesh(0.004, one, 24), Error);
+}
+
+TEST(Mesh, HexahedronStripsKeepTheSolid) {
+  const Mesh one = boxMesh(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.003, 0.001, 0.01));
+  std::array<Eigen::Vector3d, 8> c;
+  c[0] = {0, 0, 0};
+  c[1] = {0.003, 0, 0};
+  c[2] = {0.003, 0.001, 0};
+  c[3] = {0, 0.001, 0};
+  for (std::size_t i = 0; i < 4; ++i)
+    c[i + 4] = c[i] + Eigen::Vector3d(0, 0, 0.01);
+  const Mesh four = hexahedronMesh(c, 4);
+  expectGoodSolid(four);
+  EXPECT_EQ(four.triangleCount(), 2U * 2U + 4U * 4U * 2U);
+  EXPECT_NEAR(signedVolume(four), signedVolume(one), 1e-15);
+  // No strip longer than a quarter of the side.
+  for (std::size_t t = 0; t < four.indices.size(); t += 3) {
+    const double dz =
+        std::abs(four.positions[four.indices[t]].z() - four.positions[four.indices[t + 1]].z());
+    EXPECT_LE(dz, 0.0025 + 1e-9);
+  }
+  EXPECT_THROW((void)hexahedronMesh(c, 0), Error);
 }
 
 }  // namespace

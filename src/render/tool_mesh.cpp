@@ -1,6 +1,8 @@
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <variant>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -37,11 +39,12 @@ Mesh partMesh(const kinematics::ToolPart& part, const ToolMeshOptions& options) 
       [&](const auto& shape) -> Mesh {
         using Shape = std::decay_t<decltype(shape)>;
         if constexpr (std::is_same_v<Shape, kinematics::ShaftShape>) {
-          return shaftMesh(shape, options.radial_segments);
+          return shaftMesh(shape, options.radial_segments, options.max_edge_m,
+                           options.shaft_ring_growth);
         } else if constexpr (std::is_same_v<Shape, kinematics::ClevisShape>) {
-          return clevisMesh(shape, options.radial_segments);
+          return clevisMesh(shape, options.radial_segments, options.max_edge_m);
         } else {
-          return jawMesh(shape);
+          return jawMesh(shape, options.max_edge_m);
         }
       },
       part.shape);
@@ -54,6 +57,14 @@ void ToolMeshOptions::validate() const {
     throw Error::inOptions("ToolMeshOptions", "radial_segments",
                            fmt::format("{} is not in 8..1024", radial_segments));
   }
+  if (!(max_edge_m >= 1e-4 && max_edge_m <= 1.0)) {
+    throw Error::inOptions("ToolMeshOptions", "max_edge_m",
+                           fmt::format("{} m is not in [0.0001, 1]", max_edge_m));
+  }
+  if (!(shaft_ring_growth >= 1.0 && shaft_ring_growth <= 4.0)) {
+    throw Error::inOptions("ToolMeshOptions", "shaft_ring_growth",
+                           fmt::format("{} is not in [1, 4]", shaft_ring_growth));
+  }
 }
 
 Mesh shaftMesh(const kinematics::ShaftShape& shape, int radial_segments) {
@@ -62,13 +73,45 @@ Mesh shaftMesh(const kinematics::ShaftShape& shape, int radial_segments) {
   return cylinderMesh(shape.radius, shape.distal_z - shape.length, shape.distal_z, radial_segments);
 }
 
+std::vector<double> shaftRings(const kinematics::ShaftShape& shape, double first_ring_m,
+                               double ring_growth) {
+  requirePositive("ShaftShape", "length", shape.length);
+  requirePositive("shaftRings", "first_ring_m", first_ring_m);
+  if (!(ring_growth >= 1.0 && std::isfinite(ring_growth)))
+    throw Error::inOptions("shaftRings", "ring_growth", fmt::format("{} is not >= 1", ring_growth));
+  std::vector<double> from_tip{0.0};
+  // Stop when the next ring would leave less than half a spacing before the proximal end.
+  for (double step = first_ring_m, s = step;
+       s < shape.length - 0.5 * step && from_tip.size() < 10000; step *= ring_growth, s += step) {
+    from_tip.push_back(s);
+  }
+  from_tip.push_back(shape.length);
+  std::vector<double> z;
+  for (auto it = from_tip.rbegin(); it != from_tip.rend(); ++it)
+    z.push_back(shape.distal_z - *it);
+  return z;
+}
+
+Mesh shaftMesh(const kinematics::ShaftShape& shape, int radial_segments, double first_ring_m,
+               double ring_growth) {
+  requirePositive("ShaftShape", "radius", shape.radius);
+  return cylinderMesh(shape.radius, shaftRings(shape, first_ring_m, ring_growth), radial_segments);
+}
+
 double clevisEdgeRadius(const kinematics::ClevisShape& shape) {
   // A quarter of the smaller width rounds the block visibly without turning it into a cylinder,
   // and leaves flat faces for the tracker's logo templates.
   return 0.25 * std::min(shape.width_yaw, shape.width_pitch);
 }
 
-Mesh clevisMesh(const kinematics::ClevisShape& shape, int radial_segments) {
+namespace {
+/// Cuts of a length into pieces at most `spacing` long (spacing <= 0: one piece).
+int piecesFor(double length, double spacing) {
+  return spacing > 0.0 ? std::max(1, static_cast<int>(std::ceil(length / spacing - 1e-9))) : 1;
+}
+}  // namespace
+
+Mesh clevisMesh(const kinematics::ClevisShape& shape, int radial_segments, double ring_spacing_m) {
   requirePositive("ClevisShape", "width_yaw", shape.width_yaw);
   requirePositive("ClevisShape", "width_pitch", shape.width_pitch);
   requirePositive("ClevisShape", "x_end - x_begin", shape.x_end - shape.x_begin);
@@ -91,10 +134,14 @@ Mesh clevisMesh(const kinematics::ClevisShape& shape, int radial_segments) {
       profile.push_back({centres[q] + r * n, n});
     }
   }
-  return transformed(prismMesh(profile, shape.x_begin, shape.x_end), prismZToX());
+  const int pieces = piecesFor(shape.x_end - shape.x_begin, ring_spacing_m);
+  std::vector<double> rings;
+  for (int k = 0; k <= pieces; ++k)
+    rings.push_back(shape.x_begin + (shape.x_end - shape.x_begin) * k / pieces);
+  return transformed(prismMesh(profile, rings), prismZToX());
 }
 
-Mesh jawMesh(const kinematics::JawShape& shape) {
+Mesh jawMesh(const kinematics::JawShape& shape, double ring_spacing_m) {
   requirePositive("JawShape", "length", shape.length);
   requirePositive("JawShape", "base_width", shape.base_width);
   requirePositive("JawShape", "tip_width", shape.tip_width);
@@ -107,10 +154,11 @@ Mesh jawMesh(const kinematics::JawShape& shape) {
   const double t = 0.5 * shape.tip_width;
   const double L = shape.length;
   // Base face (z = 0) and tip face (z = L), corners in the same order.
-  return hexahedronMesh({Eigen::Vector3d(-b, 0, 0), Eigen::Vector3d(b, 0, 0),
-                         Eigen::Vector3d(b, y, 0), Eigen::Vector3d(-b, y, 0),
-                         Eigen::Vector3d(-t, 0, L), Eigen::Vector3d(t, 0, L),
-                         Eigen::Vector3d(t, y, L), Eigen::Vector3d(-t, y, L)});
+  return hexahedronMesh(
+      {Eigen::Vector3d(-b, 0, 0), Eigen::Vector3d(b, 0, 0), Eigen::Vector3d(b, y, 0),
+       Eigen::Vector3d(-b, y, 0), Eigen::Vector3d(-t, 0, L), Eigen::Vector3d(t, 0, L),
+       Eigen::Vector3d(t, y, L), Eigen::Vector3d(-t, y, L)},
+      piecesFor(L, ring_spacing_m));
 }
 
 std::vector<ToolPartMesh> buildToolMeshes(const kinematics::ToolGeometry& geometry,
@@ -119,7 +167,12 @@ std::vector<ToolPartMesh> buildToolMeshes(const kinematics::ToolGeometry& geomet
   std::vector<ToolPartMesh> parts;
   parts.reserve(geometry.parts.size());
   for (const kinematics::ToolPart& part : geometry.parts) {
-    parts.push_back(ToolPartMesh{part.name, part.link, partMesh(part, options)});
+    ToolPartMesh out{part.name, part.link, partMesh(part, options), std::nullopt};
+    if (const auto* shaft = std::get_if<kinematics::ShaftShape>(&part.shape); shaft && !part.mesh) {
+      out.cylinder = CylinderPart{
+          shaft->radius, shaftRings(*shaft, options.max_edge_m, options.shaft_ring_growth)};
+    }
+    parts.push_back(std::move(out));
   }
   return parts;
 }

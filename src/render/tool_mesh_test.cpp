@@ -177,11 +177,69 @@ TEST(ToolMesh, MeshRefIsLoadedScaledAndPlaced) {
                1e-6);
   EXPECT_NEAR(signedVolume(m), 6e-6, 1e-10);
   // Parts without a MeshRef are still the parametric shapes.
-  EXPECT_EQ(parts[0].mesh_link.triangleCount(), shaftMesh(ShaftShape{}, 24).triangleCount());
+  const ToolMeshOptions defaults;
+  EXPECT_EQ(
+      parts[0].mesh_link.triangleCount(),
+      shaftMesh(ShaftShape{}, 24, defaults.max_edge_m, defaults.shaft_ring_growth).triangleCount());
 
   g.parts[1].mesh->path = ref.path.parent_path() / "missing.stl";
   const std::string message = errorOf([&] { (void)buildToolMeshes(g); });
   EXPECT_NE(message.find("missing.stl"), std::string::npos) << message;
+}
+
+TEST(ToolMesh, ShaftRingsAreDenseAtTheWristAndReachBothEnds) {
+  const ShaftShape shaft{.radius = 0.004, .length = 0.35, .distal_z = 0.01};
+  const std::vector<double> z = shaftRings(shaft, 0.0025, 1.25);
+  ASSERT_GE(z.size(), 3U);
+  EXPECT_DOUBLE_EQ(z.front(), 0.01 - 0.35);
+  EXPECT_DOUBLE_EQ(z.back(), 0.01);
+  EXPECT_NEAR(z.back() - z[z.size() - 2], 0.0025, 1e-12);
+  for (std::size_t i = 1; i < z.size(); ++i)
+    EXPECT_GT(z[i], z[i - 1]);
+  // Spacings grow by 1.25 from the distal end (the last, proximal one takes what is left).
+  for (std::size_t i = z.size() - 2; i >= 3; --i)
+    EXPECT_NEAR((z[i - 1] - z[i - 2]) / (z[i] - z[i - 1]), 1.25, 1e-9) << i;
+  // Few rings for 35 cm: the point is to be fine only where the camera looks.
+  EXPECT_LT(z.size(), 25U);
+  // Growth 1 gives even rings.
+  const std::vector<double> even = shaftRings(shaft, 0.05, 1.0);
+  EXPECT_EQ(even.size(), 8U);  // 0.35 / 0.05 = 7 bands
+  const Mesh m = shaftMesh(shaft, 24, 0.0025, 1.25);
+  expectGoodSolid(m);
+  EXPECT_EQ(m.triangleCount(), (z.size() - 1) * 48U + 2U * 22U);
+}
+
+TEST(ToolMesh, ClevisAndJawsGetRingsAtTheEdgeLength) {
+  const kinematics::ToolGeometry g = kinematics::builtinTool("LND400006").geometry;
+  ToolMeshOptions options;
+  options.max_edge_m = 0.001;
+  const std::vector<ToolPartMesh> parts = buildToolMeshes(g, options);
+  const std::vector<ToolPartMesh> coarser = buildToolMeshes(g);  // 2.5 mm
+  ASSERT_EQ(parts.size(), coarser.size());
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const ToolPartMesh& part = parts[i];
+    if (part.name == "shaft") continue;
+    SCOPED_TRACE(part.name);
+    expectGoodSolid(part.mesh_link);
+    // Every edge along the part's long axis (x for the clevis, z for the jaws) is at most
+    // max_edge_m long; across it the shape's own facets remain.
+    const int axis = part.name == "clevis" ? 0 : 2;
+    for (std::size_t t = 0; t < part.mesh_link.indices.size(); t += 3) {
+      for (int k = 0; k < 3; ++k) {
+        const auto& a = part.mesh_link.positions[part.mesh_link.indices[t + k]];
+        const auto& b = part.mesh_link.positions[part.mesh_link.indices[t + (k + 1) % 3]];
+        ASSERT_LE(std::abs(a[axis] - b[axis]), 0.001F * 1.0001F);
+      }
+    }
+    EXPECT_GT(part.mesh_link.triangleCount(), coarser[i].mesh_link.triangleCount());
+  }
+  options.max_edge_m = 0.0;
+  EXPECT_NE(errorOf([&] { (void)buildToolMeshes(g, options); }).find("max_edge_m"),
+            std::string::npos);
+  options.max_edge_m = 0.0025;
+  options.shaft_ring_growth = 0.5;
+  EXPECT_NE(errorOf([&] { (void)buildToolMeshes(g, options); }).find("shaft_ring_growth"),
+            std::string::npos);
 }
 
 }  // namespace

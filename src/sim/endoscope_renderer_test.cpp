@@ -72,7 +72,7 @@ render::Mesh cube(double side, const Vec3& centre) {
 /// A tool made of one box on `link`.
 std::vector<render::ToolPartMesh> boxTool(const render::Mesh& mesh,
                                           kinematics::PsmLink link = kinematics::PsmLink::kTip) {
-  return {render::ToolPartMesh{"marker", link, mesh}};
+  return {render::ToolPartMesh{"marker", link, mesh, std::nullopt}};
 }
 
 Pose translation(const Vec3& p) {

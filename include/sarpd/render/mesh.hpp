@@ -53,13 +53,22 @@ struct ProfilePoint {
 /// Closed prism along z from z_begin to z_end over a convex profile given counter-clockwise in xy:
 /// sides shaded with the profile's normals, flat caps.
 [[nodiscard]] Mesh prismMesh(std::span<const ProfilePoint> profile, double z_begin, double z_end);
+/// The same prism with a ring of side vertices at every z of `z_rings` (increasing, at least two):
+/// the renderer's vertex warp bends a mesh only at its vertices (render_options.hpp), so long
+/// sides need rings. Throws sarpd::Error for fewer than two rings or a decreasing z.
+[[nodiscard]] Mesh prismMesh(std::span<const ProfilePoint> profile,
+                             std::span<const double> z_rings);
 /// Capped cylinder of `radius` about z from z_begin to z_end, `segments` around (a vertex at
 /// angle 0, so segments divisible by 4 give exact axis-aligned bounds).
 [[nodiscard]] Mesh cylinderMesh(double radius, double z_begin, double z_end, int segments);
+/// The same with a ring of side vertices at every z of z_rings (increasing, at least two).
+[[nodiscard]] Mesh cylinderMesh(double radius, std::span<const double> z_rings, int segments);
 /// Axis-aligned box from min to max, flat faces.
 [[nodiscard]] Mesh boxMesh(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 /// Convex hexahedron with flat faces from its corners: c[0..3] one face (a quad loop), c[4..7] the
 /// opposite face with c[4+i] joined to c[i]. Each face is wound outward whatever the input order.
-[[nodiscard]] Mesh hexahedronMesh(const std::array<Eigen::Vector3d, 8>& c);
+/// segments > 1 cuts the four side faces into that many strips from the first face to the
+/// opposite one (vertices for the renderer's vertex warp; sarpd::Error if segments < 1).
+[[nodiscard]] Mesh hexahedronMesh(const std::array<Eigen::Vector3d, 8>& c, int segments = 1);
 
 }  // namespace sarpd::render
