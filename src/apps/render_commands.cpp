@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <fmt/format.h>
@@ -35,6 +36,7 @@ struct BenchRenderArgs {
   int warmup = 10;
   std::string calibration = kDefaultCalibrationFile;
   double canvas_scale = 1.0;
+  std::string distortion = "vertex-warp";
   bool json = false;
 };
 
@@ -70,19 +72,31 @@ struct Timing {
   double latency_ms = 0.0;
 };
 
-template <typename Frame>
-Timing timeFrames(int warmup, int frames, Frame&& frame) {
-  for (int i = 0; i < warmup; ++i)
-    frame(i);
-  double total = 0.0;
-  for (int i = 0; i < frames; ++i) {
+/// Times `a` and `b` frame by frame, alternating, so that a change of machine load (other
+/// processes on the same cores) moves both alike and the ratio stays meaningful.
+template <typename FrameA, typename FrameB>
+std::pair<Timing, Timing> timeAlternating(int warmup, int frames, FrameA&& a, FrameB&& b) {
+  for (int i = 0; i < warmup; ++i) {
+    a(i);
+    render::StereoArRenderer::finish();
+    b(i);
+    render::StereoArRenderer::finish();
+  }
+  double total_a = 0.0;
+  double total_b = 0.0;
+  const auto timed = [](auto&& frame, int i) {
     // A frame "arrives" here; it is displayed when the GPU has finished drawing it.
     const auto t0 = std::chrono::steady_clock::now();
     frame(i);
     render::StereoArRenderer::finish();
-    total += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  for (int i = 0; i < frames; ++i) {
+    total_a += timed(a, i);
+    total_b += timed(b, i);
   }
-  return {frames / total, 1e3 * total / frames};
+  return {Timing{frames / total_a, 1e3 * total_a / frames},
+          Timing{frames / total_b, 1e3 * total_b / frames}};
 }
 
 void benchRender(const BenchRenderArgs& args) {
@@ -97,6 +111,14 @@ void benchRender(const BenchRenderArgs& args) {
   render::GlContext context({.width = 2 * size.width, .height = size.height});
   render::StereoArRendererOptions options;
   options.canvas_scale = args.canvas_scale;
+  if (args.distortion == "vertex-warp") {
+    options.distortion = render::DistortionMethod::kVertexWarp;
+  } else if (args.distortion == "map-composite") {
+    options.distortion = render::DistortionMethod::kMapComposite;
+  } else {
+    throw Error("--distortion: expected vertex-warp or map-composite, got '" + args.distortion +
+                "'");
+  }
   render::StereoArRenderer renderer(rig, options);
 
   const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
@@ -139,21 +161,24 @@ void benchRender(const BenchRenderArgs& args) {
     renderer.present(render::OutputLayout::kSideBySide, screen.defaultFramebuffer(), 2 * size.width,
                      size.height, true);
   };
-  const Timing passthrough = timeFrames(args.warmup, args.frames, [&](int i) {
-    upload(i);
-    renderer.render({});
-    display();
-  });
   long long pixels = 0;
-  const Timing ar = timeFrames(args.warmup, args.frames, [&](int i) {
-    upload(i);
-    const render::FrameReport report = renderer.render(tools);
-    pixels = report.composited_pixels;
-    display();
-    for (const auto status : report.tools) {
-      if (status != render::ToolStatus::kDrawn) throw Error("bench render: a tool was not drawn");
-    }
-  });
+  const auto [passthrough, ar] = timeAlternating(
+      args.warmup, args.frames,
+      [&](int i) {
+        upload(i);
+        renderer.render({});
+        display();
+      },
+      [&](int i) {
+        upload(i);
+        const render::FrameReport report = renderer.render(tools);
+        pixels = report.composited_pixels;
+        display();
+        for (const auto status : report.tools) {
+          if (status != render::ToolStatus::kDrawn)
+            throw Error("bench render: a tool was not drawn");
+        }
+      });
 
   nlohmann::json out;
   out["passthrough_fps"] = passthrough.fps;
@@ -166,6 +191,7 @@ void benchRender(const BenchRenderArgs& args) {
   out["size"] = fmt::format("{}x{}", size.width, size.height);
   out["frames"] = args.frames;
   out["canvas_scale"] = args.canvas_scale;
+  out["distortion"] = std::string(render::distortionMethodName(options.distortion));
   out["composited_fraction"] =
       static_cast<double>(pixels) / (2.0 * static_cast<double>(size.area()));
   out["calibration"] = native ? "recorded da Vinci rig"
@@ -194,7 +220,9 @@ void addRenderCommands(CLI::App& app) {
   sub->add_option("--calibration", args->calibration,
                   "OpenCV stereo calibration, T in mm (default: the recorded da Vinci rig)");
   sub->add_option("--canvas-scale", args->canvas_scale,
-                  "pinhole pass resolution relative to the display (default 1)");
+                  "map composite: pinhole pass resolution relative to the display (default 1)");
+  sub->add_option("--distortion", args->distortion,
+                  "vertex-warp (default) or map-composite (the paper's pinhole pass + map)");
   sub->add_flag("--json", args->json, "print one JSON object on one line");
   sub->callback([args] { benchRender(*args); });
 }

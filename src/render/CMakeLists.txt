@@ -8,7 +8,8 @@ include(EmbedShaders)
 set(SARPD_RENDER_SHADERS
     shaders/fullscreen.vert.glsl shaders/tool.vert.glsl
     shaders/tool.frag.glsl shaders/composite.frag.glsl shaders/hud.frag.glsl
-    shaders/present.frag.glsl)
+    shaders/present.frag.glsl shaders/tool_warp.vert.glsl shaders/tool_warp.frag.glsl
+    shaders/outline.vert.glsl shaders/outline.frag.glsl)
 list(TRANSFORM SARPD_RENDER_SHADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(SARPD_RENDER_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.hpp")
 sarpd_embed_shaders(OUTPUT "${SARPD_RENDER_SHADER_HEADER}" NAMESPACE sarpd::render::shaders
@@ -19,7 +20,8 @@ set(SARPD_RENDER_MESH_SOURCES mesh.cpp mesh_loader.cpp tool_mesh.cpp scene_meshe
 # Part A (GL core and compositor).
 set(SARPD_RENDER_GL_SOURCES
     gl_check.cpp gl_context.cpp gl_objects.cpp gl_mesh.cpp gl_camera.cpp render_options.cpp
-    hud.cpp stereo_ar_renderer.cpp)
+    hud.cpp tool_footprint.cpp vertex_warp.cpp silhouette_edges.cpp view_aligned_cylinder.cpp
+    stereo_ar_renderer.cpp)
 
 sarpd_add_module(render
   SOURCES ${SARPD_RENDER_MESH_SOURCES} ${SARPD_RENDER_GL_SOURCES} "${SARPD_RENDER_SHADER_HEADER}"
@@ -30,7 +32,7 @@ target_include_directories(sarpd_render PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/gen
 
 if(SARPD_BUILD_TESTS)
   set(SARPD_RENDER_MESH_TESTS mesh_test.cpp mesh_loader_test.cpp tool_mesh_test.cpp
-                              scene_meshes_test.cpp)
+                              scene_meshes_test.cpp vertex_warp_test.cpp)
   foreach(test_source IN LISTS SARPD_RENDER_MESH_TESTS)
     if(NOT EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${test_source}")
       list(REMOVE_ITEM SARPD_RENDER_MESH_TESTS ${test_source})
@@ -38,12 +40,12 @@ if(SARPD_BUILD_TESTS)
   endforeach()
   if(SARPD_RENDER_MESH_TESTS)
     sarpd_add_test(render_mesh_test SOURCES ${SARPD_RENDER_MESH_TESTS}
-                   DEPS sarpd::render sarpd::kinematics sarpd::geometry)
+                   DEPS sarpd::render sarpd::kinematics sarpd::geometry sarpd::camera)
   endif()
   # GL tests: headless EGL, each test makes its own context.
   sarpd_add_test(render_gl_test
     SOURCES gl_context_test.cpp gl_camera_test.cpp hud_test.cpp stereo_ar_renderer_test.cpp
-    DEPS sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY opencv_core
+    DEPS sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY fmt::fmt opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
   target_compile_definitions(render_gl_test PRIVATE
                              SARPD_RENDER_GOLDEN_DIR="${SARPD_DATA_DIR}/render/golden")

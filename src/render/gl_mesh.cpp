@@ -1,4 +1,5 @@
 #include <epoxy/gl.h>
+#include <string>
 #include <vector>
 
 #include <sarpd/common/error.hpp>
@@ -6,6 +7,20 @@
 #include <sarpd/render/gl_mesh.hpp>
 
 namespace sarpd::render {
+
+namespace {
+std::vector<float> interleave(const Mesh& mesh) {
+  std::vector<float> interleaved;
+  interleaved.reserve(mesh.positions.size() * 6);
+  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
+    for (int k = 0; k < 3; ++k)
+      interleaved.push_back(mesh.positions[i][k]);
+    for (int k = 0; k < 3; ++k)
+      interleaved.push_back(mesh.normals[i][k]);
+  }
+  return interleaved;
+}
+}  // namespace
 
 GlMesh::GlMesh(const Mesh& mesh, const std::string& name) {
   try {
@@ -15,14 +30,8 @@ GlMesh::GlMesh(const Mesh& mesh, const std::string& name) {
   }
   if (mesh.empty()) throw Error("mesh " + name + ": has no triangles");
   bounds_ = render::bounds(mesh);
-  std::vector<float> interleaved;
-  interleaved.reserve(mesh.positions.size() * 6);
-  for (std::size_t i = 0; i < mesh.positions.size(); ++i) {
-    for (int k = 0; k < 3; ++k)
-      interleaved.push_back(mesh.positions[i][k]);
-    for (int k = 0; k < 3; ++k)
-      interleaved.push_back(mesh.normals[i][k]);
-  }
+  const std::vector<float> interleaved = interleave(mesh);
+  vertex_count_ = mesh.positions.size();
   vao_ = GlVertexArray::create();
   vao_.bind();
   vertices_ = GlBuffer::create();
@@ -41,6 +50,16 @@ GlMesh::GlMesh(const Mesh& mesh, const std::string& name) {
   glBindVertexArray(0);
   index_count_ = static_cast<int>(mesh.indices.size());
   checkGl("GlMesh upload of " + name);
+}
+
+void GlMesh::updateVertices(const Mesh& mesh) {
+  if (mesh.positions.size() != vertex_count_ || mesh.normals.size() != vertex_count_)
+    throw Error("GlMesh::updateVertices: " + std::to_string(mesh.positions.size()) +
+                " vertices for a mesh of " + std::to_string(vertex_count_));
+  const std::vector<float> interleaved = interleave(mesh);
+  vertices_.setData(GL_ARRAY_BUFFER, interleaved.data(), interleaved.size() * sizeof(float),
+                    GL_STREAM_DRAW);
+  checkGl("GlMesh::updateVertices");
 }
 
 void GlMesh::draw() const {

@@ -22,8 +22,19 @@ void StereoArRendererOptions::validate() const {
   if (!(std::isfinite(outline_offset_px) && outline_offset_px > 0.0)) {
     throw Error::inOptions(kType, "outline_offset_px", "must be finite and positive");
   }
+  if (!(std::isfinite(warp_outline_width_px) && warp_outline_width_px > 0.0 &&
+        warp_outline_width_px <= 16.0)) {
+    throw Error::inOptions(kType, "warp_outline_width_px", "must be in (0, 16]");
+  }
   if (!(std::isfinite(outline_dash_px) && outline_dash_px > 0.0)) {
     throw Error::inOptions(kType, "outline_dash_px", "must be finite and positive");
+  }
+  if (!(std::isfinite(outline_depth_bias_m) && outline_depth_bias_m >= 0.0)) {
+    throw Error::inOptions(kType, "outline_depth_bias_m", "must be finite and >= 0");
+  }
+  if (distortion != DistortionMethod::kVertexWarp &&
+      distortion != DistortionMethod::kMapComposite) {
+    throw Error::inOptions(kType, "distortion", "is not a DistortionMethod");
   }
   if (!outline_rgb.allFinite() || outline_rgb.minCoeff() < 0.0F || outline_rgb.maxCoeff() > 1.0F) {
     throw Error::inOptions(kType, "outline_rgb", "must be in [0, 1]");
@@ -37,6 +48,16 @@ void StereoArRendererOptions::validate() const {
   if (!(shininess >= 1.0F && std::isfinite(shininess))) {
     throw Error::inOptions(kType, "shininess", "must be finite and >= 1");
   }
+}
+
+std::string_view distortionMethodName(DistortionMethod method) {
+  switch (method) {
+    case DistortionMethod::kVertexWarp:
+      return "vertex-warp";
+    case DistortionMethod::kMapComposite:
+      return "map-composite";
+  }
+  return "unknown";
 }
 
 std::string_view toolStatusName(ToolStatus status) {

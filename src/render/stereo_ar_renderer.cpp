@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstring>
 #include <epoxy/gl.h>
+#include <optional>
 #include <string>
 
 #include <opencv2/core.hpp>
@@ -17,37 +18,17 @@
 #include <sarpd/render/stereo_ar_renderer.hpp>
 
 #include "embedded_shaders.hpp"
+#include "silhouette_edges.hpp"
+#include "tool_footprint.hpp"
+#include "vertex_warp.hpp"
+#include "view_aligned_cylinder.hpp"
 
 namespace sarpd::render {
 
 namespace {
 
-/// Half-open pixel rectangle [x0, x1) x [y0, y1), rows top-down.
-struct Rect {
-  int x0 = 0;
-  int y0 = 0;
-  int x1 = 0;
-  int y1 = 0;
-  [[nodiscard]] bool empty() const { return x1 <= x0 || y1 <= y0; }
-  [[nodiscard]] long long area() const {
-    return empty() ? 0 : static_cast<long long>(x1 - x0) * (y1 - y0);
-  }
-};
-
-Rect unite(const Rect& a, const Rect& b) {
-  if (a.empty()) return b;
-  if (b.empty()) return a;
-  return {std::min(a.x0, b.x0), std::min(a.y0, b.y0), std::max(a.x1, b.x1), std::max(a.y1, b.y1)};
-}
-
-bool intersects(const Rect& a, const Rect& b) {
-  return !a.empty() && !b.empty() && a.x0 < b.x1 && b.x0 < a.x1 && a.y0 < b.y1 && b.y0 < a.y1;
-}
-
-Rect clip(const Rect& r, int width, int height) {
-  return {std::clamp(r.x0, 0, width), std::clamp(r.y0, 0, height), std::clamp(r.x1, 0, width),
-          std::clamp(r.y1, 0, height)};
-}
+using detail::BlockTable;
+using detail::Rect;
 
 /// The pinhole pass writes each tool's code (index + 1) into the canvas alpha, and the composite
 /// looks up its opacity and outline flag in uniform arrays of this size (composite.frag.glsl).
@@ -55,70 +36,29 @@ Rect clip(const Rect& r, int width, int height) {
 /// composite fetches.
 constexpr std::size_t kMaxTools = 15;
 
+/// The vertex warp's frames per depth-buffer clear: 4 stencil bits hold the frame in the cycle
+/// (the other 4 the tool code, up to kMaxTools), and 2^24 / 16 depth levels per frame still
+/// resolve 0.01 mm at 12 cm.
+constexpr int kWarpSlices = 16;
+
 struct ToolPartGl {
   std::string name;
   kinematics::PsmLink link;
   GlMesh mesh;
+  /// Closed and wound outward: its back faces are hidden, so the vertex warp culls them (half
+  /// the triangles llvmpipe sets up, and no second blend of the far side).
+  bool cull = false;
+  detail::SilhouetteEdges edges;           ///< the vertex warp's outline
+  std::vector<Eigen::Vector3f> positions;  ///< the mesh's, for the outline
+  /// Vertex warp of a CylinderPart: the cross-section remade per eye (view_aligned_cylinder.hpp),
+  /// drawn from one dynamic mesh per eye instead of `mesh`.
+  std::optional<detail::ViewAlignedCylinder> cylinder;
+  std::vector<GlMesh> eye_meshes;
 };
 
 struct ToolGl {
   std::vector<ToolPartGl> parts;
 };
-
-/// Canvas pixels sampled by each block of display pixels: min/max of the map over the block.
-struct BlockTable {
-  int block = 16;
-  int blocks_x = 0;
-  int blocks_y = 0;
-  std::vector<Eigen::Vector4f> bounds;  // x_min, y_min, x_max, y_max; x_min > x_max: no pixel
-
-  /// Display pixels whose map lands within the canvas rectangle (bilinear footprint included).
-  [[nodiscard]] Rect displayRectSampling(const Rect& canvas, int width, int height) const {
-    Rect out;
-    const auto x_lo = static_cast<float>(canvas.x0) - 1.0F;
-    const auto y_lo = static_cast<float>(canvas.y0) - 1.0F;
-    const auto x_hi = static_cast<float>(canvas.x1);
-    const auto y_hi = static_cast<float>(canvas.y1);
-    for (int by = 0; by < blocks_y; ++by) {
-      for (int bx = 0; bx < blocks_x; ++bx) {
-        const Eigen::Vector4f& b = bounds[static_cast<std::size_t>(by * blocks_x + bx)];
-        if (b[0] > b[2]) continue;
-        if (b[2] < x_lo || b[0] > x_hi || b[3] < y_lo || b[1] > y_hi) continue;
-        out = unite(out, Rect{bx * block, by * block, (bx + 1) * block, (by + 1) * block});
-      }
-    }
-    return clip(out, width, height);
-  }
-};
-
-BlockTable makeBlockTable(const cv::Mat& map_x, const cv::Mat& map_y, int block) {
-  BlockTable table;
-  table.block = block;
-  table.blocks_x = (map_x.cols + block - 1) / block;
-  table.blocks_y = (map_x.rows + block - 1) / block;
-  table.bounds.assign(static_cast<std::size_t>(table.blocks_x * table.blocks_y),
-                      Eigen::Vector4f(1.0F, 1.0F, 0.0F, 0.0F));
-  std::vector<bool> seen(table.bounds.size(), false);
-  for (int y = 0; y < map_x.rows; ++y) {
-    const auto* mx = map_x.ptr<float>(y);
-    const auto* my = map_y.ptr<float>(y);
-    for (int x = 0; x < map_x.cols; ++x) {
-      if (mx[x] < 0.0F || my[x] < 0.0F) continue;
-      const auto i = static_cast<std::size_t>((y / block) * table.blocks_x + x / block);
-      Eigen::Vector4f& b = table.bounds[i];
-      if (!seen[i]) {
-        b = Eigen::Vector4f(mx[x], my[x], mx[x], my[x]);
-        seen[i] = true;
-      } else {
-        b[0] = std::min(b[0], mx[x]);
-        b[1] = std::min(b[1], my[x]);
-        b[2] = std::max(b[2], mx[x]);
-        b[3] = std::max(b[3], my[x]);
-      }
-    }
-  }
-  return table;
-}
 
 struct EyeGl {
   camera::CameraModel camera;
@@ -131,150 +71,23 @@ struct EyeGl {
   std::vector<Rect> dirty;  // canvas rectangles drawn by the last frame
   std::array<GlPixelBuffer, 2> uploads;
   int next_upload = 0;
+  int pending_upload = -1;  // a staged PBO not yet copied into `image` (commitImage)
   bool has_image = false;
   GlTexture map;            // RGBA8: fixed-point (map - pixel), see encodeMap
   float map_scale = 1.0F;   // fixed-point units per pixel
   float map_offset = 0.0F;  // fixed-point code of a zero offset
   GlTexture output;
   GlFramebuffer output_fbo;
-  GlTexture canvas_colour;  // lit tool colour (rgb), tool code (a): see kMaxTools
+  GlRenderbuffer output_depth_stencil;  // vertex warp only
+  double warp_r_max = 1.0;              // vertex warp only: warpClampRadius
+  int warp_frame = 0;                   // vertex warp only: the frame's depth slice, see vertexWarp
+  GlVertexArray outline_vao;            // vertex warp only: this eye's outline quads
+  GlBuffer outline_vertices;
+  GlTexture canvas_colour;  // this and the rest: map composite only  // lit tool colour (rgb), tool
+                            // code (a): see kMaxTools
   GlRenderbuffer canvas_depth;
   GlFramebuffer canvas_fbo;
 };
-
-/// Canvas rectangles covering one tool in one eye. Each part's bounding box is cut into slices
-/// along its longest side (a shaft is 40 times longer than wide), so that a tool crossing the
-/// image diagonally gets a staircase of small rectangles rather than one that covers the image.
-void toolCanvasRects(const ToolGl& tool, const ToolFrameInput& input, const EyeGl& eye,
-                     double near_m, int margin, std::vector<Rect>& rects) {
-  const int w = eye.canvas.width;
-  const int h = eye.canvas.height;
-  const geometry::Pose T_eye_base = eye.T_eye_left * input.T_cam_base;
-  for (const auto& part : tool.parts) {
-    const geometry::Pose T_eye_link = T_eye_base * input.fk.link(part.link);
-    const Eigen::Vector3d lo = part.mesh.bounds().first.cast<double>();
-    const Eigen::Vector3d hi = part.mesh.bounds().second.cast<double>();
-    const Eigen::Vector3d extent = hi - lo;
-    Eigen::Index axis = 0;
-    extent.maxCoeff(&axis);
-    double others = 0.0;
-    for (Eigen::Index k = 0; k < 3; ++k) {
-      if (k != axis) others = std::max(others, extent[k]);
-    }
-    const int slices =
-        others > 0.0 ? std::clamp(static_cast<int>(std::ceil(extent[axis] / others)), 1, 48) : 1;
-    for (int s = 0; s < slices; ++s) {
-      Eigen::Vector3d slo = lo;
-      Eigen::Vector3d shi = hi;
-      slo[axis] = lo[axis] + extent[axis] * s / slices;
-      shi[axis] = lo[axis] + extent[axis] * (s + 1) / slices;
-      double u_min = 1e300;
-      double v_min = 1e300;
-      double u_max = -1e300;
-      double v_max = -1e300;
-      int in_front = 0;
-      for (int corner = 0; corner < 8; ++corner) {
-        const Eigen::Vector3d p_link((corner & 1) != 0 ? shi.x() : slo.x(),
-                                     (corner & 2) != 0 ? shi.y() : slo.y(),
-                                     (corner & 4) != 0 ? shi.z() : slo.z());
-        const Eigen::Vector3d p = T_eye_link * p_link;
-        if (p.z() <= near_m) continue;
-        ++in_front;
-        const double u = eye.canvas.K.fx * p.x() / p.z() + eye.canvas.K.cx;
-        const double v = eye.canvas.K.fy * p.y() / p.z() + eye.canvas.K.cy;
-        u_min = std::min(u_min, u);
-        u_max = std::max(u_max, u);
-        v_min = std::min(v_min, v);
-        v_max = std::max(v_max, v);
-      }
-      if (in_front == 0) continue;  // wholly behind the near plane: nothing drawn
-      if (in_front < 8) {           // crosses the near plane: its projection is unbounded
-        rects.push_back({0, 0, w, h});
-        continue;
-      }
-      const double big = 1e7;  // keeps the int conversion defined for points near z = near
-      const Rect r = clip(Rect{static_cast<int>(std::floor(std::max(u_min, -big))) - margin,
-                               static_cast<int>(std::floor(std::max(v_min, -big))) - margin,
-                               static_cast<int>(std::ceil(std::min(u_max, big))) + margin + 1,
-                               static_cast<int>(std::ceil(std::min(v_max, big))) + margin + 1},
-                          w, h);
-      if (!r.empty()) rects.push_back(r);
-    }
-  }
-}
-
-Rect intersection(const Rect& a, const Rect& b) {
-  return {std::max(a.x0, b.x0), std::max(a.y0, b.y0), std::min(a.x1, b.x1), std::min(a.y1, b.y1)};
-}
-
-/// Merges rectangles whose bounding rectangle adds at most 15 % to the pixels they cover
-/// (fewer draw calls for hardly more pixels). Each merged rectangle remembers the pixels its parts
-/// cover, so that a diagonal staircase stays a staircase instead of growing into its bounding box.
-void mergeRects(std::vector<Rect>& rects) {
-  std::vector<double> covered;
-  for (const Rect& r : rects)
-    covered.push_back(static_cast<double>(r.area()));
-  for (bool merged = true; merged;) {
-    merged = false;
-    for (std::size_t i = 0; i < rects.size() && !merged; ++i) {
-      for (std::size_t j = i + 1; j < rects.size() && !merged; ++j) {
-        const Rect u = unite(rects[i], rects[j]);
-        const double both =
-            covered[i] + covered[j] - static_cast<double>(intersection(rects[i], rects[j]).area());
-        if (static_cast<double>(u.area()) <= 1.15 * both) {
-          rects[i] = u;
-          covered[i] = both;
-          rects.erase(rects.begin() + static_cast<std::ptrdiff_t>(j));
-          covered.erase(covered.begin() + static_cast<std::ptrdiff_t>(j));
-          merged = true;
-        }
-      }
-    }
-  }
-}
-
-/// The parts of a not covered by b (up to four rectangles).
-void subtract(const Rect& a, const Rect& b, std::vector<Rect>& out) {
-  if (!intersects(a, b)) {
-    out.push_back(a);
-    return;
-  }
-  if (b.y0 > a.y0) out.push_back({a.x0, a.y0, a.x1, b.y0});
-  if (b.y1 < a.y1) out.push_back({a.x0, b.y1, a.x1, a.y1});
-  const int y0 = std::max(a.y0, b.y0);
-  const int y1 = std::min(a.y1, b.y1);
-  if (b.x0 > a.x0) out.push_back({a.x0, y0, b.x0, y1});
-  if (b.x1 < a.x1) out.push_back({b.x1, y0, a.x1, y1});
-}
-
-/// Disjoint rectangles covering the union of `rects` (each display pixel composited once).
-std::vector<Rect> disjoint(const std::vector<Rect>& rects) {
-  std::vector<Rect> done;
-  for (const Rect& r : rects) {
-    std::vector<Rect> pieces{r};
-    for (const Rect& d : done) {
-      std::vector<Rect> next;
-      for (const Rect& p : pieces)
-        subtract(p, d, next);
-      pieces = std::move(next);
-    }
-    done.insert(done.end(), pieces.begin(), pieces.end());
-  }
-  return done;
-}
-
-/// The same field of view at `scale` times the resolution (pixel centres map as (u + 0.5) s - 0.5).
-camera::PinholeCanvas scaledCanvas(const camera::PinholeCanvas& canvas, double scale) {
-  if (scale == 1.0) return canvas;
-  camera::PinholeCanvas out = canvas;
-  out.width = static_cast<int>(std::ceil(canvas.width * scale));
-  out.height = static_cast<int>(std::ceil(canvas.height * scale));
-  out.K.fx = canvas.K.fx * scale;
-  out.K.fy = canvas.K.fy * scale;
-  out.K.cx = (canvas.K.cx + 0.5) * scale - 0.5;
-  out.K.cy = (canvas.K.cy + 0.5) * scale - 0.5;
-  return out;
-}
 
 bool finitePose(const geometry::Pose& T) {
   return T.matrix().allFinite();
@@ -291,6 +104,8 @@ struct StereoArRenderer::Impl {
   GlProgram composite_program;
   GlProgram hud_program;
   GlProgram present_program;
+  GlProgram warp_program;
+  GlProgram outline_program;
   GlTexture hud;
   GlPixelBuffer readback;
   GlTexture layout_texture;
@@ -306,17 +121,22 @@ struct StereoArRenderer::Impl {
         GlProgram::build(shaders::kFullscreenVert, shaders::kCompositeFrag, "composite");
     hud_program = GlProgram::build(shaders::kFullscreenVert, shaders::kHudFrag, "hud");
     present_program = GlProgram::build(shaders::kFullscreenVert, shaders::kPresentFrag, "present");
+    if (options.distortion == DistortionMethod::kVertexWarp) {
+      warp_program = GlProgram::build(shaders::kToolWarpVert, shaders::kToolWarpFrag, "tool warp");
+      outline_program = GlProgram::build(shaders::kOutlineVert, shaders::kOutlineFrag, "outline");
+    }
     readback = GlPixelBuffer::create(GL_PIXEL_PACK_BUFFER);
     for (std::size_t i = 0; i < cameras.size(); ++i) {
       EyeGl eye;
       eye.camera = cameras[i];
       eye.T_eye_left = T_eye_left[i];
-      eye.canvas = scaledCanvas(camera::pinholeCanvasCovering(eye.camera, options.canvas_margin_px),
-                                options.canvas_scale);
+      eye.canvas =
+          detail::scaledCanvas(camera::pinholeCanvasCovering(eye.camera, options.canvas_margin_px),
+                               options.canvas_scale);
       const camera::DistortionMaps maps = camera::computeDistortionMaps(eye.camera, eye.canvas);
       eye.projection = glProjectionFromVisionIntrinsics(
           eye.canvas.K, eye.canvas.width, eye.canvas.height, options.near_m, options.far_m);
-      eye.blocks = makeBlockTable(maps.map_x, maps.map_y, options.block_px);
+      eye.blocks = detail::makeBlockTable(maps.map_x, maps.map_y, options.block_px);
       const int w = eye.camera.width;
       const int h = eye.camera.height;
       eye.image = GlTexture::create2d(w, h, GL_RGBA8, GL_NEAREST);
@@ -325,14 +145,32 @@ struct StereoArRenderer::Impl {
       eye.image_fbo.requireComplete("eye image");
       for (auto& pbo : eye.uploads)
         pbo = GlPixelBuffer::create(GL_PIXEL_UNPACK_BUFFER);
+      eye.output = GlTexture::create2d(w, h, GL_RGBA8, GL_NEAREST);
+      eye.output_fbo = GlFramebuffer::create();
+      eye.output_fbo.attachTexture(GL_COLOR_ATTACHMENT0, eye.output);
+      if (options.distortion == DistortionMethod::kVertexWarp) {
+        eye.warp_r_max = detail::warpClampRadius(eye.camera, eye.canvas);
+        // Per eye, so that writing one eye's outline never waits for the other's to be drawn.
+        eye.outline_vao = GlVertexArray::create();
+        eye.outline_vao.bind();
+        eye.outline_vertices = GlBuffer::create();
+        eye.outline_vertices.setData(GL_ARRAY_BUFFER, nullptr, 0, GL_STREAM_DRAW);
+        glEnableVertexAttribArray(0);
+        glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, sizeof(detail::OutlineVertex), nullptr);
+        glBindVertexArray(0);
+        eye.output_depth_stencil = GlRenderbuffer::create(w, h, GL_DEPTH24_STENCIL8);
+        eye.output_fbo.attachRenderbuffer(GL_DEPTH_STENCIL_ATTACHMENT, eye.output_depth_stencil);
+        eye.output_fbo.requireComplete("eye output");
+        glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+        checkGl("StereoArRenderer eye targets");
+        eyes.push_back(std::move(eye));
+        continue;
+      }
+      eye.output_fbo.requireComplete("eye output");
       // The maps, once. llvmpipe fetches RGBA8 several times faster than RG32F (measured: 9 ms
       // vs 1 ms per 1080p pass), so each entry is stored as its offset from the display pixel,
       // d = m - p, in 16-bit fixed point (two bytes per coordinate, 1/map_scale pixel).
       encodeMap(maps, eye);
-      eye.output = GlTexture::create2d(w, h, GL_RGBA8, GL_NEAREST);
-      eye.output_fbo = GlFramebuffer::create();
-      eye.output_fbo.attachTexture(GL_COLOR_ATTACHMENT0, eye.output);
-      eye.output_fbo.requireComplete("eye output");
       const int cw = eye.canvas.width;
       const int ch = eye.canvas.height;
       eye.canvas_colour = GlTexture::create2d(cw, ch, GL_RGBA8, GL_NEAREST);
@@ -387,7 +225,10 @@ struct StereoArRenderer::Impl {
     checkGl("StereoArRenderer distortion map upload");
   }
 
-  void uploadImage(EyeGl& eye, const cv::Mat& image, const char* which) {
+  /// Validates the image and converts it into the eye's next PBO; the texture copy from the PBO
+  /// is commitImage's (done at once for the first eye; for the others when render() reaches
+  /// them, so that it overlaps the drawing of the eye before).
+  void stageImage(EyeGl& eye, const cv::Mat& image, const char* which) {
     const std::string name = std::string("StereoArRenderer::setImages: ") + which + " image";
     if (image.empty()) throw Error(name + " is empty");
     if (image.type() != CV_8UC3) throw Error(name + " must be CV_8UC3 (BGR)");
@@ -396,7 +237,9 @@ struct StereoArRenderer::Impl {
                   ", the calibration's is " + std::to_string(eye.camera.width) + "x" +
                   std::to_string(eye.camera.height));
     }
+    commitImage(eye);  // an earlier image never rendered: keep the order of uploads
     GlPixelBuffer& pbo = eye.uploads[static_cast<std::size_t>(eye.next_upload)];
+    eye.pending_upload = eye.next_upload;
     eye.next_upload = 1 - eye.next_upload;
     // BGR -> RGBA on the CPU, straight into the PBO: RGBA is the driver's native layout, so the
     // upload is a copy (measured: 1.8 ms instead of 3.7 ms for BGR at 1080p on llvmpipe).
@@ -404,13 +247,23 @@ struct StereoArRenderer::Impl {
     cv::Mat rgba(image.rows, image.cols, CV_8UC4, pbo.mapForWrite(bytes));
     cv::cvtColor(image, rgba, cv::COLOR_BGR2RGBA);
     pbo.unmap();
+    GlPixelBuffer::unbind(GL_PIXEL_UNPACK_BUFFER);
+    checkGl("StereoArRenderer::setImages staging");
+    eye.has_image = true;
+  }
+
+  /// The staged PBO into the eye's image texture (a copy done by the driver on this thread).
+  static void commitImage(EyeGl& eye) {
+    if (eye.pending_upload < 0) return;
+    GlPixelBuffer& pbo = eye.uploads[static_cast<std::size_t>(eye.pending_upload)];
+    eye.pending_upload = -1;
+    pbo.bind();
     eye.image.bind(0);
     glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, image.cols, image.rows, GL_RGBA, GL_UNSIGNED_BYTE,
-                    nullptr);
+    glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, eye.camera.width, eye.camera.height, GL_RGBA,
+                    GL_UNSIGNED_BYTE, nullptr);
     GlPixelBuffer::unbind(GL_PIXEL_UNPACK_BUFFER);
-    checkGl("StereoArRenderer::setImages upload");
-    eye.has_image = true;
+    checkGl("StereoArRenderer image upload");
   }
 
   void drawFullscreen() const {
@@ -436,13 +289,18 @@ struct StereoArRenderer::Impl {
     for (std::size_t t = 0; t < inputs.size(); ++t) {
       if (!drawable[t]) continue;
       const std::size_t before = canvas_rects.size();
-      toolCanvasRects(tools[t], inputs[t], eye, options.near_m, options.bbox_margin_px,
-                      canvas_rects);
+      const geometry::Pose T_eye_base = eye.T_eye_left * inputs[t].T_cam_base;
+      for (const auto& part : tools[t].parts) {
+        detail::partCanvasRects(part.mesh.bounds().first.cast<double>(),
+                                part.mesh.bounds().second.cast<double>(),
+                                T_eye_base * inputs[t].fk.link(part.link), eye.canvas,
+                                options.near_m, options.bbox_margin_px, canvas_rects);
+      }
       if (canvas_rects.size() == before) continue;
       in_view.push_back(t);
       outline = outline || inputs[t].outline;
     }
-    mergeRects(canvas_rects);
+    detail::mergeRects(canvas_rects);
     // The display pixels that sample those rectangles; a tool whose rectangles only reach the
     // canvas margin is not in this eye.
     std::vector<Rect> display_rects;
@@ -450,9 +308,195 @@ struct StereoArRenderer::Impl {
       const Rect d = eye.blocks.displayRectSampling(r, w, h);
       if (!d.empty()) display_rects.push_back(d);
     }
-    mergeRects(display_rects);
-    display_rects = disjoint(display_rects);
+    detail::mergeRects(display_rects);
+    display_rects = detail::disjoint(display_rects);
+    if (display_rects.empty()) in_view.clear();
+    for (const std::size_t t : in_view)
+      drawn[t] = true;
+    if (options.distortion == DistortionMethod::kVertexWarp)
+      return vertexWarp(eye, inputs, in_view, display_rects, outline);
+    return mapComposite(eye, inputs, in_view, canvas_rects, display_rects, outline);
+  }
 
+  /// Vertex warp: the depth and stencil cleared where the tools were and will be; the parts
+  /// drawn nearest first, each distorted per vertex, depth-tested and blended over the image once
+  /// per tool (the stencil holds the tool's code); then the silhouette outline.
+  long long vertexWarp(EyeGl& eye, std::span<const ToolFrameInput> inputs,
+                       const std::vector<std::size_t>& in_view,
+                       const std::vector<Rect>& display_rects, bool outline) {
+    const int w = eye.camera.width;
+    const int h = eye.camera.height;
+    eye.output_fbo.bind();
+    glViewport(0, 0, w, h);
+    if (in_view.empty()) return 0;
+    // No clear per frame: clearing depth and stencil cost 0.75 ms per 1080p eye on llvmpipe,
+    // more than the tools. Instead each frame of a cycle of kWarpSlices gets its own slice of
+    // the depth range, nearer than every earlier one, and its own stencil codes (tool + 1 in the
+    // low bits, the frame in the high ones), so nothing left from an earlier frame can hide or
+    // block this one; the buffers are cleared once a cycle.
+    const int slice = eye.warp_frame;
+    eye.warp_frame = (eye.warp_frame + 1) % kWarpSlices;
+    if (slice == 0) glClear(GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
+    glDepthRange(1.0 - static_cast<double>(slice + 1) / kWarpSlices,
+                 1.0 - static_cast<double>(slice) / kWarpSlices);
+
+    struct Item {
+      double depth;
+      std::size_t tool;
+      ToolPartGl* part;
+      geometry::Pose T_eye_link;
+      Mesh view_mesh;  // a view-aligned cylinder's mesh for this eye (empty otherwise)
+    };
+    const auto eye_index = static_cast<std::size_t>(&eye - eyes.data());
+    std::vector<Item> items;
+    for (const std::size_t t : in_view) {
+      const geometry::Pose T_eye_base = eye.T_eye_left * inputs[t].T_cam_base;
+      for (auto& part : tools[t].parts) {
+        const geometry::Pose T = T_eye_base * inputs[t].fk.link(part.link);
+        const Eigen::Vector3d centre =
+            0.5 * (part.mesh.bounds().first + part.mesh.bounds().second).cast<double>();
+        Mesh view_mesh;
+        if (part.cylinder) view_mesh = part.cylinder->meshFor(T.inverse().translation());
+        items.push_back({(T * centre).z(), t, &part, T, std::move(view_mesh)});
+      }
+    }
+    // Nearest first: the depth test then rejects what is behind before it is shaded, and the
+    // stencil's once-per-tool blend keeps the nearest surface.
+    std::stable_sort(items.begin(), items.end(),
+                     [](const Item& a, const Item& b) { return a.depth < b.depth; });
+    glEnable(GL_DEPTH_TEST);
+    glDepthFunc(GL_LESS);
+    glEnable(GL_STENCIL_TEST);
+    glStencilOp(GL_KEEP, GL_KEEP, GL_REPLACE);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+    // Rows run top-down in the display (GL y = image row), which mirrors the picture: an
+    // outward, counter-clockwise face arrives clockwise.
+    glFrontFace(GL_CW);
+    glCullFace(GL_BACK);
+    warp_program.use();
+    setWarpCamera(warp_program, eye);
+    warp_program.set("u_ambient", options.ambient);
+    warp_program.set("u_specular", options.specular);
+    warp_program.set("u_shininess", options.shininess);
+    for (const Item& item : items) {
+      const ToolFrameInput& input = inputs[item.tool];
+      const float alpha = std::clamp(input.alpha, 0.0F, 1.0F);
+      // Nothing to blend: skipping keeps alpha = 0 bit-exact.
+      if (alpha <= 0.0F) continue;
+      warp_program.set("u_colour", input.colour_rgb);
+      warp_program.set("u_alpha", alpha);
+      glStencilFunc(GL_NOTEQUAL, static_cast<GLint>((item.tool + 1) | (slice << 4)), 0xFF);
+      if (item.part->cull) {
+        glEnable(GL_CULL_FACE);
+      } else {
+        glDisable(GL_CULL_FACE);
+      }
+      const Eigen::Matrix4f model_view = item.T_eye_link.matrix().cast<float>();
+      glUniformMatrix4fv(warp_program.location("u_model_view"), 1, GL_FALSE, model_view.data());
+      if (item.part->cylinder) {
+        GlMesh& mesh = item.part->eye_meshes[eye_index];
+        mesh.updateVertices(item.view_mesh);
+        mesh.draw();
+      } else {
+        item.part->mesh.draw();
+      }
+    }
+    glDisable(GL_CULL_FACE);
+    glDisable(GL_BLEND);
+    glDisable(GL_STENCIL_TEST);
+    checkGl("StereoArRenderer vertex warp");
+
+    if (outline) {
+      std::vector<detail::SilhouetteEdge> edges;
+      std::vector<detail::OutlineVertex> segments;
+      struct Range {
+        std::size_t tool;
+        std::size_t first;
+        std::size_t count;
+      };
+      std::vector<Range> ranges;  // one per outlined tool: its own stencil code
+      const detail::OutlineCamera camera{&eye.camera, eye.warp_r_max, options.near_m};
+      for (const std::size_t t : in_view) {
+        if (!inputs[t].outline) continue;
+        const std::size_t first = segments.size();
+        for (const Item& item : items) {
+          if (item.tool != t) continue;
+          edges.clear();
+          const Eigen::Vector3f eye_in_link = item.T_eye_link.inverse().translation().cast<float>();
+          item.part->edges.silhouette(
+              item.part->cylinder ? item.view_mesh.positions : item.part->positions, eye_in_link,
+              edges);
+          detail::appendOutlineSegments(edges, item.T_eye_link, camera,
+                                        options.warp_outline_width_px, segments);
+        }
+        ranges.push_back({t, first, segments.size() - first});
+      }
+      if (!segments.empty()) {
+        eye.outline_vao.bind();
+        eye.outline_vertices.setData(GL_ARRAY_BUFFER, segments.data(),
+                                     segments.size() * sizeof(detail::OutlineVertex),
+                                     GL_STREAM_DRAW);
+        // Hidden behind a nearer surface, never written into the depth. The segments lie just
+        // outside their part's silhouette; the stencil keeps them off the tool's own pixels, so
+        // only its outer contour is drawn (silhouettes of one part in front of another of the
+        // same tool are not).
+        glDepthFunc(GL_LEQUAL);
+        glDepthMask(GL_FALSE);
+        glEnable(GL_STENCIL_TEST);
+        glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
+        outline_program.use();
+        outline_program.set("u_size",
+                            Eigen::Vector2f(static_cast<float>(w), static_cast<float>(h)));
+        outline_program.set("u_depth_range", Eigen::Vector2f(static_cast<float>(options.near_m),
+                                                             static_cast<float>(options.far_m)));
+        outline_program.set("u_bias_m", static_cast<float>(options.outline_depth_bias_m));
+        outline_program.set("u_dash", static_cast<float>(options.outline_dash_px));
+        outline_program.set("u_outline_colour", options.outline_rgb);
+        for (const Range& r : ranges) {
+          glStencilFunc(GL_NOTEQUAL, static_cast<GLint>((r.tool + 1) | (slice << 4)), 0xFF);
+          // 1-px lines: llvmpipe sets up one primitive per segment instead of two triangles
+          // (measured 0.5 ms a stereo 1080p frame less for the bench's two tools).
+          glDrawArrays(options.warp_outline_width_px <= 1.0 ? GL_LINES : GL_TRIANGLES,
+                       static_cast<GLint>(r.first), static_cast<GLsizei>(r.count));
+        }
+        glDisable(GL_STENCIL_TEST);
+        glDepthMask(GL_TRUE);
+        glDepthFunc(GL_LESS);
+        glBindVertexArray(0);
+      }
+      checkGl("StereoArRenderer outline");
+    }
+    glDisable(GL_DEPTH_TEST);
+    glDepthRange(0.0, 1.0);
+    long long pixels = 0;
+    for (const Rect& r : display_rects)
+      pixels += r.area();
+    return pixels;
+  }
+
+  void setWarpCamera(const GlProgram& program, const EyeGl& eye) const {
+    const camera::CameraModel& c = eye.camera;
+    glUniform4f(program.location("u_intrinsics"), static_cast<float>(c.K.fx),
+                static_cast<float>(c.K.fy), static_cast<float>(c.K.cx), static_cast<float>(c.K.cy));
+    std::array<float, 8> k{};
+    for (std::size_t i = 0; i < k.size(); ++i)
+      k[i] = static_cast<float>(c.D.k[i]);
+    glUniform1fv(program.location("u_k"), static_cast<GLsizei>(k.size()), k.data());
+    program.set("u_r_max", static_cast<float>(eye.warp_r_max));
+    program.set("u_size",
+                Eigen::Vector2f(static_cast<float>(c.width), static_cast<float>(c.height)));
+    program.set("u_depth_range", Eigen::Vector2f(static_cast<float>(options.near_m),
+                                                 static_cast<float>(options.far_m)));
+  }
+
+  /// The paper's method: the pinhole pass into the canvas, then the composite through the map.
+  long long mapComposite(EyeGl& eye, std::span<const ToolFrameInput> inputs,
+                         const std::vector<std::size_t>& in_view,
+                         const std::vector<Rect>& canvas_rects,
+                         const std::vector<Rect>& display_rects, bool outline) {
+    const int w = eye.camera.width;
+    const int h = eye.camera.height;
     // Pinhole pass. The canvas must hold nothing outside this frame's tools, because a display
     // rectangle may sample the canvas beyond its own tool rectangle: clear what the last frame
     // drew and what this frame will draw, then draw the tools scissored to each rectangle.
@@ -464,8 +508,8 @@ struct StereoArRenderer::Impl {
     std::vector<Rect> to_clear = eye.dirty;
     if (!display_rects.empty())
       to_clear.insert(to_clear.end(), canvas_rects.begin(), canvas_rects.end());
-    mergeRects(to_clear);
-    for (const Rect& r : disjoint(to_clear)) {
+    detail::mergeRects(to_clear);
+    for (const Rect& r : detail::disjoint(to_clear)) {
       scissor(r);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
     }
@@ -486,7 +530,7 @@ struct StereoArRenderer::Impl {
     // rectangle repeated the vertex work once per rectangle.)
     Rect all;
     for (const Rect& r : canvas_rects)
-      all = unite(all, r);
+      all = detail::unite(all, r);
     scissor(all);
     for (const std::size_t t : in_view) {
       const ToolFrameInput& input = inputs[t];
@@ -499,8 +543,6 @@ struct StereoArRenderer::Impl {
         part.mesh.draw();
       }
     }
-    for (const std::size_t t : in_view)
-      drawn[t] = true;
     glDisable(GL_DEPTH_TEST);
     checkGl("StereoArRenderer pinhole pass");
 
@@ -603,6 +645,9 @@ int StereoArRenderer::height(Eye eye) const {
 const camera::CameraModel& StereoArRenderer::camera(Eye eye) const {
   return impl_->eyes[eyeIndex(eye, impl_->eyes.size())].camera;
 }
+unsigned int StereoArRenderer::outputTexture(Eye eye) const {
+  return impl_->eyes[eyeIndex(eye, impl_->eyes.size())].output.id();
+}
 const camera::Intrinsics& StereoArRenderer::canvasIntrinsics(Eye eye) const {
   return impl_->eyes[eyeIndex(eye, impl_->eyes.size())].canvas.K;
 }
@@ -617,7 +662,25 @@ std::size_t StereoArRenderer::addTool(std::span<const ToolPartMesh> parts) {
   }
   ToolGl tool;
   for (const auto& part : parts) {
-    tool.parts.push_back({part.name, part.link, GlMesh(part.mesh_link, part.name)});
+    GlMesh mesh(part.mesh_link, part.name);  // validates
+    const bool cull = isClosed(part.mesh_link) && signedVolume(part.mesh_link) > 0.0;
+    ToolPartGl gl{part.name,
+                  part.link,
+                  std::move(mesh),
+                  cull,
+                  detail::SilhouetteEdges(part.mesh_link),
+                  part.mesh_link.positions,
+                  std::nullopt,
+                  {}};
+    if (part.cylinder && impl_->options.distortion == DistortionMethod::kVertexWarp) {
+      gl.cylinder.emplace(part.cylinder->radius, part.cylinder->z_rings);
+      const Mesh initial = gl.cylinder->meshFor(Eigen::Vector3d(1.0, 0.0, 0.0));
+      gl.cull = true;
+      gl.edges = detail::SilhouetteEdges(initial);
+      for (std::size_t e = 0; e < impl_->eyes.size(); ++e)
+        gl.eye_meshes.emplace_back(initial, part.name + " (view-aligned)");
+    }
+    tool.parts.push_back(std::move(gl));
   }
   impl_->tools.push_back(std::move(tool));
   return impl_->tools.size() - 1;
@@ -628,8 +691,9 @@ std::size_t StereoArRenderer::toolCount() const {
 }
 
 void StereoArRenderer::setImages(const cv::Mat& left, const cv::Mat& right) {
-  impl_->uploadImage(impl_->eyes[0], left, "left");
-  if (impl_->eyes.size() > 1) impl_->uploadImage(impl_->eyes[1], right, "right");
+  impl_->stageImage(impl_->eyes[0], left, "left");
+  if (impl_->eyes.size() > 1) impl_->stageImage(impl_->eyes[1], right, "right");
+  Impl::commitImage(impl_->eyes[0]);
 }
 
 void StereoArRenderer::setHud(const cv::Mat& bgra) {
@@ -675,8 +739,12 @@ FrameReport StereoArRenderer::render(std::span<const ToolFrameInput> inputs) {
   }
   std::vector<bool> drawn(inputs.size(), false);
   for (auto& eye : impl_->eyes) {
+    // The right image is copied into its texture only now, while the threads of llvmpipe (or a
+    // GPU) draw the left eye, flushed below: measured 1.5 ms a stereo 1080p frame less.
+    Impl::commitImage(eye);
     report.composited_pixels += impl_->renderEye(eye, inputs, drawable, drawn);
     impl_->drawHud(eye);
+    glFlush();
   }
   for (std::size_t t = 0; t < inputs.size(); ++t) {
     if (drawn[t]) report.tools[t] = ToolStatus::kDrawn;

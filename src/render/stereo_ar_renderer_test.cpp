@@ -1,12 +1,15 @@
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
 #include <Eigen/Core>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core/eigen.hpp>
@@ -23,6 +26,7 @@
 #include <sarpd/render/hud.hpp>
 #include <sarpd/render/mesh_loader.hpp>
 #include <sarpd/render/stereo_ar_renderer.hpp>
+#include <sarpd/render/tool_mesh.hpp>
 
 namespace sarpd::render {
 namespace {
@@ -53,31 +57,48 @@ cv::Mat noise(const camera::CameraModel& c, int seed) {
   return image;
 }
 
-class RendererTest : public ::testing::Test {
- protected:
-  RendererTest() : context_({.width = 16, .height = 16}), rig_(davinciRig()), renderer_(rig_) {}
+StereoArRendererOptions withMethod(DistortionMethod method) {
+  StereoArRendererOptions options;
+  options.distortion = method;
+  return options;
+}
 
-  /// Two LND tools in view of both eyes.
+/// Two LND tools in view of both eyes (8 cm from the camera).
+std::vector<ToolFrameInput> twoToolInputs(float alpha, bool outline) {
+  const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
+                            kinematics::builtinTool("LND400006"));
+  std::vector<ToolFrameInput> tools(2);
+  tools[0].fk = psm.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
+  tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+      tools[0].fk, Vec3(0.010, 0.004, 0.08), Vec3(0.5, -0.45, 0.75));
+  tools[0].colour_rgb = {0.9F, 0.9F, 0.9F};
+  tools[1].fk = psm.fk(std::vector<double>{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4}, 0.3);
+  tools[1].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+      tools[1].fk, Vec3(-0.012, 0.006, 0.085), Vec3(-0.5, -0.4, 0.75));
+  tools[1].colour_rgb = {0.5F, 0.8F, 1.0F};
+  for (auto& t : tools) {
+    t.alpha = alpha;
+    t.outline = outline;
+  }
+  return tools;
+}
+
+std::vector<ToolPartMesh> lndParts() {
+  return buildToolMeshes(kinematics::builtinTool("LND400006").geometry);
+}
+
+/// Every test of the compositor runs for both distortion methods.
+class RendererTest : public ::testing::TestWithParam<DistortionMethod> {
+ protected:
+  RendererTest()
+      : context_({.width = 16, .height = 16}),
+        rig_(davinciRig()),
+        renderer_(rig_, withMethod(GetParam())) {}
+
   std::vector<ToolFrameInput> addTwoTools(float alpha, bool outline) {
-    const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
-                              kinematics::builtinTool("LND400006"));
-    const auto parts = buildToolMeshes(psm.tool().geometry);
-    renderer_.addTool(parts);
-    renderer_.addTool(parts);
-    std::vector<ToolFrameInput> tools(2);
-    tools[0].fk = psm.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-    tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(
-        tools[0].fk, Vec3(0.010, 0.004, 0.08), Vec3(0.5, -0.45, 0.75));
-    tools[0].colour_rgb = {0.9F, 0.9F, 0.9F};
-    tools[1].fk = psm.fk(std::vector<double>{-0.1, 0.1, 0.12, -0.5, -0.3, 0.4}, 0.3);
-    tools[1].T_cam_base = kinematics::cameraFromBasePlacingWrist(
-        tools[1].fk, Vec3(-0.012, 0.006, 0.085), Vec3(-0.5, -0.4, 0.75));
-    tools[1].colour_rgb = {0.5F, 0.8F, 1.0F};
-    for (auto& t : tools) {
-      t.alpha = alpha;
-      t.outline = outline;
-    }
-    return tools;
+    renderer_.addTool(lndParts());
+    renderer_.addTool(lndParts());
+    return twoToolInputs(alpha, outline);
   }
 
   GlContext context_;
@@ -114,7 +135,8 @@ void checkMarkers(StereoArRenderer& renderer_, const camera::StereoRig& rig_) {
         markers.indices.push_back(base + i);
     }
   }
-  const std::vector<ToolPartMesh> parts{{"markers", kinematics::PsmLink::kTip, markers}};
+  const std::vector<ToolPartMesh> parts{
+      {"markers", kinematics::PsmLink::kTip, markers, std::nullopt}};
   renderer_.addTool(parts);
   ToolFrameInput input;
   input.fk = identityFk();
@@ -170,11 +192,11 @@ void checkMarkers(StereoArRenderer& renderer_, const camera::StereoRig& rig_) {
   EXPECT_NO_THROW(checkGl("markers"));
 }
 
-TEST_F(RendererTest, MarkersLandWhereOpenCvProjectsThem) {
+TEST_P(RendererTest, MarkersLandWhereOpenCvProjectsThem) {
   checkMarkers(renderer_, rig_);
 }
 
-TEST_F(RendererTest, AlphaZeroLeavesTheImageBitExact) {
+TEST_P(RendererTest, AlphaZeroLeavesTheImageBitExact) {
   auto tools = addTwoTools(0.0F, false);
   const cv::Mat left = noise(rig_.left, 1);
   const cv::Mat right = noise(rig_.right, 2);
@@ -192,7 +214,7 @@ TEST_F(RendererTest, AlphaZeroLeavesTheImageBitExact) {
   EXPECT_GT(cv::countNonZero(cv::Mat(renderer_.readEye(Eye::kLeft) != left).reshape(1)), 5000);
 }
 
-TEST_F(RendererTest, AlphaOneShowsOnlyTheToolWhereItCovers) {
+TEST_P(RendererTest, AlphaOneShowsOnlyTheToolWhereItCovers) {
   const auto tools = addTwoTools(1.0F, false);
   const cv::Mat a_left = noise(rig_.left, 3);
   const cv::Mat a_right = noise(rig_.right, 4);
@@ -232,7 +254,7 @@ TEST_F(RendererTest, AlphaOneShowsOnlyTheToolWhereItCovers) {
   }
 }
 
-TEST_F(RendererTest, OutlineIsDottedRed) {
+TEST_P(RendererTest, OutlineIsDottedRed) {
   auto tools = addTwoTools(0.0F, true);
   const cv::Mat gray(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(128));
   renderer_.setImages(gray, gray);
@@ -251,7 +273,7 @@ TEST_F(RendererTest, OutlineIsDottedRed) {
   EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), gray, cv::NORM_INF), 0.0);
 }
 
-TEST_F(RendererTest, LayoutsCombineTheEyes) {
+TEST_P(RendererTest, LayoutsCombineTheEyes) {
   const auto tools = addTwoTools(0.7F, true);
   renderer_.setImages(noise(rig_.left, 7), noise(rig_.right, 8));
   renderer_.render(tools);
@@ -270,7 +292,7 @@ TEST_F(RendererTest, LayoutsCombineTheEyes) {
   EXPECT_EQ(cv::norm(renderer_.readLayout(OutputLayout::kAnaglyph), anaglyph, cv::NORM_INF), 0.0);
 }
 
-TEST_F(RendererTest, HudIsBlendedIntoTheCorner) {
+TEST_P(RendererTest, HudIsBlendedIntoTheCorner) {
   const cv::Mat black(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(0));
   renderer_.setImages(black, black);
   const cv::Mat hud = renderHud({"delay 250 ms", "fps 60.0"});
@@ -288,7 +310,7 @@ TEST_F(RendererTest, HudIsBlendedIntoTheCorner) {
   EXPECT_EQ(cv::countNonZero(renderer_.readEye(Eye::kLeft).reshape(1)), 0);
 }
 
-TEST_F(RendererTest, GoldenImages) {
+TEST_P(RendererTest, GoldenImages) {
   const auto tools = addTwoTools(0.6F, true);
   // A smooth test pattern, so the golden PNGs stay small.
   cv::Mat pattern(rig_.left.height, rig_.left.width, CV_8UC3);
@@ -304,7 +326,8 @@ TEST_F(RendererTest, GoldenImages) {
   const bool regenerate = std::getenv("SARPD_REGENERATE_GOLDEN") != nullptr;
   for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
     const fs::path file =
-        kGolden / (eye == Eye::kLeft ? "two_tools_left.png" : "two_tools_right.png");
+        kGolden / fmt::format("two_tools_{}_{}.png", eye == Eye::kLeft ? "left" : "right",
+                              distortionMethodName(GetParam()));
     const cv::Mat out = renderer_.readEye(eye);
     if (regenerate) {
       fs::create_directories(kGolden);
@@ -326,7 +349,7 @@ TEST_F(RendererTest, GoldenImages) {
   if (regenerate) GTEST_SKIP() << "golden images written to " << kGolden;
 }
 
-TEST_F(RendererTest, BadImagesAreClearErrors) {
+TEST_P(RendererTest, BadImagesAreClearErrors) {
   const cv::Mat good = noise(rig_.left, 1);
   const cv::Mat small(100, 100, CV_8UC3, cv::Scalar::all(0));
   try {
@@ -340,11 +363,11 @@ TEST_F(RendererTest, BadImagesAreClearErrors) {
   EXPECT_NO_THROW(checkGl("after bad images"));
 }
 
-TEST_F(RendererTest, RenderBeforeImagesIsAnError) {
+TEST_P(RendererTest, RenderBeforeImagesIsAnError) {
   EXPECT_THROW(renderer_.render({}), Error);
 }
 
-TEST_F(RendererTest, NanPoseSkipsThatToolOnly) {
+TEST_P(RendererTest, NanPoseSkipsThatToolOnly) {
   auto tools = addTwoTools(1.0F, true);
   tools[0].fk.T_base_link[static_cast<std::size_t>(kinematics::PsmLink::kJaw1)].translation().x() =
       std::numeric_limits<double>::quiet_NaN();
@@ -362,7 +385,7 @@ TEST_F(RendererTest, NanPoseSkipsThatToolOnly) {
   EXPECT_NO_THROW(checkGl("after NaN poses"));
 }
 
-TEST_F(RendererTest, ToolBehindTheCameraIsOutOfView) {
+TEST_P(RendererTest, ToolBehindTheCameraIsOutOfView) {
   auto tools = addTwoTools(1.0F, false);
   tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(tools[0].fk, Vec3(0.0, 0.0, -0.5),
                                                                Vec3(0.0, 0.0, -1.0));
@@ -375,23 +398,80 @@ TEST_F(RendererTest, ToolBehindTheCameraIsOutOfView) {
   EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), left, cv::NORM_INF), 0.0);
 }
 
-TEST_F(RendererTest, BadMeshesFailAtLoadTime) {
+TEST_P(RendererTest, BadMeshesFailAtLoadTime) {
   Mesh broken;
   broken.positions = {{0, 0, 0}, {1, 0, 0}, {0, 1, 0}};
   broken.normals = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
   broken.indices = {0, 1, 7};  // out of range
-  const std::vector<ToolPartMesh> parts{{"broken_jaw", kinematics::PsmLink::kJaw1, broken}};
+  const std::vector<ToolPartMesh> parts{
+      {"broken_jaw", kinematics::PsmLink::kJaw1, broken, std::nullopt}};
   try {
     renderer_.addTool(parts);
     FAIL() << "accepted a bad mesh";
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("broken_jaw"), std::string::npos) << e.what();
   }
-  const std::vector<ToolPartMesh> empty{{"nothing", kinematics::PsmLink::kJaw1, Mesh{}}};
+  const std::vector<ToolPartMesh> empty{
+      {"nothing", kinematics::PsmLink::kJaw1, Mesh{}, std::nullopt}};
   EXPECT_THROW(renderer_.addTool(empty), Error);
   EXPECT_THROW((void)loadMesh(kData / "meshes" / "corrupt_garbage.stl"), Error);
   EXPECT_EQ(renderer_.toolCount(), 0U);
   EXPECT_NO_THROW(checkGl("after bad meshes"));
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, RendererTest,
+                         ::testing::Values(DistortionMethod::kVertexWarp,
+                                           DistortionMethod::kMapComposite),
+                         [](const ::testing::TestParamInfo<DistortionMethod>& param) {
+                           return param.param == DistortionMethod::kVertexWarp ? "VertexWarp"
+                                                                               : "MapComposite";
+                         });
+
+/// The tools' footprint (alpha 1, white over black) in both eyes.
+std::array<cv::Mat, 2> footprints(DistortionMethod method, const camera::StereoRig& rig) {
+  StereoArRenderer renderer(rig, withMethod(method));
+  renderer.addTool(lndParts());
+  renderer.addTool(lndParts());
+  auto tools = twoToolInputs(1.0F, false);
+  for (auto& t : tools)
+    t.colour_rgb = {1.0F, 1.0F, 1.0F};
+  const cv::Mat black(rig.left.height, rig.left.width, CV_8UC3, cv::Scalar::all(0));
+  renderer.setImages(black, black);
+  renderer.render(tools);
+  std::array<cv::Mat, 2> out;
+  for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+    cv::Mat gray;
+    cv::cvtColor(renderer.readEye(eye), gray, cv::COLOR_BGR2GRAY);
+    out[static_cast<std::size_t>(eye)] = gray > 0;
+  }
+  return out;
+}
+
+// The vertex warp distorts vertices and draws straight edges between them; the map composite
+// distorts every pixel. With the built-in tools' tessellation their footprints must agree along
+// the edge to within the map composite's filter fringe, in both eyes of the strongly distorted
+// da Vinci rig.
+TEST(StereoArRendererMethods, VertexWarpMatchesTheMapCompositeWithinAPixel) {
+  GlContext context({.width = 16, .height = 16});
+  const camera::StereoRig rig = davinciRig();
+  const auto warp = footprints(DistortionMethod::kVertexWarp, rig);
+  const auto map = footprints(DistortionMethod::kMapComposite, rig);
+  for (std::size_t eye = 0; eye < 2; ++eye) {
+    SCOPED_TRACE(eye);
+    ASSERT_GT(cv::countNonZero(map[eye]), 20000);
+    cv::Mat map_grown;
+    cv::Mat warp_grown;
+    cv::dilate(map[eye], map_grown, cv::Mat::ones(3, 3, CV_8U));
+    cv::dilate(warp[eye], warp_grown, cv::Mat::ones(5, 5, CV_8U));
+    // The warp lands nowhere more than a pixel outside the map composite's footprint; the map
+    // composite's own footprint has a one-pixel fringe of its bilinear filter, so it may reach
+    // two pixels beyond the warp's.
+    EXPECT_EQ(cv::countNonZero(warp[eye] & ~map_grown), 0);
+    EXPECT_EQ(cv::countNonZero(map[eye] & ~warp_grown), 0);
+    // ...and the pixels that differ at all are a thin seam, not a shifted shape.
+    const int differ = cv::countNonZero(warp[eye] ^ map[eye]);
+    EXPECT_LT(differ, cv::countNonZero(map[eye]) / 50) << differ;
+  }
 }
 
 TEST(StereoArRendererMono, OneEye) {
@@ -404,6 +484,13 @@ TEST(StereoArRendererMono, OneEye) {
   renderer.render({});
   EXPECT_EQ(cv::norm(renderer.readEye(Eye::kLeft), left, cv::NORM_INF), 0.0);
   EXPECT_THROW((void)renderer.readEye(Eye::kRight), Error);
+  // The paper's point: one camera and one display are enough. Tools are drawn in that eye.
+  renderer.addTool(lndParts());
+  auto tools = twoToolInputs(0.8F, true);
+  tools.resize(1);
+  const FrameReport report = renderer.render(tools);
+  EXPECT_EQ(report.tools[0], ToolStatus::kDrawn);
+  EXPECT_GT(cv::countNonZero(cv::Mat(renderer.readEye(Eye::kLeft) != left).reshape(1)), 5000);
 }
 
 TEST(StereoArRendererOptions, ValidateNamesTheField) {

@@ -20,6 +20,10 @@ class GlMesh {
 
   /// Draws the triangles (attributes 0 = position, 1 = normal).
   void draw() const;
+  /// Replaces positions and normals by those of `mesh`, which must have as many vertices (the
+  /// indices stay; sarpd::Error otherwise). The bounds stay those of the first upload. The old
+  /// storage is orphaned, so a draw still pending on it is not waited for.
+  void updateVertices(const Mesh& mesh);
   /// Bounds of the positions in the mesh's frame.
   [[nodiscard]] const std::pair<Eigen::Vector3f, Eigen::Vector3f>& bounds() const {
     return bounds_;
@@ -30,6 +34,7 @@ class GlMesh {
   GlBuffer vertices_;
   GlBuffer indices_;
   int index_count_ = 0;
+  std::size_t vertex_count_ = 0;
   std::pair<Eigen::Vector3f, Eigen::Vector3f> bounds_;
 };
 

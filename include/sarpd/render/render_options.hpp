@@ -12,7 +12,24 @@
 
 namespace sarpd::render {
 
+/// How the tools get the lens distortion (docs/render.md compares them).
+enum class DistortionMethod : std::uint8_t {
+  /// Each vertex projected through the camera's lens model in the vertex shader and the tools
+  /// drawn straight into the display, depth-tested and blended over the image: no pinhole pass,
+  /// no per-pixel map fetch, so llvmpipe shades only the tools' own pixels. Exact at the
+  /// vertices; edges are straight between them, so meshes need edges short enough for the
+  /// distortion's curvature (ToolMeshOptions tessellates the built-in tools so).
+  kVertexWarp,
+  /// The paper's: the tools rendered into a pinhole canvas, then a composite shader samples it
+  /// through the distortion map (uploaded once as a texture) for every display pixel near the
+  /// tools. Exact per pixel whatever the mesh.
+  kMapComposite,
+};
+
+[[nodiscard]] std::string_view distortionMethodName(DistortionMethod method);
+
 struct StereoArRendererOptions {
+  DistortionMethod distortion = DistortionMethod::kVertexWarp;
   double near_m = 0.002;  ///< depth range of the pinhole pass (m)
   double far_m = 1.0;
   /// Margin of the pinhole canvas around the undistorted image (camera::pinholeCanvasCovering).
@@ -25,8 +42,14 @@ struct StereoArRendererOptions {
   int bbox_margin_px = 1;
   /// Block size of the table that maps a canvas rectangle to the display pixels that sample it.
   int block_px = 8;
-  double outline_offset_px = 1.5;  ///< outline width, display pixels (about)
-  double outline_dash_px = 4.0;    ///< dash length of the dotted outline, display pixels
+  double outline_offset_px = 1.5;  ///< map composite: outline width, display pixels (about)
+  /// Vertex warp: width of the outline along the silhouette, display pixels; up to 1 it is drawn
+  /// as lines (cheaper on llvmpipe), wider as quads.
+  double warp_outline_width_px = 1.0;
+  double outline_dash_px = 4.0;  ///< dash length of the dotted outline, display pixels
+  /// Vertex warp: the outline is drawn this much nearer than its edge, so it shows over the part
+  /// it outlines but not through a part more than this in front.
+  double outline_depth_bias_m = 0.001;
   Eigen::Vector3f outline_rgb{1.0F, 0.0F, 0.0F};  ///< the paper's red highlight
   float ambient = 0.25F;                          ///< Blinn-Phong terms
   float specular = 0.35F;

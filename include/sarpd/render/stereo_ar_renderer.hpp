@@ -86,6 +86,10 @@ class StereoArRenderer {
   void present(OutputLayout layout, unsigned int fbo, int target_width, int target_height,
                bool flip_y);
 
+  /// The GL texture (RGBA8, rows top-down) holding an eye's last render, for a context that
+  /// shares objects with the renderer's (DisplayWindow).
+  [[nodiscard]] unsigned int outputTexture(Eye eye) const;
+
   /// The pinhole canvas of an eye (for tests).
   [[nodiscard]] const camera::CameraModel& camera(Eye eye) const;
   [[nodiscard]] const camera::Intrinsics& canvasIntrinsics(Eye eye) const;

@@ -1,0 +1,48 @@
+// The vertex warp's view-aligned shaft (view_aligned_cylinder.hpp).
+
+#include "view_aligned_cylinder.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+
+namespace sarpd::render::detail {
+
+ViewAlignedCylinder::ViewAlignedCylinder(double radius, std::vector<double> z_rings,
+                                         int front_segments, int back_segments)
+    : radius_(radius),
+      z_rings_(std::move(z_rings)),
+      front_segments_(front_segments),
+      back_segments_(back_segments) {
+  if (!(std::isfinite(radius_) && radius_ > 0.0))
+    throw Error(fmt::format("ViewAlignedCylinder: radius {} must be > 0", radius_));
+  if (front_segments_ < 2 || back_segments_ < 2)
+    throw Error("ViewAlignedCylinder: at least two front and two back segments");
+  (void)meshFor(Eigen::Vector3d(1.0, 0.0, 0.0));  // validates the rings (prismMesh throws)
+}
+
+Mesh ViewAlignedCylinder::meshFor(const Eigen::Vector3d& eye) const {
+  // The eye's direction about the axis, and the half angle between the two tangent points seen
+  // from it: the ray to (r cos t, r sin t) grazes the circle where cos(t - alpha) = r / rho.
+  const double rho = std::hypot(eye.x(), eye.y());
+  const double alpha = rho > 0.0 ? std::atan2(eye.y(), eye.x()) : 0.0;
+  const double beta =
+      rho > radius_ * (1.0 + 1e-9) ? std::acos(radius_ / rho) : 0.5 * std::numbers::pi;
+  std::vector<ProfilePoint> profile;
+  profile.reserve(static_cast<std::size_t>(front_segments_ + back_segments_));
+  const auto add = [&](double t) {
+    const Eigen::Vector2d n(std::cos(t), std::sin(t));
+    profile.push_back({radius_ * n, n});
+  };
+  // Counter-clockwise from the first tangent point: the front arc, then the back.
+  for (int k = 0; k < front_segments_; ++k)
+    add(alpha - beta + 2.0 * beta * k / front_segments_);
+  for (int k = 0; k < back_segments_; ++k)
+    add(alpha + beta + (2.0 * std::numbers::pi - 2.0 * beta) * k / back_segments_);
+  return prismMesh(profile, z_rings_);
+}
+
+}  // namespace sarpd::render::detail
