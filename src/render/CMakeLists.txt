@@ -21,6 +21,7 @@ set(SARPD_RENDER_MESH_SOURCES mesh.cpp mesh_loader.cpp tool_mesh.cpp scene_meshe
 set(SARPD_RENDER_GL_SOURCES
     gl_check.cpp gl_context.cpp gl_objects.cpp gl_mesh.cpp gl_camera.cpp render_options.cpp
     hud.cpp tool_footprint.cpp vertex_warp.cpp silhouette_edges.cpp view_aligned_cylinder.cpp
+    display_window.cpp
     stereo_ar_renderer.cpp)
 
 sarpd_add_module(render
@@ -45,6 +46,7 @@ if(SARPD_BUILD_TESTS)
   # GL tests: headless EGL, each test makes its own context.
   sarpd_add_test(render_gl_test
     SOURCES gl_context_test.cpp gl_camera_test.cpp hud_test.cpp stereo_ar_renderer_test.cpp
+            display_window_test.cpp
     DEPS sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY fmt::fmt opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
   target_compile_definitions(render_gl_test PRIVATE
@@ -55,7 +57,7 @@ if(SARPD_BUILD_TESTS)
   if(SARPD_XVFB_RUN)
     add_test(NAME render_gl_test.window_under_xvfb
              COMMAND "${SARPD_XVFB_RUN}" -a "$<TARGET_FILE:render_gl_test>"
-                     --gtest_filter=GlContext.HiddenWindowUnderX)
+                     --gtest_filter=GlContext.HiddenWindowUnderX:DisplayWindow.*)
     set_tests_properties(render_gl_test.window_under_xvfb PROPERTIES LABELS integration)
   endif()
 endif()

@@ -16,6 +16,8 @@ namespace sarpd::render {
 void GlContextOptions::validate() const {
   if (width <= 0) throw Error::inOptions("GlContextOptions", "width", "must be positive");
   if (height <= 0) throw Error::inOptions("GlContextOptions", "height", "must be positive");
+  if (share_with != nullptr && kind != GlContextKind::kWindow)
+    throw Error::inOptions("GlContextOptions", "share_with", "only a window context can share");
 }
 
 struct GlContext::Impl {
@@ -145,8 +147,14 @@ struct GlContext::Impl {
     glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
     glfwWindowHint(GLFW_OPENGL_DEBUG_CONTEXT, options.debug ? GLFW_TRUE : GLFW_FALSE);
     glfwWindowHint(GLFW_VISIBLE, options.visible ? GLFW_TRUE : GLFW_FALSE);
-    window =
-        glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, nullptr);
+    GLFWwindow* share = nullptr;
+    if (options.share_with != nullptr) {
+      share = options.share_with->impl_->window;
+      if (share == nullptr)
+        throw Error::inOptions("GlContextOptions", "share_with",
+                               "must be a window context (GLFW cannot share with EGL headless)");
+    }
+    window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, share);
     if (window == nullptr) {
       const char* description = nullptr;
       glfwGetError(&description);

@@ -17,6 +17,8 @@ enum class GlContextKind {
   kWindow,    ///< a GLFW window (visible or hidden)
 };
 
+class GlContext;
+
 struct GlContextOptions {
   GlContextKind kind = GlContextKind::kHeadless;
   int width = 640;  ///< the offscreen target's or the window's size, pixels
@@ -24,6 +26,9 @@ struct GlContextOptions {
   std::string title = "sarpd";  ///< window only
   bool visible = true;          ///< window only: false gives a hidden window
   bool vsync = false;           ///< window only: swap interval 1
+  /// Window only: a window context whose objects (textures, buffers, programs) this one shares,
+  /// e.g. a second display of the same renderer (display_window.hpp). Must outlive this context.
+  const GlContext* share_with = nullptr;
   /// KHR_debug output recorded in debugMessages(); on by default in debug builds only.
 #ifdef NDEBUG
   bool debug = false;
