@@ -17,5 +17,7 @@ void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);
 void addRenderCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
+void addReplayCommands(CLI::App& app);
+void addSimCommands(CLI::App& app);
 
 }  // namespace sarpd::apps

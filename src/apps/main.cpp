@@ -26,6 +26,8 @@ int run(int argc, char** argv) {
   sarpd::apps::addCameraCommands(app);
   sarpd::apps::addRenderCommands(app);
   sarpd::apps::addDemoCommands(app);
+  sarpd::apps::addSimCommands(app);
+  sarpd::apps::addReplayCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

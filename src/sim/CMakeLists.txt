@@ -50,14 +50,20 @@ if(SARPD_BUILD_TESTS)
          nlohmann_json::nlohmann_json)
 endif()
 
-# The lock-step simulator pipeline behind `sarpd demo` (issue 5): operator -> mapping -> delay ->
-# simulated PSMs -> endoscope -> delay -> predictor -> AR display, with the per-frame metrics.
+# The simulator pipeline behind `sarpd demo`, `sarpd sim record` and `sarpd replay` (issue 5):
+# its stages (commands, console side, robot side: simulated or a dataset), the scenarios, the
+# dataset format, and the two drivers, lock-step and real time.
+find_package(Threads REQUIRED)
 sarpd_add_module(sim_pipeline
-  SOURCES lockstep_pipeline.cpp
+  SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_side.cpp
+          pipeline.cpp lockstep_pipeline.cpp realtime_pipeline.cpp dataset_json.cpp
+          dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
   PUBLIC_DEPS sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop opencv_core
-  PRIVATE_DEPS sarpd::camera sarpd::kinematics opencv_imgproc fmt::fmt)
+  PRIVATE_DEPS sarpd::camera sarpd::kinematics opencv_imgproc opencv_imgcodecs
+               nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_pipeline_test
-    SOURCES lockstep_pipeline_test.cpp
-    DEPS sarpd::sim_pipeline sarpd::sim_report nlohmann_json::nlohmann_json)
+    SOURCES lockstep_pipeline_test.cpp dataset_test.cpp realtime_pipeline_test.cpp
+    DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::camera nlohmann_json::nlohmann_json opencv_core
+         opencv_imgcodecs)
 endif()

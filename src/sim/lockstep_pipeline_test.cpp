@@ -6,12 +6,13 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
+#include <sarpd/testing/errors.hpp>
 
 namespace sarpd::sim {
 namespace {
 
-LockstepPipelineOptions shortRun() {
-  LockstepPipelineOptions o;
+PipelineOptions shortRun() {
+  PipelineOptions o;
   o.delay_s = 1.0;
   o.duration_s = 3.0;
   o.handeye_error_mm = 0.0;
@@ -20,23 +21,12 @@ LockstepPipelineOptions shortRun() {
   return o;
 }
 
-/// metrics.json without the wall-clock measurements, which depend on the machine.
-nlohmann::json withoutTiming(nlohmann::json j) {
-  j.erase("render");
-  return j;
-}
-
-TEST(LockstepPipelineOptions, ValidateNamesTheField) {
-  const auto message = [](const LockstepPipelineOptions& o) {
-    try {
-      o.validate();
-    } catch (const Error& e) {
-      return std::string(e.what());
-    }
-    return std::string();
+TEST(PipelineOptions, ValidateNamesTheField) {
+  const auto message = [](const PipelineOptions& o) {
+    return testing::errorOf([&] { o.validate(); });
   };
   EXPECT_EQ(message(shortRun()), "");
-  LockstepPipelineOptions o = shortRun();
+  PipelineOptions o = shortRun();
   o.delay_s = -1.0;
   EXPECT_NE(message(o).find("delay_s"), std::string::npos) << message(o);
   o = shortRun();
@@ -55,20 +45,23 @@ TEST(LockstepPipelineOptions, ValidateNamesTheField) {
   o.handeye_error_deg = 1e3;
   EXPECT_NE(message(o).find("handeye_error_deg"), std::string::npos);
   o = shortRun();
+  o.scenario = "no-such-task";
+  EXPECT_NE(message(o).find("PipelineOptions.scenario"), std::string::npos) << message(o);
+  EXPECT_NE(message(o).find("davinci-replay"), std::string::npos) << message(o);
+  o = shortRun();
   o.calibration.clear();
   EXPECT_NE(message(o).find("calibration"), std::string::npos);
-  EXPECT_THROW(LockstepPipeline{o}, Error);
+  EXPECT_THROW((void)runLockstep(o), Error);
 }
 
 // The timing of the whole loop: with the true hand-eye the predicted silhouette drawn at console
 // time t must match the one the camera shows d/2 later (the predictor runs the slave's servo
 // step), so the IoU is near 1 once predictions meet executed commands. A prediction shifted by
 // one control period or one frame would lose overlap on the moving tools.
-TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIouAndSameSeedSameMetrics) {
-  const LockstepPipeline pipeline(shortRun());
+TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIou) {
   int video_frames = 0;
   cv::Size size;
-  const LockstepResult a = pipeline.run([&](const cv::Mat& frame, double progress) {
+  const PipelineResult a = runLockstep(shortRun(), [&](const cv::Mat& frame, double progress) {
     ++video_frames;
     size = frame.size();
     EXPECT_GE(progress, 0.0);
@@ -78,6 +71,7 @@ TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIouAndSameSeedSameMetrics) 
   EXPECT_EQ(a.frames.size(), 76u);
   EXPECT_EQ(video_frames, 76);
   EXPECT_EQ(size, cv::Size(2 * 720, 576 + 288));
+  EXPECT_EQ(a.run.scenario, "peg-transfer");
   ASSERT_TRUE(a.summary.prediction_iou.all.has_value());
   EXPECT_GE(a.summary.prediction_iou.all->mean, 0.9);
   // Stricter: every frame agrees (a prediction compared two frames too early gave min 0.93).
@@ -95,26 +89,72 @@ TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIouAndSameSeedSameMetrics) 
   // Kinematics only: with the true hand-eye there is no error.
   ASSERT_TRUE(a.summary.kinematics_only_tip_error.all.has_value());
   EXPECT_LT(a.summary.kinematics_only_tip_error.all->max, 1e-9);
+  // The display rate on the simulated clock: one frame per 1/30 s.
+  ASSERT_TRUE(a.summary.display_fps.all.has_value());
+  EXPECT_NEAR(a.summary.display_fps.all->min, 30.0, 1e-3);
+  EXPECT_NEAR(a.summary.display_fps.all->max, 30.0, 1e-3);
+}
 
-  const LockstepResult b = pipeline.run();
-  EXPECT_EQ(withoutTiming(metricsJson(a.summary, a.run)).dump(),
-            withoutTiming(metricsJson(b.summary, b.run)).dump());
+// metrics.json is the same text for the same seed (nothing from the wall clock is in it), and
+// another seed (other hand-eye error directions, operator variation) changes it.
+TEST(LockstepPipeline, SameSeedSameMetricsJsonOtherSeedDiffers) {
+  PipelineOptions o = shortRun();
+  o.duration_s = 1.6;
+  o.warmup_s = 0.0;
+  o.handeye_error_mm = 8.0;
+  o.handeye_error_deg = 4.0;
+  const auto text = [](const PipelineResult& r) { return metricsJson(r.summary, r.run).dump(2); };
+  const PipelineResult a = runLockstep(o);
+  const PipelineResult b = runLockstep(o);
+  o.seed = 2;
+  const PipelineResult c = runLockstep(o);
+  EXPECT_EQ(text(a), text(b));
+  EXPECT_NE(text(a), text(c));
+  // The wall-clock figures went to timing.json, and do differ between the runs.
+  EXPECT_EQ(text(a).find("latency"), std::string::npos);
+  ASSERT_TRUE(a.summary.render_time.all.has_value());
+  EXPECT_GT(a.summary.render_time.all->mean, 0.0);
+  EXPECT_GT(a.timing.wall_s, 0.0);
 }
 
 // With the default calibrated hand-eye 8 mm / 4 deg off, the calibrated kinematics put the tip
 // millimetres away and the predicted silhouette overlaps the true one less.
 TEST(LockstepPipeline, HandEyeErrorShowsInKinematicsOnlyTipError) {
-  LockstepPipelineOptions o = shortRun();
+  PipelineOptions o = shortRun();
   o.duration_s = 1.5;
   o.warmup_s = 0.0;
   o.handeye_error_mm = 8.0;
   o.handeye_error_deg = 4.0;
-  const LockstepResult r = LockstepPipeline(o).run();
+  const PipelineResult r = runLockstep(o);
   ASSERT_TRUE(r.summary.kinematics_only_tip_error.all.has_value());
   // Never zero; at most the translation plus the rotation times the RCM-to-tip distance (well
   // under 0.2 m).
   EXPECT_GT(r.summary.kinematics_only_tip_error.all->min, 1e-4);
   EXPECT_LT(r.summary.kinematics_only_tip_error.all->max, 8e-3 + 0.2 * 4.0 * 3.14159 / 180.0);
+}
+
+// The recorded da Vinci motion through the same loop: both recorded arms, the recording's own
+// hand-eye, and with the true hand-eye an exact prediction (the recorded poses are the commands).
+TEST(LockstepPipeline, DavinciReplayRunsTheRecordedMotion) {
+  PipelineOptions o = shortRun();
+  o.scenario = "davinci-replay";
+  o.duration_s = 2.0;
+  o.warmup_s = 0.0;
+  const PipelineResult r = runLockstep(o);
+  EXPECT_EQ(r.run.scenario, "davinci-replay");
+  ASSERT_EQ(r.run.tool_names.size(), 2u);
+  EXPECT_EQ(r.run.tool_names[0], "PSM1");
+  EXPECT_EQ(r.frames.size(), 46u);  // (2 - 0.5) s * 30 + 1
+  ASSERT_TRUE(r.summary.prediction_iou.all.has_value());
+  EXPECT_GE(r.summary.prediction_iou.all->min, 0.99);
+  ASSERT_TRUE(r.summary.prediction_tip_error.all.has_value());
+  EXPECT_LT(r.summary.prediction_tip_error.all->max, 1e-9);
+  // The recorded tools move: the delayed image lags the prediction somewhere.
+  EXPECT_GT(r.summary.opacity.all->max, 0.0);
+  // Longer than the recording (12.4 s at 30 Hz): the run stops with the recording.
+  o.duration_s = 3600.0;
+  const PipelineParts parts = makePipelineParts(o);
+  EXPECT_EQ(parts.end, teleop::secondsToNs(372.0 / 30.0));
 }
 
 }  // namespace

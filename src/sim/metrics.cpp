@@ -160,7 +160,9 @@ MetricsSummary MetricsAccumulator::summary() const {
   out.kinematics_only_tip_error = perTool(&ToolFrameMetrics::kinematics_only_tip_error);
   out.reprojection_error = perTool(&ToolFrameMetrics::reprojection_error);
   out.opacity = perTool(&ToolFrameMetrics::opacity);
+  out.display_fps = perFrame(&FrameMetrics::display_fps);
   out.render_fps = perFrame(&FrameMetrics::render_fps);
+  out.render_time = perFrame(&FrameMetrics::render_time);
   out.passthrough_fps = perFrame(&FrameMetrics::passthrough_fps);
   out.display_latency = perFrame(&FrameMetrics::display_latency);
   out.handeye_error_translation = perFrame(&FrameMetrics::handeye_error_translation);
@@ -175,7 +177,6 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
       throw Error(fmt::format("metricsJson: tool name \"{}\" appears twice", toolName(run, i)));
 
   constexpr double kMm = 1e3;
-  constexpr double kMs = 1e3;
   constexpr double kDeg = 180.0 / std::numbers::pi;
   json j;
   j["scenario"] = run.scenario;
@@ -208,8 +209,28 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   kinematics_only["per_tool"] = json::object();
   putQuantity(kinematics_only, "tip_error_mm", summary.kinematics_only_tip_error, kMm, run);
 
+  // The display rate on the pipeline's clock: deterministic in lock-step.
+  json& render = j["render"];
+  putQuantity(render, "fps", summary.display_fps, 1.0, run);
+  return j;
+}
+
+json timingJson(const MetricsSummary& summary, const RunInfo& run, const TimingInfo& timing) {
+  constexpr double kMs = 1e3;
+  json j;
+  j["mode"] = timing.mode;
+  j["scenario"] = run.scenario;
+  j["seed"] = run.seed;
+  j["frames"] = summary.frames;
+  j["frames_summarised"] = summary.frames_summarised;
+  j["wall_s"] = rounded(timing.wall_s);
+  j["simulated_s"] = rounded(timing.simulated_s);
+  // > 1: the run was faster than real time.
+  j["realtime_factor"] =
+      timing.wall_s > 0.0 ? rounded(timing.simulated_s / timing.wall_s) : json(nullptr);
   json& render = j["render"];
   putQuantity(render, "fps", summary.render_fps, 1.0, run);
+  putQuantity(render, "ms", summary.render_time, kMs, run);
   putQuantity(render, "passthrough_fps", summary.passthrough_fps, 1.0, run);
   putQuantity(render, "latency_ms", summary.display_latency, kMs, run);
   return j;

@@ -48,7 +48,9 @@ FrameMetrics frame(int i, TimeNs t, double iou0, double iou1) {
   f.tools[1].prediction_iou = iou1;
   f.tools[0].prediction_tip_error = 0.001 * (i + 1);  // 1, 2, 3 ... mm
   f.tools[0].kinematics_only_tip_error = 0.010;
-  f.render_fps = 30.0 + i;
+  f.display_fps = 30.0 + i;
+  f.render_fps = 100.0 + i;
+  f.render_time = 0.002 * (i + 1);
   return f;
 }
 
@@ -73,7 +75,8 @@ TEST(MetricsAccumulator, PoolsToolsAndFiltersWarmup) {
   EXPECT_DOUBLE_EQ(s.prediction_iou.per_tool[1]->mean, 0.5);
   EXPECT_FALSE(s.tracking_tip_error.all.has_value());
   EXPECT_FALSE(s.prediction_tip_error.per_tool[1].has_value());
-  EXPECT_DOUBLE_EQ(s.render_fps.all->mean, 31.5);  // frames 1 and 2: 31, 32
+  EXPECT_DOUBLE_EQ(s.display_fps.all->mean, 31.5);  // frames 1 and 2: 31, 32
+  EXPECT_DOUBLE_EQ(s.render_fps.all->mean, 101.5);
 }
 
 TEST(MetricsAccumulator, NonFiniteSamplesAreCountedNotUsed) {
@@ -142,8 +145,28 @@ TEST(MetricsJson, StableKeysUnitsAndNulls) {
   EXPECT_TRUE(j["tracking"]["tip_error_mm_mean"].is_null());
   EXPECT_TRUE(j["tracking"]["tip_error_mm_p95"].is_null());
   EXPECT_EQ(j["tracking"]["tip_error_mm_count"], 0u);
-  EXPECT_TRUE(j["render"]["latency_ms_mean"].is_null());
   EXPECT_TRUE(j["prediction"]["per_tool"]["PSM2"]["tip_error_mm_mean"].is_null());
+  // The wall-clock measurements are in timing.json only: render.fps is the display rate.
+  for (const char* key :
+       {"/render/latency_ms_mean", "/render/passthrough_fps_mean", "/render/ms_mean", "/wall_s"})
+    EXPECT_FALSE(j.contains(json::json_pointer(key))) << key;
+}
+
+TEST(TimingJson, WallClockMeasurementsInTheirUnits) {
+  const TimingInfo timing{.mode = "lockstep", .wall_s = 4.0, .simulated_s = 2.0};
+  const json j = timingJson(sampleSummary(), run(), timing);
+  EXPECT_EQ(j["mode"], "lockstep");
+  EXPECT_EQ(j["frames"], 5u);
+  EXPECT_DOUBLE_EQ(j["wall_s"].get<double>(), 4.0);
+  EXPECT_DOUBLE_EQ(j["realtime_factor"].get<double>(), 0.5);
+  // Renderer throughput 100..104 fps -> 102; render time 2..10 ms -> 6 ms (s converted to ms).
+  EXPECT_NEAR(j["render"]["fps_mean"].get<double>(), 102.0, 1e-9);
+  EXPECT_NEAR(j["render"]["ms_mean"].get<double>(), 6.0, 1e-9);
+  EXPECT_TRUE(j["render"]["latency_ms_mean"].is_null());
+  EXPECT_EQ(j["render"]["latency_ms_count"], 0u);
+  EXPECT_TRUE(
+      timingJson(sampleSummary(), run(), {.mode = "lockstep", .wall_s = 0.0})["realtime_factor"]
+          .is_null());
 }
 
 TEST(MetricsJson, ByteIdenticalForIdenticalInputInAnyOrder) {

@@ -317,7 +317,9 @@ std::string markdown(const MetricsSummary& m, const RunInfo& run, const ReportFi
   md += row("tracking tip error (mm)", m.tracking_tip_error.all, 1e3, 2);
   md += row("kinematics-only tip error (mm)", m.kinematics_only_tip_error.all, 1e3, 2);
   md += row("reprojection error (px)", m.reprojection_error.all, 1.0, 2);
-  md += row("render fps", m.render_fps.all, 1.0, 1);
+  md += row("display rate (fps)", m.display_fps.all, 1.0, 1);
+  md += row("renderer throughput (fps, wall clock)", m.render_fps.all, 1.0, 1);
+  md += row("render time per frame (ms, wall clock)", m.render_time.all, 1e3, 2);
   md += row("passthrough fps", m.passthrough_fps.all, 1.0, 1);
   md += row("display latency (ms)", m.display_latency.all, 1e3, 1);
   md +=
@@ -377,8 +379,11 @@ ReportFiles writeReport(const fs::path& dir, const MetricsSummary& summary,
   if (tools > 1)  // one colour per tool reads better than line styles alone
     for (std::size_t i = 0; i < iou.series.size(); ++i)
       iou.series[i].colour = static_cast<PLINT>(kBlue + static_cast<PLINT>(i % 5));
-  LinePlot fps{"Display rate", "time (s)", "frames per second", {}, std::nullopt};
-  addIfMeasured(fps, frameSeries(frames, x, &FrameMetrics::render_fps, "stereo AR", kGreen));
+  LinePlot fps{
+      "Display rate and renderer throughput", "time (s)", "frames per second", {}, std::nullopt};
+  addIfMeasured(fps, frameSeries(frames, x, &FrameMetrics::display_fps, "display rate", kBlue));
+  addIfMeasured(fps, frameSeries(frames, x, &FrameMetrics::render_fps,
+                                 "stereo AR renderer (wall clock)", kGreen));
   addIfMeasured(fps, frameSeries(frames, x, &FrameMetrics::passthrough_fps, "passthrough", kGrey));
 
   // Everything is rendered before the first byte is written, and report.md is renamed last.

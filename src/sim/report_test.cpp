@@ -39,6 +39,7 @@ std::vector<FrameMetrics> frames(bool with_tracking) {
       m.kinematics_only_tip_error = 0.009;
       if (with_tracking) m.tracking_tip_error = 0.003;
     }
+    f.display_fps = 30.0;
     f.render_fps = 58.0 + (i % 5);
     f.passthrough_fps = 120.0;
     out.push_back(f);

@@ -1,28 +1,49 @@
-# `sarpd demo`: a short lock-step run writes every output; bad input is one error line, exit 2.
+# `sarpd demo`: short lock-step runs of both scenarios and a short real-time run write every
+# output; bad input is one error line, exit 2.
 source "$(dirname "$0")/../lib/assert.sh"
 
 OUT="$WORK/demo"
 expect_exit 0 "$SARPD" demo --out "$OUT" --duration 1.5 --delay 1.0 --seed 3 \
   --handeye-error-mm 0 --handeye-error-deg 0 --no-tracking
 expect_stdout_contains "prediction IoU mean"
-for f in demo.mp4 metrics.json report.md prediction_iou.png tip_errors.png fps.png; do
+for f in demo.mp4 metrics.json timing.json report.md prediction_iou.png tip_errors.png fps.png; do
   [ -s "$OUT/$f" ] || fail "demo did not write $f"
 done
 [ -z "$(find "$OUT" -name '*.partial*')" ] || fail "partial files left: $(ls "$OUT")"
 grep -q '"scenario": "peg-transfer"' "$OUT/metrics.json" || fail "metrics.json lacks the scenario"
 grep -q '"seed": 3' "$OUT/metrics.json" || fail "metrics.json lacks the seed"
 grep -q '"iou_mean"' "$OUT/metrics.json" || fail "metrics.json lacks prediction.iou_mean"
+grep -q '"fps_mean": 30.0' "$OUT/metrics.json" || fail "render.fps_mean is not the 30 Hz display rate"
+grep -q 'latency' "$OUT/metrics.json" && fail "metrics.json has a wall-clock key"
+grep -q '"mode": "lockstep"' "$OUT/timing.json" || fail "timing.json lacks the mode"
+grep -q '"wall_s"' "$OUT/timing.json" || fail "timing.json lacks wall_s"
 
-# Error paths: nothing implemented is faked.
-expect_exit 2 "$SARPD" demo --out "$WORK/bad" --scenario davinci-replay
-expect_stderr_contains "davinci-replay"
-expect_stderr_contains "not implemented"
-expect_one_line_stderr
+# The recorded da Vinci motion through the same pipeline.
+DV="$WORK/davinci"
+expect_exit 0 "$SARPD" demo --out "$DV" --scenario davinci-replay --duration 1.2 --delay 0.4 \
+  --no-tracking
+grep -q '"scenario": "davinci-replay"' "$DV/metrics.json" || fail "davinci-replay metrics.json: $(head -c 300 "$DV/metrics.json")"
+grep -q '"PSM1"' "$DV/metrics.json" || fail "davinci-replay metrics.json lacks PSM1"
+
+# Real time: threads on the wall clock; frames come out, timing.json says how it went.
+RT="$WORK/realtime"
+expect_exit 0 "$SARPD" demo --out "$RT" --realtime --duration 2 --delay 0.5 --no-tracking
+for f in demo.mp4 metrics.json timing.json report.md; do
+  [ -s "$RT/$f" ] || fail "demo --realtime did not write $f"
+done
+grep -q '"mode": "realtime"' "$RT/timing.json" || fail "timing.json of --realtime: $(head -c 300 "$RT/timing.json")"
+python3 - "$RT/metrics.json" <<'PY' || fail "demo --realtime metrics are not sane: $(head -c 600 "$RT/metrics.json")"
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m["frames"] > 0, m["frames"]
+assert m["render"]["fps_mean"] is None or 0 < m["render"]["fps_mean"] <= 1000
+assert 1.0 < m["kinematics_only"]["tip_error_mm_mean"] < 30.0
+PY
+
+# Error paths.
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --scenario no-such-task
-expect_stderr_contains "only peg-transfer exists"
-expect_one_line_stderr
-expect_exit 2 "$SARPD" demo --out "$WORK/bad" --realtime
-expect_stderr_contains "--realtime"
+expect_stderr_contains "unknown scenario 'no-such-task'"
+expect_stderr_contains "davinci-replay"
 expect_one_line_stderr
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --delay -1
 expect_stderr_contains "--delay"

@@ -43,10 +43,16 @@ struct ToolFrameMetrics {
 
 /// One displayed frame.
 struct FrameMetrics {
-  TimeNs t = 0;                           ///< master-side time of the displayed frame
-  int frame = 0;                          ///< frame index
-  std::vector<ToolFrameMetrics> tools;    ///< one entry per tool, in RunInfo::tool_names order
-  std::optional<double> render_fps;       ///< stereo AR display, frames per second
+  TimeNs t = 0;                         ///< master-side time of the displayed frame
+  int frame = 0;                        ///< frame index
+  std::vector<ToolFrameMetrics> tools;  ///< one entry per tool, in RunInfo::tool_names order
+  /// Display rate: 1 / (time since the previous displayed frame) on the pipeline's clock, so it
+  /// is deterministic in lock-step (the simulated clock) and the real rate in real time. nullopt
+  /// for the first frame. metrics.json's render.fps.
+  std::optional<double> display_fps;
+  // Wall-clock measurements (timing.json): they depend on the machine, never on the seed alone.
+  std::optional<double> render_fps;       ///< stereo AR renderer throughput, 1 / render_time
+  std::optional<double> render_time;      ///< uploading the images and drawing both eyes, s
   std::optional<double> passthrough_fps;  ///< passthrough display of the same frames
   std::optional<double> display_latency;  ///< a frame's arrival to its display, s
   std::optional<double> handeye_error_translation;  ///< estimated vs true hand-eye, m
@@ -102,7 +108,9 @@ struct MetricsSummary {
   QuantitySummary kinematics_only_tip_error;  ///< m
   QuantitySummary reprojection_error;         ///< px
   QuantitySummary opacity;
-  QuantitySummary render_fps;  ///< per-frame quantities have no per_tool entries
+  QuantitySummary display_fps;  ///< per-frame quantities have no per_tool entries
+  QuantitySummary render_fps;
+  QuantitySummary render_time;  ///< s
   QuantitySummary passthrough_fps;
   QuantitySummary display_latency;            ///< s
   QuantitySummary handeye_error_translation;  ///< m
@@ -139,7 +147,21 @@ class MetricsAccumulator {
 
 /// metrics.json's content. Keys are sorted (nlohmann::json objects are ordered maps) and every
 /// number is rounded to 6 decimals in the key's unit, so the same input gives the same text byte
-/// for byte. Keys are listed in docs/metrics.md.
+/// for byte. Nothing measured on the wall clock goes in here (see timingJson): in lock-step the
+/// same seed gives the same file. Keys are listed in docs/metrics.md.
 [[nodiscard]] nlohmann::json metricsJson(const MetricsSummary& summary, const RunInfo& run);
+
+/// How a run went on the machine, for timing.json.
+struct TimingInfo {
+  std::string mode = "lockstep";  ///< "lockstep" or "realtime"
+  double wall_s = 0.0;            ///< wall-clock duration of the run
+  double simulated_s = 0.0;       ///< pipeline-clock duration (console time) of the run
+};
+
+/// timing.json's content: the wall-clock measurements of a run (renderer throughput and time per
+/// frame, passthrough rate, display latency, wall_s), which differ from machine to machine and
+/// run to run. Same rounding and key order as metricsJson. Keys in docs/metrics.md.
+[[nodiscard]] nlohmann::json timingJson(const MetricsSummary& summary, const RunInfo& run,
+                                        const TimingInfo& timing);
 
 }  // namespace sarpd::sim

@@ -1,0 +1,85 @@
+#pragma once
+
+// The console's stage of the pipeline (DESIGN §1, §4): per master sample, the commands and the
+// predictor of each arm (the slave's own servo step on the same targets); per delayed frame that
+// arrives, the stereo AR display (the predicted tools through the CALIBRATED hand-eye over the
+// delayed images, opacity of eq. 7-8, outline, HUD) and the video frame. It also scores the
+// predictions (DESIGN §7): a prediction shown at console time t is compared with the frame the
+// robot took at t + d/2, once that frame (with its ground truth) has come back.
+//
+// The lock-step and the real-time pipelines both drive this one class.
+//
+// THREADING: needs a current GL context on the calling thread (the display's and the silhouette
+// renderer's), from construction to destruction.
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/render/stereo_ar_renderer.hpp>
+#include <sarpd/sim/command_source.hpp>
+#include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/metrics.hpp>
+#include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/world_setup.hpp>
+#include <sarpd/teleop/predictor.hpp>
+
+namespace sarpd::sim {
+
+struct ConsoleSideOptions {
+  double delay_s = 1.0;    ///< round trip d, for the HUD and to know when a prediction executes
+  bool prediction = true;  ///< false: the display shows the delayed images only
+
+  void validate() const;
+};
+
+class ConsoleSide {
+ public:
+  ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource> commands,
+              ConsoleSideOptions options);
+
+  /// The master sample of time t through the command source; each arm's predictor steps on its
+  /// target. Returns the command (its targets go to the robot).
+  ConsoleCommand sample(TimeNs t);
+
+  /// Scores the predictions whose commands the robot had executed when it took `frame` (shown
+  /// at or before frame.stamp - d/2) against the frame's ground truth.
+  void score(const RobotFrame& frame);
+
+  /// Displays a delayed frame at console time t: the metrics of the displayed frame (its
+  /// prediction is scored later by score()) and the video image (CV_8UC3: the stereo AR view side
+  /// by side on top, the same moment without prediction at half size below).
+  struct Displayed {
+    FrameMetrics& metrics;  ///< valid until the next display()
+    cv::Mat video;
+  };
+  Displayed display(const RobotFrame& frame, TimeNs t);
+
+  [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
+  [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
+  [[nodiscard]] std::vector<std::string> toolNames() const;
+
+ private:
+  struct Pending {
+    std::size_t frame = 0;  ///< index into frames_
+    std::vector<kinematics::PsmFk> fk;
+  };
+
+  WorldSetup world_;
+  std::unique_ptr<CommandSource> commands_;
+  ConsoleSideOptions options_;
+  TimeNs half_delay_ = 0;
+  std::vector<kinematics::Psm> psms_;
+  std::vector<teleop::Predictor> predictors_;
+  render::StereoArRenderer display_;
+  EndoscopeRenderer mask_camera_;
+  std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
+  std::vector<FrameMetrics> frames_;
+  std::optional<TimeNs> last_display_;
+  double hud_fps_ = 0.0;
+};
+
+}  // namespace sarpd::sim

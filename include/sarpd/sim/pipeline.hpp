@@ -1,0 +1,87 @@
+#pragma once
+
+// The predictive-display loop end to end (DESIGN §6-7, issue 5), for `sarpd demo` and
+// `sarpd replay`:
+//
+//   console: commands (scripted operator -> TeleopMapping, recorded targets, or a dataset's)
+//            -> Predictor per arm -> DelayChannel d/2 ->
+//   robot:   SimulatedRobot (SimulatedPsm per arm, the endoscope drawing the TRUE scene) or a
+//            dataset's recorded frames -> DelayChannel d/2 back (images and joints stamped
+//            together) ->
+//   console: StereoArRenderer draws the predicted tools (calibrated hand-eye) over the delayed
+//            images with the opacity of eq. 7-8 and a HUD; the metrics score each prediction.
+//
+// Two drivers run the same stages (ConsoleSide, RobotSide): runLockstep (lockstep_pipeline.hpp)
+// on a simulated clock, deterministic for a seed, and runRealtime (realtime_pipeline.hpp) with a
+// thread per side on the wall clock.
+
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/sim/command_source.hpp>
+#include <sarpd/sim/metrics.hpp>
+#include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/world_setup.hpp>
+
+namespace sarpd::sim {
+
+struct PipelineOptions {
+  std::string scenario = "peg-transfer";  ///< scenarioNames(); ignored with a dataset
+  double delay_s = 1.0;                   ///< round trip d; each direction delays d/2 (eq. 3)
+  /// Console seconds to run. davinci-replay and a dataset: at most their own length.
+  double duration_s = 30.0;
+  std::uint64_t seed = 1;          ///< operator variation, hand-eye error directions, noise
+  double frame_rate_hz = 30.0;     ///< endoscope and display frame rate
+  double control_rate_hz = 100.0;  ///< the master sample rate
+  /// The calibrated hand-eye differs from the true one by this much (translation, rotation; the
+  /// directions are drawn from `seed`, one per arm). 0/0: exact. Ignored with a dataset.
+  double handeye_error_mm = 8.0;
+  double handeye_error_deg = 4.0;
+  bool prediction = true;  ///< false: the display shows the delayed images only
+  /// Frames in the first warmup_s of display time are kept but left out of the summary.
+  double warmup_s = 1.0;
+  /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.
+  /// Not used with a dataset (it has its own rig).
+  std::filesystem::path calibration;
+  /// A dataset folder (docs/datasets.md): the robot side replays it, the console sends its
+  /// commands; scenario, seed, hand-eye and rates come from the dataset.
+  std::filesystem::path dataset;
+
+  /// Throws sarpd::Error::inOptions("PipelineOptions", field, ...).
+  void validate() const;
+};
+
+struct PipelineResult {
+  std::vector<FrameMetrics> frames;  ///< one per displayed frame, in display order
+  MetricsSummary summary;
+  RunInfo run;
+  TimingInfo timing;
+};
+
+/// Called for each displayed frame with the composed video image and the fraction of the run done.
+using FrameSink = std::function<void(const cv::Mat& video_frame, double progress)>;
+
+/// What a run is made of, built once from the options (reading the dataset or the scenario's
+/// files): both drivers make their stages from it.
+struct PipelineParts {
+  WorldSetup world;
+  RunInfo run;
+  TimeNs end = 0;  ///< the console runs from 0 to end inclusive
+  double frame_rate_hz = 30.0;
+  double control_rate_hz = 100.0;
+  TimeNs half_delay = 0;
+  std::function<std::unique_ptr<CommandSource>()> make_commands;
+  /// Needs a current GL context on the calling thread (the simulator renders).
+  std::function<std::unique_ptr<RobotSide>()> make_robot;
+};
+
+/// Validates the options and builds the parts (sarpd::Error for bad options or files).
+[[nodiscard]] PipelineParts makePipelineParts(const PipelineOptions& options);
+
+}  // namespace sarpd::sim

@@ -1,0 +1,62 @@
+#pragma once
+
+// The seam between the console and whatever stands for the robot (DESIGN §1: the simulator or a
+// recorded dataset; ROS later). The console sends slave targets through the delay; the robot side
+// servos to them and, at each camera frame, gives back the stereo images and the joints measured
+// with them, stamped together. The lock-step and real-time pipelines drive it the same way.
+//
+// Each frame also carries the ground truth the metrics need (true silhouettes, true tips, the
+// scene the camera saw). The console's pipeline never reads it; only the metrics do.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/sim/command_source.hpp>
+#include <sarpd/sim/scene_state.hpp>
+
+namespace sarpd::sim {
+
+struct FrameTruth {
+  /// The true joints and jaws, one per arm (the simulator has no joint offsets yet: they equal
+  /// the measured ones; a dataset stores both).
+  std::vector<kinematics::PsmJoints> q;
+  std::vector<double> jaw;
+  std::vector<cv::Mat> tool_masks_left;  ///< CV_8UC1 0/255, each tool's visible silhouette, left
+  std::vector<Vec3> p_tip_cam;           ///< true tool tips in the left camera, m
+  /// What the camera saw (tools at their true joints and hand-eye, the rings where they were):
+  /// the predicted silhouettes are drawn in this scene so that occlusions agree.
+  SceneState scene;
+};
+
+struct RobotFrame {
+  std::uint64_t index = 0;  ///< camera frame number (selects the image noise)
+  TimeNs stamp = 0;         ///< robot time the images were taken and the joints measured
+  cv::Mat left;             ///< CV_8UC3 BGR
+  cv::Mat right;
+  std::vector<kinematics::PsmJoints> q;  ///< measured joints, one per arm
+  std::vector<double> jaw;               ///< measured jaw, one per arm
+  FrameTruth truth;
+};
+
+class RobotSide {
+ public:
+  RobotSide() = default;
+  RobotSide(const RobotSide&) = delete;
+  RobotSide& operator=(const RobotSide&) = delete;
+  virtual ~RobotSide() = default;
+
+  /// Slave targets (one per arm) that reached the robot at robot time t, in send order.
+  virtual void command(const std::vector<teleop::SlaveTarget>& targets, TimeNs t) = 0;
+  /// Moves the robot's dynamics to time t (non-decreasing).
+  virtual void advance(TimeNs t) = 0;
+  /// When the next camera frame is due, or nothing when no more will come.
+  [[nodiscard]] virtual std::optional<TimeNs> nextFrameTime() const = 0;
+  /// The camera frame at t >= nextFrameTime(); frames due before t are skipped (real time).
+  [[nodiscard]] virtual RobotFrame capture(TimeNs t) = 0;
+};
+
+}  // namespace sarpd::sim

@@ -1,0 +1,64 @@
+#pragma once
+
+// The simulated scenarios of `sarpd demo` and `sarpd sim record` (docs/demo.md):
+//   peg-transfer    the scripted two-arm peg transfer (PegTransferOperator) through the teleop
+//                   mapping, on the default board;
+//   davinci-replay  the recorded da Vinci motion of data/davinci-tooltrack/: the recorded
+//                   end-effector poses and jaws are the commands (the recording is of the slave,
+//                   there is no master), over a tissue background without a board.
+// Both give the world (arms, true and calibrated hand-eyes, rig, scene), the command source, the
+// ring events and the scenario's own length.
+
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <sarpd/sim/command_source.hpp>
+#include <sarpd/sim/davinci_replay.hpp>
+#include <sarpd/sim/peg_transfer_operator.hpp>
+#include <sarpd/sim/world_setup.hpp>
+
+namespace sarpd::sim {
+
+/// The scenario names, in the order the CLI lists them.
+[[nodiscard]] const std::vector<std::string>& scenarioNames();
+
+struct ScenarioOptions {
+  std::string name = "peg-transfer";  ///< one of scenarioNames()
+  std::uint64_t seed = 1;             ///< operator variation, hand-eye error directions
+  /// The calibrated hand-eye differs from the true one by this much (directions from the seed).
+  double handeye_error_mm = 8.0;
+  double handeye_error_deg = 4.0;
+  /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.
+  std::filesystem::path calibration;
+  /// davinci-replay: the folder with sim-PSM1-*.xml, sim-PSM2-*.xml and out_handeye_data.xml;
+  /// empty: the calibration file's folder.
+  std::filesystem::path davinci_recording;
+
+  /// Throws sarpd::Error::inOptions("ScenarioOptions", field, ...).
+  void validate() const;
+};
+
+struct Scenario {
+  WorldSetup world;
+  std::vector<PegTransferEvent> events;  ///< ring grasps and releases (peg-transfer)
+  TimeNs length = 0;                     ///< the script's or the recording's length
+  std::optional<PegTransferOperator> peg_transfer;
+  std::vector<DavinciReplay> davinci;  ///< per arm (davinci-replay)
+
+  /// A fresh command source for one run.
+  [[nodiscard]] std::unique_ptr<CommandSource> commands() const;
+};
+
+/// Builds the scenario; throws sarpd::Error for an unknown name or unreadable files.
+[[nodiscard]] Scenario makeScenario(const ScenarioOptions& options);
+
+/// T_cam_base_true = T_cam_base_calibrated * T_error, T_error a translation of error_m and a
+/// rotation of error_rad about directions drawn from the seed (one pair per arm).
+[[nodiscard]] Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
+                               std::uint64_t seed, std::size_t arm);
+
+}  // namespace sarpd::sim

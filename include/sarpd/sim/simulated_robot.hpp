@@ -1,0 +1,61 @@
+#pragma once
+
+// The simulator's robot side (DESIGN §6): one SimulatedPsm per arm servoing to the targets as
+// they arrive, and the stereo endoscope drawing the TRUE scene at each frame (slave FK, the TRUE
+// hand-eye, the rings: a ring follows the jaws between the operator's grasp and release, which
+// happen on the robot d/2 after the operator's time of the event).
+//
+// THREADING: needs a current GL context on the calling thread (the EndoscopeRenderer's).
+
+#include <optional>
+#include <vector>
+
+#include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/peg_transfer_operator.hpp>
+#include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/world_setup.hpp>
+#include <sarpd/teleop/simulated_psm.hpp>
+
+namespace sarpd::sim {
+
+struct SimulatedRobotOptions {
+  double frame_rate_hz = 30.0;  ///< camera frames at k / frame_rate_hz
+  /// The one-way delay: a ring event stamped in master time happens on the robot this much later.
+  TimeNs half_delay = 0;
+  std::uint64_t seed = 1;  ///< the camera's noise and tissue texture
+
+  /// Throws sarpd::Error::inOptions("SimulatedRobotOptions", field, ...).
+  void validate() const;
+};
+
+class SimulatedRobot final : public RobotSide {
+ public:
+  /// `events`: the operator's grasps and releases (any order); empty when the scenario has none.
+  SimulatedRobot(const WorldSetup& world, std::vector<PegTransferEvent> events,
+                 SimulatedRobotOptions options);
+
+  void command(const std::vector<teleop::SlaveTarget>& targets, TimeNs t) override;
+  void advance(TimeNs t) override;
+  [[nodiscard]] std::optional<TimeNs> nextFrameTime() const override;
+  [[nodiscard]] RobotFrame capture(TimeNs t) override;
+
+ private:
+  SimulatedRobotOptions options_;
+  std::vector<kinematics::Psm> psms_;
+  std::vector<Pose> T_cam_base_true_;
+  std::vector<teleop::SimulatedPsm> slaves_;
+  EndoscopeRenderer camera_;
+  SceneState world_;
+  std::vector<PegTransferEvent> events_;  ///< sorted by stamp
+  std::size_t next_event_ = 0;
+  std::vector<std::optional<std::size_t>> ring_holder_;
+  std::vector<Pose> T_tip_ring_;
+  std::uint64_t next_frame_ = 0;
+  TimeNs last_t_ = 0;
+};
+
+/// Frame k's time: the nearest nanosecond to k / rate, so that a delay of a whole number of
+/// frame periods maps frame k to frame k + n exactly.
+[[nodiscard]] TimeNs frameTime(std::uint64_t k, double rate_hz);
+
+}  // namespace sarpd::sim

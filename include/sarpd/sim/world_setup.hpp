@@ -1,0 +1,49 @@
+#pragma once
+
+// What both sides of the pipeline agree on before a run (DESIGN §6): the arms with their
+// calibrated and true hand-eyes and start joints, the stereo rig and the scene. A scenario
+// (scenario.hpp) builds it from the simulator's options; a dataset (dataset.hpp) from its files.
+// The console uses the calibrated hand-eye; the true one is used only to render the robot's
+// camera and to score the metrics.
+
+#include <string>
+#include <vector>
+
+#include <sarpd/camera/stereo_rig.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/sim/scene_state.hpp>
+
+namespace sarpd::sim {
+
+struct ArmSetup {
+  std::string name;                               ///< dVRK's name, e.g. "PSM1"
+  std::string arm_model = "PSM-Classic";          ///< kinematics::builtinArm name
+  std::string tool_model = "LND400006";           ///< kinematics::builtinTool name
+  Pose T_cam_base_calibrated = Pose::Identity();  ///< what the console knows
+  Pose T_cam_base_true = Pose::Identity();        ///< what the camera sees
+  kinematics::PsmJoints q0{};                     ///< slave and predictor start here
+  double jaw0 = 0.0;
+
+  /// The kinematics of arm_model + tool_model (sarpd::Error for an unknown name).
+  [[nodiscard]] kinematics::Psm psm() const;
+};
+
+struct WorldSetup {
+  std::string scenario;  ///< "peg-transfer", "davinci-replay"
+  std::vector<ArmSetup> arms;
+  camera::StereoRig
+      rig;  ///< the endoscope (the simulator renders with it, the console draws with it)
+  SceneMeshes scene_meshes;
+  /// The static scene at the start: board, pegs, rings where they begin; no tools.
+  SceneState scene;
+
+  /// Each arm's kinematics, in order.
+  [[nodiscard]] std::vector<kinematics::Psm> psms() const;
+};
+
+/// The parametric meshes of each arm's tool (render::buildToolMeshes), in order.
+[[nodiscard]] std::vector<std::vector<render::ToolPartMesh>> toolMeshes(
+    const std::vector<kinematics::Psm>& psms);
+
+}  // namespace sarpd::sim

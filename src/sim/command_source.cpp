@@ -1,0 +1,58 @@
+#include <utility>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/command_source.hpp>
+
+namespace sarpd::sim {
+
+PegTransferCommands::PegTransferCommands(PegTransferOperator op) : op_(std::move(op)) {
+  for (std::size_t a = 0; a < kPegArmCount; ++a)
+    mappings_.emplace_back(op_.setup().arms[a].mapping, op_.initialTarget(static_cast<PegArm>(a)));
+}
+
+ConsoleCommand PegTransferCommands::at(TimeNs t) {
+  ConsoleCommand c;
+  c.stamp = t;
+  for (std::size_t a = 0; a < mappings_.size(); ++a) {
+    const teleop::MasterSample sample = op_.sample(static_cast<PegArm>(a), t);
+    mappings_[a].update(sample);
+    c.master.push_back(sample);
+    c.targets.push_back(mappings_[a].target());
+  }
+  return c;
+}
+
+DavinciCommands::DavinciCommands(std::vector<DavinciReplay> arms) : arms_(std::move(arms)) {
+  if (arms_.empty()) throw Error("DavinciCommands: no arm to replay");
+}
+
+ConsoleCommand DavinciCommands::at(TimeNs t) {
+  ConsoleCommand c;
+  c.stamp = t;
+  for (const DavinciReplay& arm : arms_) {
+    teleop::SlaveTarget target;
+    target.stamp = t;
+    target.T_base_tip = arm.targetAt(t);
+    target.jaw = arm.jawAt(t);
+    c.targets.push_back(target);
+  }
+  return c;
+}
+
+RecordedCommands::RecordedCommands(std::vector<ConsoleCommand> commands)
+    : commands_(std::move(commands)) {
+  if (commands_.empty()) throw Error("RecordedCommands: no command recorded");
+}
+
+ConsoleCommand RecordedCommands::at(TimeNs t) {
+  while (next_ + 1 < commands_.size() && commands_[next_ + 1].stamp <= t)
+    ++next_;
+  ConsoleCommand c = commands_[next_];
+  // A command stamped at t: the slave and the predictor see the console's time, as live.
+  c.stamp = t;
+  for (teleop::SlaveTarget& target : c.targets)
+    target.stamp = t;
+  return c;
+}
+
+}  // namespace sarpd::sim

@@ -1,0 +1,192 @@
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+#include <utility>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/render/hud.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/silhouette.hpp>
+#include <sarpd/teleop/opacity.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+/// The video image: the AR view on top, the delayed images without prediction at half size below.
+cv::Mat composeVideoFrame(const cv::Mat& ar_side_by_side, const cv::Mat& left,
+                          const cv::Mat& right) {
+  const int w = ar_side_by_side.cols;
+  const int h = ar_side_by_side.rows;
+  cv::Mat out(h + h / 2, w, CV_8UC3, cv::Scalar(0, 0, 0));
+  ar_side_by_side.copyTo(out(cv::Rect(0, 0, w, h)));
+  cv::Mat plain;
+  cv::hconcat(left, right, plain);
+  cv::Mat half;
+  cv::resize(plain, half, cv::Size(w / 2, h / 2), 0.0, 0.0, cv::INTER_AREA);
+  half.copyTo(out(cv::Rect(0, h, half.cols, half.rows)));
+  const cv::Scalar white(255, 255, 255);
+  cv::putText(out, "predictive display (stereo, left | right)", cv::Point(10, h - 12),
+              cv::FONT_HERSHEY_SIMPLEX, 0.6, white, 1, cv::LINE_AA);
+  cv::putText(out, "same moment without prediction", cv::Point(w / 2 + 20, h + 30),
+              cv::FONT_HERSHEY_SIMPLEX, 0.7, white, 1, cv::LINE_AA);
+  cv::putText(out, "(delayed images only)", cv::Point(w / 2 + 20, h + 60), cv::FONT_HERSHEY_SIMPLEX,
+              0.6, white, 1, cv::LINE_AA);
+  return out;
+}
+
+/// The silhouette renderer: the endoscope's geometry without its noise, blur or vignetting (the
+/// masks come from the tool ids, which those effects never touch; a small texture is faster).
+EndoscopeLookOptions maskLook() {
+  EndoscopeLookOptions look;
+  look.blur_sigma_px = 0.0;
+  look.noise_sigma = 0.0;
+  look.vignetting = 0.0;
+  look.tissue_texture_px = 16;
+  look.tissue_veins = 0;
+  return look;
+}
+
+ConsoleSideOptions validated(ConsoleSideOptions options) {
+  options.validate();
+  return options;
+}
+
+}  // namespace
+
+void ConsoleSideOptions::validate() const {
+  if (!std::isfinite(delay_s) || delay_s < 0.0)
+    throw Error::inOptions("ConsoleSideOptions", "delay_s",
+                           fmt::format("must be finite and >= 0, got {}", delay_s));
+}
+
+ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource> commands,
+                         ConsoleSideOptions options)
+    : world_(world),
+      commands_(std::move(commands)),
+      options_(validated(options)),
+      half_delay_(teleop::secondsToNs(0.5 * options.delay_s)),
+      psms_(world.psms()),
+      display_(world.rig),
+      // The left eye alone: the prediction IoU compares left silhouettes.
+      mask_camera_(world.rig.left, toolMeshes(psms_), world.scene_meshes, maskLook()) {
+  if (!commands_) throw Error("ConsoleSide: no command source");
+  for (std::size_t a = 0; a < world_.arms.size(); ++a) {
+    predictors_.emplace_back(psms_[a], teleop::PredictorOptions{}, world_.arms[a].q0,
+                             world_.arms[a].jaw0);
+    display_.addTool(render::buildToolMeshes(psms_[a].tool().geometry));
+  }
+}
+
+std::vector<std::string> ConsoleSide::toolNames() const {
+  std::vector<std::string> names;
+  for (const ArmSetup& arm : world_.arms)
+    names.push_back(arm.name);
+  return names;
+}
+
+ConsoleCommand ConsoleSide::sample(TimeNs t) {
+  ConsoleCommand command = commands_->at(t);
+  if (command.targets.size() != predictors_.size())
+    throw Error(fmt::format("console: the command source gave {} targets for {} arms",
+                            command.targets.size(), predictors_.size()));
+  for (std::size_t a = 0; a < predictors_.size(); ++a)
+    predictors_[a].update(command.targets[a]);
+  return command;
+}
+
+void ConsoleSide::score(const RobotFrame& frame) {
+  const std::size_t arms = predictors_.size();
+  if (frame.truth.tool_masks_left.size() != arms || frame.truth.p_tip_cam.size() != arms ||
+      frame.truth.scene.tools.size() != arms)
+    throw Error(
+        fmt::format("console: frame {} has no ground truth for {} arms", frame.index, arms));
+  // Predictions displayed d/2 before this frame was taken: their commands have executed in it.
+  // The 1 us slack absorbs the rounding of frame times to whole nanoseconds.
+  const auto last = pending_.upper_bound(frame.stamp + 1000);
+  for (auto it = pending_.begin(); it != last; ++it) {
+    SceneState predicted = frame.truth.scene;  // the rings as they are now: occlusions agree
+    for (std::size_t a = 0; a < arms; ++a) {
+      predicted.tools[a].fk = it->second.fk[a];
+      predicted.tools[a].T_cam_base = world_.arms[a].T_cam_base_calibrated;
+    }
+    const SimFrame masks = mask_camera_.render(predicted);
+    FrameMetrics& fm = frames_[it->second.frame];
+    for (std::size_t a = 0; a < arms; ++a) {
+      fm.tools[a].prediction_iou =
+          maskIoU(masks.tool_masks_left[a], frame.truth.tool_masks_left[a]);
+      const Vec3 p_pred_cam =
+          world_.arms[a].T_cam_base_calibrated * it->second.fk[a].T_base_tip().translation();
+      fm.tools[a].prediction_tip_error = (p_pred_cam - frame.truth.p_tip_cam[a]).norm();
+    }
+  }
+  pending_.erase(pending_.begin(), last);
+}
+
+ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
+  const std::size_t arms = predictors_.size();
+  if (frame.q.size() != arms || frame.jaw.size() != arms)
+    throw Error(fmt::format("console: frame {} has joints for {} arms, expected {}", frame.index,
+                            frame.q.size(), arms));
+  const teleop::OpacityOptions opacity_options;
+  FrameMetrics fm;
+  fm.t = t;
+  fm.frame = static_cast<int>(frame.index);
+  fm.tools.resize(arms);
+  // The display rate on the pipeline's clock (simulated in lock-step, wall in real time).
+  if (last_display_ && t > *last_display_)
+    fm.display_fps = 1e9 / static_cast<double>(t - *last_display_);
+  last_display_ = t;
+  if (fm.display_fps)
+    hud_fps_ = hud_fps_ == 0.0 ? *fm.display_fps : 0.9 * hud_fps_ + 0.1 * *fm.display_fps;
+
+  std::vector<render::ToolFrameInput> inputs(arms);
+  render::HudInfo hud{.delay_s = options_.delay_s, .fps = hud_fps_, .tools = {}};
+  Pending wait{.frame = frames_.size(), .fk = {}};
+  for (std::size_t a = 0; a < arms; ++a) {
+    const ArmSetup& arm = world_.arms[a];
+    const teleop::Prediction& p = predictors_[a].current();
+    const Pose T_base_tip_shown = psms_[a].tipPose(frame.q[a]);
+    // eq. 7-8: the prediction against the FK of the joints that came with this image.
+    const double alpha = teleop::opacity(p.T_base_tip.translation(), T_base_tip_shown.translation(),
+                                         opacity_options);
+    // Kinematics only: where the calibrated hand-eye puts the tip against where it is.
+    fm.tools[a].kinematics_only_tip_error =
+        (arm.T_cam_base_calibrated * T_base_tip_shown.translation() -
+         arm.T_cam_base_true * T_base_tip_shown.translation())
+            .norm();
+    inputs[a].fk = psms_[a].fk(p.q, p.jaw);
+    inputs[a].T_cam_base = arm.T_cam_base_calibrated;
+    inputs[a].alpha = static_cast<float>(alpha);
+    inputs[a].outline = true;
+    inputs[a].colour_rgb =
+        a % 2 == 0 ? Eigen::Vector3f(0.55F, 0.8F, 1.0F) : Eigen::Vector3f(1.0F, 0.85F, 0.45F);
+    inputs[a].visible = options_.prediction;
+    wait.fk.push_back(inputs[a].fk);
+    if (options_.prediction) fm.tools[a].opacity = alpha;
+    hud.tools.push_back({.name = arm.name,
+                         .tracking = "off (calibrated hand-eye)",
+                         .alpha = options_.prediction ? static_cast<float>(alpha) : 0.0F});
+  }
+  const auto render_start = std::chrono::steady_clock::now();
+  display_.setImages(frame.left, frame.right);
+  display_.setHud(render::renderHud(render::hudLines(hud)));
+  (void)display_.render(inputs);
+  render::StereoArRenderer::finish();
+  const double render_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
+  fm.render_time = render_s;
+  if (render_s > 0.0) fm.render_fps = 1.0 / render_s;
+  cv::Mat video = composeVideoFrame(display_.readLayout(render::OutputLayout::kSideBySide),
+                                    frame.left, frame.right);
+  if (options_.prediction) pending_.emplace(t + half_delay_, std::move(wait));
+  frames_.push_back(std::move(fm));
+  return {frames_.back(), std::move(video)};
+}
+
+}  // namespace sarpd::sim

@@ -1,0 +1,195 @@
+#include <cmath>
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/dataset_recorder.hpp>
+#include <sarpd/sim/lockstep_pipeline.hpp>
+#include <sarpd/testing/errors.hpp>
+#include <sarpd/testing/files.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+namespace fs = std::filesystem;
+
+constexpr const char* kCalibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+
+RecordOptions shortRecording() {
+  RecordOptions o;
+  o.duration_s = 1.6;
+  o.seed = 5;
+  o.calibration = kCalibration;
+  return o;
+}
+
+/// One short peg-transfer recording for the whole suite (recording renders every frame).
+class RecordedDataset : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    // One folder per process: CTest runs each test in a process of its own, in parallel.
+    dir_ = new fs::path(fs::path(::testing::TempDir()) / "sarpd_tests" /
+                        ("dataset_suite_" + std::to_string(getpid())));
+    fs::remove_all(*dir_);
+    fs::create_directories(dir_->parent_path());
+    result_ = new RecordResult(recordDataset(shortRecording(), *dir_ / "peg"));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete result_;
+    delete dir_;
+  }
+  /// A copy of the recording to damage.
+  static fs::path copy(const fs::path& to) {
+    fs::copy(*dir_ / "peg", to, fs::copy_options::recursive);
+    return to;
+  }
+  static fs::path* dir_;
+  static RecordResult* result_;
+};
+fs::path* RecordedDataset::dir_ = nullptr;
+RecordResult* RecordedDataset::result_ = nullptr;
+
+TEST_F(RecordedDataset, RecordWritesEveryFileAndReadsBack) {
+  const fs::path d = *dir_ / "peg";
+  EXPECT_EQ(result_->dir, d);
+  EXPECT_EQ(result_->frames, 49u);     // 0 .. 1.6 s at 30 Hz
+  EXPECT_EQ(result_->commands, 161u);  // 0 .. 1.6 s at 100 Hz
+  EXPECT_FALSE(fs::exists(*dir_ / "peg.partial"));
+  for (const char* f :
+       {"index.json", "rig.xml", "robot.json", "commands.json", "ground_truth.json",
+        "frames/rest_left.png", "frames/000048_right.png", "truth/000000_tools.png"})
+    EXPECT_TRUE(fs::is_regular_file(d / f)) << f;
+  const Dataset ds = readDataset(d);
+  EXPECT_EQ(ds.scenario, "peg-transfer");
+  EXPECT_EQ(ds.seed, 5u);
+  ASSERT_EQ(ds.frames.size(), 49u);
+  ASSERT_EQ(ds.commands.size(), 161u);
+  ASSERT_EQ(ds.world.arms.size(), 2u);
+  EXPECT_EQ(ds.duration, teleop::secondsToNs(1.6));
+  // The calibrated hand-eye is 8 mm / 4 deg from the true one (the defaults).
+  const Pose T_error =
+      ds.world.arms[0].T_cam_base_calibrated.inverse() * ds.world.arms[0].T_cam_base_true;
+  EXPECT_NEAR(T_error.translation().norm(), 8e-3, 1e-9);
+  EXPECT_NEAR(Eigen::AngleAxisd(T_error.linear()).angle(), 4.0 * M_PI / 180.0, 1e-9);
+  // The masks come back as they were: some tool pixels in the first frame.
+  const RobotFrame f = loadFrame(ds, ds.frames.front());
+  EXPECT_EQ(f.left.size(), cv::Size(720, 576));
+  ASSERT_EQ(f.truth.tool_masks_left.size(), 2u);
+  EXPECT_GT(
+      cv::countNonZero(f.truth.tool_masks_left[0]) + cv::countNonZero(f.truth.tool_masks_left[1]),
+      0);
+}
+
+// The round trip: the console side replayed on the recording with the delay gives the same
+// metrics.json, byte for byte, as the demo with that seed and delay.
+TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
+  PipelineOptions demo;
+  demo.duration_s = 1.6;
+  demo.seed = 5;
+  demo.delay_s = 1.0;  // d/2 a whole number of frame periods (docs/datasets.md)
+  demo.warmup_s = 0.0;
+  demo.calibration = kCalibration;
+  PipelineOptions replay = demo;
+  replay.dataset = *dir_ / "peg";
+  replay.seed = 99;         // ignored: the dataset's
+  replay.calibration = "";  // ignored: the dataset's rig
+  const PipelineResult a = runLockstep(demo);
+  const PipelineResult b = runLockstep(replay);
+  EXPECT_EQ(a.frames.size(), b.frames.size());
+  EXPECT_EQ(metricsJson(a.summary, a.run).dump(2), metricsJson(b.summary, b.run).dump(2));
+  ASSERT_TRUE(b.summary.prediction_iou.all.has_value());
+  EXPECT_GT(b.summary.kinematics_only_tip_error.all->mean, 1e-3);
+  // Another delay is another run: the metrics differ.
+  replay.delay_s = 0.4;
+  const PipelineResult c = runLockstep(replay);
+  EXPECT_NE(metricsJson(b.summary, b.run).dump(2), metricsJson(c.summary, c.run).dump(2));
+}
+
+TEST_F(RecordedDataset, DamagedDatasetsNameTheFile) {
+  const fs::path root = testing::testDirectory();
+  using testing::expectFileError;
+  using testing::readText;
+  using testing::replaced;
+  using testing::writeText;
+
+  const fs::path no_index = copy(root / "no_index");
+  fs::remove(no_index / "index.json");
+  expectFileError([&] { (void)readDataset(no_index); }, no_index / "index.json", "",
+                  "not a sarpd dataset");
+
+  const fs::path version = copy(root / "version");
+  writeText(version / "index.json",
+            replaced(readText(version / "index.json"), "\"version\": 1", "\"version\": 7"));
+  expectFileError([&] { (void)readDataset(version); }, version / "index.json", "version",
+                  "version 7 is not supported");
+
+  const fs::path outside = copy(root / "outside");
+  writeText(outside / "index.json",
+            replaced(readText(outside / "index.json"), "\"robot.json\"", "\"../peg/robot.json\""));
+  expectFileError([&] { (void)readDataset(outside); }, outside / "index.json", "robot",
+                  "outside the dataset folder");
+
+  const fs::path missing = copy(root / "missing_frame");
+  fs::remove(missing / "frames" / "000010_left.png");
+  expectFileError([&] { (void)readDataset(missing); }, missing / "frames" / "000010_left.png", "",
+                  "missing");
+
+  const fs::path counts = copy(root / "counts");
+  writeText(counts / "index.json", replaced(readText(counts / "index.json"), "\"frame_count\": 49",
+                                            "\"frame_count\": 50"));
+  expectFileError([&] { (void)readDataset(counts); }, counts / "index.json", "frame_count",
+                  "robot.json has 49 frames");
+
+  // NaN is written as null by JSON writers; 1e999 overflows a double.
+  const fs::path non_finite = copy(root / "non_finite");
+  const std::string index_text = readText(non_finite / "index.json");
+  writeText(non_finite / "index.json",
+            replaced(index_text, "\"jaw0\": ", "\"jaw0\": null, \"x\": "));
+  expectFileError([&] { (void)readDataset(non_finite); }, non_finite / "index.json",
+                  "tools[0].jaw0", "expected a number, got null");
+  writeText(non_finite / "index.json",
+            replaced(index_text, "\"jaw0\": ", "\"jaw0\": 1e999, \"x\": "));
+  expectFileError([&] { (void)readDataset(non_finite); }, non_finite / "index.json", "",
+                  "number overflow");
+
+  // An image that is there but not an image: found when its frame is loaded.
+  const fs::path unreadable = copy(root / "unreadable");
+  writeText(unreadable / "frames" / "000003_right.png", "not a png");
+  const Dataset ds = readDataset(unreadable);
+  expectFileError([&] { (void)loadFrame(ds, ds.frames[3]); },
+                  unreadable / "frames" / "000003_right.png", "", "not a readable image");
+  fs::remove_all(root);  // eight copies of the recording
+}
+
+TEST(DatasetWriter, RefusesAFolderInUseAndLeavesNothingWhenNotFinished) {
+  const fs::path root = testing::testDirectory();
+  fs::create_directories(root / "used");
+  testing::writeText(root / "used" / "file", "x");
+  RecordOptions o = shortRecording();
+  o.duration_s = 0.1;
+  const std::string message = testing::errorOf([&] { (void)recordDataset(o, root / "used"); });
+  EXPECT_NE(message.find("not an empty folder"), std::string::npos) << message;
+  {
+    WorldSetup world;
+    world.arms.resize(1);
+    world.rig = camera::readOpenCvStereoCalibration(kCalibration, 1e-3);
+    DatasetWriter writer(root / "unfinished", DatasetInfo{}, world);
+    EXPECT_TRUE(fs::is_directory(root / "unfinished.partial"));
+  }
+  EXPECT_FALSE(fs::exists(root / "unfinished.partial"));
+  EXPECT_FALSE(fs::exists(root / "unfinished"));
+  DatasetWriterOptions bad;
+  bad.image_format = "bmp";
+  EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("DatasetWriterOptions.image_format"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace sarpd::sim

@@ -1,0 +1,186 @@
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <exception>
+#include <latch>
+#include <limits>
+#include <mutex>
+#include <optional>
+#include <thread>
+#include <utility>
+#include <vector>
+
+#include <sarpd/render/gl_context.hpp>
+#include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/realtime_pipeline.hpp>
+#include <sarpd/teleop/clock.hpp>
+#include <sarpd/teleop/delay_channel.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
+/// The longest a side sleeps before it looks again (a new message may have been sent meanwhile).
+constexpr TimeNs kPollNs = 2'000'000;
+
+/// What the two threads share: the link, the clock, the first error and the stop flag.
+struct Shared {
+  explicit Shared(const teleop::DelayChannelOptions& link) : to_robot(link), to_console(link) {}
+
+  teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot;
+  teleop::DelayChannel<RobotFrame> to_console;
+  std::latch ready{2};  ///< both sides built (GL contexts, meshes): the clock may start
+  std::latch go{1};
+  std::optional<teleop::WallClock> clock;  ///< set before `go` opens, read-only afterwards
+  std::atomic<bool> stop{false};
+  std::atomic<bool> robot_done{false};
+  std::mutex error_mutex;
+  std::exception_ptr error;
+
+  void fail(std::exception_ptr e) {
+    const std::lock_guard lock(error_mutex);
+    if (!error) error = std::move(e);
+    stop = true;
+  }
+};
+
+void sleepUntil(const teleop::Clock& clock, TimeNs t) {
+  const TimeNs wait = std::min(t, clock.now() + kPollNs) - clock.now();
+  if (wait > 0) std::this_thread::sleep_for(std::chrono::nanoseconds(wait));
+}
+
+/// Runs `body` between the start-up latches; any exception stops both sides.
+template <typename Setup, typename Body>
+void side(Shared& shared, Setup setup, Body body) {
+  bool counted = false;
+  try {
+    auto stage = setup();
+    shared.ready.count_down();
+    counted = true;
+    shared.go.wait();
+    if (!shared.stop) body(stage);
+  } catch (...) {
+    shared.fail(std::current_exception());
+    if (!counted) shared.ready.count_down();
+  }
+}
+
+}  // namespace
+
+PipelineResult runRealtime(const PipelineOptions& options, const FrameSink& sink) {
+  return runRealtime(makePipelineParts(options), options, sink);
+}
+
+PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& options,
+                           const FrameSink& sink) {
+  const auto wall_start = std::chrono::steady_clock::now();
+  teleop::DelayChannelOptions link;
+  link.delay_s = 0.5 * options.delay_s;
+  link.seed = parts.run.seed;
+  Shared shared(link);
+  const int gl_width = 2 * parts.world.rig.left.width;
+  const int gl_height = parts.world.rig.left.height;
+  const TimeNs end = parts.end;
+  std::vector<FrameMetrics> frames;
+
+  // The robot: commands as they arrive, a camera frame every frame period (the latest due one
+  // when it is late), sent back through the delay.
+  std::thread robot_thread([&] {
+    side(
+        shared,
+        [&] {
+          auto context = std::make_unique<render::GlContext>(
+              render::GlContextOptions{.width = gl_width, .height = gl_height});
+          return std::pair{std::move(context), parts.make_robot()};
+        },
+        [&](auto& stage) {
+          RobotSide& robot = *stage.second;
+          const teleop::Clock& clock = *shared.clock;
+          while (!shared.stop) {
+            const TimeNs now = clock.now();
+            if (now > end) break;
+            for (const auto& envelope : shared.to_robot.receive(now))
+              robot.command(envelope.payload, now);
+            robot.advance(now);
+            const std::optional<TimeNs> due = robot.nextFrameTime();
+            if (!due) break;
+            if (*due <= now) shared.to_console.send(robot.capture(now), now, now);
+            sleepUntil(clock, std::min(robot.nextFrameTime().value_or(kNever),
+                                       shared.to_robot.nextDeliveryTime().value_or(kNever)));
+          }
+        });
+    shared.robot_done = true;
+  });
+
+  // The console: master samples at the control rate, each arriving frame scored and the newest
+  // displayed.
+  std::thread console_thread([&] {
+    side(
+        shared,
+        [&] {
+          auto context = std::make_unique<render::GlContext>(
+              render::GlContextOptions{.width = gl_width, .height = gl_height});
+          auto console = std::make_unique<ConsoleSide>(
+              parts.world, parts.make_commands(),
+              ConsoleSideOptions{.delay_s = options.delay_s, .prediction = options.prediction});
+          return std::pair{std::move(context), std::move(console)};
+        },
+        [&](auto& stage) {
+          ConsoleSide& console = *stage.second;
+          const teleop::Clock& clock = *shared.clock;
+          const TimeNs period = teleop::secondsToNs(1.0 / parts.control_rate_hz);
+          TimeNs next_master = 0;
+          while (!shared.stop) {
+            const TimeNs now = clock.now();
+            if (now > end) break;
+            if (now >= next_master) {
+              shared.to_robot.send(console.sample(now).targets, now, now);
+              next_master = (now / period + 1) * period;  // samples missed while busy are skipped
+            }
+            auto arrived = shared.to_console.receive(now);
+            for (const auto& envelope : arrived)
+              console.score(envelope.payload);
+            if (!arrived.empty()) {
+              // Only the newest frame is worth showing; older ones only scored.
+              const auto& newest = arrived.back();
+              const ConsoleSide::Displayed shown = console.display(newest.payload, now);
+              shown.metrics.display_latency = teleop::nsToSeconds(clock.now() - newest.deliver_at);
+              if (sink)
+                sink(shown.video,
+                     std::min(1.0, teleop::nsToSeconds(now) / teleop::nsToSeconds(end)));
+            }
+            sleepUntil(clock, std::min(next_master,
+                                       shared.to_console.nextDeliveryTime().value_or(kNever)));
+          }
+          // What the robot sent before the end still scores the predictions shown before it.
+          while (!shared.robot_done && !shared.stop)
+            std::this_thread::sleep_for(std::chrono::milliseconds(1));
+          for (const auto& envelope : shared.to_console.receive(kNever))
+            console.score(envelope.payload);
+          frames = console.takeFrames();
+        });
+  });
+
+  shared.ready.wait();
+  shared.clock.emplace();  // time 0: both sides are ready
+  shared.go.count_down();
+  robot_thread.join();
+  console_thread.join();
+  if (shared.error) std::rethrow_exception(shared.error);
+
+  PipelineResult result;
+  MetricsAccumulator accumulator(MetricsOptions{.warmup_s = options.warmup_s});
+  for (const FrameMetrics& fm : frames)
+    accumulator.add(fm);
+  result.summary = accumulator.summary();
+  result.frames = std::move(frames);
+  result.run = parts.run;
+  result.timing.mode = "realtime";
+  result.timing.simulated_s = teleop::nsToSeconds(end);
+  result.timing.wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  return result;
+}
+
+}  // namespace sarpd::sim

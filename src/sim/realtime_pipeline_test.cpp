@@ -1,0 +1,51 @@
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include <sarpd/sim/realtime_pipeline.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+// A short real-time run: frames are displayed and the metrics are sane. How many frames and how
+// good the prediction is depend on the machine (the robot skips frames it is late for), so only
+// what holds on any machine is checked.
+TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
+  PipelineOptions o;
+  o.delay_s = 0.5;
+  o.duration_s = 2.5;
+  o.warmup_s = 0.0;
+  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  int video_frames = 0;
+  const PipelineResult r = runRealtime(o, [&](const cv::Mat& frame, double progress) {
+    ++video_frames;
+    EXPECT_FALSE(frame.empty());
+    EXPECT_GE(progress, 0.0);
+    EXPECT_LE(progress, 1.0);
+  });
+  EXPECT_EQ(r.timing.mode, "realtime");
+  ASSERT_GE(r.frames.size(), 2u);
+  EXPECT_EQ(video_frames, static_cast<int>(r.frames.size()));
+  // The robot's first frame is taken at t >= 0 and arrives d/2 later: none is shown before.
+  EXPECT_GE(r.frames.front().t, teleop::secondsToNs(0.25));
+  for (std::size_t i = 1; i < r.frames.size(); ++i) {
+    EXPECT_GT(r.frames[i].t, r.frames[i - 1].t);
+    ASSERT_TRUE(r.frames[i].display_fps.has_value());
+    EXPECT_GT(*r.frames[i].display_fps, 0.0);
+  }
+  // The wall clock is measured in real time: the latency of each displayed frame.
+  ASSERT_TRUE(r.summary.display_latency.all.has_value());
+  EXPECT_EQ(r.summary.display_latency.all->count, r.frames.size());
+  EXPECT_GE(r.summary.display_latency.all->min, 0.0);
+  // The default hand-eye error shows in the kinematics-only error (8 mm / 4 deg: 5 to 25 mm).
+  ASSERT_TRUE(r.summary.kinematics_only_tip_error.all.has_value());
+  EXPECT_GT(r.summary.kinematics_only_tip_error.all->min, 5e-3);
+  EXPECT_LT(r.summary.kinematics_only_tip_error.all->max, 25e-3);
+  if (r.summary.prediction_iou.all) {
+    EXPECT_GE(r.summary.prediction_iou.all->min, 0.0);
+    EXPECT_LE(r.summary.prediction_iou.all->max, 1.0);
+  }
+}
+
+}  // namespace
+}  // namespace sarpd::sim

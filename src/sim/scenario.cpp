@@ -1,0 +1,164 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <utility>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/error.hpp>
+#include <sarpd/kinematics/builtin.hpp>
+#include <sarpd/kinematics/ik.hpp>
+#include <sarpd/sim/davinci_recording.hpp>
+#include <sarpd/sim/peg_transfer_setup.hpp>
+#include <sarpd/sim/scenario.hpp>
+#include <sarpd/teleop/delay_channel.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+namespace fs = std::filesystem;
+constexpr const char* kOptions = "ScenarioOptions";
+
+/// A unit vector from two uniform draws (uniform on the sphere), platform-independent.
+Vec3 unitVector(std::uint64_t seed, std::uint64_t index) {
+  const double z =
+      2.0 * teleop::detail::unitInterval(teleop::detail::splitMix64At(seed, index)) - 1.0;
+  const double phi = 2.0 * std::numbers::pi *
+                     teleop::detail::unitInterval(teleop::detail::splitMix64At(seed, index + 1));
+  const double r = std::sqrt(std::max(0.0, 1.0 - z * z));
+  return {r * std::cos(phi), r * std::sin(phi), z};
+}
+
+Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
+  PegTransferOperatorOptions operator_options;
+  operator_options.seed = o.seed;
+  Scenario s;
+  s.peg_transfer.emplace(defaultPegTransferSetup(), operator_options);
+  const PegTransferOperator& op = *s.peg_transfer;
+  const PegTransferSetup& setup = op.setup();
+  s.world.scenario = "peg-transfer";
+  s.world.rig = rig;
+  s.world.scene_meshes = sceneMeshesForLayout(setup.layout);
+  s.world.scene = sceneStateForLayout(setup.layout);
+  s.events = op.events();
+  s.length = op.duration();
+  for (std::size_t a = 0; a < kPegArmCount; ++a) {
+    const PegTransferArm& arm = setup.arms[a];
+    ArmSetup out;
+    out.name = arm.name;
+    out.arm_model = arm.arm_model;
+    out.tool_model = arm.tool_model;
+    out.T_cam_base_calibrated = arm.T_cam_base;
+    out.T_cam_base_true = trueHandEye(arm.T_cam_base, 1e-3 * o.handeye_error_mm,
+                                      o.handeye_error_deg * std::numbers::pi / 180.0, o.seed, a);
+    const teleop::SlaveTarget initial = op.initialTarget(static_cast<PegArm>(a));
+    out.jaw0 = initial.jaw;
+    const kinematics::IkResult q0 = kinematics::ik(out.psm(), initial.T_base_tip, {});
+    if (q0.status == kinematics::IkStatus::kUnreachable)
+      throw Error(fmt::format("peg-transfer: the start pose of {} is unreachable", arm.name));
+    out.q0 = q0.q;
+    s.world.arms.push_back(out);
+  }
+  return s;
+}
+
+/// The one file in `dir` whose name starts with `prefix` and ends in .xml.
+fs::path findRecording(const fs::path& dir, const std::string& prefix) {
+  std::vector<fs::path> found;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(dir, ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.starts_with(prefix) && name.ends_with(".xml")) found.push_back(entry.path());
+  }
+  if (ec) throw Error::inFile(dir.string(), "", fmt::format("cannot list: {}", ec.message()));
+  if (found.size() != 1)
+    throw Error::inFile(dir.string(), "",
+                        fmt::format("expected one {}*.xml (the recorded da Vinci motion), found {}",
+                                    prefix, found.size()));
+  return found.front();
+}
+
+Scenario davinciReplay(const ScenarioOptions& o, const camera::StereoRig& rig) {
+  const fs::path dir =
+      o.davinci_recording.empty() ? o.calibration.parent_path() : o.davinci_recording;
+  const fs::path handeye = dir / "out_handeye_data.xml";
+  Scenario s;
+  s.world.scenario = "davinci-replay";
+  s.world.rig = rig;
+  double far_tip_z = 0.0;
+  for (const auto& [name, key] : {std::pair{"PSM1", "psm1"}, std::pair{"PSM2", "psm2"}}) {
+    const DavinciRecording recording =
+        readDavinciRecording(findRecording(dir, fmt::format("sim-{}-", name)), handeye, key);
+    ArmSetup arm;
+    arm.name = name;
+    const kinematics::Psm psm = arm.psm();
+    DavinciReplay replay = replayDavinciRecording(recording, psm);
+    arm.T_cam_base_calibrated = recording.T_cam_base;
+    arm.T_cam_base_true =
+        trueHandEye(recording.T_cam_base, 1e-3 * o.handeye_error_mm,
+                    o.handeye_error_deg * std::numbers::pi / 180.0, o.seed, s.world.arms.size());
+    arm.q0 = replay.q.front();
+    arm.jaw0 = replay.jaw.front();
+    for (const Pose& T : recording.T_base_tip)
+      far_tip_z = std::max(far_tip_z, (recording.T_cam_base * T).translation().z());
+    s.length = std::max(s.length, replay.duration());
+    s.world.arms.push_back(arm);
+    s.davinci.push_back(std::move(replay));
+  }
+  // No board, pegs or rings: the recorded scene was tissue. The tissue plane lies under an
+  // (undrawn) board frame facing the camera just beyond the furthest recorded tip, so that the
+  // tools move in front of it.
+  s.world.scene.T_cam_board = Pose::Identity();
+  s.world.scene.T_cam_board.linear() = Eigen::Vector3d(1.0, -1.0, -1.0).asDiagonal();
+  s.world.scene.T_cam_board.translation() = Vec3(0.0, 0.0, far_tip_z + 0.01);
+  return s;
+}
+
+}  // namespace
+
+const std::vector<std::string>& scenarioNames() {
+  static const std::vector<std::string> names{"peg-transfer", "davinci-replay"};
+  return names;
+}
+
+void ScenarioOptions::validate() const {
+  const auto& names = scenarioNames();
+  if (std::find(names.begin(), names.end(), name) == names.end())
+    throw Error::inOptions(
+        kOptions, "name",
+        fmt::format("unknown scenario '{}'; expected one of: {}", name, fmt::join(names, ", ")));
+  if (!std::isfinite(handeye_error_mm) || handeye_error_mm < 0.0 || handeye_error_mm > 100.0)
+    throw Error::inOptions(kOptions, "handeye_error_mm",
+                           fmt::format("must be in [0, 100] mm, got {}", handeye_error_mm));
+  if (!std::isfinite(handeye_error_deg) || handeye_error_deg < 0.0 || handeye_error_deg > 90.0)
+    throw Error::inOptions(kOptions, "handeye_error_deg",
+                           fmt::format("must be in [0, 90] deg, got {}", handeye_error_deg));
+  if (calibration.empty())
+    throw Error::inOptions(kOptions, "calibration", "the endoscope calibration file is not set");
+}
+
+std::unique_ptr<CommandSource> Scenario::commands() const {
+  if (peg_transfer) return std::make_unique<PegTransferCommands>(*peg_transfer);
+  return std::make_unique<DavinciCommands>(davinci);
+}
+
+Scenario makeScenario(const ScenarioOptions& options) {
+  options.validate();
+  const camera::StereoRig rig = camera::readOpenCvStereoCalibration(options.calibration, 1e-3);
+  if (options.name == "davinci-replay") return davinciReplay(options, rig);
+  return pegTransfer(options, rig);
+}
+
+Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
+                 std::uint64_t seed, std::size_t arm) {
+  const std::uint64_t base = 4 * static_cast<std::uint64_t>(arm);
+  Pose T_error = Pose::Identity();
+  T_error.translation() = error_m * unitVector(seed, base);
+  T_error.linear() = Eigen::AngleAxisd(error_rad, unitVector(seed, base + 2)).toRotationMatrix();
+  return T_cam_base_calibrated * T_error;
+}
+
+}  // namespace sarpd::sim

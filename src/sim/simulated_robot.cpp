@@ -1,0 +1,127 @@
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/sim/simulated_robot.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+SimulatedRobotOptions validated(SimulatedRobotOptions options) {
+  options.validate();
+  return options;
+}
+
+EndoscopeLookOptions lookWithSeed(std::uint64_t seed) {
+  EndoscopeLookOptions look;
+  look.seed = seed;
+  return look;
+}
+
+}  // namespace
+
+TimeNs frameTime(std::uint64_t k, double rate_hz) {
+  return static_cast<TimeNs>(std::llround(static_cast<double>(k) * 1e9 / rate_hz));
+}
+
+void SimulatedRobotOptions::validate() const {
+  if (!std::isfinite(frame_rate_hz) || frame_rate_hz <= 0.0 || frame_rate_hz > 240.0)
+    throw Error::inOptions("SimulatedRobotOptions", "frame_rate_hz",
+                           fmt::format("must be in (0, 240] Hz, got {}", frame_rate_hz));
+  if (half_delay < 0)
+    throw Error::inOptions("SimulatedRobotOptions", "half_delay",
+                           fmt::format("must be >= 0, got {} ns", half_delay));
+}
+
+SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferEvent> events,
+                               SimulatedRobotOptions options)
+    : options_(validated(options)),
+      psms_(world.psms()),
+      camera_(world.rig, toolMeshes(psms_), world.scene_meshes, lookWithSeed(options.seed)),
+      world_(world.scene),
+      events_(std::move(events)),
+      ring_holder_(world.scene.T_cam_ring.size()),
+      T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
+  for (std::size_t a = 0; a < world.arms.size(); ++a) {
+    T_cam_base_true_.push_back(world.arms[a].T_cam_base_true);
+    slaves_.emplace_back(psms_[a], teleop::SimulatedPsmOptions{}, world.arms[a].q0,
+                         world.arms[a].jaw0);
+  }
+  std::stable_sort(events_.begin(), events_.end(),
+                   [](const auto& x, const auto& y) { return x.stamp < y.stamp; });
+}
+
+void SimulatedRobot::command(const std::vector<teleop::SlaveTarget>& targets, TimeNs /*t*/) {
+  if (targets.size() != slaves_.size())
+    throw Error(
+        fmt::format("SimulatedRobot: {} targets for {} arms", targets.size(), slaves_.size()));
+  for (std::size_t a = 0; a < slaves_.size(); ++a)
+    slaves_[a].servo(targets[a]);
+}
+
+void SimulatedRobot::advance(TimeNs t) {
+  for (auto& slave : slaves_)
+    slave.step(teleop::nsToSeconds(t - last_t_));
+  last_t_ = t;
+}
+
+std::optional<TimeNs> SimulatedRobot::nextFrameTime() const {
+  return frameTime(next_frame_, options_.frame_rate_hz);
+}
+
+RobotFrame SimulatedRobot::capture(TimeNs t) {
+  // In real time the robot may be late: frames due before t are skipped, this one is the latest.
+  while (frameTime(next_frame_ + 1, options_.frame_rate_hz) <= t)
+    ++next_frame_;
+  const std::size_t arms = slaves_.size();
+  std::vector<Pose> T_cam_tip_true(arms);
+  world_.tools.clear();
+  for (std::size_t a = 0; a < arms; ++a) {
+    ToolSceneState tool;
+    tool.fk = psms_[a].fk(slaves_[a].measuredJoints(), slaves_[a].measuredJaw());
+    tool.T_cam_base = T_cam_base_true_[a];
+    T_cam_tip_true[a] = T_cam_base_true_[a] * tool.fk.T_base_tip();
+    world_.tools.push_back(tool);
+  }
+  // Grasps and releases happen on the robot d/2 after the operator's time of the event.
+  while (next_event_ < events_.size() && events_[next_event_].stamp + options_.half_delay <= t) {
+    const PegTransferEvent& e = events_[next_event_++];
+    const std::size_t a = index(e.arm);
+    if (e.ring >= world_.T_cam_ring.size() || a >= arms) continue;
+    if (e.kind == PegTransferEvent::Kind::kGrasp) {
+      ring_holder_[e.ring] = a;
+      T_tip_ring_[e.ring] = T_cam_tip_true[a].inverse() * world_.T_cam_ring[e.ring];
+    } else if (ring_holder_[e.ring] == a) {
+      ring_holder_[e.ring].reset();
+    }
+  }
+  for (std::size_t r = 0; r < world_.T_cam_ring.size(); ++r) {
+    if (ring_holder_[r]) world_.T_cam_ring[r] = T_cam_tip_true[*ring_holder_[r]] * T_tip_ring_[r];
+  }
+  world_.frame_index = next_frame_;
+
+  SimFrame image = camera_.render(world_);
+  RobotFrame out;
+  out.index = next_frame_;
+  out.stamp = t;
+  out.left = std::move(image.left);
+  out.right = std::move(image.right);
+  for (std::size_t a = 0; a < arms; ++a) {
+    out.q.push_back(slaves_[a].measuredJoints());
+    out.jaw.push_back(slaves_[a].measuredJaw());
+    out.truth.q.push_back(slaves_[a].measuredJoints());
+    out.truth.jaw.push_back(slaves_[a].measuredJaw());
+    out.truth.p_tip_cam.push_back(T_cam_tip_true[a].translation());
+  }
+  out.truth.tool_masks_left = std::move(image.tool_masks_left);
+  out.truth.scene = world_;
+  ++next_frame_;
+  return out;
+}
+
+}  // namespace sarpd::sim
