@@ -29,6 +29,7 @@ struct DemoArgs {
   std::string scenario = "peg-transfer";
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
+  double wrist_offset_deg = 0.5;
   bool no_prediction = false;
   bool no_tracking = false;
   bool realtime = false;
@@ -53,6 +54,7 @@ void runDemo(const DemoArgs& args) {
   options.seed = args.seed;
   options.handeye_error_mm = args.handeye_error_mm;
   options.handeye_error_deg = args.handeye_error_deg;
+  options.wrist_offset_deg = args.wrist_offset_deg;
   options.prediction = !args.no_prediction;
   options.calibration = args.calibration;
   options.validate();  // before anything is written
@@ -83,6 +85,8 @@ void addDemoCommands(CLI::App& app) {
                   "calibrated vs true hand-eye translation (default 8)");
   sub->add_option("--handeye-error-deg", args->handeye_error_deg,
                   "calibrated vs true hand-eye rotation (default 4)");
+  sub->add_option("--wrist-offset-deg", args->wrist_offset_deg,
+                  "true vs measured wrist joints, at most this much each (default 0.5)");
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   sub->add_flag("--no-tracking", args->no_tracking,
                 "use the calibrated hand-eye (the only mode until the tracker exists)");

@@ -28,6 +28,7 @@ struct RecordArgs {
   std::uint64_t seed = 1;
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
+  double wrist_offset_deg = 0.5;
   std::string image_format = "png";
   int jpeg_quality = 95;
   std::string calibration = kDefaultCalibrationFile;
@@ -46,6 +47,7 @@ void runRecord(const RecordArgs& args) {
   options.seed = args.seed;
   options.handeye_error_mm = args.handeye_error_mm;
   options.handeye_error_deg = args.handeye_error_deg;
+  options.wrist_offset_deg = args.wrist_offset_deg;
   options.calibration = args.calibration;
   options.writer.image_format = args.image_format;
   options.writer.jpeg_quality = args.jpeg_quality;
@@ -75,6 +77,8 @@ void addSimCommands(CLI::App& app) {
                      "calibrated vs true hand-eye translation (default 8)");
   record->add_option("--handeye-error-deg", args->handeye_error_deg,
                      "calibrated vs true hand-eye rotation (default 4)");
+  record->add_option("--wrist-offset-deg", args->wrist_offset_deg,
+                     "true vs measured wrist joints, at most this much each (default 0.5)");
   record->add_option("--image-format", args->image_format,
                      "png (lossless, default) or jpg (about 8x smaller, lossy)");
   record->add_option("--jpeg-quality", args->jpeg_quality, "1-100 for jpg (default 95)");

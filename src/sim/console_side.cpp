@@ -155,10 +155,10 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
     // eq. 7-8: the prediction against the FK of the joints that came with this image.
     const double alpha = teleop::opacity(p.T_base_tip.translation(), T_base_tip_shown.translation(),
                                          opacity_options);
-    // Kinematics only: where the calibrated hand-eye puts the tip against where it is.
+    // Kinematics only: where the calibrated hand-eye and the measured joints put the tip,
+    // against where it is (the true hand-eye and the true joints, wrist offsets included).
     fm.tools[a].kinematics_only_tip_error =
-        (arm.T_cam_base_calibrated * T_base_tip_shown.translation() -
-         arm.T_cam_base_true * T_base_tip_shown.translation())
+        (arm.T_cam_base_calibrated * T_base_tip_shown.translation() - frame.truth.p_tip_cam[a])
             .norm();
     inputs[a].fk = psms_[a].fk(p.q, p.jaw);
     inputs[a].T_cam_base = arm.T_cam_base_calibrated;

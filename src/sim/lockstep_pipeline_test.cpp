@@ -1,11 +1,14 @@
+#include <cmath>
 #include <cstdio>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
+#include <sarpd/sim/scenario.hpp>
 #include <sarpd/testing/errors.hpp>
 
 namespace sarpd::sim {
@@ -17,6 +20,7 @@ PipelineOptions shortRun() {
   o.duration_s = 3.0;
   o.handeye_error_mm = 0.0;
   o.handeye_error_deg = 0.0;
+  o.wrist_offset_deg = 0.0;  // the exact checks below; WristOffsets... has them on
   o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
   return o;
 }
@@ -93,6 +97,39 @@ TEST(LockstepPipeline, TrueHandEyeGivesHighPredictionIou) {
   ASSERT_TRUE(a.summary.display_fps.all.has_value());
   EXPECT_NEAR(a.summary.display_fps.all->min, 30.0, 1e-3);
   EXPECT_NEAR(a.summary.display_fps.all->max, 30.0, 1e-3);
+}
+
+// The true wrist joints are off the measured ones by up to wrist_offset_deg each: even with the
+// true hand-eye the kinematics then misplace the jaws slightly, and the prediction's overlap stays
+// at the issue's >= 0.95.
+TEST(LockstepPipeline, WristOffsetsMoveTheTrueToolsSlightly) {
+  PipelineOptions o = shortRun();
+  o.wrist_offset_deg = 2.0;
+  const PipelineResult r = runLockstep(o);
+  ASSERT_TRUE(r.summary.kinematics_only_tip_error.all.has_value());
+  EXPECT_GT(r.summary.kinematics_only_tip_error.all->max, 1e-5);
+  // Up to 2 degrees on the wrist pitch and yaw over the 9 mm wrist-to-tip distances: under 1 mm.
+  EXPECT_LT(r.summary.kinematics_only_tip_error.all->max, 1e-3);
+  ASSERT_TRUE(r.summary.prediction_iou.all.has_value());
+  EXPECT_GE(r.summary.prediction_iou.all->mean, 0.95);
+  EXPECT_LT(r.summary.prediction_iou.all->mean, 1.0);
+  // Drawn from the seed, within the bound, not all equal.
+  const auto offsets = [](std::uint64_t seed) {
+    ScenarioOptions so;
+    so.seed = seed;
+    so.wrist_offset_deg = 2.0;
+    so.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+    const Scenario s = makeScenario(so);
+    return std::pair{s.world.arms[0].wrist_offset_rad, s.world.arms[1].wrist_offset_rad};
+  };
+  const auto [a0, a1] = offsets(1);
+  EXPECT_EQ(offsets(1).first, a0);
+  EXPECT_NE(offsets(2).first, a0);
+  EXPECT_NE(a0, a1);
+  for (const double v : {a0[0], a0[1], a0[2], a1[0], a1[1], a1[2]}) {
+    EXPECT_LE(std::abs(v), 2.0 * 3.14159265358979 / 180.0);
+    EXPECT_NE(v, 0.0);
+  }
 }
 
 // metrics.json is the same text for the same seed (nothing from the wall clock is in it), and

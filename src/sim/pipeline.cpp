@@ -42,6 +42,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.seed = o.seed;
   so.handeye_error_mm = o.handeye_error_mm;
   so.handeye_error_deg = o.handeye_error_deg;
+  so.wrist_offset_deg = o.wrist_offset_deg;
   so.calibration = o.calibration;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
@@ -94,6 +95,7 @@ void PipelineOptions::validate() const {
   requireInRange(control_rate_hz, 100.0, 10000.0, "control_rate_hz", "Hz");
   requireInRange(handeye_error_mm, 0.0, 100.0, "handeye_error_mm", "mm");
   requireInRange(handeye_error_deg, 0.0, 90.0, "handeye_error_deg", "deg");
+  requireInRange(wrist_offset_deg, 0.0, 10.0, "wrist_offset_deg", "deg");
   requireInRange(warmup_s, 0.0, 3600.0, "warmup_s", "s");
   if (dataset.empty()) {  // a dataset brings its own scenario and rig
     const auto& names = scenarioNames();

@@ -54,6 +54,7 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
     out.T_cam_base_calibrated = arm.T_cam_base;
     out.T_cam_base_true = trueHandEye(arm.T_cam_base, 1e-3 * o.handeye_error_mm,
                                       o.handeye_error_deg * std::numbers::pi / 180.0, o.seed, a);
+    out.wrist_offset_rad = wristOffsets(o.wrist_offset_deg * std::numbers::pi / 180.0, o.seed, a);
     const teleop::SlaveTarget initial = op.initialTarget(static_cast<PegArm>(a));
     out.jaw0 = initial.jaw;
     const kinematics::IkResult q0 = kinematics::ik(out.psm(), initial.T_base_tip, {});
@@ -100,6 +101,8 @@ Scenario davinciReplay(const ScenarioOptions& o, const camera::StereoRig& rig) {
     arm.T_cam_base_true =
         trueHandEye(recording.T_cam_base, 1e-3 * o.handeye_error_mm,
                     o.handeye_error_deg * std::numbers::pi / 180.0, o.seed, s.world.arms.size());
+    arm.wrist_offset_rad =
+        wristOffsets(o.wrist_offset_deg * std::numbers::pi / 180.0, o.seed, s.world.arms.size());
     arm.q0 = replay.q.front();
     arm.jaw0 = replay.jaw.front();
     for (const Pose& T : recording.T_base_tip)
@@ -133,6 +136,9 @@ void ScenarioOptions::validate() const {
   if (!std::isfinite(handeye_error_mm) || handeye_error_mm < 0.0 || handeye_error_mm > 100.0)
     throw Error::inOptions(kOptions, "handeye_error_mm",
                            fmt::format("must be in [0, 100] mm, got {}", handeye_error_mm));
+  if (!std::isfinite(wrist_offset_deg) || wrist_offset_deg < 0.0 || wrist_offset_deg > 10.0)
+    throw Error::inOptions(kOptions, "wrist_offset_deg",
+                           fmt::format("must be in [0, 10] deg, got {}", wrist_offset_deg));
   if (!std::isfinite(handeye_error_deg) || handeye_error_deg < 0.0 || handeye_error_deg > 90.0)
     throw Error::inOptions(kOptions, "handeye_error_deg",
                            fmt::format("must be in [0, 90] deg, got {}", handeye_error_deg));
@@ -150,6 +156,17 @@ Scenario makeScenario(const ScenarioOptions& options) {
   const camera::StereoRig rig = camera::readOpenCvStereoCalibration(options.calibration, 1e-3);
   if (options.name == "davinci-replay") return davinciReplay(options, rig);
   return pegTransfer(options, rig);
+}
+
+std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed, std::size_t arm) {
+  // Indices far from trueHandEye's (4 per arm), so the two draws never share a number.
+  std::array<double, 3> out{};
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::uint64_t index = 1000 + 3 * static_cast<std::uint64_t>(arm) + k;
+    out[k] = max_rad *
+             (2.0 * teleop::detail::unitInterval(teleop::detail::splitMix64At(seed, index)) - 1.0);
+  }
+  return out;
 }
 
 Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,

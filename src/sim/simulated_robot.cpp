@@ -49,6 +49,7 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
       T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
   for (std::size_t a = 0; a < world.arms.size(); ++a) {
     T_cam_base_true_.push_back(world.arms[a].T_cam_base_true);
+    wrist_offsets_.push_back(world.arms[a].wrist_offset_rad);
     slaves_.emplace_back(psms_[a], teleop::SimulatedPsmOptions{}, world.arms[a].q0,
                          world.arms[a].jaw0);
   }
@@ -81,9 +82,13 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   const std::size_t arms = slaves_.size();
   std::vector<Pose> T_cam_tip_true(arms);
   world_.tools.clear();
+  std::vector<kinematics::PsmJoints> q_true(arms);
   for (std::size_t a = 0; a < arms; ++a) {
+    q_true[a] = slaves_[a].measuredJoints();
+    for (std::size_t k = 0; k < 3; ++k)
+      q_true[a][3 + k] += wrist_offsets_[a][k];
     ToolSceneState tool;
-    tool.fk = psms_[a].fk(slaves_[a].measuredJoints(), slaves_[a].measuredJaw());
+    tool.fk = psms_[a].fk(q_true[a], slaves_[a].measuredJaw());
     tool.T_cam_base = T_cam_base_true_[a];
     T_cam_tip_true[a] = T_cam_base_true_[a] * tool.fk.T_base_tip();
     world_.tools.push_back(tool);
@@ -114,7 +119,7 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   for (std::size_t a = 0; a < arms; ++a) {
     out.q.push_back(slaves_[a].measuredJoints());
     out.jaw.push_back(slaves_[a].measuredJaw());
-    out.truth.q.push_back(slaves_[a].measuredJoints());
+    out.truth.q.push_back(q_true[a]);
     out.truth.jaw.push_back(slaves_[a].measuredJaw());
     out.truth.p_tip_cam.push_back(T_cam_tip_true[a].translation());
   }

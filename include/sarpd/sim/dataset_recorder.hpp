@@ -22,6 +22,7 @@ struct RecordOptions {
   double control_rate_hz = 100.0;
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
+  double wrist_offset_deg = 0.5;      ///< ScenarioOptions::wrist_offset_deg
   std::filesystem::path calibration;  ///< OpenCV stereo calibration (T in mm)
   DatasetWriterOptions writer;
 

@@ -43,6 +43,9 @@ struct PipelineOptions {
   /// directions are drawn from `seed`, one per arm). 0/0: exact. Ignored with a dataset.
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
+  /// The true wrist joints differ from the measured ones by up to this much (ScenarioOptions).
+  /// Ignored with a dataset (its ground truth holds the true joints).
+  double wrist_offset_deg = 0.5;
   bool prediction = true;  ///< false: the display shows the delayed images only
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;

@@ -21,8 +21,8 @@
 namespace sarpd::sim {
 
 struct FrameTruth {
-  /// The true joints and jaws, one per arm (the simulator has no joint offsets yet: they equal
-  /// the measured ones; a dataset stores both).
+  /// The true joints and jaws, one per arm: the simulator's true wrist joints differ from the
+  /// measured ones by ArmSetup::wrist_offset_rad; a dataset stores both.
   std::vector<kinematics::PsmJoints> q;
   std::vector<double> jaw;
   std::vector<cv::Mat> tool_masks_left;  ///< CV_8UC1 0/255, each tool's visible silhouette, left

@@ -9,6 +9,7 @@
 // Both give the world (arms, true and calibrated hand-eyes, rig, scene), the command source, the
 // ring events and the scenario's own length.
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -32,6 +33,9 @@ struct ScenarioOptions {
   /// The calibrated hand-eye differs from the true one by this much (directions from the seed).
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
+  /// Each arm's true wrist joints differ from the measured ones by up to this much each (signs
+  /// and sizes from the seed; ArmSetup::wrist_offset_rad).
+  double wrist_offset_deg = 0.5;
   /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.
   std::filesystem::path calibration;
   /// davinci-replay: the folder with sim-PSM1-*.xml, sim-PSM2-*.xml and out_handeye_data.xml;
@@ -58,6 +62,11 @@ struct Scenario {
 
 /// T_cam_base_true = T_cam_base_calibrated * T_error, T_error a translation of error_m and a
 /// rotation of error_rad about directions drawn from the seed (one pair per arm).
+/// Arm `arm`'s wrist offsets (ArmSetup::wrist_offset_rad): uniform in [-max_rad, max_rad], drawn
+/// from the seed, platform-independent.
+[[nodiscard]] std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed,
+                                                 std::size_t arm);
+
 [[nodiscard]] Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
                                std::uint64_t seed, std::size_t arm);
 

@@ -50,6 +50,7 @@ class SimulatedRobot final : public RobotSide {
   std::size_t next_event_ = 0;
   std::vector<std::optional<std::size_t>> ring_holder_;
   std::vector<Pose> T_tip_ring_;
+  std::vector<std::array<double, 3>> wrist_offsets_;  ///< ArmSetup::wrist_offset_rad
   std::uint64_t next_frame_ = 0;
   TimeNs last_t_ = 0;
 };

@@ -6,6 +6,7 @@
 // The console uses the calibrated hand-eye; the true one is used only to render the robot's
 // camera and to score the metrics.
 
+#include <array>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,9 @@ struct ArmSetup {
   Pose T_cam_base_calibrated = Pose::Identity();  ///< what the console knows
   Pose T_cam_base_true = Pose::Identity();        ///< what the camera sees
   kinematics::PsmJoints q0{};                     ///< slave and predictor start here
+  /// The true wrist joints (instrument roll, wrist pitch, wrist yaw: joints 4-6) are the measured
+  /// ones plus these (rad): the encoders' small offsets, which the console does not know.
+  std::array<double, 3> wrist_offset_rad{};
   double jaw0 = 0.0;
 
   /// The kinematics of arm_model + tool_model (sarpd::Error for an unknown name).
