@@ -4,7 +4,10 @@
 // A subcommand's callback does its work and throws sarpd::Error on bad input; main() turns that
 // into one line on stderr and exit code 2.
 
+#include <string>
+
 #include <CLI/CLI.hpp>
+#include <opencv2/core.hpp>
 
 namespace sarpd::apps {
 
@@ -12,6 +15,9 @@ namespace sarpd::apps {
 /// commands that need one.
 inline constexpr const char* kDefaultCalibrationFile =
     SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+
+/// "WIDTHxHEIGHT" (e.g. 1920x1080) -> size; sarpd::Error naming `option` otherwise.
+[[nodiscard]] cv::Size parseSize(const std::string& text, const std::string& option);
 
 void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);

@@ -30,6 +30,7 @@ struct DemoArgs {
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
   double wrist_offset_deg = 0.5;
+  std::string image_size;  ///< empty: the calibration's
   bool no_prediction = false;
   bool no_tracking = false;
   bool realtime = false;
@@ -55,6 +56,11 @@ void runDemo(const DemoArgs& args) {
   options.handeye_error_mm = args.handeye_error_mm;
   options.handeye_error_deg = args.handeye_error_deg;
   options.wrist_offset_deg = args.wrist_offset_deg;
+  if (!args.image_size.empty()) {
+    const cv::Size size = parseSize(args.image_size, "--image-size");
+    options.image_width = size.width;
+    options.image_height = size.height;
+  }
   options.prediction = !args.no_prediction;
   options.calibration = args.calibration;
   options.validate();  // before anything is written
@@ -85,6 +91,9 @@ void addDemoCommands(CLI::App& app) {
                   "calibrated vs true hand-eye translation (default 8)");
   sub->add_option("--handeye-error-deg", args->handeye_error_deg,
                   "calibrated vs true hand-eye rotation (default 4)");
+  sub->add_option("--image-size", args->image_size,
+                  "the endoscope's images, e.g. 1920x1080 for an HD rig: the calibration's "
+                  "lenses on a resampled sensor (default: the calibration's size)");
   sub->add_option("--wrist-offset-deg", args->wrist_offset_deg,
                   "true vs measured wrist joints, at most this much each (default 0.5)");
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");

@@ -40,33 +40,6 @@ struct BenchRenderArgs {
   bool json = false;
 };
 
-cv::Size parseSize(const std::string& text) {
-  int w = 0;
-  int h = 0;
-  char x = 0;
-  char extra = 0;
-  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w <= 0 ||
-      h <= 0) {
-    throw Error("--size: expected WIDTHxHEIGHT, e.g. 1920x1080, got '" + text + "'");
-  }
-  return {w, h};
-}
-
-/// The rig's intrinsics scaled to another image size (same lenses, resampled sensor): pixel
-/// centres map as (u + 0.5) * s - 0.5; distortion acts on normalised coordinates and is unchanged.
-camera::CameraModel scaled(const camera::CameraModel& c, cv::Size size) {
-  const double sx = static_cast<double>(size.width) / c.width;
-  const double sy = static_cast<double>(size.height) / c.height;
-  camera::CameraModel out = c;
-  out.width = size.width;
-  out.height = size.height;
-  out.K.fx = c.K.fx * sx;
-  out.K.fy = c.K.fy * sy;
-  out.K.cx = (c.K.cx + 0.5) * sx - 0.5;
-  out.K.cy = (c.K.cy + 0.5) * sy - 0.5;
-  return out;
-}
-
 struct Timing {
   double fps = 0.0;
   double latency_ms = 0.0;
@@ -102,11 +75,10 @@ std::pair<Timing, Timing> timeAlternating(int warmup, int frames, FrameA&& a, Fr
 void benchRender(const BenchRenderArgs& args) {
   if (args.frames < 1) throw Error("--frames: must be at least 1");
   if (args.warmup < 0) throw Error("--warmup: must be >= 0");
-  const cv::Size size = parseSize(args.size);
+  const cv::Size size = parseSize(args.size, "--size");
   camera::StereoRig rig = camera::readOpenCvStereoCalibration(args.calibration, 1e-3);
   const bool native = rig.left.width == size.width && rig.left.height == size.height;
-  rig.left = scaled(rig.left, size);
-  rig.right = scaled(rig.right, size);
+  rig = rig.resampled(size.width, size.height);
 
   render::GlContext context({.width = 2 * size.width, .height = size.height});
   render::StereoArRendererOptions options;
@@ -204,6 +176,18 @@ void benchRender(const BenchRenderArgs& args) {
 }
 
 }  // namespace
+
+cv::Size parseSize(const std::string& text, const std::string& option) {
+  int w = 0;
+  int h = 0;
+  char x = 0;
+  char extra = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c", &w, &x, &h, &extra) != 3 || x != 'x' || w <= 0 ||
+      h <= 0) {
+    throw Error(option + ": expected WIDTHxHEIGHT, e.g. 1920x1080, got '" + text + "'");
+  }
+  return {w, h};
+}
 
 void addRenderCommands(CLI::App& app) {
   CLI::App* bench =

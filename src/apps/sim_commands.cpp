@@ -29,6 +29,7 @@ struct RecordArgs {
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
   double wrist_offset_deg = 0.5;
+  std::string image_size;  ///< empty: the calibration's
   std::string image_format = "png";
   int jpeg_quality = 95;
   std::string calibration = kDefaultCalibrationFile;
@@ -48,6 +49,11 @@ void runRecord(const RecordArgs& args) {
   options.handeye_error_mm = args.handeye_error_mm;
   options.handeye_error_deg = args.handeye_error_deg;
   options.wrist_offset_deg = args.wrist_offset_deg;
+  if (!args.image_size.empty()) {
+    const cv::Size size = parseSize(args.image_size, "--image-size");
+    options.image_width = size.width;
+    options.image_height = size.height;
+  }
   options.calibration = args.calibration;
   options.writer.image_format = args.image_format;
   options.writer.jpeg_quality = args.jpeg_quality;
@@ -77,6 +83,8 @@ void addSimCommands(CLI::App& app) {
                      "calibrated vs true hand-eye translation (default 8)");
   record->add_option("--handeye-error-deg", args->handeye_error_deg,
                      "calibrated vs true hand-eye rotation (default 4)");
+  record->add_option("--image-size", args->image_size,
+                     "the endoscope's images, e.g. 1920x1080 (default: the calibration's size)");
   record->add_option("--wrist-offset-deg", args->wrist_offset_deg,
                      "true vs measured wrist joints, at most this much each (default 0.5)");
   record->add_option("--image-format", args->image_format,

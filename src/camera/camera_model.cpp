@@ -281,4 +281,19 @@ std::optional<Vec2> undistortPixel(const CameraModel& camera, const Vec2& uv_dis
   return K_pinhole.toPixel(*xy);
 }
 
+CameraModel resampled(const CameraModel& camera, int width, int height) {
+  if (width <= 0 || height <= 0)
+    throw Error(fmt::format("resampled: the size must be positive, got {}x{}", width, height));
+  const double sx = static_cast<double>(width) / camera.width;
+  const double sy = static_cast<double>(height) / camera.height;
+  CameraModel out = camera;
+  out.width = width;
+  out.height = height;
+  out.K.fx = camera.K.fx * sx;
+  out.K.fy = camera.K.fy * sy;
+  out.K.cx = (camera.K.cx + 0.5) * sx - 0.5;
+  out.K.cy = (camera.K.cy + 0.5) * sy - 0.5;
+  return out;
+}
+
 }  // namespace sarpd::camera

@@ -27,4 +27,11 @@ void StereoRig::requireSameImageSize(std::string_view needed_for) const {
                   right.height, left.width, left.height, needed_for));
 }
 
+StereoRig StereoRig::resampled(int width, int height) const {
+  StereoRig out = *this;
+  out.left = camera::resampled(left, width, height);
+  out.right = camera::resampled(right, width, height);
+  return out;
+}
+
 }  // namespace sarpd::camera

@@ -29,6 +29,28 @@ TEST(StereoRig, BaselineIsTheDistanceBetweenTheOpticalCentres) {
   EXPECT_NEAR((rig.T_right_left.inverse() * Vec3::Zero()).norm(), rig.baseline(), 1e-15);
 }
 
+// The same lenses on another sensor: a point lands at the same place relative to the image, so
+// its pixel scales with the size (centres mapped as (u + 0.5) s - 0.5); the baseline stays.
+TEST(StereoRig, ResampledScalesPixelsNotTheLens) {
+  const StereoRig rig = testing::daVinciRig();
+  const StereoRig hd = rig.resampled(1920, 1080);
+  EXPECT_EQ(hd.left.width, 1920);
+  EXPECT_EQ(hd.right.height, 1080);
+  EXPECT_EQ(hd.left.D, rig.left.D);
+  EXPECT_DOUBLE_EQ(hd.baseline(), rig.baseline());
+  EXPECT_NO_THROW(hd.validate());
+  const double sx = 1920.0 / rig.left.width;
+  const double sy = 1080.0 / rig.left.height;
+  for (const Vec3& p : {Vec3(0.01, -0.02, 0.1), Vec3(-0.03, 0.01, 0.08), Vec3(0.0, 0.0, 0.2)}) {
+    const auto uv = project(rig.left, p);
+    const auto uv_hd = project(hd.left, p);
+    ASSERT_TRUE(uv && uv_hd);
+    EXPECT_NEAR(uv_hd->x(), (uv->x() + 0.5) * sx - 0.5, 1e-9);
+    EXPECT_NEAR(uv_hd->y(), (uv->y() + 0.5) * sy - 0.5, 1e-9);
+  }
+  EXPECT_THROW((void)rig.resampled(0, 1080), Error);
+}
+
 TEST(StereoRig, ValidateNamesTheCameraAndField) {
   EXPECT_NO_THROW(testing::daVinciRig().validate());
   StereoRig rig = testing::daVinciRig();

@@ -37,6 +37,8 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
   so.handeye_error_mm = options.handeye_error_mm;
   so.handeye_error_deg = options.handeye_error_deg;
   so.wrist_offset_deg = options.wrist_offset_deg;
+  so.image_width = options.image_width;
+  so.image_height = options.image_height;
   so.calibration = options.calibration;
   const Scenario scenario = makeScenario(so);  // validates
   TimeNs end = teleop::secondsToNs(options.duration_s);

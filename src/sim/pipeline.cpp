@@ -43,6 +43,8 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.handeye_error_mm = o.handeye_error_mm;
   so.handeye_error_deg = o.handeye_error_deg;
   so.wrist_offset_deg = o.wrist_offset_deg;
+  so.image_width = o.image_width;
+  so.image_height = o.image_height;
   so.calibration = o.calibration;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;

@@ -136,6 +136,12 @@ void ScenarioOptions::validate() const {
   if (!std::isfinite(handeye_error_mm) || handeye_error_mm < 0.0 || handeye_error_mm > 100.0)
     throw Error::inOptions(kOptions, "handeye_error_mm",
                            fmt::format("must be in [0, 100] mm, got {}", handeye_error_mm));
+  if ((image_width == 0) != (image_height == 0) || image_width < 0 || image_height < 0 ||
+      image_width > 7680 || image_height > 4320)
+    throw Error::inOptions(kOptions, "image_width",
+                           fmt::format("image size {}x{}: both 0 (the calibration's) or both in "
+                                       "1..7680 x 1..4320",
+                                       image_width, image_height));
   if (!std::isfinite(wrist_offset_deg) || wrist_offset_deg < 0.0 || wrist_offset_deg > 10.0)
     throw Error::inOptions(kOptions, "wrist_offset_deg",
                            fmt::format("must be in [0, 10] deg, got {}", wrist_offset_deg));
@@ -153,7 +159,8 @@ std::unique_ptr<CommandSource> Scenario::commands() const {
 
 Scenario makeScenario(const ScenarioOptions& options) {
   options.validate();
-  const camera::StereoRig rig = camera::readOpenCvStereoCalibration(options.calibration, 1e-3);
+  camera::StereoRig rig = camera::readOpenCvStereoCalibration(options.calibration, 1e-3);
+  if (options.image_width > 0) rig = rig.resampled(options.image_width, options.image_height);
   if (options.name == "davinci-replay") return davinciReplay(options, rig);
   return pegTransfer(options, rig);
 }

@@ -40,6 +40,17 @@ assert m["render"]["fps_mean"] is None or 0 < m["render"]["fps_mean"] <= 1000
 assert 1.0 < m["kinematics_only"]["tip_error_mm_mean"] < 30.0
 PY
 
+# The HD option: the calibration's lenses on a 960x540 sensor (small, to keep the test short).
+expect_exit 0 "$SARPD" demo --out "$WORK/small" --duration 0.7 --image-size 960x540
+python3 - "$WORK/small/metrics.json" <<'PY' || fail "metrics.json of the resampled rig"
+import json, sys
+m = json.load(open(sys.argv[1]))
+assert m["frames"] >= 1, m["frames"]
+PY
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --image-size 960by540
+expect_stderr_contains "--image-size"
+expect_one_line_stderr
+
 # Error paths.
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --scenario no-such-task
 expect_stderr_contains "unknown scenario 'no-such-task'"

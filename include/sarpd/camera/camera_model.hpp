@@ -84,6 +84,11 @@ struct CameraModel {
   friend bool operator==(const CameraModel&, const CameraModel&) = default;
 };
 
+/// The same lens on a resampled sensor of width x height pixels: fx, fy scaled by the size
+/// ratios, pixel centres mapped as (c + 0.5) s - 0.5, distortion unchanged (it acts on
+/// normalised coordinates). Throws sarpd::Error for a size that is not positive.
+[[nodiscard]] CameraModel resampled(const CameraModel& camera, int width, int height);
+
 /// OpenCV's distortion of normalised coordinates (the model of cv::projectPoints):
 ///   r2 = x^2 + y^2,  radial = (1 + k1 r2 + k2 r2^2 + k3 r2^3) / (1 + k4 r2 + k5 r2^2 + k6 r2^3)
 ///   x_d = x radial + 2 p1 x y + p2 (r2 + 2 x^2)

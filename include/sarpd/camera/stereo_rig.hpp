@@ -21,6 +21,8 @@ struct StereoRig {
   /// Throws sarpd::Error ("StereoRig.right.width: ...") unless both images have one size;
   /// `needed_for` says why, e.g. "stereo rectification".
   void requireSameImageSize(std::string_view needed_for) const;
+  /// Both cameras resampled to width x height (camera_model.hpp's resampled), same baseline.
+  [[nodiscard]] StereoRig resampled(int width, int height) const;
   /// Distance between the two optical centres, metres.
   [[nodiscard]] double baseline() const { return T_right_left.translation().norm(); }
 };

@@ -22,7 +22,9 @@ struct RecordOptions {
   double control_rate_hz = 100.0;
   double handeye_error_mm = 8.0;
   double handeye_error_deg = 4.0;
-  double wrist_offset_deg = 0.5;      ///< ScenarioOptions::wrist_offset_deg
+  double wrist_offset_deg = 0.5;  ///< ScenarioOptions::wrist_offset_deg
+  int image_width = 0;            ///< ScenarioOptions::image_width (0 x 0: the calibration's size)
+  int image_height = 0;
   std::filesystem::path calibration;  ///< OpenCV stereo calibration (T in mm)
   DatasetWriterOptions writer;
 

@@ -46,6 +46,9 @@ struct PipelineOptions {
   /// The true wrist joints differ from the measured ones by up to this much (ScenarioOptions).
   /// Ignored with a dataset (its ground truth holds the true joints).
   double wrist_offset_deg = 0.5;
+  /// The endoscope's image size (ScenarioOptions::image_width); 0 x 0: the calibration's.
+  int image_width = 0;
+  int image_height = 0;
   bool prediction = true;  ///< false: the display shows the delayed images only
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;

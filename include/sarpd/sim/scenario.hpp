@@ -38,6 +38,11 @@ struct ScenarioOptions {
   double wrist_offset_deg = 0.5;
   /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.
   std::filesystem::path calibration;
+  /// The endoscope's image size: 0 x 0 keeps the calibration's; otherwise both cameras are
+  /// resampled to it (StereoRig::resampled: the same lenses on another sensor), e.g. 1920 x 1080
+  /// for an HD rig.
+  int image_width = 0;
+  int image_height = 0;
   /// davinci-replay: the folder with sim-PSM1-*.xml, sim-PSM2-*.xml and out_handeye_data.xml;
   /// empty: the calibration file's folder.
   std::filesystem::path davinci_recording;
