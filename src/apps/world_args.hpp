@@ -1,0 +1,38 @@
+#pragma once
+
+// The options `sarpd demo` and `sarpd sim record` share: which simulated world and how it differs
+// from what the console knows. One definition, so both commands spell and check them alike.
+
+#include <cstdint>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include <sarpd/sim/scenario.hpp>
+
+#include "commands.hpp"
+
+namespace sarpd::apps {
+
+struct WorldArgs {
+  std::string scenario = "peg-transfer";
+  double duration_s = 30.0;
+  std::uint64_t seed = 1;
+  double handeye_error_mm = 8.0;
+  double handeye_error_deg = 4.0;
+  double wrist_offset_deg = 0.5;
+  std::string image_size;  ///< empty: the calibration's
+  std::string calibration = kDefaultCalibrationFile;
+
+  /// The checks a CLI user gets as "--option: ..." (sarpd::Error); the rest is the options
+  /// structs' validate().
+  void check() const;
+  /// The scenario options these give (image size parsed).
+  [[nodiscard]] sim::ScenarioOptions scenarioOptions() const;
+};
+
+/// Adds --scenario --duration --seed --handeye-error-mm --handeye-error-deg --wrist-offset-deg
+/// --image-size --calibration to `command`, stored in `args` (which must outlive the parse).
+void addWorldOptions(CLI::App& command, WorldArgs& args);
+
+}  // namespace sarpd::apps
