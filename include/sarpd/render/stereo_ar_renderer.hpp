@@ -1,15 +1,15 @@
 #pragma once
 
-// The stereo AR compositor (paper §II-B, DESIGN.md §4). Per eye and frame:
-//  1. the endoscope image (uploaded through pixel buffer objects) is copied into the eye's target;
-//  2. where the tools are (each part's bounding box, in slices, projected into the pinhole
-//     canvas), those rectangles are cleared and the tools are drawn once each, depth-tested
-//     with per-vertex Blinn-Phong, into the canvas framebuffer;
-//  3. over the display pixels that sample those rectangles (a block table of the distortion map),
-//     a composite shader samples the canvas through the distortion map and blends the tools over
-//     the image with their opacity, plus an optional dotted red outline along the mask's edge.
-// The rest of the frame is the plain image. The four distortion maps are computed and uploaded
-// once, at construction. docs/render.md has the details and the measured frame rates.
+// The stereo AR compositor (paper §II-B, DESIGN.md §4): the predicted tools drawn, lens-distorted,
+// over both endoscope images. Per eye and frame: the image (uploaded through pixel buffer
+// objects) is copied into the eye's target; where the tools are is found as rectangles (each
+// part's bounding box, in slices, projected into the pinhole canvas and mapped to the display);
+// then the tools are drawn with the chosen DistortionMethod (render_options.hpp):
+//  * kVertexWarp (default): each vertex distorted in the vertex shader, the tools depth-tested
+//    and blended straight over the image, the dotted outline along their silhouettes;
+//  * kMapComposite (the paper's): the tools rendered into a pinhole canvas, then a composite
+//    shader samples it through the distortion maps (uploaded once as textures) near the tools.
+// docs/render.md has the details and the measured frame rates.
 //
 // Needs a current GlContext on the calling thread (and that context must outlive the renderer).
 // Per-frame problems are statuses (ToolStatus); configuration errors throw sarpd::Error.
@@ -35,7 +35,8 @@ enum class OutputLayout : int { kLeftOnly = 0, kRightOnly = 1, kSideBySide = 2, 
 
 struct FrameReport {
   std::vector<ToolStatus> tools;  ///< one per ToolFrameInput given
-  /// Display pixels composited this frame (both eyes), for profiling the scissoring.
+  /// Display pixels inside the tools' display rectangles this frame (both eyes): where the map
+  /// composite ran its shader, and where the vertex warp's tools can be.
   long long composited_pixels = 0;
 };
 
