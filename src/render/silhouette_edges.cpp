@@ -100,6 +100,12 @@ void appendOutlineSegments(const std::vector<SilhouetteEdge>& edges_link,
     const camera::Vec2 pi = warpProject(*camera.camera, camera.r_max, camera.near_m, in);
     camera::Vec2 pa = warpProject(*camera.camera, camera.r_max, camera.near_m, a);
     camera::Vec2 pb = warpProject(*camera.camera, camera.r_max, camera.near_m, b);
+    // Wholly beyond one side of the image: GL would clip it, but only after setting it up.
+    const double w = camera.camera->width + width_px;
+    const double hh = camera.camera->height + width_px;
+    if ((pa.x() < -width_px - 1.0 && pb.x() < -width_px - 1.0) || (pa.x() > w && pb.x() > w) ||
+        (pa.y() < -width_px - 1.0 && pb.y() < -width_px - 1.0) || (pa.y() > hh && pb.y() > hh))
+      continue;
     const camera::Vec2 d = pb - pa;
     const double length = d.norm();
     const camera::Vec2 along = length > 1e-9 ? camera::Vec2(d / length) : camera::Vec2(1.0, 0.0);

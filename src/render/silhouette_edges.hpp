@@ -72,8 +72,8 @@ struct OutlineCamera {
 /// warped projections of its ends, moved outward (away from `inside`) by half the width plus a
 /// quarter pixel so that it lies just outside the part's pixels: as a line (two vertices, for
 /// GL_LINES) when width_px <= 1, else as two triangles width_px wide, extended by half the width
-/// at both ends so that consecutive segments join. Edges with an end nearer than near_m are left
-/// out.
+/// at both ends so that consecutive segments join. Edges with an end nearer than near_m, and
+/// edges wholly beyond one side of the image, are left out.
 void appendOutlineSegments(const std::vector<SilhouetteEdge>& edges_link,
                            const geometry::Pose& T_cam_link, const OutlineCamera& camera,
                            double width_px, std::vector<OutlineVertex>& out);

@@ -41,6 +41,21 @@ constexpr std::size_t kMaxTools = 15;
 /// resolve 0.01 mm at 12 cm.
 constexpr int kWarpSlices = 16;
 
+/// The vertex warp draws only what lies this many near distances in front of the eye.
+constexpr double kWarpNearMargin = 1.5;
+
+/// Whether every corner of the bounds lies at least min_depth in front of the eye.
+bool inFrontOf(const std::pair<Eigen::Vector3f, Eigen::Vector3f>& bounds,
+               const geometry::Pose& T_eye_link, double min_depth) {
+  for (int corner = 0; corner < 8; ++corner) {
+    const Eigen::Vector3d p((corner & 1) != 0 ? bounds.second.x() : bounds.first.x(),
+                            (corner & 2) != 0 ? bounds.second.y() : bounds.first.y(),
+                            (corner & 4) != 0 ? bounds.second.z() : bounds.first.z());
+    if ((T_eye_link * p).z() < min_depth) return false;
+  }
+  return true;
+}
+
 struct ToolPartGl {
   std::string name;
   kinematics::PsmLink link;
@@ -355,8 +370,17 @@ struct StereoArRenderer::Impl {
         const geometry::Pose T = T_eye_base * inputs[t].fk.link(part.link);
         const Eigen::Vector3d centre =
             0.5 * (part.mesh.bounds().first + part.mesh.bounds().second).cast<double>();
+        // The warp's clip coordinates are not linear in the point, so GL cannot clip what
+        // crosses the near plane: a shaft is cut short of it, any other part must lie wholly
+        // beyond it (a part at the lens is skipped; the map composite would draw it).
         Mesh view_mesh;
-        if (part.cylinder) view_mesh = part.cylinder->meshFor(T.inverse().translation());
+        if (part.cylinder) {
+          std::optional<Mesh> cut = part.cylinder->meshFor(T, kWarpNearMargin * options.near_m);
+          if (!cut) continue;
+          view_mesh = std::move(*cut);
+        } else if (!inFrontOf(part.mesh.bounds(), T, kWarpNearMargin * options.near_m)) {
+          continue;
+        }
         items.push_back({(T * centre).z(), t, &part, T, std::move(view_mesh)});
       }
     }

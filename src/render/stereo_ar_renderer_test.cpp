@@ -428,11 +428,11 @@ INSTANTIATE_TEST_SUITE_P(Methods, RendererTest,
                          });
 
 /// The tools' footprint (alpha 1, white over black) in both eyes.
-std::array<cv::Mat, 2> footprints(DistortionMethod method, const camera::StereoRig& rig) {
+std::array<cv::Mat, 2> footprints(DistortionMethod method, const camera::StereoRig& rig,
+                                  std::vector<ToolFrameInput> tools) {
   StereoArRenderer renderer(rig, withMethod(method));
-  renderer.addTool(lndParts());
-  renderer.addTool(lndParts());
-  auto tools = twoToolInputs(1.0F, false);
+  for (std::size_t i = 0; i < tools.size(); ++i)
+    renderer.addTool(lndParts());
   for (auto& t : tools)
     t.colour_rgb = {1.0F, 1.0F, 1.0F};
   const cv::Mat black(rig.left.height, rig.left.width, CV_8UC3, cv::Scalar::all(0));
@@ -447,23 +447,20 @@ std::array<cv::Mat, 2> footprints(DistortionMethod method, const camera::StereoR
   return out;
 }
 
-// The vertex warp distorts vertices and draws straight edges between them; the map composite
-// distorts every pixel. With the built-in tools' tessellation their footprints must agree along
-// the edge to within the map composite's filter fringe, in both eyes of the strongly distorted
-// da Vinci rig.
-TEST(StereoArRendererMethods, VertexWarpMatchesTheMapCompositeWithinAPixel) {
-  GlContext context({.width = 16, .height = 16});
-  const camera::StereoRig rig = davinciRig();
-  const auto warp = footprints(DistortionMethod::kVertexWarp, rig);
-  const auto map = footprints(DistortionMethod::kMapComposite, rig);
+/// warp_px: how far the warp's edge may lie outside the map composite's (its straight segments
+/// against the exact curve).
+void expectSameFootprints(const camera::StereoRig& rig, const std::vector<ToolFrameInput>& tools,
+                          int warp_px = 1) {
+  const auto warp = footprints(DistortionMethod::kVertexWarp, rig, tools);
+  const auto map = footprints(DistortionMethod::kMapComposite, rig, tools);
   for (std::size_t eye = 0; eye < 2; ++eye) {
     SCOPED_TRACE(eye);
-    ASSERT_GT(cv::countNonZero(map[eye]), 20000);
+    ASSERT_GT(cv::countNonZero(map[eye]), 5000);
     cv::Mat map_grown;
     cv::Mat warp_grown;
-    cv::dilate(map[eye], map_grown, cv::Mat::ones(3, 3, CV_8U));
+    cv::dilate(map[eye], map_grown, cv::Mat::ones(2 * warp_px + 1, 2 * warp_px + 1, CV_8U));
     cv::dilate(warp[eye], warp_grown, cv::Mat::ones(5, 5, CV_8U));
-    // The warp lands nowhere more than a pixel outside the map composite's footprint; the map
+    // The warp lands nowhere more than warp_px outside the map composite's footprint; the map
     // composite's own footprint has a one-pixel fringe of its bilinear filter, so it may reach
     // two pixels beyond the warp's.
     EXPECT_EQ(cv::countNonZero(warp[eye] & ~map_grown), 0);
@@ -472,6 +469,30 @@ TEST(StereoArRendererMethods, VertexWarpMatchesTheMapCompositeWithinAPixel) {
     const int differ = cv::countNonZero(warp[eye] ^ map[eye]);
     EXPECT_LT(differ, cv::countNonZero(map[eye]) / 50) << differ;
   }
+}
+
+// The vertex warp distorts vertices and draws straight edges between them; the map composite
+// distorts every pixel. With the built-in tools' tessellation their footprints must agree along
+// the edge to within the map composite's filter fringe, in both eyes of the strongly distorted
+// da Vinci rig.
+TEST(StereoArRendererMethods, VertexWarpMatchesTheMapCompositeWithinAPixel) {
+  GlContext context({.width = 16, .height = 16});
+  const camera::StereoRig rig = davinciRig();
+  expectSameFootprints(rig, twoToolInputs(1.0F, false));
+}
+
+// A shaft that runs back past the camera crosses the near plane, which GL cannot clip for the
+// warp (its clip coordinates are not linear in the point): the warp cuts it short instead.
+// Without the cut it drew a band across the whole image.
+TEST(StereoArRendererMethods, VertexWarpCutsAShaftThatPassesBehindTheCamera) {
+  GlContext context({.width = 16, .height = 16});
+  const camera::StereoRig rig = davinciRig();
+  auto tools = twoToolInputs(1.0F, false);
+  tools.resize(1);
+  tools[0].T_cam_base = kinematics::cameraFromBasePlacingWrist(
+      tools[0].fk, Vec3(0.004, 0.002, 0.05), Vec3(0.25, 0.15, -0.95));
+  // Next to the lens the shaft's rings span hundreds of pixels: its edge may stray 2 px.
+  expectSameFootprints(rig, tools, 2);
 }
 
 TEST(StereoArRendererMono, OneEye) {

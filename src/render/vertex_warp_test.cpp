@@ -3,8 +3,10 @@
 
 #include "vertex_warp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -174,6 +176,38 @@ TEST(ViewAlignedCylinder, TwoVerticesSitOnTheTangentsForAnyEye) {
     EXPECT_EQ(along, 2 * 3) << eye.transpose();
   }
   EXPECT_THROW(ViewAlignedCylinder(0.0, rings), Error);
+}
+
+// A shaft pointing back past the eye is cut where it would come nearer than min_depth; the
+// vertex count and indices stay, and a shaft wholly behind gives nothing.
+TEST(ViewAlignedCylinder, CutShortOfTheNearPlane) {
+  const std::vector<double> rings{-0.35, -0.2, -0.1, -0.05, -0.02, 0.0};
+  const ViewAlignedCylinder cylinder(0.004, rings, 6, 6);
+  const Mesh whole = cylinder.meshFor(Eigen::Vector3d(1, 0, 0));
+  // The tip 5 cm in front of the eye, the axis (z) running back towards the eye at 60 degrees.
+  // The cylinder runs along -z of its frame from the tip at 0: with its z axis pointing away
+  // from the eye (forward and sideways), the shaft comes back towards and past the eye.
+  geometry::Pose T_eye_cyl = geometry::Pose::Identity();
+  T_eye_cyl.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
+                                                          Eigen::Vector3d(0.5, 0.0, 0.866))
+                           .toRotationMatrix();
+  T_eye_cyl.translation() = Eigen::Vector3d(0.0, 0.0, 0.05);
+  const std::optional<Mesh> cut = cylinder.meshFor(T_eye_cyl, 0.003);
+  ASSERT_TRUE(cut.has_value());
+  ASSERT_EQ(cut->positions.size(), whole.positions.size());
+  EXPECT_EQ(cut->indices, whole.indices);
+  double nearest = 1e9;
+  double farthest_z = 0.0;
+  for (const Eigen::Vector3f& p : cut->positions) {
+    nearest = std::min(nearest, (T_eye_cyl * p.cast<double>()).z());
+    farthest_z = std::min(farthest_z, static_cast<double>(p.z()));
+  }
+  EXPECT_GE(nearest, 0.003 - 1e-9);
+  EXPECT_LT(nearest, 0.0031);          // cut at the limit, not before
+  EXPECT_GT(farthest_z, -0.35 + 0.1);  // the proximal end is gone
+  // Moved so that the whole shaft lies behind the eye.
+  T_eye_cyl.translation() = Eigen::Vector3d(0.0, 0.0, -0.01);
+  EXPECT_FALSE(cylinder.meshFor(T_eye_cyl, 0.003).has_value());
 }
 
 }  // namespace

@@ -8,10 +8,12 @@
 // polygon needs for a sub-pixel silhouette (the thin facets at a uniform 24-gon's sides were
 // the largest cost of the tool pass on llvmpipe; docs/render.md has the figures).
 
+#include <optional>
 #include <vector>
 
 #include <Eigen/Core>
 
+#include <sarpd/geometry/types.hpp>
 #include <sarpd/render/mesh.hpp>
 
 namespace sarpd::render::detail {
@@ -27,7 +29,16 @@ class ViewAlignedCylinder {
   /// and indices; positions and normals follow the eye.
   [[nodiscard]] Mesh meshFor(const Eigen::Vector3d& eye) const;
 
+  /// The mesh for the eye T_eye_cyl looks from, cut where its points would come nearer than
+  /// min_depth (rings beyond the cut are moved onto it, so the vertex count stays): the vertex
+  /// warp cannot draw what crosses the near plane (its clip coordinates are not linear in the
+  /// point). nullopt when nothing of the cylinder is that far in front of the eye.
+  [[nodiscard]] std::optional<Mesh> meshFor(const geometry::Pose& T_eye_cyl,
+                                            double min_depth) const;
+
  private:
+  [[nodiscard]] Mesh build(const Eigen::Vector3d& eye, const std::vector<double>& z_rings) const;
+
   double radius_;
   std::vector<double> z_rings_;
   int front_segments_;
