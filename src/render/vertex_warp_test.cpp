@@ -188,9 +188,9 @@ TEST(ViewAlignedCylinder, CutShortOfTheNearPlane) {
   // The cylinder runs along -z of its frame from the tip at 0: with its z axis pointing away
   // from the eye (forward and sideways), the shaft comes back towards and past the eye.
   geometry::Pose T_eye_cyl = geometry::Pose::Identity();
-  T_eye_cyl.linear() = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(),
-                                                          Eigen::Vector3d(0.5, 0.0, 0.866))
-                           .toRotationMatrix();
+  T_eye_cyl.linear() =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), Eigen::Vector3d(0.5, 0.0, 0.866))
+          .toRotationMatrix();
   T_eye_cyl.translation() = Eigen::Vector3d(0.0, 0.0, 0.05);
   const std::optional<Mesh> cut = cylinder.meshFor(T_eye_cyl, 0.003);
   ASSERT_TRUE(cut.has_value());
