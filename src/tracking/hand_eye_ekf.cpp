@@ -1,0 +1,122 @@
+// The hand-eye EKF (hand_eye_ekf.hpp).
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/Cholesky>
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/geometry/se3.hpp>
+#include <sarpd/tracking/hand_eye_ekf.hpp>
+
+namespace sarpd::tracking {
+
+namespace {
+
+constexpr const char* kOptions = "HandEyeEkfOptions";
+
+void requirePositive(double v, const char* field) {
+  if (!(std::isfinite(v) && v > 0.0))
+    throw Error::inOptions(kOptions, field, fmt::format("must be finite and > 0, got {}", v));
+}
+
+Mat6 diagonal(double translation, double rotation) {
+  Vec6 d;
+  d << translation, translation, translation, rotation, rotation, rotation;
+  return d.asDiagonal();
+}
+
+}  // namespace
+
+void HandEyeEkfOptions::validate() const {
+  requirePositive(sigma_translation_per_sqrt_s, "sigma_translation_per_sqrt_s");
+  requirePositive(sigma_rotation_per_sqrt_s, "sigma_rotation_per_sqrt_s");
+  requirePositive(initial_sigma_translation_m, "initial_sigma_translation_m");
+  requirePositive(initial_sigma_rotation_rad, "initial_sigma_rotation_rad");
+  requirePositive(sigma_pixel, "sigma_pixel");
+  requirePositive(gate_chi2, "gate_chi2");
+}
+
+HandEyeEkfState initialHandEyeState(const Pose& T_cam_base_calib,
+                                    const HandEyeEkfOptions& options) {
+  options.validate();
+  HandEyeEkfState s;
+  s.T_cam_base = T_cam_base_calib;
+  s.P = diagonal(options.initial_sigma_translation_m * options.initial_sigma_translation_m,
+                 options.initial_sigma_rotation_rad * options.initial_sigma_rotation_rad);
+  return s;
+}
+
+void predictHandEye(HandEyeEkfState& state, double dt_s, const HandEyeEkfOptions& options) {
+  if (!(std::isfinite(dt_s) && dt_s >= 0.0))
+    throw Error(fmt::format("predictHandEye: dt must be finite and >= 0, got {}", dt_s));
+  // A random walk: the mean stays, the covariance grows linearly in time.
+  state.P +=
+      dt_s * diagonal(options.sigma_translation_per_sqrt_s * options.sigma_translation_per_sqrt_s,
+                      options.sigma_rotation_per_sqrt_s * options.sigma_rotation_per_sqrt_s);
+}
+
+HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& camera,
+                                  std::span<const KeypointMeasurement> keypoints,
+                                  const HandEyeEkfOptions& options) {
+  HandEyeUpdateReport report;
+  const double r_var = options.sigma_pixel * options.sigma_pixel;
+  std::vector<geometry::Mat26> jacobians;
+  std::vector<Vec2> residuals;
+  double sum_sq = 0.0;
+  for (const KeypointMeasurement& k : keypoints) {
+    if (!k.uv.allFinite() || !k.p_base.allFinite()) {
+      ++report.gated;
+      continue;
+    }
+    geometry::Mat26 J;
+    const auto uv = camera::projectFromFrame(camera, state.T_cam_base, k.p_base, nullptr, &J);
+    if (!uv) {
+      ++report.not_in_view;
+      continue;
+    }
+    const Vec2 r = k.uv - *uv;
+    const Eigen::Matrix2d S = J * state.P * J.transpose() + r_var * Eigen::Matrix2d::Identity();
+    // eq. of the gate: the squared Mahalanobis distance of the residual.
+    const double d2 = r.dot(S.ldlt().solve(r));
+    if (!(d2 <= options.gate_chi2)) {
+      ++report.gated;
+      continue;
+    }
+    jacobians.push_back(J);
+    residuals.push_back(r);
+    sum_sq += r.squaredNorm();
+  }
+  report.used = residuals.size();
+  if (report.used == 0) return report;
+  report.rms_residual_px = std::sqrt(sum_sq / (2.0 * static_cast<double>(report.used)));
+
+  const auto m = static_cast<Eigen::Index>(2 * report.used);
+  Eigen::MatrixXd H(m, 6);
+  Eigen::VectorXd r(m);
+  for (std::size_t i = 0; i < report.used; ++i) {
+    H.middleRows<2>(static_cast<Eigen::Index>(2 * i)) = jacobians[i];
+    r.segment<2>(static_cast<Eigen::Index>(2 * i)) = residuals[i];
+  }
+  const Eigen::MatrixXd S = H * state.P * H.transpose() + r_var * Eigen::MatrixXd::Identity(m, m);
+  const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);
+  // K = P H^T S^-1, through the symmetric solve.
+  const Eigen::Matrix<double, 6, Eigen::Dynamic> K = S_ldlt.solve(H * state.P).transpose();
+  const Vec6 delta = K * r;
+  state.T_cam_base = geometry::se3Exp(delta) * state.T_cam_base;
+  // Joseph form keeps P symmetric and positive definite whatever the rounding.
+  const Mat6 I_KH = Mat6::Identity() - K * H;
+  state.P = I_KH * state.P * I_KH.transpose() + r_var * K * K.transpose();
+  state.P = 0.5 * (state.P + state.P.transpose());
+  // The covariance was that of a perturbation of the old estimate; the shift by delta moves its
+  // tangent space by the left Jacobian, which for the small steps of a tracker is the identity to
+  // first order (left out, as in most error-state filters).
+  return report;
+}
+
+Vec6 correctionOf(const HandEyeEkfState& state, const Pose& T_cam_base_calib) {
+  return geometry::se3Log(state.T_cam_base * T_cam_base_calib.inverse());
+}
+
+}  // namespace sarpd::tracking

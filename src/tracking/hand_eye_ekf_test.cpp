@@ -1,0 +1,153 @@
+// The hand-eye EKF on synthetic keypoints: it finds a known correction, gates outliers, and keeps
+// its covariance symmetric and positive definite.
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include <Eigen/Eigenvalues>
+#include <gtest/gtest.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/geometry/se3.hpp>
+#include <sarpd/testing/errors.hpp>
+#include <sarpd/tracking/hand_eye_ekf.hpp>
+
+namespace sarpd::tracking {
+namespace {
+
+camera::CameraModel testCamera() {
+  camera::CameraModel c;
+  c.width = 720;
+  c.height = 576;
+  c.K = {850.0, 850.0, 360.0, 288.0};
+  c.D = camera::Distortion::plumbBob(-0.23, 0.15, 0.0, 0.0, 0.0);
+  return c;
+}
+
+/// The calibrated hand-eye: the base 15 cm in front of the camera, turned a little.
+Pose calibrated() {
+  Pose T = Pose::Identity();
+  T.linear() = Eigen::AngleAxisd(0.3, Vec3(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
+  T.translation() = Vec3(0.01, -0.02, 0.15);
+  return T;
+}
+
+/// Keypoints spread over a tool-sized volume around the base origin, seen through the TRUE pose.
+std::vector<KeypointMeasurement> keypoints(const Pose& T_true, std::mt19937& rng,
+                                           double pixel_noise) {
+  std::uniform_real_distribution<double> u(-0.02, 0.02);
+  std::normal_distribution<double> n(0.0, pixel_noise);
+  std::vector<KeypointMeasurement> out;
+  for (int i = 0; i < 12; ++i) {
+    const Vec3 p(u(rng), u(rng), u(rng));
+    const auto uv = camera::project(testCamera(), T_true * p);
+    if (!uv) continue;
+    out.push_back({*uv + Vec2(n(rng), n(rng)), p});
+  }
+  return out;
+}
+
+bool positiveDefinite(const Mat6& P) {
+  return (P - P.transpose()).norm() < 1e-12 * P.norm() &&
+         Eigen::SelfAdjointEigenSolver<Mat6>(P).eigenvalues().minCoeff() > 0.0;
+}
+
+// With the calibration 8 mm / 4 degrees off, a few frames of keypoints bring the estimate to the
+// true hand-eye within a fraction of a millimetre, for many random errors.
+TEST(HandEyeEkf, FindsAKnownCorrection) {
+  const HandEyeEkfOptions options;
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Vec6 x_true;
+    const Vec3 t = Vec3(u(rng), u(rng), u(rng)).normalized() * 0.008;
+    const Vec3 w = Vec3(u(rng), u(rng), u(rng)).normalized() * (4.0 * 3.14159265 / 180.0);
+    x_true << t, w;
+    const Pose T_true = geometry::se3Exp(x_true) * calibrated();
+    HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+    HandEyeUpdateReport last;
+    for (int frame = 0; frame < 30; ++frame) {
+      predictHandEye(s, 1.0 / 30.0, options);
+      last = updateHandEye(s, testCamera(), keypoints(T_true, rng, 0.5), options);
+      ASSERT_TRUE(positiveDefinite(s.P)) << "trial " << trial << " frame " << frame;
+    }
+    EXPECT_GT(last.used, 8U);
+    const Vec6 e = geometry::se3Log(s.T_cam_base * T_true.inverse());
+    // Errors measured at the keypoints, which is what the overlay shows.
+    double worst_mm = 0.0;
+    for (const Vec3& p : {Vec3(0.02, 0, 0), Vec3(0, 0.02, 0), Vec3(0, 0, 0.02), Vec3(0, 0, 0)})
+      worst_mm = std::max(worst_mm, 1e3 * (s.T_cam_base * p - T_true * p).norm());
+    EXPECT_LT(worst_mm, 0.5) << "trial " << trial << " e = " << e.transpose();
+    EXPECT_LT(last.rms_residual_px, 1.5);
+    EXPECT_NEAR((correctionOf(s, calibrated()) - x_true).norm(), 0.0, 0.01);
+  }
+}
+
+// A keypoint matched 40 px off (a wrong template match) is rejected; the others are used.
+TEST(HandEyeEkf, GatesAnOutlier) {
+  const HandEyeEkfOptions options;
+  std::mt19937 rng(2);
+  HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+  // Settle first, so that the covariance is small.
+  for (int frame = 0; frame < 20; ++frame)
+    (void)updateHandEye(s, testCamera(), keypoints(calibrated(), rng, 0.5), options);
+  std::vector<KeypointMeasurement> k = keypoints(calibrated(), rng, 0.5);
+  ASSERT_GE(k.size(), 4U);
+  k[0].uv += Vec2(40.0, -25.0);
+  const Pose before = s.T_cam_base;
+  const HandEyeUpdateReport r = updateHandEye(s, testCamera(), k, options);
+  EXPECT_EQ(r.gated, 1U);
+  EXPECT_EQ(r.used, k.size() - 1);
+  EXPECT_LT((s.T_cam_base.translation() - before.translation()).norm(), 2e-4);
+  // Without the gate the outlier pulls the estimate away.
+  HandEyeEkfOptions open = options;
+  open.gate_chi2 = 1e12;
+  HandEyeEkfState t = s;
+  t.T_cam_base = before;
+  (void)updateHandEye(t, testCamera(), k, open);
+  EXPECT_GT((t.T_cam_base.translation() - before.translation()).norm(),
+            (s.T_cam_base.translation() - before.translation()).norm());
+}
+
+TEST(HandEyeEkf, PredictGrowsTheCovarianceLinearly) {
+  const HandEyeEkfOptions options;
+  HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+  const Mat6 P0 = s.P;
+  predictHandEye(s, 2.0, options);
+  EXPECT_NEAR(s.P(0, 0) - P0(0, 0), 2.0 * 0.002 * 0.002, 1e-15);
+  EXPECT_NEAR(s.P(5, 5) - P0(5, 5), 2.0 * 0.01 * 0.01, 1e-15);
+  EXPECT_EQ(s.T_cam_base.matrix(), calibrated().matrix());  // a random walk keeps the mean
+  EXPECT_THROW(predictHandEye(s, -1.0, options), Error);
+  EXPECT_THROW(predictHandEye(s, std::nan(""), options), Error);
+}
+
+// Bad input is counted, never used; nothing used leaves the state as it was.
+TEST(HandEyeEkf, BadKeypointsAreCountedNotUsed) {
+  const HandEyeEkfOptions options;
+  HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const std::vector<KeypointMeasurement> bad{
+      {Vec2(nan, 10.0), Vec3(0, 0, 0)},
+      {Vec2(100.0, 100.0), Vec3(0.0, 0.0, -0.5)},  // behind the camera through this hand-eye
+  };
+  const HandEyeUpdateReport r = updateHandEye(s, testCamera(), bad, options);
+  EXPECT_EQ(r.used, 0U);
+  EXPECT_EQ(r.gated, 1U);
+  EXPECT_EQ(r.not_in_view, 1U);
+  EXPECT_EQ(s.T_cam_base.matrix(), calibrated().matrix());
+  EXPECT_EQ(s.P, initialHandEyeState(calibrated(), options).P);
+}
+
+TEST(HandEyeEkfOptions, ValidateNamesTheField) {
+  HandEyeEkfOptions o;
+  o.sigma_pixel = 0.0;
+  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("sigma_pixel"), std::string::npos);
+  o = HandEyeEkfOptions{};
+  o.gate_chi2 = std::nan("");
+  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("gate_chi2"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace sarpd::tracking
