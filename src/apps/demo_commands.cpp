@@ -33,19 +33,10 @@ void runDemo(const DemoArgs& args) {
   if (!std::isfinite(args.delay_s) || args.delay_s < 0.0)
     throw Error(
         fmt::format("--delay: must be a finite number of seconds >= 0, got {}", args.delay_s));
-  const sim::ScenarioOptions world = args.world.scenarioOptions();
   sim::PipelineOptions options;
-  options.scenario = world.name;
+  args.world.applyTo(options);
   options.delay_s = args.delay_s;
-  options.duration_s = args.world.duration_s;
-  options.seed = world.seed;
-  options.handeye_error_mm = world.handeye_error_mm;
-  options.handeye_error_deg = world.handeye_error_deg;
-  options.wrist_offset_deg = world.wrist_offset_deg;
-  options.image_width = world.image_width;
-  options.image_height = world.image_height;
   options.prediction = !args.no_prediction;
-  options.calibration = world.calibration;
   options.validate();  // before anything is written
   if (!args.no_tracking)
     std::fputs(

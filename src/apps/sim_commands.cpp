@@ -27,17 +27,8 @@ struct RecordArgs {
 
 void runRecord(const RecordArgs& args) {
   args.world.check();
-  const sim::ScenarioOptions world = args.world.scenarioOptions();
   sim::RecordOptions options;
-  options.scenario = world.name;
-  options.duration_s = args.world.duration_s;
-  options.seed = world.seed;
-  options.handeye_error_mm = world.handeye_error_mm;
-  options.handeye_error_deg = world.handeye_error_deg;
-  options.wrist_offset_deg = world.wrist_offset_deg;
-  options.image_width = world.image_width;
-  options.image_height = world.image_height;
-  options.calibration = world.calibration;
+  args.world.applyTo(options);
   options.writer.image_format = args.image_format;
   options.writer.jpeg_quality = args.jpeg_quality;
   Progress progress("sarpd sim record");

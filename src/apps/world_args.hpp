@@ -29,6 +29,21 @@ struct WorldArgs {
   void check() const;
   /// The scenario options these give (image size parsed).
   [[nodiscard]] sim::ScenarioOptions scenarioOptions() const;
+
+  /// Sets the world fields that sim::PipelineOptions and sim::RecordOptions share (same names).
+  template <typename Options>
+  void applyTo(Options& options) const {
+    const sim::ScenarioOptions world = scenarioOptions();
+    options.scenario = world.name;
+    options.duration_s = duration_s;
+    options.seed = world.seed;
+    options.handeye_error_mm = world.handeye_error_mm;
+    options.handeye_error_deg = world.handeye_error_deg;
+    options.wrist_offset_deg = world.wrist_offset_deg;
+    options.image_width = world.image_width;
+    options.image_height = world.image_height;
+    options.calibration = world.calibration;
+  }
 };
 
 /// Adds --scenario --duration --seed --handeye-error-mm --handeye-error-deg --wrist-offset-deg
