@@ -60,7 +60,18 @@ void predictHandEye(HandEyeEkfState& state, double dt_s, const HandEyeEkfOptions
 HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& camera,
                                   std::span<const KeypointMeasurement> keypoints,
                                   const HandEyeEkfOptions& options) {
+  return updateHandEye(state, camera, Pose::Identity(), keypoints, options);
+}
+
+HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& eye_camera,
+                                  const Pose& T_eye_cam,
+                                  std::span<const KeypointMeasurement> keypoints,
+                                  const HandEyeEkfOptions& options) {
   HandEyeUpdateReport report;
+  // T_eye_cam * Exp(delta) * T = Exp(Ad(T_eye_cam) delta) * (T_eye_cam * T): the eye's own
+  // left-perturbation Jacobian times the adjoint is the one of the state's perturbation.
+  const Pose T_eye_base = T_eye_cam * state.T_cam_base;
+  const Mat6 Ad = geometry::se3Adjoint(T_eye_cam);
   const double r_var = options.sigma_pixel * options.sigma_pixel;
   std::vector<geometry::Mat26> jacobians;
   std::vector<Vec2> residuals;
@@ -70,12 +81,13 @@ HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraMo
       ++report.gated;
       continue;
     }
-    geometry::Mat26 J;
-    const auto uv = camera::projectFromFrame(camera, state.T_cam_base, k.p_base, nullptr, &J);
+    geometry::Mat26 J_eye;
+    const auto uv = camera::projectFromFrame(eye_camera, T_eye_base, k.p_base, nullptr, &J_eye);
     if (!uv) {
       ++report.not_in_view;
       continue;
     }
+    const geometry::Mat26 J = J_eye * Ad;
     const Vec2 r = k.uv - *uv;
     const Eigen::Matrix2d S = J * state.P * J.transpose() + r_var * Eigen::Matrix2d::Identity();
     // eq. of the gate: the squared Mahalanobis distance of the residual.

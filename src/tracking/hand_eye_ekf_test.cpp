@@ -85,6 +85,39 @@ TEST(HandEyeEkf, FindsAKnownCorrection) {
   }
 }
 
+// Keypoints seen by the right eye only (T_right_left a 5 mm baseline and a small turn) bring the
+// LEFT camera's hand-eye to the truth: the adjoint carries the eye's Jacobian to the state. With
+// the extrinsic left out (the right eye's pixels taken as the left's) it does not.
+TEST(HandEyeEkf, RightEyeMeasurementsCorrectTheLeftHandEye) {
+  const HandEyeEkfOptions options;
+  std::mt19937 rng(5);
+  Pose T_right_left = Pose::Identity();
+  T_right_left.linear() =
+      Eigen::AngleAxisd(0.03, Vec3(1.0, 0.1, 0.0).normalized()).toRotationMatrix();
+  T_right_left.translation() = Vec3(-0.005, 0.0002, 0.0);
+  Vec6 x_true;
+  x_true << 0.005, -0.004, 0.003, 0.03, -0.04, 0.05;
+  const Pose T_true = geometry::se3Exp(x_true) * calibrated();
+  HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+  HandEyeEkfState wrong = s;
+  for (int frame = 0; frame < 30; ++frame) {
+    predictHandEye(s, 1.0 / 30.0, options);
+    predictHandEye(wrong, 1.0 / 30.0, options);
+    const std::vector<KeypointMeasurement> k = keypoints(T_right_left * T_true, rng, 0.5);
+    (void)updateHandEye(s, testCamera(), T_right_left, k, options);
+    (void)updateHandEye(wrong, testCamera(), k, options);
+  }
+  double worst_mm = 0.0;
+  double worst_wrong_mm = 0.0;
+  for (const Vec3& p : {Vec3(0.02, 0, 0), Vec3(0, 0.02, 0), Vec3(0, 0, 0.02), Vec3(0, 0, 0)}) {
+    worst_mm = std::max(worst_mm, 1e3 * (s.T_cam_base * p - T_true * p).norm());
+    worst_wrong_mm = std::max(worst_wrong_mm, 1e3 * (wrong.T_cam_base * p - T_true * p).norm());
+  }
+  EXPECT_LT(worst_mm, 0.5);
+  EXPECT_GT(worst_wrong_mm, 3.0);
+  EXPECT_TRUE(positiveDefinite(s.P));
+}
+
 // A keypoint matched 40 px off (a wrong template match) is rejected; the others are used.
 TEST(HandEyeEkf, GatesAnOutlier) {
   const HandEyeEkfOptions options;

@@ -73,6 +73,13 @@ HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraMo
                                   std::span<const KeypointMeasurement> keypoints,
                                   const HandEyeEkfOptions& options);
 
+/// The same with keypoints seen by another eye of the rig (the right camera of a stereo
+/// endoscope): h = project(eye_camera, T_eye_cam * T_cam_base * p_base).
+HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& eye_camera,
+                                  const Pose& T_eye_cam,
+                                  std::span<const KeypointMeasurement> keypoints,
+                                  const HandEyeEkfOptions& options);
+
 /// The correction x of the state: T_cam_base = exp(x) * T_cam_base_calib.
 [[nodiscard]] Vec6 correctionOf(const HandEyeEkfState& state, const Pose& T_cam_base_calib);
 
