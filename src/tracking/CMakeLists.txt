@@ -1,11 +1,13 @@
 # The tracking module (issue 6): on-line hand-eye correction from part templates and an EKF.
 sarpd_add_module(tracking
-  SOURCES hand_eye_ekf.cpp tool_raster.cpp
+  SOURCES hand_eye_ekf.cpp tool_raster.cpp geometric_context.cpp pnp_initializer.cpp
   PUBLIC_DEPS sarpd::camera sarpd::geometry sarpd::kinematics sarpd::render sarpd::common
               Eigen3::Eigen opencv_core
-  PRIVATE_DEPS fmt::fmt opencv_imgproc)
+  PRIVATE_DEPS fmt::fmt opencv_imgproc opencv_calib3d)
 
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(tracking_test SOURCES hand_eye_ekf_test.cpp tool_raster_test.cpp
-                 DEPS sarpd::tracking sarpd::testing opencv_imgproc)
+  sarpd_add_test(tracking_test
+    SOURCES hand_eye_ekf_test.cpp tool_raster_test.cpp geometric_context_test.cpp
+            pnp_initializer_test.cpp
+    DEPS sarpd::tracking sarpd::testing opencv_imgproc)
 endif()
