@@ -1,0 +1,183 @@
+#pragma once
+
+// The tracker of DESIGN §4 (paper §II-A, after Ye et al. 2016), per frame and per tool:
+//  1. the tool drawn at (delayed joints, current hand-eye) through the lens model (tool_raster)
+//     and one template cut around each keypoint (gradient_template);
+//  2. each template matched in a search window around its projected keypoint (template_match),
+//     the window sized from the EKF's covariance, wide while initialising or lost;
+//  3. the geometric context keeps the detections whose layout agrees with the projection;
+//  4. the EKF on the hand-eye (hand_eye_ekf) updated with the kept keypoints, each gated by its
+//     Mahalanobis distance; PnP over a few frames (pnp_initializer) to start, and again after a
+//     re-initialisation when the correction drifts past HandEyeReinitOptions;
+//  5. the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's output: what the
+//     display draws with.
+// The rasters, response maps and matches of all tools (and both eyes in stereo mode) run in
+// parallel on OpenCV's thread pool (cv::parallel_for_).
+//
+// The tracker works on the delayed joints and the images that came with them (same stamp), so
+// the correction matches the picture it is drawn over (DESIGN §1).
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/camera/stereo_rig.hpp>
+#include <sarpd/geometry/hand_eye_filter.hpp>
+#include <sarpd/kinematics/psm_frames.hpp>
+#include <sarpd/tracking/geometric_context.hpp>
+#include <sarpd/tracking/gradient_orientations.hpp>
+#include <sarpd/tracking/gradient_template.hpp>
+#include <sarpd/tracking/hand_eye_ekf.hpp>
+#include <sarpd/tracking/pnp_initializer.hpp>
+#include <sarpd/tracking/template_match.hpp>
+#include <sarpd/tracking/tool_raster.hpp>
+#include <sarpd/tracking/tracker_tool.hpp>
+
+namespace sarpd::tracking {
+
+enum class TrackStatus {
+  kInitialising,  ///< looking for the tool with wide windows; PnP once enough is seen
+  kTracking,      ///< the EKF is updated with enough keypoints
+  kLost,          ///< no usable keypoints for lost_after_s: the last hand-eye is kept
+};
+[[nodiscard]] std::string_view toString(TrackStatus status);
+
+/// Which images the keypoints are measured in.
+enum class TrackingEyes {
+  kMono,    ///< the left image only, as the paper
+  kStereo,  ///< both: the right image's keypoints constrain the depth as well
+};
+
+struct HandEyeTrackerOptions {
+  HandEyeEkfOptions ekf;
+  GradientOptions gradient;
+  TemplateOptions templates;
+  MatchOptions match;
+  GeometricContextOptions context;
+  PnpOptions pnp;
+  PnpInitializerOptions pnp_frames;
+  HandEyeReinitOptions reinit;
+  geometry::HandEyeFilterOptions filter;
+  ToolRasterOptions raster;
+  TrackingEyes eyes = TrackingEyes::kMono;
+  /// Half-size of the square patch cut around each keypoint, pixels at the working size.
+  int patch_radius_px = 22;
+  /// Search windows: three standard deviations of the keypoint's projection under the EKF's
+  /// covariance, within these bounds (pixels at the working size); the widest while
+  /// initialising or lost.
+  int search_radius_min_px = 8;
+  int search_radius_max_px = 70;
+  /// Images wider than this are matched at an integer fraction of their size (1080p at half).
+  int max_working_width = 1000;
+  /// Keypoints an update needs (after the context and the gate) to count as tracked.
+  std::size_t min_keypoints = 3;
+  /// Tracking becomes lost after this long without an update that counted.
+  double lost_after_s = 0.25;
+  /// Tracking is declared after this many consecutive updates that counted (from initialising
+  /// or lost), unless PnP succeeded first.
+  int confirm_updates = 3;
+  /// Start with PnP over a few frames (false: the EKF alone from the calibration).
+  bool pnp_initialisation = true;
+  /// The covariance after a PnP start, as standard deviations.
+  double pnp_sigma_translation_m = 0.002;
+  double pnp_sigma_rotation_rad = 0.02;
+  /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", field, ...) (and the nested
+  /// options' own errors).
+  void validate() const;
+};
+
+/// One tool's input for one frame: the FK of the delayed joints that came with the images.
+struct ToolObservation {
+  std::optional<kinematics::PsmFk> fk;  ///< nullopt: no joints for this frame
+};
+
+/// One tool's result for one frame.
+struct ToolTrackResult {
+  TrackStatus status = TrackStatus::kInitialising;
+  /// [0, 1]: the share of the keypoints kept and used, times their mean match score, smoothed.
+  double confidence = 0.0;
+  /// The EKF's estimate (the tracker's T-hat) and the filtered one (eq. 4-6), which the display
+  /// should use; before any update both are the calibration.
+  geometry::Pose T_cam_base_ekf = geometry::Pose::Identity();
+  geometry::Pose T_cam_base = geometry::Pose::Identity();
+  std::size_t templates = 0;  ///< keypoints with a template, over the eyes
+  std::size_t found = 0;      ///< of those, matched above the threshold
+  std::size_t kept = 0;       ///< of those, kept by the geometric context
+  std::size_t used = 0;       ///< of those, passed the EKF's gate
+  double rms_residual_px = 0.0;
+  int search_radius_px = 0;
+  bool pnp_started = false;  ///< PnP set the estimate in this frame
+  bool reinitialised = false;
+  /// Why nothing was measured, when nothing was ("no joints", "joints not finite", "left image
+  /// is 640x480, the calibration's is 720x576", ...); empty otherwise.
+  std::string problem;
+};
+
+/// What one keypoint's search gave, for the display or diagnostics.
+struct KeypointTrace {
+  std::size_t tool = 0;
+  int eye = 0;  ///< 0 left, 1 right
+  std::string name;
+  geometry::Vec2 predicted_px = geometry::Vec2::Zero();  ///< full-size image pixels
+  geometry::Vec2 detected_px = geometry::Vec2::Zero();
+  double score = 0.0;
+  bool found = false;
+  bool kept = false;
+};
+
+class HandEyeTracker {
+ public:
+  /// Validates the rig (both cameras; kStereo needs the right one to have a size), the tools
+  /// (at least one, each with keypoints) and the options; throws sarpd::Error.
+  HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> tools,
+                 HandEyeTrackerOptions options = {});
+
+  /// Tracks one frame taken at `stamp_ns` (non-decreasing; an earlier stamp restarts the time
+  /// base): `left` (and `right` in stereo mode; may be empty otherwise) BGR 8-bit at the rig's
+  /// size, one observation per tool. Bad input is a per-tool problem, never an exception.
+  std::vector<ToolTrackResult> track(std::int64_t stamp_ns, const cv::Mat& left,
+                                     const cv::Mat& right,
+                                     std::span<const ToolObservation> tools);
+
+  /// The results of the last frame (the calibration and kInitialising before the first).
+  [[nodiscard]] const std::vector<ToolTrackResult>& results() const { return results_; }
+  /// The keypoints of the last frame.
+  [[nodiscard]] const std::vector<KeypointTrace>& keypoints() const { return traces_; }
+  [[nodiscard]] std::size_t toolCount() const { return tools_.size(); }
+  [[nodiscard]] const TrackerTool& tool(std::size_t i) const { return tools_[i].tool; }
+  [[nodiscard]] const HandEyeTrackerOptions& options() const { return options_; }
+  /// Back to the calibration, initialising.
+  void reset();
+
+ private:
+  struct ToolState {
+    TrackerTool tool;
+    ToolRasterizer raster;
+    HandEyeEkfState ekf;
+    geometry::HandEyeFilter filter;
+    PnpInitializer pnp;
+    TrackStatus status = TrackStatus::kInitialising;
+    std::optional<std::int64_t> last_update_ns;
+    int consecutive = 0;
+    double confidence = 0.0;
+  };
+
+  void resetTool(ToolState& tool) const;
+
+  camera::StereoRig rig_;
+  camera::StereoRig working_rig_;  ///< the rig at the working size
+  int working_factor_ = 1;
+  HandEyeTrackerOptions options_;
+  std::vector<ToolState> tools_;
+  std::vector<ToolTrackResult> results_;
+  std::vector<KeypointTrace> traces_;
+  std::optional<std::int64_t> last_stamp_ns_;
+};
+
+}  // namespace sarpd::tracking

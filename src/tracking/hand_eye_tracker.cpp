@@ -1,0 +1,394 @@
+#include <sarpd/tracking/hand_eye_tracker.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+#include <Eigen/Eigenvalues>
+#include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/geometry/se3.hpp>
+
+namespace sarpd::tracking {
+
+namespace {
+
+constexpr const char* kOptions = "HandEyeTrackerOptions";
+
+/// One keypoint's search in one eye.
+struct Search {
+  std::size_t keypoint = 0;
+  geometry::Vec2 predicted = geometry::Vec2::Zero();  ///< working pixels
+  geometry::Vec3 p_base = geometry::Vec3::Zero();
+  GradientTemplate templ;
+  int radius = 0;
+  MatchResult match;
+};
+
+/// The work of one tool in one eye: its raster, templates, response maps and matches.
+struct EyeTask {
+  std::size_t tool = 0;
+  int eye = 0;
+  std::vector<Search> searches;
+};
+
+bool finiteFk(const kinematics::PsmFk& fk) {
+  return std::all_of(fk.T_base_link.begin(), fk.T_base_link.end(),
+                     [](const geometry::Pose& T) { return T.matrix().allFinite(); });
+}
+
+std::string imageProblem(const cv::Mat& image, const camera::CameraModel& camera,
+                         std::string_view which) {
+  if (image.empty()) return fmt::format("{} image is empty", which);
+  if (image.type() != CV_8UC3) return fmt::format("{} image is not BGR 8-bit", which);
+  if (image.cols != camera.width || image.rows != camera.height) {
+    return fmt::format("{} image is {}x{}, the calibration's is {}x{}", which, image.cols,
+                       image.rows, camera.width, camera.height);
+  }
+  return {};
+}
+
+geometry::Vec2 toFullSize(const geometry::Vec2& uv, int factor) {
+  // Pixel centres at integers: (u + 0.5) * f - 0.5 (camera::resampled's convention).
+  return (uv.array() + 0.5) * factor - 0.5;
+}
+
+geometry::Mat6 diagonalCovariance(double sigma_t, double sigma_r) {
+  geometry::Mat6 P = geometry::Mat6::Zero();
+  P.diagonal() << geometry::Vec3::Constant(sigma_t * sigma_t),
+      geometry::Vec3::Constant(sigma_r * sigma_r);
+  return P;
+}
+
+}  // namespace
+
+std::string_view toString(TrackStatus status) {
+  switch (status) {
+    case TrackStatus::kInitialising:
+      return "initialising";
+    case TrackStatus::kTracking:
+      return "tracking";
+    case TrackStatus::kLost:
+      return "lost";
+  }
+  return "unknown";
+}
+
+void HandEyeTrackerOptions::validate() const {
+  ekf.validate();
+  gradient.validate();
+  templates.validate();
+  match.validate();
+  context.validate();
+  pnp.validate();
+  pnp_frames.validate();
+  reinit.validate();
+  filter.validate();
+  raster.validate();
+  const auto positive_int = [](const char* field, int v, int lo, int hi) {
+    if (v < lo || v > hi)
+      throw Error::inOptions(kOptions, field, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+  };
+  positive_int("patch_radius_px", patch_radius_px, 4, 200);
+  positive_int("search_radius_min_px", search_radius_min_px, 1, 500);
+  positive_int("search_radius_max_px", search_radius_max_px, search_radius_min_px, 500);
+  positive_int("max_working_width", max_working_width, 160, 100000);
+  positive_int("confirm_updates", confirm_updates, 1, 1000);
+  if (min_keypoints < 1)
+    throw Error::inOptions(kOptions, "min_keypoints", "must be at least 1, got 0");
+  const auto positive = [](const char* field, double v) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw Error::inOptions(kOptions, field, fmt::format("must be finite and > 0, got {}", v));
+  };
+  positive("lost_after_s", lost_after_s);
+  positive("pnp_sigma_translation_m", pnp_sigma_translation_m);
+  positive("pnp_sigma_rotation_rad", pnp_sigma_rotation_rad);
+}
+
+HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> tools,
+                               HandEyeTrackerOptions options)
+    : rig_(std::move(rig)), options_(std::move(options)) {
+  options_.validate();
+  if (options_.eyes == TrackingEyes::kStereo) {
+    rig_.validate();
+  } else {
+    rig_.left.validate();
+  }
+  if (tools.empty()) throw Error("HandEyeTracker: no tools to track");
+  working_factor_ =
+      (rig_.left.width + options_.max_working_width - 1) / options_.max_working_width;
+  working_rig_ = rig_;
+  if (working_factor_ > 1) {
+    working_rig_.left = camera::resampled(rig_.left, rig_.left.width / working_factor_,
+                                          rig_.left.height / working_factor_);
+    if (options_.eyes == TrackingEyes::kStereo) {
+      working_rig_.right = camera::resampled(rig_.right, rig_.right.width / working_factor_,
+                                             rig_.right.height / working_factor_);
+    }
+  }
+  for (TrackerTool& t : tools) {
+    if (t.keypoints.empty())
+      throw Error(fmt::format("HandEyeTracker: tool '{}' has no keypoints", t.name));
+    if (!t.T_cam_base_calib.matrix().allFinite())
+      throw Error(fmt::format("HandEyeTracker: tool '{}': T_cam_base_calib is not finite", t.name));
+    ToolRasterizer raster(t.parts, options_.raster);
+    ToolState s{std::move(t), std::move(raster), {}, geometry::HandEyeFilter(options_.filter),
+                PnpInitializer(options_.pnp_frames)};
+    resetTool(s);
+    tools_.push_back(std::move(s));
+  }
+  results_.resize(tools_.size());
+  for (std::size_t i = 0; i < tools_.size(); ++i) {
+    results_[i].T_cam_base_ekf = tools_[i].tool.T_cam_base_calib;
+    results_[i].T_cam_base = tools_[i].tool.T_cam_base_calib;
+  }
+}
+
+void HandEyeTracker::resetTool(ToolState& s) const {
+  s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf);
+  s.filter.reset();
+  s.pnp.reset();
+  s.status = TrackStatus::kInitialising;
+  s.last_update_ns.reset();
+  s.consecutive = 0;
+  s.confidence = 0.0;
+}
+
+void HandEyeTracker::reset() {
+  for (ToolState& s : tools_)
+    resetTool(s);
+  last_stamp_ns_.reset();
+}
+
+std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const cv::Mat& left,
+                                                   const cv::Mat& right,
+                                                   std::span<const ToolObservation> observations) {
+  const std::size_t n = tools_.size();
+  std::vector<ToolTrackResult> out(n);
+  double dt = 0.0;
+  if (last_stamp_ns_ && stamp_ns >= *last_stamp_ns_)
+    dt = 1e-9 * static_cast<double>(stamp_ns - *last_stamp_ns_);
+  last_stamp_ns_ = stamp_ns;
+  traces_.clear();
+
+  // The images: a wrong one is every tool's problem this frame.
+  std::string frame_problem = imageProblem(left, rig_.left, "left");
+  bool use_right = options_.eyes == TrackingEyes::kStereo;
+  if (use_right && frame_problem.empty()) {
+    const std::string p = imageProblem(right, rig_.right, "right");
+    if (!p.empty()) {
+      use_right = false;  // still measured in the left image
+      frame_problem = p + " (left image only)";
+    }
+  }
+  const bool images_ok = imageProblem(left, rig_.left, "left").empty();
+  std::array<cv::Mat, 2> working;
+  if (images_ok) {
+    const auto shrink = [&](const cv::Mat& image, const camera::CameraModel& cam) {
+      if (working_factor_ == 1) return image;
+      cv::Mat small;
+      cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
+      return small;
+    };
+    working[0] = shrink(left, working_rig_.left);
+    if (use_right) working[1] = shrink(right, working_rig_.right);
+  }
+
+  // Per tool: the random walk, and whether it can be measured.
+  std::vector<EyeTask> tasks;
+  std::vector<const kinematics::PsmFk*> fks(n, nullptr);
+  for (std::size_t t = 0; t < n; ++t) {
+    ToolState& s = tools_[t];
+    predictHandEye(s.ekf, dt, options_.ekf);
+    ToolTrackResult& r = out[t];
+    if (!images_ok) {
+      r.problem = frame_problem;
+    } else if (t >= observations.size() || !observations[t].fk) {
+      r.problem = "no joints for this frame";
+    } else if (!finiteFk(*observations[t].fk)) {
+      r.problem = "joints not finite";
+    } else {
+      fks[t] = &*observations[t].fk;
+      if (!frame_problem.empty()) r.problem = frame_problem;
+      tasks.push_back({t, 0, {}});
+      if (use_right) tasks.push_back({t, 1, {}});
+    }
+  }
+
+  // Rasters, templates, response maps and matches: independent per tool and eye.
+  cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      EyeTask& task = tasks[static_cast<std::size_t>(i)];
+      const ToolState& s = tools_[task.tool];
+      const kinematics::PsmFk& fk = *fks[task.tool];
+      const camera::CameraModel& cam = task.eye == 0 ? working_rig_.left : working_rig_.right;
+      const geometry::Pose T_eye_cam =
+          task.eye == 0 ? geometry::Pose::Identity() : working_rig_.T_right_left;
+      const geometry::Pose T_eye_base = T_eye_cam * s.ekf.T_cam_base;
+      const geometry::Mat6 Ad = geometry::se3Adjoint(T_eye_cam);
+      const ToolRaster raster = s.raster.draw(cam, T_eye_base, fk, options_.patch_radius_px);
+      if (raster.roi.empty()) continue;
+      const cv::Rect image(0, 0, cam.width, cam.height);
+      cv::Rect region;
+      for (std::size_t k = 0; k < s.tool.keypoints.size(); ++k) {
+        const kinematics::ToolKeypoint& key = s.tool.keypoints[k];
+        const geometry::Vec3 p_base = fk.link(key.link) * key.p_link;
+        geometry::Mat26 J_eye;
+        const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
+        if (!uv || !uv->allFinite()) continue;
+        int radius = options_.search_radius_max_px;
+        if (s.status == TrackStatus::kTracking) {
+          // Three standard deviations of the keypoint's projection under the EKF's covariance.
+          const geometry::Mat26 J = J_eye * Ad;
+          const Eigen::Matrix2d S = J * s.ekf.P * J.transpose();
+          const double sigma =
+              std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S)
+                                          .eigenvalues()
+                                          .maxCoeff()));
+          radius = std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + options_.gradient.spread,
+                              options_.search_radius_min_px, options_.search_radius_max_px);
+        }
+        const cv::Point anchor(static_cast<int>(std::lround(uv->x())),
+                               static_cast<int>(std::lround(uv->y())));
+        if (!image.contains(anchor)) continue;  // the keypoint is out of view
+        const int pr = options_.patch_radius_px;
+        const cv::Rect patch(anchor.x - pr - raster.roi.x, anchor.y - pr - raster.roi.y,
+                             2 * pr + 1, 2 * pr + 1);
+        const TemplateExtraction e =
+            extractTemplate(raster.shade, patch,
+                            cv::Point2d(uv->x() - raster.roi.x, uv->y() - raster.roi.y),
+                            options_.gradient, options_.templates);
+        if (e.status != TemplateStatus::kOk) continue;
+        Search search{k, *uv, p_base, e.templ, radius, {}};
+        region |= searchRegion(search.templ, cv::Point2d(uv->x(), uv->y()), radius);
+        task.searches.push_back(std::move(search));
+      }
+      if (task.searches.empty()) continue;
+      const ResponseMaps maps =
+          computeResponseMaps(working[static_cast<std::size_t>(task.eye)], region & image,
+                              options_.gradient);
+      for (Search& search : task.searches) {
+        search.match = matchTemplate(maps, search.templ,
+                                     cv::Point2d(search.predicted.x(), search.predicted.y()),
+                                     search.radius, options_.match);
+      }
+    }
+  });
+
+  // Per tool: the context, the EKF, the status.
+  for (std::size_t t = 0; t < n; ++t) {
+    ToolState& s = tools_[t];
+    ToolTrackResult& r = out[t];
+    const bool measured = fks[t] != nullptr;
+    double score_sum = 0.0;
+    double sq_sum = 0.0;
+    std::vector<KeypointMeasurement> left_kept;
+    if (measured) {
+      for (EyeTask& task : tasks) {
+        if (task.tool != t) continue;
+        std::vector<ContextDetection> detections;
+        std::vector<std::size_t> index;
+        for (std::size_t i = 0; i < task.searches.size(); ++i) {
+          const Search& search = task.searches[i];
+          ++r.templates;
+          r.search_radius_px = std::max(r.search_radius_px, search.radius);
+          if (!search.match.found()) continue;
+          ++r.found;
+          detections.push_back(
+              {search.predicted,
+               geometry::Vec2(search.match.anchor_px.x, search.match.anchor_px.y),
+               search.match.score});
+          index.push_back(i);
+        }
+        const GeometricContextResult context = checkGeometricContext(detections, options_.context);
+        std::vector<KeypointMeasurement> kept;
+        std::vector<bool> kept_flag(task.searches.size(), false);
+        for (std::size_t d = 0; d < detections.size(); ++d) {
+          if (!context.decisions[d].kept()) continue;
+          kept.push_back({detections[d].detected_px, task.searches[index[d]].p_base});
+          kept_flag[index[d]] = true;
+          score_sum += detections[d].score;
+        }
+        r.kept += kept.size();
+        for (std::size_t i = 0; i < task.searches.size(); ++i) {
+          const Search& search = task.searches[i];
+          traces_.push_back({t, task.eye, s.tool.keypoints[search.keypoint].name,
+                             toFullSize(search.predicted, working_factor_),
+                             toFullSize(geometry::Vec2(search.match.anchor_px.x,
+                                                       search.match.anchor_px.y),
+                                        working_factor_),
+                             search.match.score, search.match.found(), kept_flag[i]});
+        }
+        if (kept.empty()) continue;
+        const HandEyeUpdateReport u =
+            task.eye == 0 ? updateHandEye(s.ekf, working_rig_.left, kept, options_.ekf)
+                          : updateHandEye(s.ekf, working_rig_.right, working_rig_.T_right_left,
+                                          kept, options_.ekf);
+        r.used += u.used;
+        sq_sum += u.rms_residual_px * u.rms_residual_px * static_cast<double>(u.used);
+        if (task.eye == 0) left_kept = std::move(kept);
+      }
+    }
+    if (r.used > 0) r.rms_residual_px = std::sqrt(sq_sum / static_cast<double>(r.used));
+    const bool counted = r.used >= options_.min_keypoints;
+
+    // PnP start: a few frames of kept left-image keypoints (the joints differ between them, so
+    // the points spread in the base frame).
+    if (options_.pnp_initialisation && s.status != TrackStatus::kTracking && !left_kept.empty()) {
+      s.pnp.addFrame(left_kept);
+      if (s.pnp.ready()) {
+        const PnpResult pnp =
+            s.pnp.estimate(working_rig_.left, s.tool.T_cam_base_calib, options_.pnp);
+        s.pnp.reset();
+        if (pnp.ok()) {
+          s.ekf.T_cam_base = pnp.T_cam_base;
+          s.ekf.P = diagonalCovariance(options_.pnp_sigma_translation_m,
+                                       options_.pnp_sigma_rotation_rad);
+          s.filter.reset();
+          s.status = TrackStatus::kTracking;
+          s.last_update_ns = stamp_ns;
+          r.pnp_started = true;
+        }
+      }
+    }
+
+    if (counted) {
+      s.last_update_ns = stamp_ns;
+      ++s.consecutive;
+      if (s.status != TrackStatus::kTracking && s.consecutive >= options_.confirm_updates)
+        s.status = TrackStatus::kTracking;
+    } else {
+      s.consecutive = 0;
+    }
+    if (s.status == TrackStatus::kTracking &&
+        (!s.last_update_ns ||
+         1e-9 * static_cast<double>(stamp_ns - *s.last_update_ns) > options_.lost_after_s)) {
+      s.status = TrackStatus::kLost;
+    }
+    if (s.status == TrackStatus::kTracking &&
+        needsReinit(s.ekf.T_cam_base, s.tool.T_cam_base_calib, options_.reinit)) {
+      resetTool(s);
+      r.reinitialised = true;
+    }
+    if (s.status == TrackStatus::kTracking) (void)s.filter.update(s.ekf.T_cam_base);
+
+    const double instant =
+        counted && r.templates > 0
+            ? std::min(1.0, static_cast<double>(r.used) / static_cast<double>(r.templates)) *
+                  (r.kept > 0 ? score_sum / static_cast<double>(r.kept) : 0.0)
+            : 0.0;
+    s.confidence = s.status == TrackStatus::kTracking ? 0.7 * s.confidence + 0.3 * instant
+                                                      : 0.7 * s.confidence;
+    r.status = s.status;
+    r.confidence = s.confidence;
+    r.T_cam_base_ekf = s.ekf.T_cam_base;
+    r.T_cam_base = s.filter.estimate().value_or(s.tool.T_cam_base_calib);
+  }
+  results_ = out;
+  return out;
+}
+
+}  // namespace sarpd::tracking
