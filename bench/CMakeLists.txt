@@ -21,3 +21,18 @@ target_link_libraries(sarpd-bench-camera PRIVATE sarpd::camera benchmark::benchm
 target_compile_definitions(sarpd-bench-camera PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 set_target_properties(sarpd-bench-camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-camera)
+
+#   build/release/sarpd-bench-line2d       keypoint template matching: ours against cv::linemod
+#   (OpenCV contrib's rgbd module, in Debian's libopencv-contrib-dev, which libopencv-dev pulls in;
+#   skipped when it is missing)
+find_package(OpenCV QUIET COMPONENTS rgbd)
+if(TARGET opencv_rgbd)
+  add_executable(sarpd-bench-line2d line2d_bench.cpp)
+  target_link_libraries(sarpd-bench-line2d PRIVATE sarpd::tracking opencv_rgbd opencv_imgproc
+                                                   benchmark::benchmark benchmark::benchmark_main)
+  set_target_properties(sarpd-bench-line2d PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                      "${PROJECT_BINARY_DIR}")
+  sarpd_set_warnings(sarpd-bench-line2d)
+else()
+  message(STATUS "sarpd: opencv_rgbd not found, sarpd-bench-line2d is not built")
+endif()
