@@ -9,6 +9,8 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include <sarpd/tracking/hand_eye_tracker.hpp>
+
 namespace sarpd::apps {
 
 /// The recorded da Vinci stereo calibration shipped in data/ (T in mm): the default rig of the
@@ -25,5 +27,11 @@ void addRenderCommands(CLI::App& app);
 void addDemoCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addSimCommands(CLI::App& app);
+void addTrackCommands(CLI::App& app);
+
+/// --no-tracking and --tracking-eyes (mono|stereo), as `sarpd demo` and `sarpd replay` spell them.
+void addTrackingOptions(CLI::App& command, bool& no_tracking, std::string& eyes);
+/// "mono" or "stereo"; sarpd::Error naming --tracking-eyes otherwise.
+[[nodiscard]] tracking::TrackingEyes parseTrackingEyes(const std::string& eyes);
 
 }  // namespace sarpd::apps

@@ -25,6 +25,7 @@ struct DemoArgs {
   WorldArgs world;
   bool no_prediction = false;
   bool no_tracking = false;
+  std::string tracking_eyes = "stereo";
   bool realtime = false;
 };
 
@@ -37,12 +38,9 @@ void runDemo(const DemoArgs& args) {
   args.world.applyTo(options);
   options.delay_s = args.delay_s;
   options.prediction = !args.no_prediction;
+  options.tracking = !args.no_tracking;
+  options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
   options.validate();  // before anything is written
-  if (!args.no_tracking)
-    std::fputs(
-        "sarpd demo: note: tool tracking is not implemented yet; the console uses the "
-        "calibrated hand-eye (as with --no-tracking)\n",
-        stderr);
   runPipelineAndWrite(options, args.realtime, args.out, "sarpd demo");
 }
 
@@ -58,8 +56,7 @@ void addDemoCommands(CLI::App& app) {
   sub->add_option("--delay", args->delay_s, "round-trip delay d in seconds (default 1.0)");
   addWorldOptions(*sub, args->world);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
-  sub->add_flag("--no-tracking", args->no_tracking,
-                "use the calibrated hand-eye (the only mode until the tracker exists)");
+  addTrackingOptions(*sub, args->no_tracking, args->tracking_eyes);
   sub->add_flag("--realtime", args->realtime,
                 "real time: robot and console on their own threads on the wall clock");
   sub->callback([args] { runDemo(*args); });

@@ -28,6 +28,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addDemoCommands(app);
   sarpd::apps::addSimCommands(app);
   sarpd::apps::addReplayCommands(app);
+  sarpd::apps::addTrackCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

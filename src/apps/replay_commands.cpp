@@ -22,6 +22,8 @@ struct ReplayArgs {
   std::string out = "replay-out";
   double delay_s = 1.0;
   bool no_prediction = false;
+  bool no_tracking = false;
+  std::string tracking_eyes = "stereo";
 };
 
 void runReplay(const ReplayArgs& args) {
@@ -33,6 +35,8 @@ void runReplay(const ReplayArgs& args) {
   options.delay_s = args.delay_s;
   options.duration_s = 3600.0;  // the dataset's own length
   options.prediction = !args.no_prediction;
+  options.tracking = !args.no_tracking;
+  options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
   runPipelineAndWrite(options, false, args.out, "sarpd replay");
 }
 
@@ -48,6 +52,7 @@ void addReplayCommands(CLI::App& app) {
   sub->add_option("--out", args->out, "output folder (default replay-out)");
   sub->add_option("--delay", args->delay_s, "round-trip delay d applied on replay (default 1.0)");
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
+  addTrackingOptions(*sub, args->no_tracking, args->tracking_eyes);
   sub->callback([args] { runReplay(*args); });
 }
 

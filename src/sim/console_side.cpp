@@ -12,6 +12,7 @@
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/console_side.hpp>
 #include <sarpd/sim/silhouette.hpp>
+#include <sarpd/sim/tracking_evaluation.hpp>
 #include <sarpd/teleop/opacity.hpp>
 
 namespace sarpd::sim {
@@ -80,7 +81,27 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
     predictors_.emplace_back(psms_[a], teleop::PredictorOptions{}, world_.arms[a].q0,
                              world_.arms[a].jaw0);
     display_.addTool(render::buildToolMeshes(psms_[a].tool().geometry));
+    keypoints_.push_back(tracking::trackerKeypoints(psms_[a].tool().geometry));
   }
+  if (options_.tracking) {
+    std::vector<tracking::TrackerTool> tools;
+    for (std::size_t a = 0; a < world_.arms.size(); ++a) {
+      tools.push_back(tracking::makeTrackerTool(world_.arms[a].name, psms_[a].tool().geometry,
+                                                world_.arms[a].T_cam_base_calibrated));
+    }
+    tracking::HandEyeTrackerOptions tracker_options;
+    tracker_options.eyes = options_.tracking_eyes;
+    tracker_ = std::make_unique<TrackerRunner>(
+        tracking::HandEyeTracker(world_.rig, std::move(tools), tracker_options),
+        options_.asynchronous_tracking ? TrackerRunner::Mode::kAsynchronous
+                                       : TrackerRunner::Mode::kSynchronous);
+  }
+}
+
+ConsoleSide::~ConsoleSide() = default;
+
+void ConsoleSide::finishTracking() {
+  if (tracker_) tracker_->drain();
 }
 
 std::vector<std::string> ConsoleSide::toolNames() const {
@@ -113,7 +134,7 @@ void ConsoleSide::score(const RobotFrame& frame) {
     SceneState predicted = frame.truth.scene;  // the rings as they are now: occlusions agree
     for (std::size_t a = 0; a < arms; ++a) {
       predicted.tools[a].fk = it->second.fk[a];
-      predicted.tools[a].T_cam_base = world_.arms[a].T_cam_base_calibrated;
+      predicted.tools[a].T_cam_base = it->second.T_cam_base[a];
     }
     const SimFrame masks = mask_camera_.render(predicted);
     FrameMetrics& fm = frames_[it->second.frame];
@@ -121,7 +142,7 @@ void ConsoleSide::score(const RobotFrame& frame) {
       fm.tools[a].prediction_iou =
           maskIoU(masks.tool_masks_left[a], frame.truth.tool_masks_left[a]);
       const Vec3 p_pred_cam =
-          world_.arms[a].T_cam_base_calibrated * it->second.fk[a].T_base_tip().translation();
+          it->second.T_cam_base[a] * it->second.fk[a].T_base_tip().translation();
       fm.tools[a].prediction_tip_error = (p_pred_cam - frame.truth.p_tip_cam[a]).norm();
     }
   }
@@ -145,9 +166,22 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   if (fm.display_fps)
     hud_fps_ = hud_fps_ == 0.0 ? *fm.display_fps : 0.9 * hud_fps_ + 0.1 * *fm.display_fps;
 
+  // The tracker gets the frame (with the joints that came with it); the display draws with the
+  // newest hand-eye it has.
+  std::optional<TrackerSnapshot> tracked;
+  if (tracker_) {
+    TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
+    for (std::size_t a = 0; a < arms; ++a) {
+      job.tools.push_back({frame.q[a].size() == 6
+                               ? std::optional(psms_[a].fk(frame.q[a], frame.jaw[a]))
+                               : std::nullopt});
+    }
+    tracker_->submit(std::move(job));
+    tracked = tracker_->latest();
+  }
   std::vector<render::ToolFrameInput> inputs(arms);
   render::HudInfo hud{.delay_s = options_.delay_s, .fps = hud_fps_, .tools = {}};
-  Pending wait{.frame = frames_.size(), .fk = {}};
+  Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
   for (std::size_t a = 0; a < arms; ++a) {
     const ArmSetup& arm = world_.arms[a];
     const teleop::Prediction& p = predictors_[a].current();
@@ -160,8 +194,29 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
     fm.tools[a].kinematics_only_tip_error =
         (arm.T_cam_base_calibrated * T_base_tip_shown.translation() - frame.truth.p_tip_cam[a])
             .norm();
+    Pose T_cam_base = arm.T_cam_base_calibrated;
+    std::string tracking_line = "off (calibrated hand-eye)";
+    if (tracked) {
+      const tracking::ToolTrackResult& r = tracked->results[a];
+      T_cam_base = r.T_cam_base;
+      tracking_line =
+          tracked->error.empty()
+              ? fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence)
+              : "failed (calibrated hand-eye)";
+      if (!tracked->error.empty()) T_cam_base = arm.T_cam_base_calibrated;
+      // The corrected kinematics of this frame's joints against its truth.
+      if (frame.truth.q.size() == arms && frame.truth.jaw.size() == arms) {
+        const TrackingTruth truth{psms_[a].fk(frame.truth.q[a], frame.truth.jaw[a]),
+                                  arm.T_cam_base_true};
+        evaluateTracking(world_.rig.left, psms_[a].fk(frame.q[a], frame.jaw[a]), T_cam_base,
+                         arm.T_cam_base_calibrated, truth, keypoints_[a], fm.tools[a]);
+      }
+      fm.tools[a].tracking_confidence = r.confidence;
+      fm.tools[a].tracking_status = std::string(tracking::toString(r.status));
+    }
+    wait.T_cam_base.push_back(T_cam_base);
     inputs[a].fk = psms_[a].fk(p.q, p.jaw);
-    inputs[a].T_cam_base = arm.T_cam_base_calibrated;
+    inputs[a].T_cam_base = T_cam_base;
     inputs[a].alpha = static_cast<float>(alpha);
     inputs[a].outline = true;
     inputs[a].colour_rgb =
@@ -170,7 +225,7 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
     wait.fk.push_back(inputs[a].fk);
     if (options_.prediction) fm.tools[a].opacity = alpha;
     hud.tools.push_back({.name = arm.name,
-                         .tracking = "off (calibrated hand-eye)",
+                         .tracking = tracking_line,
                          .alpha = options_.prediction ? static_cast<float>(alpha) : 0.0F});
   }
   const auto render_start = std::chrono::steady_clock::now();

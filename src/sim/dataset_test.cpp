@@ -88,9 +88,11 @@ TEST_F(RecordedDataset, RecordWritesEveryFileAndReadsBack) {
 }
 
 // The round trip: the console side replayed on the recording with the delay gives the same
-// metrics.json, byte for byte, as the demo with that seed and delay.
+// metrics.json, byte for byte, as the demo with that seed and delay (tracking off; with the
+// tracker on see the next test).
 TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   PipelineOptions demo;
+  demo.tracking = false;
   demo.duration_s = 1.6;
   demo.seed = 5;
   demo.delay_s = 1.0;  // d/2 a whole number of frame periods (docs/datasets.md)
@@ -106,6 +108,23 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   EXPECT_EQ(metricsJson(a.summary, a.run).dump(2), metricsJson(b.summary, b.run).dump(2));
   ASSERT_TRUE(b.summary.prediction_iou.all.has_value());
   EXPECT_GT(b.summary.kinematics_only_tip_error.all->mean, 1e-3);
+  // With the tracker on, replay and demo track alike: the tracked tip error agrees to within a
+  // few percent (measured 0.894 vs 0.894 mm mean; the tracker's thresholded decisions make the
+  // last digits differ, so no byte-for-byte comparison here).
+  {
+    PipelineOptions tracked_demo = demo;
+    tracked_demo.tracking = true;
+    PipelineOptions tracked_replay = replay;
+    tracked_replay.tracking = true;
+    const PipelineResult c = runLockstep(tracked_demo);
+    const PipelineResult d = runLockstep(tracked_replay);
+    ASSERT_TRUE(c.summary.tracking_tip_error.all.has_value());
+    ASSERT_TRUE(d.summary.tracking_tip_error.all.has_value());
+    EXPECT_NEAR(c.summary.tracking_tip_error.all->mean, d.summary.tracking_tip_error.all->mean,
+                0.05 * c.summary.tracking_tip_error.all->mean);
+    EXPECT_LT(d.summary.tracking_tip_error.all->mean,
+              0.5 * d.summary.kinematics_only_tip_error.all->mean);
+  }
   // Another delay is another run: the metrics differ.
   replay.delay_s = 0.4;
   const PipelineResult c = runLockstep(replay);

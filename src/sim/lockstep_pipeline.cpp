@@ -25,7 +25,11 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
       {.width = 2 * parts.world.rig.left.width, .height = parts.world.rig.left.height});
   const std::unique_ptr<RobotSide> robot = parts.make_robot();
   ConsoleSide console(parts.world, parts.make_commands(),
-                      {.delay_s = options.delay_s, .prediction = options.prediction});
+                      {.delay_s = options.delay_s,
+                       .prediction = options.prediction,
+                       .tracking = options.tracking,
+                       .tracking_eyes = options.tracking_eyes,
+                       .asynchronous_tracking = false});
 
   // The link, one channel per direction (eq. 3).
   teleop::DelayChannelOptions link;

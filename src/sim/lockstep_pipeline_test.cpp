@@ -21,8 +21,42 @@ PipelineOptions shortRun() {
   o.handeye_error_mm = 0.0;
   o.handeye_error_deg = 0.0;
   o.wrist_offset_deg = 0.0;  // the exact checks below; WristOffsets... has them on
+  // The exact checks draw with the calibrated (= true) hand-eye; the tracker's estimate would be
+  // a fraction of a millimetre off. TrackingCorrectsTheWrongCalibration has it on.
+  o.tracking = false;
   o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
   return o;
+}
+
+// The demo criterion on a shorter run: with the calibration 8 mm / 4 deg off, the tracker
+// brings the predicted silhouettes onto the true ones (prediction IoU mean >= 0.9) and the tracked
+// tip far below the kinematics-only error; every tool is tracked most of the time. Without the
+// tracker the same run's IoU is much lower.
+TEST(LockstepPipeline, TrackingCorrectsTheWrongCalibration) {
+  PipelineOptions o;
+  o.delay_s = 1.0;
+  o.duration_s = 6.0;
+  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  const PipelineResult tracked = runLockstep(o);
+  ASSERT_TRUE(tracked.run.tracking_enabled);
+  ASSERT_TRUE(tracked.summary.prediction_iou.all.has_value());
+  ASSERT_TRUE(tracked.summary.tracking_tip_error.all.has_value());
+  EXPECT_GE(tracked.summary.prediction_iou.all->mean, 0.9);
+  EXPECT_LT(tracked.summary.tracking_tip_error.all->mean,
+            0.25 * tracked.summary.kinematics_only_tip_error.all->mean);
+  ASSERT_TRUE(tracked.summary.tracking_share.has_value());
+  EXPECT_GE(*tracked.summary.tracking_share, 0.8);
+  o.tracking = false;
+  const PipelineResult calibrated = runLockstep(o);
+  EXPECT_FALSE(calibrated.summary.tracking_tip_error.all.has_value());
+  EXPECT_LT(calibrated.summary.prediction_iou.all->mean,
+            tracked.summary.prediction_iou.all->mean - 0.1);
+  std::printf(
+      "prediction IoU mean %.3f tracked, %.3f calibrated; tip %.2f mm tracked, %.2f mm "
+      "kinematics only\n",
+      tracked.summary.prediction_iou.all->mean, calibrated.summary.prediction_iou.all->mean,
+      1e3 * tracked.summary.tracking_tip_error.all->mean,
+      1e3 * tracked.summary.kinematics_only_tip_error.all->mean);
 }
 
 TEST(PipelineOptions, ValidateNamesTheField) {

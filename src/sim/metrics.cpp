@@ -165,8 +165,20 @@ MetricsSummary MetricsAccumulator::summary() const {
   out.render_time = perFrame(&FrameMetrics::render_time);
   out.passthrough_fps = perFrame(&FrameMetrics::passthrough_fps);
   out.display_latency = perFrame(&FrameMetrics::display_latency);
-  out.handeye_error_translation = perFrame(&FrameMetrics::handeye_error_translation);
-  out.handeye_error_rotation = perFrame(&FrameMetrics::handeye_error_rotation);
+  out.handeye_error_translation = perTool(&ToolFrameMetrics::handeye_error_translation);
+  out.handeye_error_rotation = perTool(&ToolFrameMetrics::handeye_error_rotation);
+  out.tracking_confidence = perTool(&ToolFrameMetrics::tracking_confidence);
+  std::size_t with_status = 0;
+  std::size_t tracking = 0;
+  for (const FrameMetrics* f : used) {
+    for (const ToolFrameMetrics& t : f->tools) {
+      if (!t.tracking_status) continue;
+      ++with_status;
+      if (*t.tracking_status == "tracking") ++tracking;
+    }
+  }
+  if (with_status > 0)
+    out.tracking_share = static_cast<double>(tracking) / static_cast<double>(with_status);
   return out;
 }
 
@@ -204,6 +216,9 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(tracking, "reprojection_error_px", summary.reprojection_error, 1.0, run);
   putQuantity(tracking, "handeye_error_mm", summary.handeye_error_translation, kMm, run);
   putQuantity(tracking, "handeye_error_deg", summary.handeye_error_rotation, kDeg, run);
+  putQuantity(tracking, "confidence", summary.tracking_confidence, 1.0, run);
+  tracking["tracking_share"] =
+      summary.tracking_share ? json(rounded(*summary.tracking_share)) : json(nullptr);
 
   json& kinematics_only = j["kinematics_only"];
   kinematics_only["per_tool"] = json::object();

@@ -30,7 +30,7 @@ RunInfo runInfo(const PipelineOptions& o, const WorldSetup& world, std::uint64_t
   run.seed = seed;
   run.delay_s = o.delay_s;
   run.prediction_enabled = o.prediction;
-  run.tracking_enabled = false;  // no tracker yet: the console uses the calibrated hand-eye
+  run.tracking_enabled = o.tracking;
   for (const ArmSetup& arm : world.arms)
     run.tool_names.push_back(arm.name);
   return run;

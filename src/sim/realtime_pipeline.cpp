@@ -123,7 +123,11 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
               render::GlContextOptions{.width = gl_width, .height = gl_height});
           auto console = std::make_unique<ConsoleSide>(
               parts.world, parts.make_commands(),
-              ConsoleSideOptions{.delay_s = options.delay_s, .prediction = options.prediction});
+              ConsoleSideOptions{.delay_s = options.delay_s,
+                                 .prediction = options.prediction,
+                                 .tracking = options.tracking,
+                                 .tracking_eyes = options.tracking_eyes,
+                                 .asynchronous_tracking = true});
           return std::pair{std::move(context), std::move(console)};
         },
         [&](auto& stage) {

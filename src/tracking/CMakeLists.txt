@@ -10,6 +10,6 @@ sarpd_add_module(tracking
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(tracking_test
     SOURCES hand_eye_ekf_test.cpp tool_raster_test.cpp gradient_template_test.cpp
-            geometric_context_test.cpp pnp_initializer_test.cpp
+            geometric_context_test.cpp pnp_initializer_test.cpp hand_eye_tracker_test.cpp
     DEPS sarpd::tracking sarpd::testing opencv_imgproc)
 endif()

@@ -1,6 +1,5 @@
-#include <sarpd/tracking/hand_eye_tracker.hpp>
-
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <utility>
 
@@ -11,12 +10,15 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/se3.hpp>
+#include <sarpd/tracking/hand_eye_tracker.hpp>
 
 namespace sarpd::tracking {
 
 namespace {
 
 constexpr const char* kOptions = "HandEyeTrackerOptions";
+/// The keypoint index of a surface point (hand_eye_tracker.hpp's surface_keypoints).
+constexpr std::size_t kSurfaceKeypoint = static_cast<std::size_t>(-1);
 
 /// One keypoint's search in one eye.
 struct Search {
@@ -33,7 +35,12 @@ struct EyeTask {
   std::size_t tool = 0;
   int eye = 0;
   std::vector<Search> searches;
+  double templates_s = 0.0;
 };
+
+double secondsSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 bool finiteFk(const kinematics::PsmFk& fk) {
   return std::all_of(fk.T_base_link.begin(), fk.T_base_link.end(),
@@ -90,13 +97,15 @@ void HandEyeTrackerOptions::validate() const {
   raster.validate();
   const auto positive_int = [](const char* field, int v, int lo, int hi) {
     if (v < lo || v > hi)
-      throw Error::inOptions(kOptions, field, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+      throw Error::inOptions(kOptions, field,
+                             fmt::format("must be in [{}, {}], got {}", lo, hi, v));
   };
   positive_int("patch_radius_px", patch_radius_px, 4, 200);
   positive_int("search_radius_min_px", search_radius_min_px, 1, 500);
   positive_int("search_radius_max_px", search_radius_max_px, search_radius_min_px, 500);
   positive_int("max_working_width", max_working_width, 160, 100000);
   positive_int("confirm_updates", confirm_updates, 1, 1000);
+  positive_int("surface_keypoints", surface_keypoints, 0, 256);
   if (min_keypoints < 1)
     throw Error::inOptions(kOptions, "min_keypoints", "must be at least 1, got 0");
   const auto positive = [](const char* field, double v) {
@@ -104,6 +113,8 @@ void HandEyeTrackerOptions::validate() const {
       throw Error::inOptions(kOptions, field, fmt::format("must be finite and > 0, got {}", v));
   };
   positive("lost_after_s", lost_after_s);
+  positive("keypoint_depth_tolerance_m", keypoint_depth_tolerance_m);
+  positive("initial_gate_chi2", initial_gate_chi2);
   positive("pnp_sigma_translation_m", pnp_sigma_translation_m);
   positive("pnp_sigma_rotation_rad", pnp_sigma_rotation_rad);
 }
@@ -118,8 +129,7 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
     rig_.left.validate();
   }
   if (tools.empty()) throw Error("HandEyeTracker: no tools to track");
-  working_factor_ =
-      (rig_.left.width + options_.max_working_width - 1) / options_.max_working_width;
+  working_factor_ = (rig_.left.width + options_.max_working_width - 1) / options_.max_working_width;
   working_rig_ = rig_;
   if (working_factor_ > 1) {
     working_rig_.left = camera::resampled(rig_.left, rig_.left.width / working_factor_,
@@ -135,8 +145,15 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
     if (!t.T_cam_base_calib.matrix().allFinite())
       throw Error(fmt::format("HandEyeTracker: tool '{}': T_cam_base_calib is not finite", t.name));
     ToolRasterizer raster(t.parts, options_.raster);
-    ToolState s{std::move(t), std::move(raster), {}, geometry::HandEyeFilter(options_.filter),
-                PnpInitializer(options_.pnp_frames)};
+    ToolState s{std::move(t),
+                std::move(raster),
+                {},
+                geometry::HandEyeFilter(options_.filter),
+                PnpInitializer(options_.pnp_frames),
+                TrackStatus::kInitialising,
+                std::nullopt,
+                0,
+                0.0};
     resetTool(s);
     tools_.push_back(std::move(s));
   }
@@ -166,6 +183,7 @@ void HandEyeTracker::reset() {
 std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const cv::Mat& left,
                                                    const cv::Mat& right,
                                                    std::span<const ToolObservation> observations) {
+  const auto start = std::chrono::steady_clock::now();
   const std::size_t n = tools_.size();
   std::vector<ToolTrackResult> out(n);
   double dt = 0.0;
@@ -213,8 +231,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     } else {
       fks[t] = &*observations[t].fk;
       if (!frame_problem.empty()) r.problem = frame_problem;
-      tasks.push_back({t, 0, {}});
-      if (use_right) tasks.push_back({t, 1, {}});
+      tasks.push_back({t, 0, {}, 0.0});
+      if (use_right) tasks.push_back({t, 1, {}, 0.0});
     }
   }
 
@@ -222,6 +240,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
   cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
       EyeTask& task = tasks[static_cast<std::size_t>(i)];
+      const auto task_start = std::chrono::steady_clock::now();
       const ToolState& s = tools_[task.tool];
       const kinematics::PsmFk& fk = *fks[task.tool];
       const camera::CameraModel& cam = task.eye == 0 ? working_rig_.left : working_rig_.right;
@@ -229,47 +248,86 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           task.eye == 0 ? geometry::Pose::Identity() : working_rig_.T_right_left;
       const geometry::Pose T_eye_base = T_eye_cam * s.ekf.T_cam_base;
       const geometry::Mat6 Ad = geometry::se3Adjoint(T_eye_cam);
-      const ToolRaster raster = s.raster.draw(cam, T_eye_base, fk, options_.patch_radius_px);
+      // Only around the keypoints (the wrist): most of a shaft's pixels are of no use here.
+      cv::Rect clip;
+      for (const kinematics::ToolKeypoint& key : s.tool.keypoints) {
+        const auto uv = camera::project(cam, T_eye_base * (fk.link(key.link) * key.p_link));
+        if (!uv || !uv->allFinite() || uv->cwiseAbs().maxCoeff() > 1e5) continue;
+        const int m = 3 * options_.patch_radius_px;
+        clip |= cv::Rect(static_cast<int>(uv->x()) - m, static_cast<int>(uv->y()) - m, 2 * m + 1,
+                         2 * m + 1);
+      }
+      if (clip.empty()) continue;
+      const ToolRaster raster = s.raster.draw(cam, T_eye_base, fk, options_.patch_radius_px, clip);
       if (raster.roi.empty()) continue;
       const cv::Rect image(0, 0, cam.width, cam.height);
       cv::Rect region;
-      for (std::size_t k = 0; k < s.tool.keypoints.size(); ++k) {
-        const kinematics::ToolKeypoint& key = s.tool.keypoints[k];
-        const geometry::Vec3 p_base = fk.link(key.link) * key.p_link;
+      // One search per point: its template cut from the raster around its projection.
+      const auto add = [&](std::size_t keypoint, const geometry::Vec3& p_base) {
         geometry::Mat26 J_eye;
         const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
-        if (!uv || !uv->allFinite()) continue;
+        if (!uv || !uv->allFinite()) return;
         int radius = options_.search_radius_max_px;
-        if (s.status == TrackStatus::kTracking) {
+        if (s.status != TrackStatus::kInitialising) {
           // Three standard deviations of the keypoint's projection under the EKF's covariance.
           const geometry::Mat26 J = J_eye * Ad;
           const Eigen::Matrix2d S = J * s.ekf.P * J.transpose();
-          const double sigma =
-              std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S)
-                                          .eigenvalues()
-                                          .maxCoeff()));
+          const double sigma = std::sqrt(std::max(
+              0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()));
           radius = std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + options_.gradient.spread,
                               options_.search_radius_min_px, options_.search_radius_max_px);
         }
         const cv::Point anchor(static_cast<int>(std::lround(uv->x())),
                                static_cast<int>(std::lround(uv->y())));
-        if (!image.contains(anchor)) continue;  // the keypoint is out of view
+        if (!image.contains(anchor)) return;  // the keypoint is out of view
+        // A keypoint behind the tool's own surface (the far side of the clevis) moves with the
+        // pose differently from the edges its patch shows: left out.
+        if (!raster.visible(*uv, (T_eye_base * p_base).z(), options_.keypoint_depth_tolerance_m))
+          return;
         const int pr = options_.patch_radius_px;
-        const cv::Rect patch(anchor.x - pr - raster.roi.x, anchor.y - pr - raster.roi.y,
-                             2 * pr + 1, 2 * pr + 1);
-        const TemplateExtraction e =
-            extractTemplate(raster.shade, patch,
-                            cv::Point2d(uv->x() - raster.roi.x, uv->y() - raster.roi.y),
-                            options_.gradient, options_.templates);
-        if (e.status != TemplateStatus::kOk) continue;
-        Search search{k, *uv, p_base, e.templ, radius, {}};
+        const cv::Rect patch(anchor.x - pr - raster.roi.x, anchor.y - pr - raster.roi.y, 2 * pr + 1,
+                             2 * pr + 1);
+        const TemplateExtraction e = extractTemplate(
+            raster.shade, patch, cv::Point2d(uv->x() - raster.roi.x, uv->y() - raster.roi.y),
+            options_.gradient, options_.templates);
+        if (e.status != TemplateStatus::kOk) return;
+        Search search{keypoint, *uv, p_base, e.templ, radius, {}};
         region |= searchRegion(search.templ, cv::Point2d(uv->x(), uv->y()), radius);
         task.searches.push_back(std::move(search));
+      };
+      for (std::size_t k = 0; k < s.tool.keypoints.size(); ++k) {
+        const kinematics::ToolKeypoint& key = s.tool.keypoints[k];
+        add(k, fk.link(key.link) * key.p_link);
       }
+      // Surface points of the raster on a grid, beyond the named keypoints: a tool shows only a
+      // few of those at a time (the others are on its far side), and each seen surface point
+      // is as good a measurement (its base-frame position is the raster's depth, unprojected).
+      // Not on the shaft: its template would slide along the axis (the aperture problem).
+      if (options_.surface_keypoints > 0) {
+        std::vector<cv::Point> cells;
+        const int step = options_.patch_radius_px;
+        for (int y = step / 2; y < raster.roi.height; y += step) {
+          for (int x = step / 2; x < raster.roi.width; x += step) {
+            const int label = raster.part.at<std::uint8_t>(y, x);
+            if (label == 0 || s.tool.parts[static_cast<std::size_t>(label - 1)].cylinder) continue;
+            cells.emplace_back(x, y);
+          }
+        }
+        const std::size_t want = static_cast<std::size_t>(options_.surface_keypoints);
+        const geometry::Pose T_base_eye = T_eye_base.inverse();
+        for (std::size_t c = 0; c < want && c < cells.size(); ++c) {
+          const cv::Point cell = cells[cells.size() <= want ? c : c * cells.size() / want];
+          const geometry::Vec2 uv(cell.x + raster.roi.x, cell.y + raster.roi.y);
+          const auto xy = camera::undistortToNormalized(cam, uv);
+          if (!xy) continue;
+          const double z = raster.depth.at<float>(cell);
+          add(kSurfaceKeypoint, T_base_eye * geometry::Vec3(xy->x() * z, xy->y() * z, z));
+        }
+      }
+      task.templates_s = secondsSince(task_start);
       if (task.searches.empty()) continue;
-      const ResponseMaps maps =
-          computeResponseMaps(working[static_cast<std::size_t>(task.eye)], region & image,
-                              options_.gradient);
+      const ResponseMaps maps = computeResponseMaps(working[static_cast<std::size_t>(task.eye)],
+                                                    region & image, options_.gradient);
       for (Search& search : task.searches) {
         search.match = matchTemplate(maps, search.templ,
                                      cv::Point2d(search.predicted.x(), search.predicted.y()),
@@ -283,6 +341,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     ToolState& s = tools_[t];
     ToolTrackResult& r = out[t];
     const bool measured = fks[t] != nullptr;
+    const bool pnp_start = options_.pnp_initialisation;
     double score_sum = 0.0;
     double sq_sum = 0.0;
     std::vector<KeypointMeasurement> left_kept;
@@ -297,10 +356,9 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           r.search_radius_px = std::max(r.search_radius_px, search.radius);
           if (!search.match.found()) continue;
           ++r.found;
-          detections.push_back(
-              {search.predicted,
-               geometry::Vec2(search.match.anchor_px.x, search.match.anchor_px.y),
-               search.match.score});
+          detections.push_back({search.predicted,
+                                geometry::Vec2(search.match.anchor_px.x, search.match.anchor_px.y),
+                                search.match.score});
           index.push_back(i);
         }
         const GeometricContextResult context = checkGeometricContext(detections, options_.context);
@@ -315,21 +373,29 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         r.kept += kept.size();
         for (std::size_t i = 0; i < task.searches.size(); ++i) {
           const Search& search = task.searches[i];
-          traces_.push_back({t, task.eye, s.tool.keypoints[search.keypoint].name,
-                             toFullSize(search.predicted, working_factor_),
-                             toFullSize(geometry::Vec2(search.match.anchor_px.x,
-                                                       search.match.anchor_px.y),
-                                        working_factor_),
-                             search.match.score, search.match.found(), kept_flag[i]});
+          traces_.push_back(
+              {t, task.eye,
+               search.keypoint == kSurfaceKeypoint ? std::string("surface")
+                                                   : s.tool.keypoints[search.keypoint].name,
+               toFullSize(search.predicted, working_factor_),
+               toFullSize(geometry::Vec2(search.match.anchor_px.x, search.match.anchor_px.y),
+                          working_factor_),
+               search.match.score, search.match.found(), kept_flag[i]});
         }
-        if (kept.empty()) continue;
+        if (task.eye == 0) left_kept = kept;
+        // While PnP starts the track, the EKF waits for it: its gate is no guard yet against a
+        // consistent set of wrong matches.
+        if (kept.empty() || (pnp_start && s.status == TrackStatus::kInitialising)) continue;
+        // Initialising, the calibration may be off by more than its covariance says: the gate
+        // opens wider (the geometric context has already removed what disagrees).
+        HandEyeEkfOptions ekf = options_.ekf;
+        if (s.status == TrackStatus::kInitialising) ekf.gate_chi2 = options_.initial_gate_chi2;
         const HandEyeUpdateReport u =
-            task.eye == 0 ? updateHandEye(s.ekf, working_rig_.left, kept, options_.ekf)
-                          : updateHandEye(s.ekf, working_rig_.right, working_rig_.T_right_left,
-                                          kept, options_.ekf);
+            task.eye == 0
+                ? updateHandEye(s.ekf, working_rig_.left, kept, ekf)
+                : updateHandEye(s.ekf, working_rig_.right, working_rig_.T_right_left, kept, ekf);
         r.used += u.used;
         sq_sum += u.rms_residual_px * u.rms_residual_px * static_cast<double>(u.used);
-        if (task.eye == 0) left_kept = std::move(kept);
       }
     }
     if (r.used > 0) r.rms_residual_px = std::sqrt(sq_sum / static_cast<double>(r.used));
@@ -337,7 +403,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
 
     // PnP start: a few frames of kept left-image keypoints (the joints differ between them, so
     // the points spread in the base frame).
-    if (options_.pnp_initialisation && s.status != TrackStatus::kTracking && !left_kept.empty()) {
+    if (pnp_start && s.status == TrackStatus::kInitialising && !left_kept.empty()) {
       s.pnp.addFrame(left_kept);
       if (s.pnp.ready()) {
         const PnpResult pnp =
@@ -345,8 +411,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         s.pnp.reset();
         if (pnp.ok()) {
           s.ekf.T_cam_base = pnp.T_cam_base;
-          s.ekf.P = diagonalCovariance(options_.pnp_sigma_translation_m,
-                                       options_.pnp_sigma_rotation_rad);
+          s.ekf.P =
+              diagonalCovariance(options_.pnp_sigma_translation_m, options_.pnp_sigma_rotation_rad);
           s.filter.reset();
           s.status = TrackStatus::kTracking;
           s.last_update_ns = stamp_ns;
@@ -388,6 +454,10 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     r.T_cam_base = s.filter.estimate().value_or(s.tool.T_cam_base_calib);
   }
   results_ = out;
+  timing_.templates_s = 0.0;
+  for (const EyeTask& task : tasks)
+    timing_.templates_s += task.templates_s;
+  timing_.total_s = secondsSince(start);
   return out;
 }
 

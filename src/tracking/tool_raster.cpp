@@ -44,6 +44,14 @@ void ToolRasterOptions::validate() const {
   level("grazing_level", grazing_level);
 }
 
+bool ToolRaster::visible(const geometry::Vec2& uv, double z_m, double tolerance_m) const {
+  if (roi.empty() || !uv.allFinite()) return false;
+  const cv::Point p(static_cast<int>(std::lround(uv.x())) - roi.x,
+                    static_cast<int>(std::lround(uv.y())) - roi.y);
+  if (p.x < 0 || p.y < 0 || p.x >= roi.width || p.y >= roi.height) return false;
+  return z_m <= static_cast<double>(depth.at<float>(p)) + tolerance_m;
+}
+
 double monotoneRadius(const camera::Distortion& D, double r_cap) {
   // d/dr (r radial(r)) > 0, checked on a fine grid: the first step that does not grow ends it.
   constexpr double kStep = 1e-3;
@@ -72,7 +80,7 @@ ToolRasterizer::ToolRasterizer(std::vector<render::ToolPartMesh> parts, ToolRast
 }
 
 ToolRaster ToolRasterizer::draw(const camera::CameraModel& camera, const geometry::Pose& T_cam_base,
-                                const kinematics::PsmFk& fk, int margin_px) const {
+                                const kinematics::PsmFk& fk, int margin_px, cv::Rect clip) const {
   ToolRaster out;
   const double r_max = monotoneRadius(camera.D);
   std::vector<std::vector<ScreenVertex>> projected(parts_.size());
@@ -115,10 +123,12 @@ ToolRaster ToolRasterizer::draw(const camera::CameraModel& camera, const geometr
   const int x1 = static_cast<int>(std::ceil(std::min(u_max, 1e6))) + margin_px + 1;
   const int y1 = static_cast<int>(std::ceil(std::min(v_max, 1e6))) + margin_px + 1;
   out.roi = cv::Rect(cv::Point(x0, y0), cv::Point(x1, y1)) & image;
+  if (!clip.empty()) out.roi &= clip;
   if (out.roi.empty()) return out;
   out.shade = cv::Mat::zeros(out.roi.size(), CV_8UC1);
   out.part = cv::Mat::zeros(out.roi.size(), CV_8UC1);
-  cv::Mat depth(out.roi.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  out.depth = cv::Mat(out.roi.size(), CV_32FC1, cv::Scalar(std::numeric_limits<float>::infinity()));
+  cv::Mat& depth = out.depth;
   const float ox = static_cast<float>(out.roi.x);
   const float oy = static_cast<float>(out.roi.y);
   const int w = out.roi.width;

@@ -17,7 +17,7 @@ assert i["format"] == "sarpd-dataset" and i["version"] == 1, i
 assert i["scenario"] == "peg-transfer" and i["seed"] == 4 and i["frame_count"] == 49, i
 PY
 
-expect_exit 0 "$SARPD" replay "$DS" --out "$WORK/replay" --delay 1
+expect_exit 0 "$SARPD" replay "$DS" --out "$WORK/replay" --delay 1 --no-tracking
 for f in demo.mp4 metrics.json timing.json report.md; do
   [ -s "$WORK/replay/$f" ] || fail "replay did not write $f"
 done

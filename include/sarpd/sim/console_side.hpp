@@ -24,6 +24,7 @@
 #include <sarpd/sim/endoscope_renderer.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/tracker_runner.hpp>
 #include <sarpd/sim/world_setup.hpp>
 #include <sarpd/teleop/predictor.hpp>
 
@@ -32,6 +33,12 @@ namespace sarpd::sim {
 struct ConsoleSideOptions {
   double delay_s = 1.0;    ///< round trip d, for the HUD and to know when a prediction executes
   bool prediction = true;  ///< false: the display shows the delayed images only
+  /// The tracker corrects each arm's hand-eye on the delayed frames (false: the calibration).
+  bool tracking = true;
+  tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
+  /// On a worker thread with the newest frame (real time) or at once on the display's thread
+  /// (lock-step: deterministic).
+  bool asynchronous_tracking = false;
 
   void validate() const;
 };
@@ -40,6 +47,11 @@ class ConsoleSide {
  public:
   ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource> commands,
               ConsoleSideOptions options);
+  ~ConsoleSide();
+  ConsoleSide(const ConsoleSide&) = delete;
+  ConsoleSide& operator=(const ConsoleSide&) = delete;
+  /// Waits for the tracker's worker to finish what it was given (asynchronous tracking).
+  void finishTracking();
 
   /// The master sample of time t through the command source; each arm's predictor steps on its
   /// target. Returns the command (its targets go to the robot).
@@ -66,6 +78,7 @@ class ConsoleSide {
   struct Pending {
     std::size_t frame = 0;  ///< index into frames_
     std::vector<kinematics::PsmFk> fk;
+    std::vector<Pose> T_cam_base;  ///< the hand-eye each tool was drawn with
   };
 
   WorldSetup world_;
@@ -76,6 +89,8 @@ class ConsoleSide {
   std::vector<teleop::Predictor> predictors_;
   render::StereoArRenderer display_;
   EndoscopeRenderer mask_camera_;
+  std::vector<std::vector<kinematics::ToolKeypoint>> keypoints_;  ///< the tracker's, per arm
+  std::unique_ptr<TrackerRunner> tracker_;                        ///< null when tracking is off
   std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
   std::vector<FrameMetrics> frames_;
   std::optional<TimeNs> last_display_;

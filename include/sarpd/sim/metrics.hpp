@@ -39,6 +39,13 @@ struct ToolFrameMetrics {
   std::optional<double> reprojection_error;
   /// Opacity of the predicted overlay, [0, 1] (eq. 7-8).
   std::optional<double> opacity;
+  /// The tracker's hand-eye of this tool's arm (what the display drew with) vs the true one:
+  /// translation (m) and rotation angle (rad); nullopt when tracking is off.
+  std::optional<double> handeye_error_translation;
+  std::optional<double> handeye_error_rotation;
+  /// The tracker's confidence in [0, 1] and status ("initialising", "tracking", "lost").
+  std::optional<double> tracking_confidence;
+  std::optional<std::string> tracking_status;
 };
 
 /// One displayed frame.
@@ -55,8 +62,6 @@ struct FrameMetrics {
   std::optional<double> render_time;      ///< uploading the images and drawing both eyes, s
   std::optional<double> passthrough_fps;  ///< passthrough display of the same frames
   std::optional<double> display_latency;  ///< a frame's arrival to its display, s
-  std::optional<double> handeye_error_translation;  ///< estimated vs true hand-eye, m
-  std::optional<double> handeye_error_rotation;     ///< estimated vs true hand-eye, rad
 };
 
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it
@@ -115,6 +120,10 @@ struct MetricsSummary {
   QuantitySummary display_latency;            ///< s
   QuantitySummary handeye_error_translation;  ///< m
   QuantitySummary handeye_error_rotation;     ///< rad
+  QuantitySummary tracking_confidence;
+  /// Per tool (pooled in `all`): the share of summarised frames in which the tracker's status
+  /// was "tracking"; empty when tracking is off.
+  std::optional<double> tracking_share;
 };
 
 struct MetricsOptions {

@@ -28,6 +28,7 @@
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/world_setup.hpp>
+#include <sarpd/tracking/hand_eye_tracker.hpp>
 
 namespace sarpd::sim {
 
@@ -50,6 +51,9 @@ struct PipelineOptions {
   int image_width = 0;
   int image_height = 0;
   bool prediction = true;  ///< false: the display shows the delayed images only
+  /// The tracker corrects the hand-eye (false: the console uses the calibration).
+  bool tracking = true;
+  tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;
   /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.

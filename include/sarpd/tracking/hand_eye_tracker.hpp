@@ -55,24 +55,43 @@ enum class TrackingEyes {
 };
 
 struct HandEyeTrackerOptions {
-  HandEyeEkfOptions ekf;
+  /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames
+  /// (the depth of a small tool is weakly seen in one image).
+  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.0005,
+                        .sigma_rotation_per_sqrt_s = 0.003,
+                        .initial_sigma_translation_m = 0.01,
+                        .initial_sigma_rotation_rad = 0.07,
+                        .sigma_pixel = 2.0,
+                        .gate_chi2 = 9.21};
   GradientOptions gradient;
   TemplateOptions templates;
   MatchOptions match;
   GeometricContextOptions context;
   PnpOptions pnp;
-  PnpInitializerOptions pnp_frames;
-  HandEyeReinitOptions reinit;
+  /// A tool's keypoints span a few millimetres; over a third of a second of motion they spread
+  /// about 2 mm in the base frame (measured on the peg transfer), hence the low spread.
+  PnpInitializerOptions pnp_frames{
+      .min_points = 24, .min_frames = 5, .min_spread_m = 0.0015, .max_frames = 10};
+  /// Beyond what the calibration may be off (15 mm / 8 degrees in the acceptance).
+  HandEyeReinitOptions reinit{.max_translation_m = 0.025, .max_angle_rad = 0.21};
   geometry::HandEyeFilterOptions filter;
   ToolRasterOptions raster;
   TrackingEyes eyes = TrackingEyes::kMono;
+  /// A keypoint is measured only where it is seen: at most this far behind the drawn surface
+  /// at its pixel (m). Keypoints of the real tool may lie a little inside the parametric model;
+  /// those on the far side of the 7.5 mm clevis are well beyond this.
+  double keypoint_depth_tolerance_m = 0.0025;
+  /// Surface points measured per tool and eye beyond the named keypoints, taken on a grid over
+  /// the raster (not on the shaft); 0: the named keypoints only.
+  int surface_keypoints = 12;
   /// Half-size of the square patch cut around each keypoint, pixels at the working size.
   int patch_radius_px = 22;
   /// Search windows: three standard deviations of the keypoint's projection under the EKF's
   /// covariance, within these bounds (pixels at the working size); the widest while
-  /// initialising or lost.
+  /// initialising (8 mm / 4 degrees of calibration error move a keypoint about 120 px at 720x576,
+  /// 15 mm / 8 degrees twice that).
   int search_radius_min_px = 8;
-  int search_radius_max_px = 70;
+  int search_radius_max_px = 160;
   /// Images wider than this are matched at an integer fraction of their size (1080p at half).
   int max_working_width = 1000;
   /// Keypoints an update needs (after the context and the gate) to count as tracked.
@@ -83,7 +102,9 @@ struct HandEyeTrackerOptions {
   /// or lost), unless PnP succeeded first.
   int confirm_updates = 3;
   /// Start with PnP over a few frames (false: the EKF alone from the calibration).
-  bool pnp_initialisation = true;
+  bool pnp_initialisation = false;
+  /// The EKF's gate while initialising without PnP (chi-square, 2 degrees of freedom).
+  double initial_gate_chi2 = 400.0;
   /// The covariance after a PnP start, as standard deviations.
   double pnp_sigma_translation_m = 0.002;
   double pnp_sigma_rotation_rad = 0.02;
@@ -119,6 +140,13 @@ struct ToolTrackResult {
   std::string problem;
 };
 
+/// Where the last frame's time went (wall clock, seconds). The template generation is summed
+/// over the tools and eyes (it runs in parallel: this is its CPU time).
+struct TrackTiming {
+  double templates_s = 0.0;  ///< rasters and template extraction
+  double total_s = 0.0;      ///< the whole track() call
+};
+
 /// What one keypoint's search gave, for the display or diagnostics.
 struct KeypointTrace {
   std::size_t tool = 0;
@@ -142,13 +170,13 @@ class HandEyeTracker {
   /// base): `left` (and `right` in stereo mode; may be empty otherwise) BGR 8-bit at the rig's
   /// size, one observation per tool. Bad input is a per-tool problem, never an exception.
   std::vector<ToolTrackResult> track(std::int64_t stamp_ns, const cv::Mat& left,
-                                     const cv::Mat& right,
-                                     std::span<const ToolObservation> tools);
+                                     const cv::Mat& right, std::span<const ToolObservation> tools);
 
   /// The results of the last frame (the calibration and kInitialising before the first).
   [[nodiscard]] const std::vector<ToolTrackResult>& results() const { return results_; }
   /// The keypoints of the last frame.
   [[nodiscard]] const std::vector<KeypointTrace>& keypoints() const { return traces_; }
+  [[nodiscard]] const TrackTiming& timing() const { return timing_; }
   [[nodiscard]] std::size_t toolCount() const { return tools_.size(); }
   [[nodiscard]] const TrackerTool& tool(std::size_t i) const { return tools_[i].tool; }
   [[nodiscard]] const HandEyeTrackerOptions& options() const { return options_; }
@@ -177,6 +205,7 @@ class HandEyeTracker {
   std::vector<ToolState> tools_;
   std::vector<ToolTrackResult> results_;
   std::vector<KeypointTrace> traces_;
+  TrackTiming timing_;
   std::optional<std::int64_t> last_stamp_ns_;
 };
 

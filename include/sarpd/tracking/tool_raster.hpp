@@ -41,6 +41,11 @@ struct ToolRaster {
   cv::Rect roi;   ///< in the image; empty when nothing of the tool is in view
   cv::Mat shade;  ///< CV_8UC1, roi.size(): grey level, 0 where the tool is not
   cv::Mat part;   ///< CV_8UC1, roi.size(): 1 + index of the part seen there, 0 for none
+  cv::Mat depth;  ///< CV_32FC1, roi.size(): depth (m) of what is seen, +inf for nothing
+
+  /// Whether a point at depth z_m that projects to pixel uv (image pixels) is seen: in the roi
+  /// and not behind the drawn surface there by more than tolerance_m.
+  [[nodiscard]] bool visible(const geometry::Vec2& uv, double z_m, double tolerance_m) const;
 };
 
 /// The meshes of one tool, kept in their link frames, and the rasteriser that draws them.
@@ -50,9 +55,11 @@ class ToolRasterizer {
   explicit ToolRasterizer(std::vector<render::ToolPartMesh> parts, ToolRasterOptions options = {});
 
   /// The tool with its links at `fk`, seen through `camera` from T_cam_base. The rectangle is
-  /// the tool's projected bounding box grown by margin_px, clipped to the image.
+  /// the tool's projected bounding box grown by margin_px, clipped to the image and, when `clip`
+  /// is not empty, to it (the tracker needs the wrist, not the whole shaft).
   [[nodiscard]] ToolRaster draw(const camera::CameraModel& camera, const geometry::Pose& T_cam_base,
-                                const kinematics::PsmFk& fk, int margin_px = 2) const;
+                                const kinematics::PsmFk& fk, int margin_px = 2,
+                                cv::Rect clip = {}) const;
 
   [[nodiscard]] std::span<const render::ToolPartMesh> parts() const { return parts_; }
 

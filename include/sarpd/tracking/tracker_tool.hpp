@@ -14,8 +14,8 @@
 namespace sarpd::tracking {
 
 struct TrackerTool {
-  std::string name;                                ///< e.g. "PSM1"
-  std::vector<render::ToolPartMesh> parts;         ///< meshes in their link frames
+  std::string name;                                 ///< e.g. "PSM1"
+  std::vector<render::ToolPartMesh> parts;          ///< meshes in their link frames
   std::vector<kinematics::ToolKeypoint> keypoints;  ///< template anchors, on the links
   geometry::Pose T_cam_base_calib = geometry::Pose::Identity();
 };

@@ -1,0 +1,317 @@
+// `sarpd track DATASET --out FILE.json`: the tracker run offline over a recorded dataset (sarpd sim
+// record), frame by frame as the console would see the delayed frames, with the evaluation
+// against the dataset's ground truth: per frame and summarised, with the demo's metric names.
+
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/frame_sequence.hpp>
+#include <sarpd/sim/metrics.hpp>
+#include <sarpd/sim/tracking_evaluation.hpp>
+#include <sarpd/tracking/hand_eye_tracker.hpp>
+
+#include "commands.hpp"
+
+namespace sarpd::apps {
+
+using geometry::Pose;
+
+namespace {
+
+tracking::TrackingEyes parseEyes(const std::string& eyes, const char* option) {
+  if (eyes == "mono") return tracking::TrackingEyes::kMono;
+  if (eyes == "stereo") return tracking::TrackingEyes::kStereo;
+  throw Error(fmt::format("{}: mono or stereo, got '{}'", option, eyes));
+}
+
+struct TrackArgs {
+  std::string dataset;
+  std::string out;
+  std::string eyes = "stereo";
+  bool pnp = false;
+  double warmup_s = 1.0;
+  int max_frames = 0;
+};
+
+nlohmann::json optionalNumber(const std::optional<double>& v, double scale = 1.0) {
+  return v ? nlohmann::json(std::round(*v * scale * 1e4) / 1e4) : nlohmann::json(nullptr);
+}
+
+void runTrack(const TrackArgs& args) {
+  if (!std::isfinite(args.warmup_s) || args.warmup_s < 0.0)
+    throw Error(
+        fmt::format("--warmup: must be a finite number of seconds >= 0, got {}", args.warmup_s));
+  if (args.max_frames < 0)
+    throw Error(fmt::format("--max-frames: must be >= 0, got {}", args.max_frames));
+  const sim::Dataset dataset = sim::readDataset(args.dataset);
+  const std::vector<kinematics::Psm> psms = dataset.world.psms();
+  std::vector<tracking::TrackerTool> tools;
+  for (std::size_t a = 0; a < psms.size(); ++a) {
+    const sim::ArmSetup& arm = dataset.world.arms[a];
+    tools.push_back(
+        tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
+  }
+  tracking::HandEyeTrackerOptions options;
+  options.eyes = parseEyes(args.eyes, "--eyes");
+  options.pnp_initialisation = args.pnp;
+  tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
+
+  sim::MetricsOptions metrics_options;
+  metrics_options.warmup_s = args.warmup_s;
+  sim::MetricsAccumulator metrics(metrics_options);
+  nlohmann::json per_frame = nlohmann::json::array();
+  double track_s = 0.0;
+  std::size_t tracked_frames = 0;
+  const std::size_t count =
+      args.max_frames > 0
+          ? std::min<std::size_t>(dataset.frames.size(), static_cast<std::size_t>(args.max_frames))
+          : dataset.frames.size();
+  for (std::size_t f = 0; f < count; ++f) {
+    const sim::DatasetFrame& frame = dataset.frames[f];
+    const sim::RobotFrame loaded = sim::loadFrame(dataset, frame);
+    std::vector<tracking::ToolObservation> observations(psms.size());
+    std::vector<kinematics::PsmFk> fk_measured;
+    for (std::size_t a = 0; a < psms.size(); ++a) {
+      fk_measured.push_back(psms[a].fk(loaded.q[a], loaded.jaw[a]));
+      observations[a].fk = fk_measured.back();
+    }
+    const auto start = std::chrono::steady_clock::now();
+    const std::vector<tracking::ToolTrackResult> results =
+        tracker.track(loaded.stamp, loaded.left, loaded.right, observations);
+    track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    ++tracked_frames;
+
+    sim::FrameMetrics fm;
+    fm.t = loaded.stamp;
+    fm.frame = static_cast<int>(loaded.index);
+    fm.tools.resize(psms.size());
+    nlohmann::json jf;
+    jf["stamp_ns"] = loaded.stamp;
+    jf["index"] = loaded.index;
+    jf["tools"] = nlohmann::json::array();
+    for (std::size_t a = 0; a < psms.size(); ++a) {
+      const sim::ArmSetup& arm = dataset.world.arms[a];
+      const tracking::ToolTrackResult& r = results[a];
+      sim::ToolFrameMetrics& m = fm.tools[a];
+      const sim::TrackingTruth truth{psms[a].fk(loaded.truth.q[a], loaded.truth.jaw[a]),
+                                     arm.T_cam_base_true};
+      sim::evaluateTracking(dataset.world.rig.left, fk_measured[a], r.T_cam_base,
+                            arm.T_cam_base_calibrated, truth, tools[a].keypoints, m);
+      m.tracking_confidence = r.confidence;
+      m.tracking_status = std::string(tracking::toString(r.status));
+      jf["tools"].push_back(
+          {{"name", arm.name},
+           {"status", *m.tracking_status},
+           {"confidence", optionalNumber(m.tracking_confidence)},
+           {"tip_error_mm", optionalNumber(m.tracking_tip_error, 1e3)},
+           {"kinematics_only_tip_error_mm", optionalNumber(m.kinematics_only_tip_error, 1e3)},
+           {"reprojection_error_px", optionalNumber(m.reprojection_error)},
+           {"handeye_error_mm", optionalNumber(m.handeye_error_translation, 1e3)},
+           {"handeye_error_deg", optionalNumber(m.handeye_error_rotation, 180.0 / M_PI)},
+           {"templates", r.templates},
+           {"found", r.found},
+           {"kept", r.kept},
+           {"used", r.used},
+           {"search_radius_px", r.search_radius_px},
+           {"problem", r.problem},
+           {"keypoints", nlohmann::json::array()}});
+      // Each keypoint's search, with where the truth puts it (pixels of its eye).
+      for (const tracking::KeypointTrace& k : tracker.keypoints()) {
+        if (k.tool != a) continue;
+        const kinematics::ToolKeypoint* key = nullptr;
+        for (const auto& c : tools[a].keypoints)
+          if (c.name == k.name) key = &c;
+        nlohmann::json jk = {{"name", k.name},
+                             {"eye", k.eye == 0 ? "left" : "right"},
+                             {"predicted_px", {k.predicted_px.x(), k.predicted_px.y()}},
+                             {"detected_px", {k.detected_px.x(), k.detected_px.y()}},
+                             {"score", k.score},
+                             {"found", k.found},
+                             {"kept", k.kept}};
+        if (key != nullptr) {
+          const Pose T_eye_cam = k.eye == 0 ? Pose::Identity() : dataset.world.rig.T_right_left;
+          const auto uv = camera::project(
+              k.eye == 0 ? dataset.world.rig.left : dataset.world.rig.right,
+              T_eye_cam * (arm.T_cam_base_true * (truth.fk_true.link(key->link) * key->p_link)));
+          if (uv) jk["true_px"] = {uv->x(), uv->y()};
+        }
+        jf["tools"].back()["keypoints"].push_back(std::move(jk));
+      }
+    }
+    per_frame.push_back(std::move(jf));
+    metrics.add(std::move(fm));
+  }
+
+  sim::RunInfo run;
+  run.scenario = dataset.scenario;
+  run.seed = dataset.seed;
+  run.prediction_enabled = false;
+  run.tracking_enabled = true;
+  for (const sim::ArmSetup& arm : dataset.world.arms)
+    run.tool_names.push_back(arm.name);
+  const nlohmann::json summary = sim::metricsJson(metrics.summary(), run);
+  nlohmann::json out;
+  out["dataset"] = args.dataset;
+  out["eyes"] = args.eyes;
+  out["frames"] = tracked_frames;
+  out["warmup_s"] = args.warmup_s;
+  out["tracking"] = summary["tracking"];
+  out["kinematics_only"] = summary["kinematics_only"];
+  out["track_hz"] =
+      track_s > 0.0 ? std::round(static_cast<double>(tracked_frames) / track_s * 10.0) / 10.0 : 0.0;
+  out["per_frame"] = std::move(per_frame);
+  std::ofstream file(args.out);
+  if (!file) throw Error(fmt::format("--out: cannot write {}", args.out));
+  file << out.dump(1) << '\n';
+  const auto mean = [&](const char* group, const char* key) {
+    const nlohmann::json& v = out[group][key];
+    return v.is_null() ? std::string("n/a") : fmt::format("{:.2f}", v.get<double>());
+  };
+  fmt::print(
+      "sarpd track: {} frames at {:.1f} Hz; from {} s: tip error {} mm (kinematics only {} "
+      "mm), reprojection {} px, hand-eye {} mm / {} deg; wrote {}\n",
+      tracked_frames, out["track_hz"].get<double>(), args.warmup_s,
+      mean("tracking", "tip_error_mm_mean"), mean("kinematics_only", "tip_error_mm_mean"),
+      mean("tracking", "reprojection_error_px_mean"), mean("tracking", "handeye_error_mm_mean"),
+      mean("tracking", "handeye_error_deg_mean"), args.out);
+}
+
+struct BenchTrackArgs {
+  std::string size = "720x576";
+  int frames = 300;
+  int distinct = 90;
+  std::string eyes = "stereo";
+  bool json = false;
+};
+
+/// Tracking rate on simulated peg-transfer frames at the requested size: `distinct` frames are
+/// simulated first (not timed), then played forwards and backwards (so the motion stays
+/// continuous) through the tracker for `frames` timed calls, after one pass to converge.
+void benchTrack(const BenchTrackArgs& args) {
+  if (args.frames < 1) throw Error(fmt::format("--frames: must be >= 1, got {}", args.frames));
+  if (args.distinct < 2)
+    throw Error(fmt::format("--distinct: must be >= 2, got {}", args.distinct));
+  const cv::Size size = parseSize(args.size, "--size");
+  sim::ScenarioOptions scenario;
+  scenario.calibration = kDefaultCalibrationFile;
+  scenario.image_width = size.width;
+  scenario.image_height = size.height;
+  const sim::FrameSequence sequence =
+      sim::simulateFrames(scenario, static_cast<std::size_t>(args.distinct));
+  const std::vector<kinematics::Psm> psms = sequence.world.psms();
+  std::vector<tracking::TrackerTool> tools;
+  for (std::size_t a = 0; a < psms.size(); ++a) {
+    const sim::ArmSetup& arm = sequence.world.arms[a];
+    tools.push_back(
+        tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
+  }
+  tracking::HandEyeTrackerOptions options;
+  options.eyes = parseEyes(args.eyes, "--eyes");
+  tracking::HandEyeTracker tracker(sequence.world.rig, tools, options);
+  const std::size_t n = sequence.frames.size();
+  const auto frameAt = [&](std::size_t i) -> const sim::RobotFrame& {
+    const std::size_t period = 2 * (n - 1);
+    const std::size_t k = i % period;
+    return sequence.frames[k < n ? k : period - k];
+  };
+  std::int64_t stamp = 0;
+  const auto step = [&](std::size_t i) {
+    const sim::RobotFrame& f = frameAt(i);
+    std::vector<tracking::ToolObservation> observations;
+    for (std::size_t a = 0; a < psms.size(); ++a)
+      observations.push_back({psms[a].fk(f.q[a], f.jaw[a])});
+    stamp += 33'333'333;  // the stamps keep increasing when the frames play backwards
+    return tracker.track(stamp, f.left, f.right, observations);
+  };
+  for (std::size_t i = 0; i < n; ++i)
+    (void)step(i);  // converge first: the rate of tracking, not of initialising, is measured
+  double total_s = 0.0;
+  double templates_s = 0.0;
+  std::size_t tracking_frames = 0;
+  for (int i = 0; i < args.frames; ++i) {
+    const std::vector<tracking::ToolTrackResult> r = step(n + static_cast<std::size_t>(i));
+    total_s += tracker.timing().total_s;
+    templates_s += tracker.timing().templates_s;
+    for (const auto& t : r)
+      if (t.status == tracking::TrackStatus::kTracking) ++tracking_frames;
+  }
+  nlohmann::json j;
+  j["size"] = args.size;
+  j["eyes"] = args.eyes;
+  j["tools"] = psms.size();
+  j["threads"] = cv::getNumThreads();
+  j["frames"] = args.frames;
+  j["track_hz"] = static_cast<double>(args.frames) / total_s;
+  j["template_hz"] = static_cast<double>(args.frames) / templates_s;
+  j["track_ms"] = 1e3 * total_s / args.frames;
+  j["tracking_share"] =
+      static_cast<double>(tracking_frames) / static_cast<double>(args.frames * psms.size());
+  if (args.json) {
+    std::cout << j.dump() << '\n';
+  } else {
+    fmt::print(
+        "sarpd bench track: {} tools at {} ({}), {} threads: tracking {:.1f} Hz ({:.2f} ms "
+        "a frame), templates {:.1f} Hz; {:.0f} % of tool-frames tracked\n",
+        psms.size(), args.size, args.eyes, cv::getNumThreads(), j["track_hz"].get<double>(),
+        j["track_ms"].get<double>(), j["template_hz"].get<double>(),
+        100.0 * j["tracking_share"].get<double>());
+  }
+}
+
+}  // namespace
+
+void addTrackingOptions(CLI::App& command, bool& no_tracking, std::string& eyes) {
+  command.add_flag("--no-tracking", no_tracking,
+                   "no hand-eye correction: the console draws with the calibrated hand-eye");
+  command.add_option("--tracking-eyes", eyes,
+                     "stereo (default: keypoints in both images) or mono (the left image, as the "
+                     "paper)");
+}
+
+tracking::TrackingEyes parseTrackingEyes(const std::string& eyes) {
+  return parseEyes(eyes, "--tracking-eyes");
+}
+
+void addTrackCommands(CLI::App& app) {
+  {
+    CLI::App* bench = app.get_subcommand("bench");  // made by addRenderCommands
+    auto args = std::make_shared<BenchTrackArgs>();
+    CLI::App* sub =
+        bench->add_subcommand("track", "tracker rate on simulated peg-transfer frames (two tools)");
+    sub->add_option("--size", args->size, "image size WIDTHxHEIGHT (default 720x576)");
+    sub->add_option("--frames", args->frames, "timed frames (default 300)");
+    sub->add_option("--distinct", args->distinct,
+                    "frames simulated and played back and forth (default 90)");
+    sub->add_option("--eyes", args->eyes, "stereo (default) or mono");
+    sub->add_flag("--json", args->json, "print one JSON object on one line");
+    sub->callback([args] { benchTrack(*args); });
+  }
+  auto args = std::make_shared<TrackArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "track",
+      "track the tools of a recorded dataset offline (the hand-eye correction), evaluated "
+      "against its ground truth");
+  sub->add_option("dataset", args->dataset, "dataset folder (docs/datasets.md)")->required();
+  sub->add_option("--out", args->out, "JSON file to write: summary and per-frame results")
+      ->required();
+  sub->add_option("--eyes", args->eyes,
+                  "stereo (default: keypoints in both images) or mono (the left image only)");
+  sub->add_flag("--pnp", args->pnp,
+                "start with PnP over a few frames (default: the EKF from the calibration)");
+  sub->add_option("--warmup", args->warmup_s,
+                  "seconds left out of the summary at the start (default 1)");
+  sub->add_option("--max-frames", args->max_frames, "track at most this many frames (0: all)");
+  sub->callback([args] { runTrack(*args); });
+}
+
+}  // namespace sarpd::apps

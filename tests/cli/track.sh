@@ -1,0 +1,132 @@
+# `sarpd track` and `sarpd bench track`: the tracker over a short recorded dataset cuts the
+# calibration's tip error by far, the JSON has one entry per frame and tool and agrees with its
+# summary; bad input is one error line, exit 2.
+source "$(dirname "$0")/../lib/assert.sh"
+
+DS="$WORK/ds"
+expect_exit 0 "$SARPD" sim record --out "$DS" --duration 2 --seed 1
+
+# Stereo (the default) over the whole dataset, summarised from 1 s.
+expect_exit 0 "$SARPD" track "$DS" --out "$WORK/track.json" --warmup 1
+expect_stdout_contains "sarpd track: "
+expect_stdout_contains "wrote $WORK/track.json"
+[ "$(wc -l <"$WORK/out")" -eq 1 ] || fail "track printed more than one line: $(cat "$WORK/out")"
+python3 - "$WORK/track.json" "$DS/index.json" "$DS" <<'PY' || fail "track.json (stereo) is not right"
+import json, math, sys
+j = json.load(open(sys.argv[1]))
+n = json.load(open(sys.argv[2]))["frame_count"]
+assert n > 30, n  # 2 s at 30 Hz: more than the 1 s warm-up
+assert j["dataset"] == sys.argv[3], j["dataset"]
+assert j["eyes"] == "stereo", j["eyes"]
+assert j["frames"] == n, (j["frames"], n)
+assert j["warmup_s"] == 1.0, j["warmup_s"]
+assert j["track_hz"] > 0, j["track_hz"]
+pf = j["per_frame"]
+assert len(pf) == n, (len(pf), n)
+assert [f["index"] for f in pf] == list(range(n)), [f["index"] for f in pf]
+stamps = [f["stamp_ns"] for f in pf]
+assert all(b > a for a, b in zip(stamps, stamps[1:])), "stamps do not increase"
+keys = {"name", "status", "confidence", "tip_error_mm", "kinematics_only_tip_error_mm",
+        "reprojection_error_px", "handeye_error_mm", "handeye_error_deg", "templates", "found",
+        "kept", "used", "search_radius_px", "problem", "keypoints"}
+for f in pf:
+    assert len(f["tools"]) == 2, f
+    assert len({t["name"] for t in f["tools"]}) == 2, [t["name"] for t in f["tools"]]
+    for t in f["tools"]:
+        assert keys <= set(t), sorted(keys - set(t))
+        assert t["status"] in ("initialising", "tracking", "lost"), t["status"]
+
+tr, ko = j["tracking"], j["kinematics_only"]
+for k in ("tip_error_mm_mean", "reprojection_error_px_mean", "handeye_error_mm_mean",
+          "handeye_error_deg_mean", "confidence_mean", "tracking_share", "per_tool"):
+    assert k in tr, k
+assert set(tr["per_tool"]) == {t["name"] for t in pf[0]["tools"]}, tr["per_tool"].keys()
+# The calibration is 8 mm / 4 deg off: the kinematics alone miss the tip by millimetres, the
+# tracker by far less.
+assert 2.0 < ko["tip_error_mm_mean"] < 40.0, ko["tip_error_mm_mean"]
+assert tr["tip_error_mm_mean"] < 0.3 * ko["tip_error_mm_mean"], (tr["tip_error_mm_mean"],
+                                                                 ko["tip_error_mm_mean"])
+assert tr["handeye_error_mm_mean"] < 8.0, tr["handeye_error_mm_mean"]
+assert tr["tracking_share"] > 0.5, tr["tracking_share"]
+assert 0.0 < tr["confidence_mean"] <= 1.0, tr["confidence_mean"]
+
+# The summary is the per-frame values from the warm-up on.
+used = [f for f in pf if f["stamp_ns"] >= stamps[0] + 1_000_000_000]
+assert 0 < len(used) < n, len(used)
+def mean(key):
+    v = [t[key] for f in used for t in f["tools"] if t[key] is not None]
+    assert v, key
+    return sum(v) / len(v)
+for group, key, summary_key in ((tr, "tip_error_mm", "tip_error_mm_mean"),
+                                (ko, "kinematics_only_tip_error_mm", "tip_error_mm_mean"),
+                                (tr, "reprojection_error_px", "reprojection_error_px_mean")):
+    assert math.isclose(mean(key), group[summary_key], abs_tol=2e-3), (key, mean(key),
+                                                                        group[summary_key])
+statuses = [t["status"] for f in used for t in f["tools"]]
+share = statuses.count("tracking") / len(statuses)
+assert math.isclose(share, tr["tracking_share"], abs_tol=1e-6), (share, tr["tracking_share"])
+print(f"stereo: {n} frames, tip error {tr['tip_error_mm_mean']:.2f} mm vs kinematics only "
+      f"{ko['tip_error_mm_mean']:.2f} mm, hand-eye {tr['handeye_error_mm_mean']:.2f} mm / "
+      f"{tr['handeye_error_deg_mean']:.2f} deg, tracking share {tr['tracking_share']:.2f}, "
+      f"{j['track_hz']} Hz")
+PY
+
+# Mono, the first 20 frames.
+expect_exit 0 "$SARPD" track "$DS" --out "$WORK/mono.json" --eyes mono --max-frames 20
+python3 - "$WORK/mono.json" <<'PY' || fail "track.json (mono, 20 frames) is not right"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["eyes"] == "mono", j["eyes"]
+assert j["frames"] == 20, j["frames"]
+assert len(j["per_frame"]) == 20, len(j["per_frame"])
+assert [f["index"] for f in j["per_frame"]] == list(range(20))
+# Mono measures in the left image only.
+eyes = {k["eye"] for f in j["per_frame"] for t in f["tools"] for k in t["keypoints"]}
+assert eyes == {"left"}, eyes
+PY
+# (and stereo measures in both)
+python3 - "$WORK/track.json" <<'PY' || fail "stereo tracking has no right-eye keypoints"
+import json, sys
+j = json.load(open(sys.argv[1]))
+eyes = {k["eye"] for f in j["per_frame"] for t in f["tools"] for k in t["keypoints"]}
+assert eyes == {"left", "right"}, eyes
+PY
+
+# Errors: exit 2, one line naming the cause, no output file.
+expect_exit 2 "$SARPD" track "$WORK/no-such-dataset" --out "$WORK/bad.json"
+expect_stderr_contains "$WORK/no-such-dataset"
+expect_stderr_contains "not a dataset folder"
+expect_one_line_stderr
+expect_exit 2 "$SARPD" track "$DS" --out "$WORK/bad.json" --eyes left
+expect_stderr_contains "--eyes"
+expect_stderr_contains "'left'"
+expect_one_line_stderr
+expect_exit 2 "$SARPD" track "$DS" --out "$WORK/bad.json" --max-frames -1
+expect_stderr_contains "--max-frames"
+expect_one_line_stderr
+[ ! -e "$WORK/bad.json" ] || fail "a failed track wrote its --out"
+expect_exit 2 "$SARPD" track "$DS" --out "$WORK/no-such-folder/t.json" --max-frames 3
+expect_stderr_contains "--out"
+expect_stderr_contains "$WORK/no-such-folder/t.json"
+expect_one_line_stderr
+[ ! -e "$WORK/no-such-folder" ] || fail "a failed track created the --out folder"
+
+# The tracker's rate.
+expect_exit 0 "$SARPD" bench track --frames 20 --distinct 20 --json
+[ "$(wc -l <"$WORK/out")" -eq 1 ] || fail "bench track --json printed $(wc -l <"$WORK/out") lines"
+python3 - "$WORK/out" <<'PY' || fail "bench track --json: $(cat "$WORK/out")"
+import json, sys
+j = json.loads(open(sys.argv[1]).read())
+assert j["template_hz"] > 0, j["template_hz"]
+assert j["track_hz"] > 0, j["track_hz"]
+assert j["tools"] == 2, j["tools"]
+assert isinstance(j["threads"], int) and j["threads"] >= 1, j["threads"]
+assert j["size"] == "720x576", j["size"]
+print(f"bench: track {j['track_hz']:.1f} Hz, templates {j['template_hz']:.1f} Hz, "
+      f"{j['threads']} threads")
+PY
+expect_exit 2 "$SARPD" bench track --size 0x5
+expect_stderr_contains "--size"
+expect_stderr_contains "0x5"
+expect_one_line_stderr
+echo "track: ok"
