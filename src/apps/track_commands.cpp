@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -53,6 +54,15 @@ void runTrack(const TrackArgs& args) {
         fmt::format("--warmup: must be a finite number of seconds >= 0, got {}", args.warmup_s));
   if (args.max_frames < 0)
     throw Error(fmt::format("--max-frames: must be >= 0, got {}", args.max_frames));
+  const tracking::TrackingEyes eyes = parseEyes(args.eyes, "--eyes");
+  // The output's folder before the run, not after it; written through a .partial file.
+  const std::filesystem::path out_path(args.out);
+  const std::filesystem::path out_dir =
+      out_path.has_parent_path() ? out_path.parent_path() : std::filesystem::path(".");
+  if (!std::filesystem::is_directory(out_dir))
+    throw Error(fmt::format("--out: the folder {} does not exist", out_dir.string()));
+  if (std::filesystem::is_directory(out_path))
+    throw Error(fmt::format("--out: {} is a folder; give a file name", args.out));
   const sim::Dataset dataset = sim::readDataset(args.dataset);
   const std::vector<kinematics::Psm> psms = dataset.world.psms();
   std::vector<tracking::TrackerTool> tools;
@@ -62,7 +72,7 @@ void runTrack(const TrackArgs& args) {
         tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
   }
   tracking::HandEyeTrackerOptions options;
-  options.eyes = parseEyes(args.eyes, "--eyes");
+  options.eyes = eyes;
   options.pnp_initialisation = args.pnp;
   tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
 
@@ -170,9 +180,17 @@ void runTrack(const TrackArgs& args) {
   out["track_hz"] =
       track_s > 0.0 ? std::round(static_cast<double>(tracked_frames) / track_s * 10.0) / 10.0 : 0.0;
   out["per_frame"] = std::move(per_frame);
-  std::ofstream file(args.out);
-  if (!file) throw Error(fmt::format("--out: cannot write {}", args.out));
-  file << out.dump(1) << '\n';
+  const std::filesystem::path partial = out_path.string() + ".partial";
+  {
+    std::ofstream file(partial);
+    file << out.dump(1) << '\n';
+    if (!file) throw Error(fmt::format("--out: cannot write {}", partial.string()));
+  }
+  std::filesystem::rename(partial, out_path);
+  if (metrics.summary().frames_summarised == 0) {
+    fmt::print(stderr, "sarpd track: note: no frame after the {} s warm-up; the summary is empty\n",
+               args.warmup_s);
+  }
   const auto mean = [&](const char* group, const char* key) {
     const nlohmann::json& v = out[group][key];
     return v.is_null() ? std::string("n/a") : fmt::format("{:.2f}", v.get<double>());
@@ -201,6 +219,7 @@ void benchTrack(const BenchTrackArgs& args) {
   if (args.frames < 1) throw Error(fmt::format("--frames: must be >= 1, got {}", args.frames));
   if (args.distinct < 2)
     throw Error(fmt::format("--distinct: must be >= 2, got {}", args.distinct));
+  const tracking::TrackingEyes eyes = parseEyes(args.eyes, "--eyes");
   const cv::Size size = parseSize(args.size, "--size");
   sim::ScenarioOptions scenario;
   scenario.calibration = kDefaultCalibrationFile;
@@ -216,7 +235,7 @@ void benchTrack(const BenchTrackArgs& args) {
         tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
   }
   tracking::HandEyeTrackerOptions options;
-  options.eyes = parseEyes(args.eyes, "--eyes");
+  options.eyes = eyes;
   tracking::HandEyeTracker tracker(sequence.world.rig, tools, options);
   const std::size_t n = sequence.frames.size();
   const auto frameAt = [&](std::size_t i) -> const sim::RobotFrame& {

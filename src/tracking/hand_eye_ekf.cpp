@@ -36,6 +36,7 @@ void HandEyeEkfOptions::validate() const {
   requirePositive(initial_sigma_rotation_rad, "initial_sigma_rotation_rad");
   requirePositive(sigma_pixel, "sigma_pixel");
   requirePositive(gate_chi2, "gate_chi2");
+  requirePositive(gate_chi2_line, "gate_chi2_line");
 }
 
 HandEyeEkfState initialHandEyeState(const Pose& T_cam_base_calib,
@@ -73,11 +74,14 @@ HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraMo
   const Pose T_eye_base = T_eye_cam * state.T_cam_base;
   const Mat6 Ad = geometry::se3Adjoint(T_eye_cam);
   const double r_var = options.sigma_pixel * options.sigma_pixel;
-  std::vector<geometry::Mat26> jacobians;
-  std::vector<Vec2> residuals;
+  // One row per scalar measurement: two for a keypoint, one for an edge point (its residual
+  // along the edge's normal only).
+  std::vector<Eigen::Matrix<double, 1, 6>> rows;
+  std::vector<double> residuals;
   double sum_sq = 0.0;
   for (const KeypointMeasurement& k : keypoints) {
-    if (!k.uv.allFinite() || !k.p_base.allFinite()) {
+    const bool line = k.normal.has_value();
+    if (!k.uv.allFinite() || !k.p_base.allFinite() || (line && !k.normal->allFinite())) {
       ++report.gated;
       continue;
     }
@@ -89,6 +93,21 @@ HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraMo
     }
     const geometry::Mat26 J = J_eye * Ad;
     const Vec2 r = k.uv - *uv;
+    if (line) {
+      const Vec2 n = k.normal->normalized();
+      const Eigen::Matrix<double, 1, 6> h = n.transpose() * J;
+      const double rn = n.dot(r);
+      const double S = (h * state.P * h.transpose())(0, 0) + r_var;
+      if (!(rn * rn / S <= options.gate_chi2_line)) {
+        ++report.gated;
+        continue;
+      }
+      rows.push_back(h);
+      residuals.push_back(rn);
+      sum_sq += rn * rn;
+      ++report.used;
+      continue;
+    }
     const Eigen::Matrix2d S = J * state.P * J.transpose() + r_var * Eigen::Matrix2d::Identity();
     // eq. of the gate: the squared Mahalanobis distance of the residual.
     const double d2 = r.dot(S.ldlt().solve(r));
@@ -96,20 +115,22 @@ HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraMo
       ++report.gated;
       continue;
     }
-    jacobians.push_back(J);
-    residuals.push_back(r);
+    rows.push_back(J.row(0));
+    rows.push_back(J.row(1));
+    residuals.push_back(r.x());
+    residuals.push_back(r.y());
     sum_sq += r.squaredNorm();
+    ++report.used;
   }
-  report.used = residuals.size();
   if (report.used == 0) return report;
-  report.rms_residual_px = std::sqrt(sum_sq / (2.0 * static_cast<double>(report.used)));
+  report.rms_residual_px = std::sqrt(sum_sq / static_cast<double>(residuals.size()));
 
-  const auto m = static_cast<Eigen::Index>(2 * report.used);
+  const auto m = static_cast<Eigen::Index>(residuals.size());
   Eigen::MatrixXd H(m, 6);
   Eigen::VectorXd r(m);
-  for (std::size_t i = 0; i < report.used; ++i) {
-    H.middleRows<2>(static_cast<Eigen::Index>(2 * i)) = jacobians[i];
-    r.segment<2>(static_cast<Eigen::Index>(2 * i)) = residuals[i];
+  for (Eigen::Index i = 0; i < m; ++i) {
+    H.row(i) = rows[static_cast<std::size_t>(i)];
+    r(i) = residuals[static_cast<std::size_t>(i)];
   }
   const Eigen::MatrixXd S = H * state.P * H.transpose() + r_var * Eigen::MatrixXd::Identity(m, m);
   const Eigen::LDLT<Eigen::MatrixXd> S_ldlt(S);

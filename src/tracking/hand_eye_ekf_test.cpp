@@ -118,6 +118,55 @@ TEST(HandEyeEkf, RightEyeMeasurementsCorrectTheLeftHandEye) {
   EXPECT_TRUE(positiveDefinite(s.P));
 }
 
+// Edge points (one scalar each, along their normal) carry the same information as keypoints
+// once their normals vary: from the same 8 mm / 4 deg errors they converge as well. A point found
+// far off along its normal is gated; one off along its edge (perpendicular to the normal) is not
+// even seen as a residual.
+TEST(HandEyeEkf, EdgePointsMeasureAlongTheirNormalOnly) {
+  const HandEyeEkfOptions options;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> angle(0.0, 2.0 * M_PI);
+  Vec6 x_true;
+  x_true << 0.004, 0.006, -0.004, -0.05, 0.03, 0.04;
+  const Pose T_true = geometry::se3Exp(x_true) * calibrated();
+  HandEyeEkfState s = initialHandEyeState(calibrated(), options);
+  for (int frame = 0; frame < 30; ++frame) {
+    predictHandEye(s, 1.0 / 30.0, options);
+    std::vector<KeypointMeasurement> edges = keypoints(T_true, rng, 0.5);
+    for (KeypointMeasurement& k : edges) {
+      const double a = angle(rng);
+      k.normal = Vec2(std::cos(a), std::sin(a));
+    }
+    const HandEyeUpdateReport r = updateHandEye(s, testCamera(), edges, options);
+    EXPECT_EQ(r.used + r.gated + r.not_in_view, edges.size());
+  }
+  double worst_mm = 0.0;
+  for (const Vec3& p : {Vec3(0.02, 0, 0), Vec3(0, 0.02, 0), Vec3(0, 0, 0.02), Vec3(0, 0, 0)})
+    worst_mm = std::max(worst_mm, 1e3 * (s.T_cam_base * p - T_true * p).norm());
+  EXPECT_LT(worst_mm, 0.7);
+  EXPECT_TRUE(positiveDefinite(s.P));
+
+  // Settled at the truth: 30 px off along the edge changes nothing; 30 px along the normal is
+  // gated.
+  HandEyeEkfState settled = s;
+  settled.T_cam_base = T_true;
+  const Vec3 p(0.01, 0.0, 0.0);
+  const Vec2 uv = *camera::project(testCamera(), T_true * p);
+  const Vec2 n(0.6, 0.8);
+  const Vec2 along(-0.8, 0.6);
+  const std::vector<KeypointMeasurement> slid{{uv + 30.0 * along, p, n}};
+  HandEyeEkfState a = settled;
+  const HandEyeUpdateReport ra = updateHandEye(a, testCamera(), slid, options);
+  EXPECT_EQ(ra.used, 1U);
+  EXPECT_LT(ra.rms_residual_px, 1e-9);
+  EXPECT_TRUE(a.T_cam_base.isApprox(T_true, 1e-12));
+  const std::vector<KeypointMeasurement> off{{uv + 30.0 * n, p, n}};
+  HandEyeEkfState b = settled;
+  const HandEyeUpdateReport rb = updateHandEye(b, testCamera(), off, options);
+  EXPECT_EQ(rb.gated, 1U);
+  EXPECT_TRUE(b.T_cam_base.isApprox(T_true, 1e-12));
+}
+
 // A keypoint matched 40 px off (a wrong template match) is rejected; the others are used.
 TEST(HandEyeEkf, GatesAnOutlier) {
   const HandEyeEkfOptions options;

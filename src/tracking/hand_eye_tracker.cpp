@@ -30,13 +30,73 @@ struct Search {
   MatchResult match;
 };
 
+/// One point of a shaft's silhouette line and its 1D search.
+struct EdgeSearch {
+  geometry::Vec2 predicted = geometry::Vec2::Zero();  ///< working pixels
+  geometry::Vec2 normal = geometry::Vec2::Zero();     ///< unit, away from the shaft's axis
+  geometry::Vec3 p_base = geometry::Vec3::Zero();
+  int radius = 0;
+  std::optional<double> offset;  ///< along the normal, when an edge was found
+};
+
 /// The work of one tool in one eye: its raster, templates, response maps and matches.
 struct EyeTask {
   std::size_t tool = 0;
   int eye = 0;
   std::vector<Search> searches;
+  std::vector<EdgeSearch> edges;
   double templates_s = 0.0;
 };
+
+/// Mean of the colour channels at a sub-pixel position (bilinear); nullopt outside the image.
+std::optional<double> greyAt(const cv::Mat& bgr, double x, double y) {
+  const int x0 = static_cast<int>(std::floor(x));
+  const int y0 = static_cast<int>(std::floor(y));
+  if (x0 < 0 || y0 < 0 || x0 + 1 >= bgr.cols || y0 + 1 >= bgr.rows) return std::nullopt;
+  const double fx = x - x0;
+  const double fy = y - y0;
+  const auto g = [&](int xx, int yy) {
+    const cv::Vec3b& p = bgr.at<cv::Vec3b>(yy, xx);
+    return (static_cast<double>(p[0]) + p[1] + p[2]) / 3.0;
+  };
+  return (1 - fy) * ((1 - fx) * g(x0, y0) + fx * g(x0 + 1, y0)) +
+         fy * ((1 - fx) * g(x0, y0 + 1) + fx * g(x0 + 1, y0 + 1));
+}
+
+/// The strongest grey-level step along uv + s n, |s| <= radius, to sub-pixel; nullopt when it is
+/// weaker than min_step or another step 3 px or more away is nearly as strong.
+std::optional<double> findEdge(const cv::Mat& bgr, const geometry::Vec2& uv,
+                               const geometry::Vec2& n, int radius, double min_step,
+                               double ambiguity) {
+  const int count = 2 * radius + 3;
+  std::vector<double> grey(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) {
+    const double s = i - radius - 1;
+    const auto v = greyAt(bgr, uv.x() + s * n.x(), uv.y() + s * n.y());
+    if (!v) return std::nullopt;
+    grey[static_cast<std::size_t>(i)] = *v;
+  }
+  std::vector<double> step(static_cast<std::size_t>(count), 0.0);
+  int best = -1;
+  for (int i = 1; i + 1 < count; ++i) {
+    step[static_cast<std::size_t>(i)] =
+        std::abs(grey[static_cast<std::size_t>(i + 1)] - grey[static_cast<std::size_t>(i - 1)]);
+    if (best < 0 || step[static_cast<std::size_t>(i)] > step[static_cast<std::size_t>(best)])
+      best = i;
+  }
+  const double peak = step[static_cast<std::size_t>(best)];
+  if (!(peak >= min_step) || best <= 1 || best + 2 >= count) return std::nullopt;
+  for (int i = 1; i + 1 < count; ++i) {
+    if (std::abs(i - best) >= 3 && step[static_cast<std::size_t>(i)] > ambiguity * peak)
+      return std::nullopt;
+  }
+  // A parabola through the peak and its neighbours.
+  const double a = step[static_cast<std::size_t>(best - 1)];
+  const double c = step[static_cast<std::size_t>(best + 1)];
+  const double denom = a - 2.0 * peak + c;
+  const double sub = denom < 0.0 ? std::clamp(0.5 * (a - c) / denom, -0.5, 0.5) : 0.0;
+  return best - radius - 1 + sub;
+}
 
 double secondsSince(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -231,8 +291,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     } else {
       fks[t] = &*observations[t].fk;
       if (!frame_problem.empty()) r.problem = frame_problem;
-      tasks.push_back({t, 0, {}, 0.0});
-      if (use_right) tasks.push_back({t, 1, {}, 0.0});
+      tasks.push_back({t, 0, {}, {}, 0.0});
+      if (use_right) tasks.push_back({t, 1, {}, {}, 0.0});
     }
   }
 
@@ -324,7 +384,52 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           add(kSurfaceKeypoint, T_base_eye * geometry::Vec3(xy->x() * z, xy->y() * z, z));
         }
       }
+      // The shaft's silhouette lines: the tangent points of its circle seen from the eye, at
+      // heights up the shaft from its wrist end.
+      const render::ToolPartMesh* shaft = nullptr;
+      for (const auto& part : s.tool.parts)
+        if (part.cylinder) shaft = &part;
+      if (shaft != nullptr && s.status != TrackStatus::kInitialising &&
+          options_.shaft_edge_length_m > 0.0) {
+        const geometry::Pose T_eye_link = T_eye_base * fk.link(shaft->link);
+        const geometry::Vec3 c = T_eye_link.inverse().translation();  // the eye, link frame
+        const double r = shaft->cylinder->radius;
+        const double d = c.head<2>().norm();
+        const double z_end = shaft->cylinder->z_rings.back();
+        if (d > r * 1.01) {
+          const double phi = std::atan2(c.y(), c.x());
+          const double beta = std::acos(r / d);
+          for (double dz = 0.003; dz <= options_.shaft_edge_length_m + 1e-9;
+               dz += options_.shaft_edge_step_m) {
+            const double z = z_end - dz;
+            const auto axis_uv = camera::project(cam, T_eye_link * geometry::Vec3(0.0, 0.0, z));
+            if (!axis_uv) continue;
+            for (const double side : {-1.0, 1.0}) {
+              const double a = phi + side * beta;
+              const geometry::Vec3 p_link(r * std::cos(a), r * std::sin(a), z);
+              const geometry::Vec3 p_base = fk.link(shaft->link) * p_link;
+              geometry::Mat26 J_eye;
+              const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
+              if (!uv) continue;
+              const geometry::Vec2 outward = *uv - *axis_uv;
+              if (outward.norm() < 1.0) continue;
+              const geometry::Vec2 normal = outward.normalized();
+              const Eigen::Matrix<double, 1, 6> h = normal.transpose() * (J_eye * Ad);
+              const double sigma = std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)));
+              const int radius =
+                  std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + 2,
+                             options_.search_radius_min_px, options_.search_radius_max_px);
+              task.edges.push_back({*uv, normal, p_base, radius, std::nullopt});
+            }
+          }
+        }
+      }
       task.templates_s = secondsSince(task_start);
+      const cv::Mat& eye_image = working[static_cast<std::size_t>(task.eye)];
+      for (EdgeSearch& e : task.edges) {
+        e.offset = findEdge(eye_image, e.predicted, e.normal, e.radius, options_.edge_min_step,
+                            options_.edge_ambiguity);
+      }
       if (task.searches.empty()) continue;
       const ResponseMaps maps = computeResponseMaps(working[static_cast<std::size_t>(task.eye)],
                                                     region & image, options_.gradient);
@@ -383,6 +488,10 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
                search.match.score, search.match.found(), kept_flag[i]});
         }
         if (task.eye == 0) left_kept = kept;
+        for (const EdgeSearch& e : task.edges) {
+          if (!e.offset) continue;
+          kept.push_back({e.predicted + *e.offset * e.normal, e.p_base, e.normal});
+        }
         // While PnP starts the track, the EKF waits for it: its gate is no guard yet against a
         // consistent set of wrong matches.
         if (kept.empty() || (pnp_start && s.status == TrackStatus::kInitialising)) continue;

@@ -12,6 +12,7 @@
 // changes it lives in the free functions below, as OpenVINS keeps State apart from StateHelper.
 
 #include <cstddef>
+#include <optional>
 #include <span>
 
 #include <sarpd/camera/camera_model.hpp>
@@ -37,6 +38,8 @@ struct HandEyeEkfOptions {
   /// A keypoint is used when r^T S^-1 r is at most this (chi-square, 2 degrees of freedom:
   /// 9.21 keeps 99 % of good measurements).
   double gate_chi2 = 9.21;
+  /// The same for an edge point's one scalar (1 degree of freedom: 6.63 keeps 99 %).
+  double gate_chi2_line = 6.63;
   /// Throws sarpd::Error::inOptions("HandEyeEkfOptions", field, ...).
   void validate() const;
 };
@@ -51,6 +54,9 @@ struct HandEyeEkfState {
 struct KeypointMeasurement {
   Vec2 uv;      ///< detected pixel (OpenCV convention)
   Vec3 p_base;  ///< the keypoint in the robot base frame: FK(j) * keypoint
+  /// Set for a point found on an edge (a shaft's silhouette): only its position along this image
+  /// direction (the edge's normal) is measured, one scalar, gated with gate_chi2_line.
+  std::optional<Vec2> normal = std::nullopt;
 };
 
 struct HandEyeUpdateReport {

@@ -62,7 +62,8 @@ struct HandEyeTrackerOptions {
                         .initial_sigma_translation_m = 0.01,
                         .initial_sigma_rotation_rad = 0.07,
                         .sigma_pixel = 2.0,
-                        .gate_chi2 = 9.21};
+                        .gate_chi2 = 9.21,
+                        .gate_chi2_line = 6.63};
   GradientOptions gradient;
   TemplateOptions templates;
   MatchOptions match;
@@ -84,6 +85,16 @@ struct HandEyeTrackerOptions {
   /// Surface points measured per tool and eye beyond the named keypoints, taken on a grid over
   /// the raster (not on the shaft); 0: the named keypoints only.
   int surface_keypoints = 12;
+  /// Points on the shaft's two silhouette lines, every shaft_edge_step_m from its wrist end over
+  /// shaft_edge_length_m, each found by a 1D search for the strongest edge along the line's
+  /// normal and measured along it only (0 length: none). The shaft is the tool's long lever:
+  /// its image direction is what pins the hand-eye's rotation down. Not while initialising.
+  double shaft_edge_length_m = 0.05;
+  double shaft_edge_step_m = 0.005;
+  /// An edge is taken where the grey level changes by at least this much over 2 px, and the
+  /// next strongest change along the search (3 px away or more) is weaker by this factor.
+  double edge_min_step = 20.0;
+  double edge_ambiguity = 0.8;
   /// Half-size of the square patch cut around each keypoint, pixels at the working size.
   int patch_radius_px = 22;
   /// Search windows: three standard deviations of the keypoint's projection under the EKF's
