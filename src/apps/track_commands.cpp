@@ -60,7 +60,8 @@ void runTrack(const TrackArgs& args) {
   const std::filesystem::path out_dir =
       out_path.has_parent_path() ? out_path.parent_path() : std::filesystem::path(".");
   if (!std::filesystem::is_directory(out_dir))
-    throw Error(fmt::format("--out: the folder {} does not exist", out_dir.string()));
+    throw Error(fmt::format("--out: cannot write {}: the folder {} does not exist", args.out,
+                            out_dir.string()));
   if (std::filesystem::is_directory(out_path))
     throw Error(fmt::format("--out: {} is a folder; give a file name", args.out));
   const sim::Dataset dataset = sim::readDataset(args.dataset);

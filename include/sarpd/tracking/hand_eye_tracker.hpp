@@ -57,8 +57,8 @@ enum class TrackingEyes {
 struct HandEyeTrackerOptions {
   /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames
   /// (the depth of a small tool is weakly seen in one image).
-  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.0005,
-                        .sigma_rotation_per_sqrt_s = 0.003,
+  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.0002,
+                        .sigma_rotation_per_sqrt_s = 0.0008,
                         .initial_sigma_translation_m = 0.01,
                         .initial_sigma_rotation_rad = 0.07,
                         .sigma_pixel = 2.0,
