@@ -17,41 +17,20 @@
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/geometric_context.hpp>
 
+#include "tracking_test_util.hpp"
+
 namespace sarpd::tracking {
 namespace {
+
+using test::calibrated;
+using test::randomUnit;
+using test::testCamera;
+using test::toolKeypoints;
 
 using geometry::Pose;
 using geometry::Vec2;
 using geometry::Vec3;
 using geometry::Vec6;
-
-camera::CameraModel testCamera() {
-  camera::CameraModel c;
-  c.width = 720;
-  c.height = 576;
-  c.K = {850.0, 850.0, 360.0, 288.0};
-  c.D = camera::Distortion::plumbBob(-0.23, 0.15, 0.0, 0.0, 0.0);
-  return c;
-}
-
-Pose calibrated() {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(0.3, Vec3(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
-  T.translation() = Vec3(0.01, -0.02, 0.15);
-  return T;
-}
-
-/// Keypoints of a tool tip in its own frame (metres): two on the shaft, two on the clevis, two
-/// jaw tips; about 2.5 cm long.
-std::vector<Vec3> toolKeypoints() {
-  return {Vec3(0, 0, -0.015), Vec3(0, 0, -0.007),        Vec3(0.002, 0, 0),
-          Vec3(-0.002, 0, 0), Vec3(0.003, 0.001, 0.010), Vec3(-0.003, -0.001, 0.010)};
-}
-
-Vec3 randomUnit(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return Vec3(n(rng), n(rng), n(rng)).normalized();
-}
 
 /// One random scene: the tool somewhere near the base origin, the true hand-eye `error_mm` and
 /// `error_deg` off the calibrated one. The predictions go through the calibration, the true

@@ -14,25 +14,15 @@
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/hand_eye_ekf.hpp>
 
+#include "tracking_test_util.hpp"
+
 namespace sarpd::tracking {
 namespace {
 
-camera::CameraModel testCamera() {
-  camera::CameraModel c;
-  c.width = 720;
-  c.height = 576;
-  c.K = {850.0, 850.0, 360.0, 288.0};
-  c.D = camera::Distortion::plumbBob(-0.23, 0.15, 0.0, 0.0, 0.0);
-  return c;
-}
-
-/// The calibrated hand-eye: the base 15 cm in front of the camera, turned a little.
-Pose calibrated() {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(0.3, Vec3(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
-  T.translation() = Vec3(0.01, -0.02, 0.15);
-  return T;
-}
+using test::calibrated;
+using test::randomUnit;
+using test::testCamera;
+using test::toolKeypoints;
 
 /// Keypoints spread over a tool-sized volume around the base origin, seen through the TRUE pose.
 std::vector<KeypointMeasurement> keypoints(const Pose& T_true, std::mt19937& rng,

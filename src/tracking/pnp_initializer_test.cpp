@@ -18,37 +18,17 @@
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/pnp_initializer.hpp>
 
+#include "tracking_test_util.hpp"
+
 namespace sarpd::tracking {
 namespace {
 
+using test::calibrated;
+using test::randomUnit;
+using test::testCamera;
+using test::toolKeypoints;
+
 constexpr double kDeg = 3.14159265358979 / 180.0;
-
-camera::CameraModel testCamera() {
-  camera::CameraModel c;
-  c.width = 720;
-  c.height = 576;
-  c.K = {850.0, 850.0, 360.0, 288.0};
-  c.D = camera::Distortion::plumbBob(-0.23, 0.15, 0.0, 0.0, 0.0);
-  return c;
-}
-
-Pose calibrated() {
-  Pose T = Pose::Identity();
-  T.linear() = Eigen::AngleAxisd(0.3, Vec3(0.2, 1.0, 0.1).normalized()).toRotationMatrix();
-  T.translation() = Vec3(0.01, -0.02, 0.15);
-  return T;
-}
-
-/// Six keypoints of a tool tip in its own frame (metres), about 2.5 cm long.
-std::vector<Vec3> toolKeypoints() {
-  return {Vec3(0, 0, -0.015), Vec3(0, 0, -0.007),        Vec3(0.002, 0, 0),
-          Vec3(-0.002, 0, 0), Vec3(0.003, 0.001, 0.010), Vec3(-0.003, -0.001, 0.010)};
-}
-
-Vec3 randomUnit(std::mt19937& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  return Vec3(n(rng), n(rng), n(rng)).normalized();
-}
 
 Pose randomCorrection(std::mt19937& rng, double mm, double deg) {
   Vec6 x;
