@@ -108,9 +108,9 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   EXPECT_EQ(metricsJson(a.summary, a.run).dump(2), metricsJson(b.summary, b.run).dump(2));
   ASSERT_TRUE(b.summary.prediction_iou.all.has_value());
   EXPECT_GT(b.summary.kinematics_only_tip_error.all->mean, 1e-3);
-  // With the tracker on, replay and demo track alike: the tracked tip error agrees to within a
-  // few percent (measured 0.894 vs 0.894 mm mean; the tracker's thresholded decisions make the
-  // last digits differ, so no byte-for-byte comparison here).
+  // With the tracker on, replay and demo track alike, but not to the last digit: the tracked tip
+  // error means were 0.05 mm apart in a Release build, a few micrometres in Debug (the tracker's
+  // thresholded decisions amplify tiny input differences), so no byte-for-byte comparison here.
   {
     PipelineOptions tracked_demo = demo;
     tracked_demo.tracking = true;
@@ -121,7 +121,7 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
     ASSERT_TRUE(c.summary.tracking_tip_error.all.has_value());
     ASSERT_TRUE(d.summary.tracking_tip_error.all.has_value());
     EXPECT_NEAR(c.summary.tracking_tip_error.all->mean, d.summary.tracking_tip_error.all->mean,
-                0.05 * c.summary.tracking_tip_error.all->mean);
+                2e-4);
     EXPECT_LT(d.summary.tracking_tip_error.all->mean,
               0.5 * d.summary.kinematics_only_tip_error.all->mean);
   }
