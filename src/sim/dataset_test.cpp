@@ -109,7 +109,7 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   ASSERT_TRUE(b.summary.prediction_iou.all.has_value());
   EXPECT_GT(b.summary.kinematics_only_tip_error.all->mean, 1e-3);
   // With the tracker on, replay and demo track alike, but not to the last digit: the tracked tip
-  // error means were 0.05 mm apart in a Release build, a few micrometres in Debug (the tracker's
+  // error means were 0.05 mm apart in a Release build, 0.4 um in Debug (the tracker's
   // thresholded decisions amplify tiny input differences), so no byte-for-byte comparison here.
   {
     PipelineOptions tracked_demo = demo;
