@@ -66,12 +66,7 @@ void runTrack(const TrackArgs& args) {
     throw Error(fmt::format("--out: {} is a folder; give a file name", args.out));
   const sim::Dataset dataset = sim::readDataset(args.dataset);
   const std::vector<kinematics::Psm> psms = dataset.world.psms();
-  std::vector<tracking::TrackerTool> tools;
-  for (std::size_t a = 0; a < psms.size(); ++a) {
-    const sim::ArmSetup& arm = dataset.world.arms[a];
-    tools.push_back(
-        tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
-  }
+  const std::vector<tracking::TrackerTool> tools = sim::trackerTools(dataset.world, psms);
   tracking::HandEyeTrackerOptions options;
   options.eyes = eyes;
   options.pnp_initialisation = args.pnp;
@@ -229,12 +224,7 @@ void benchTrack(const BenchTrackArgs& args) {
   const sim::FrameSequence sequence =
       sim::simulateFrames(scenario, static_cast<std::size_t>(args.distinct));
   const std::vector<kinematics::Psm> psms = sequence.world.psms();
-  std::vector<tracking::TrackerTool> tools;
-  for (std::size_t a = 0; a < psms.size(); ++a) {
-    const sim::ArmSetup& arm = sequence.world.arms[a];
-    tools.push_back(
-        tracking::makeTrackerTool(arm.name, psms[a].tool().geometry, arm.T_cam_base_calibrated));
-  }
+  const std::vector<tracking::TrackerTool> tools = sim::trackerTools(sequence.world, psms);
   tracking::HandEyeTrackerOptions options;
   options.eyes = eyes;
   tracking::HandEyeTracker tracker(sequence.world.rig, tools, options);

@@ -84,11 +84,7 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
     keypoints_.push_back(tracking::trackerKeypoints(psms_[a].tool().geometry));
   }
   if (options_.tracking) {
-    std::vector<tracking::TrackerTool> tools;
-    for (std::size_t a = 0; a < world_.arms.size(); ++a) {
-      tools.push_back(tracking::makeTrackerTool(world_.arms[a].name, psms_[a].tool().geometry,
-                                                world_.arms[a].T_cam_base_calibrated));
-    }
+    std::vector<tracking::TrackerTool> tools = trackerTools(world_, psms_);
     tracking::HandEyeTrackerOptions tracker_options;
     tracker_options.eyes = options_.tracking_eyes;
     tracker_ = std::make_unique<TrackerRunner>(
@@ -169,12 +165,12 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   // The tracker gets the frame (with the joints that came with it); the display draws with the
   // newest hand-eye it has.
   std::optional<TrackerSnapshot> tracked;
+  std::vector<kinematics::PsmFk> fk_measured;
   if (tracker_) {
     TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
     for (std::size_t a = 0; a < arms; ++a) {
-      job.tools.push_back({frame.q[a].size() == 6
-                               ? std::optional(psms_[a].fk(frame.q[a], frame.jaw[a]))
-                               : std::nullopt});
+      fk_measured.push_back(psms_[a].fk(frame.q[a], frame.jaw[a]));
+      job.tools.push_back({fk_measured.back()});
     }
     tracker_->submit(std::move(job));
     tracked = tracker_->latest();
@@ -198,18 +194,19 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
     std::string tracking_line = "off (calibrated hand-eye)";
     if (tracked) {
       const tracking::ToolTrackResult& r = tracked->results[a];
-      T_cam_base = r.T_cam_base;
-      tracking_line =
-          tracked->error.empty()
-              ? fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence)
-              : "failed (calibrated hand-eye)";
-      if (!tracked->error.empty()) T_cam_base = arm.T_cam_base_calibrated;
+      if (tracked->error.empty()) {
+        T_cam_base = r.T_cam_base;
+        tracking_line =
+            fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
+      } else {
+        tracking_line = "failed (calibrated hand-eye)";
+      }
       // The corrected kinematics of this frame's joints against its truth.
       if (frame.truth.q.size() == arms && frame.truth.jaw.size() == arms) {
         const TrackingTruth truth{psms_[a].fk(frame.truth.q[a], frame.truth.jaw[a]),
                                   arm.T_cam_base_true};
-        evaluateTracking(world_.rig.left, psms_[a].fk(frame.q[a], frame.jaw[a]), T_cam_base,
-                         arm.T_cam_base_calibrated, truth, keypoints_[a], fm.tools[a]);
+        evaluateTracking(world_.rig.left, fk_measured[a], T_cam_base, arm.T_cam_base_calibrated,
+                         truth, keypoints_[a], fm.tools[a]);
       }
       fm.tools[a].tracking_confidence = r.confidence;
       fm.tools[a].tracking_status = std::string(tracking::toString(r.status));

@@ -14,6 +14,16 @@ std::vector<kinematics::Psm> WorldSetup::psms() const {
   return out;
 }
 
+std::vector<tracking::TrackerTool> trackerTools(const WorldSetup& world,
+                                                const std::vector<kinematics::Psm>& psms) {
+  std::vector<tracking::TrackerTool> out;
+  for (std::size_t a = 0; a < world.arms.size() && a < psms.size(); ++a) {
+    out.push_back(tracking::makeTrackerTool(world.arms[a].name, psms[a].tool().geometry,
+                                            world.arms[a].T_cam_base_calibrated));
+  }
+  return out;
+}
+
 std::vector<std::vector<render::ToolPartMesh>> toolMeshes(
     const std::vector<kinematics::Psm>& psms) {
   std::vector<std::vector<render::ToolPartMesh>> out;

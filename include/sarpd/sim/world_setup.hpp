@@ -14,6 +14,7 @@
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/scene_state.hpp>
+#include <sarpd/tracking/tracker_tool.hpp>
 
 namespace sarpd::sim {
 
@@ -45,6 +46,11 @@ struct WorldSetup {
   /// Each arm's kinematics, in order.
   [[nodiscard]] std::vector<kinematics::Psm> psms() const;
 };
+
+/// What the tracker knows of each arm's tool (tracking::makeTrackerTool): its name, its tool's
+/// geometry from `psms` (world.psms(), in order) and the CALIBRATED hand-eye.
+[[nodiscard]] std::vector<tracking::TrackerTool> trackerTools(
+    const WorldSetup& world, const std::vector<kinematics::Psm>& psms);
 
 /// The parametric meshes of each arm's tool (render::buildToolMeshes), in order.
 [[nodiscard]] std::vector<std::vector<render::ToolPartMesh>> toolMeshes(
