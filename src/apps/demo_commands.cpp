@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -27,6 +28,7 @@ struct DemoArgs {
   bool no_tracking = false;
   std::string tracking_eyes = "stereo";
   bool realtime = false;
+  std::vector<std::string> occlusions;  ///< ARM:START:DURATION
 };
 
 void runDemo(const DemoArgs& args) {
@@ -40,6 +42,8 @@ void runDemo(const DemoArgs& args) {
   options.prediction = !args.no_prediction;
   options.tracking = !args.no_tracking;
   options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
+  for (const std::string& o : args.occlusions)
+    options.occlusions.push_back(sim::parseOcclusion(o));
   options.validate();  // before anything is written
   runPipelineAndWrite(options, args.realtime, args.out, "sarpd demo");
 }
@@ -57,6 +61,9 @@ void addDemoCommands(CLI::App& app) {
   addWorldOptions(*sub, args->world);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->no_tracking, args->tracking_eyes);
+  sub->add_option("--occlude", args->occlusions,
+                  "hide an arm's tool behind a flap of tissue: ARM:START:DURATION in seconds of "
+                  "robot time, e.g. PSM1:4:2 (repeatable)");
   sub->add_flag("--realtime", args->realtime,
                 "real time: robot and console on their own threads on the wall clock");
   sub->callback([args] { runDemo(*args); });

@@ -16,7 +16,7 @@ list(TRANSFORM SARPD_SIM_SHADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(SARPD_SIM_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/sim_embedded_shaders.hpp")
 sarpd_embed_shaders(OUTPUT "${SARPD_SIM_SHADER_HEADER}" NAMESPACE sarpd::sim::shaders
                     SOURCES ${SARPD_SIM_SHADERS})
-target_sources(sarpd_sim PRIVATE scene_state.cpp image_effects.cpp tissue_texture.cpp
+target_sources(sarpd_sim PRIVATE scene_state.cpp occlusion.cpp image_effects.cpp tissue_texture.cpp
                                  endoscope_renderer.cpp "${SARPD_SIM_SHADER_HEADER}")
 target_link_libraries(sarpd_sim PUBLIC sarpd::render sarpd::camera opencv_core
                       PRIVATE opencv_imgproc PkgConfig::EPOXY)
@@ -28,7 +28,7 @@ if(SARPD_BUILD_TESTS)
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test
-    SOURCES endoscope_renderer_test.cpp image_effects_test.cpp
+    SOURCES endoscope_renderer_test.cpp image_effects_test.cpp occlusion_test.cpp
     DEPS sarpd::sim sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
 endif()

@@ -211,6 +211,7 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
       fm.tools[a].tracking_confidence = r.confidence;
       fm.tools[a].tracking_status = std::string(tracking::toString(r.status));
     }
+    if (a < frame.truth.occluded.size()) fm.tools[a].occluded = frame.truth.occluded[a];
     wait.T_cam_base.push_back(T_cam_base);
     inputs[a].fk = psms_[a].fk(p.q, p.jaw);
     inputs[a].T_cam_base = T_cam_base;

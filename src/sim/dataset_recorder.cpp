@@ -55,8 +55,9 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
   render::GlContext context(
       {.width = 2 * scenario.world.rig.left.width, .height = scenario.world.rig.left.height});
   // No delay while recording: replay adds it (dataset.hpp).
-  const SimulatedRobotOptions robot_options{
-      .frame_rate_hz = options.frame_rate_hz, .half_delay = 0, .seed = options.seed};
+  SimulatedRobotOptions robot_options;
+  robot_options.frame_rate_hz = options.frame_rate_hz;
+  robot_options.seed = options.seed;
   {
     SimulatedRobot at_rest(scenario.world, scenario.events, robot_options);
     writer.addRestFrame(at_rest.capture(0));

@@ -180,6 +180,7 @@ struct EndoscopeRenderer::Impl {
   std::optional<render::GlMesh> board;
   std::optional<render::GlMesh> peg;
   std::optional<render::GlMesh> ring;
+  std::optional<render::GlMesh> occluder;
   std::optional<render::GlMesh> tissue;
   cv::Mat tissue_bgr;
   render::GlTexture tissue_texture;
@@ -209,6 +210,7 @@ struct EndoscopeRenderer::Impl {
     board = optionalMesh(scene.board, "EndoscopeRenderer board");
     peg = optionalMesh(scene.peg, "EndoscopeRenderer peg");
     ring = optionalMesh(scene.ring, "EndoscopeRenderer ring");
+    occluder = optionalMesh(scene.occluder, "EndoscopeRenderer occluder");
     tissue.emplace(squareMesh(look.tissue_size_m), "EndoscopeRenderer tissue");
 
     tissue_bgr = makeTissueTexture(look);
@@ -345,6 +347,13 @@ struct EndoscopeRenderer::Impl {
       if (ring)
         for (const Pose& T : scene.T_cam_ring)
           if (finitePose(T)) draw(*ring, view, T, ring_material, 0.0F);
+      // A flap of tissue: the tissue's texture and sheen, and id 0, so that a tool loses the
+      // pixels it covers from its true silhouette.
+      if (occluder)
+        for (const Pose& T : scene.T_cam_occluder)
+          if (finitePose(T))
+            draw(*occluder, view, T,
+                 {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
 
       const Material shaft{look.shaft_colour, look.shaft_specular, look.shaft_shininess, false};
       const Material metal{look.metal_colour, look.metal_specular, look.metal_shininess, false};

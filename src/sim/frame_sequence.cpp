@@ -13,8 +13,10 @@ FrameSequence simulateFrames(const ScenarioOptions& options, std::size_t count,
   FrameSequence out{scenario.world, {}};
   render::GlContext context(
       {.width = 2 * scenario.world.rig.left.width, .height = scenario.world.rig.left.height});
-  SimulatedRobot robot(scenario.world, scenario.events,
-                       {.frame_rate_hz = frame_rate_hz, .half_delay = 0, .seed = options.seed});
+  SimulatedRobotOptions robot_options;
+  robot_options.frame_rate_hz = frame_rate_hz;
+  robot_options.seed = options.seed;
+  SimulatedRobot robot(scenario.world, scenario.events, robot_options);
   const std::unique_ptr<CommandSource> commands = scenario.commands();
   const TimeNs control_period = teleop::secondsToNs(1.0 / control_rate_hz);
   std::uint64_t master_index = 0;

@@ -59,6 +59,46 @@ TEST(LockstepPipeline, TrackingCorrectsTheWrongCalibration) {
       1e3 * tracked.summary.kinematics_only_tip_error.all->mean);
 }
 
+// Issue 6's occlusion criterion: a flap of tissue hides PSM1 for 2 s. The tracker reports it lost
+// while it is hidden, and tracking again within 1 s of its showing again; the other tool is not
+// disturbed, and the frames' ground truth says which tool was hidden.
+TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
+  PipelineOptions o;
+  o.delay_s = 1.0;
+  o.duration_s = 6.5;
+  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.occlusions.push_back(parseOcclusion("PSM1:2.5:2"));
+  const PipelineResult r = runLockstep(o);
+  ASSERT_EQ(r.summary.occlusions.size(), 1U);
+  const OcclusionSummary& occ = r.summary.occlusions[0];
+  EXPECT_EQ(r.run.tool_names[occ.tool], "PSM1");
+  ASSERT_TRUE(occ.end.has_value());
+  EXPECT_NEAR(teleop::nsToSeconds(*occ.end - occ.start), 2.0, 0.05);
+  ASSERT_TRUE(occ.lost_after_s.has_value());
+  EXPECT_LT(*occ.lost_after_s, 1.0);
+  ASSERT_TRUE(occ.reacquired_after_s.has_value());
+  EXPECT_LE(*occ.reacquired_after_s, 1.0);
+  // The other tool kept tracking throughout.
+  const std::size_t other = 1 - occ.tool;
+  int other_lost = 0;
+  for (const FrameMetrics& f : r.frames)
+    other_lost += f.tools[other].tracking_status == std::optional<std::string>("lost") ? 1 : 0;
+  EXPECT_EQ(other_lost, 0);
+  ASSERT_TRUE(r.summary.tracking_tip_error.per_tool[occ.tool].has_value());
+  EXPECT_LT(r.summary.tracking_tip_error.per_tool[occ.tool]->mean, 1e-3);
+  std::printf("lost after %.2f s, tracking again %.2f s after it showed; tip %.2f mm\n",
+              *occ.lost_after_s, *occ.reacquired_after_s,
+              1e3 * r.summary.tracking_tip_error.per_tool[occ.tool]->mean);
+  // An unknown arm is named; a dataset's images are recorded, so it takes no occlusion.
+  PipelineOptions bad = o;
+  bad.occlusions[0].arm = "PSM9";
+  EXPECT_NE(testing::errorOf([&] { (void)makePipelineParts(bad); }).find("PSM9"),
+            std::string::npos);
+  PipelineOptions replay = o;
+  replay.dataset = "some-dataset";
+  EXPECT_NE(testing::errorOf([&] { replay.validate(); }).find("occlusions"), std::string::npos);
+}
+
 TEST(PipelineOptions, ValidateNamesTheField) {
   const auto message = [](const PipelineOptions& o) {
     return testing::errorOf([&] { o.validate(); });

@@ -97,6 +97,52 @@ std::optional<Statistics> computeStatistics(std::vector<double> samples) {
   return s;
 }
 
+namespace {
+
+bool hasStatus(const ToolFrameMetrics& t, std::string_view status) {
+  return t.tracking_status && *t.tracking_status == status;
+}
+
+/// The occlusions of each tool from the frames in display order.
+std::vector<OcclusionSummary> occlusionSummaries(const std::vector<FrameMetrics>& frames,
+                                                 std::size_t tools) {
+  std::vector<OcclusionSummary> out;
+  for (std::size_t i = 0; i < tools; ++i) {
+    const auto hidden = [&](const FrameMetrics& f) {
+      return i < f.tools.size() && f.tools[i].occluded.value_or(false);
+    };
+    for (std::size_t k = 0; k < frames.size(); ++k) {
+      if (!hidden(frames[k]) || (k > 0 && hidden(frames[k - 1]))) continue;
+      OcclusionSummary o{.tool = i,
+                         .start = frames[k].t,
+                         .end = std::nullopt,
+                         .lost_after_s = std::nullopt,
+                         .reacquired_after_s = std::nullopt};
+      std::size_t m = k;
+      for (; m < frames.size() && hidden(frames[m]); ++m) {
+        if (!o.lost_after_s && hasStatus(frames[m].tools[i], "lost"))
+          o.lost_after_s = teleop::nsToSeconds(frames[m].t - o.start);
+      }
+      if (m < frames.size()) {
+        o.end = frames[m].t;
+        for (std::size_t n = m; n < frames.size() && !hidden(frames[n]); ++n) {
+          if (i < frames[n].tools.size() && hasStatus(frames[n].tools[i], "tracking")) {
+            o.reacquired_after_s = teleop::nsToSeconds(frames[n].t - *o.end);
+            break;
+          }
+        }
+      }
+      out.push_back(o);
+    }
+  }
+  std::stable_sort(
+      out.begin(), out.end(),
+      [](const OcclusionSummary& a, const OcclusionSummary& b) { return a.start < b.start; });
+  return out;
+}
+
+}  // namespace
+
 void MetricsOptions::validate() const {
   if (!std::isfinite(warmup_s) || warmup_s < 0.0)
     throw Error::inOptions("MetricsOptions", "warmup_s",
@@ -179,6 +225,7 @@ MetricsSummary MetricsAccumulator::summary() const {
   }
   if (with_status > 0)
     out.tracking_share = static_cast<double>(tracking) / static_cast<double>(with_status);
+  out.occlusions = occlusionSummaries(frames_, out.tools);
   return out;
 }
 
@@ -219,6 +266,20 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(tracking, "confidence", summary.tracking_confidence, 1.0, run);
   tracking["tracking_share"] =
       summary.tracking_share ? json(rounded(*summary.tracking_share)) : json(nullptr);
+  // Each occlusion (issue 6: lost while hidden, tracking again within 1 s of showing again).
+  tracking["occlusions"] = json::array();
+  const auto optional_s = [](const std::optional<double>& s) {
+    return s ? json(rounded(*s)) : json(nullptr);
+  };
+  for (const OcclusionSummary& o : summary.occlusions) {
+    tracking["occlusions"].push_back(
+        {{"tool", toolName(run, o.tool)},
+         {"start_s", rounded(teleop::nsToSeconds(o.start - summary.first_t))},
+         {"duration_s",
+          o.end ? json(rounded(teleop::nsToSeconds(*o.end - o.start))) : json(nullptr)},
+         {"lost_after_s", optional_s(o.lost_after_s)},
+         {"reacquired_after_s", optional_s(o.reacquired_after_s)}});
+  }
 
   json& kinematics_only = j["kinematics_only"];
   kinematics_only["per_tool"] = json::object();

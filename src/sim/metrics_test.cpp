@@ -122,6 +122,44 @@ MetricsSummary sampleSummary() {
   return acc.summary();
 }
 
+// Tool 1 hidden in frames 3-6 (100 ms apart): "lost" from frame 4, "tracking" again from frame 9;
+// a second occlusion from frame 11 lasts to the end and is never lost. Tool 0 is never hidden.
+TEST(MetricsAccumulator, OcclusionsLostAndReacquired) {
+  MetricsAccumulator acc;
+  for (int i = 0; i < 14; ++i) {
+    FrameMetrics f;
+    f.t = i * 100 * kMs;
+    f.frame = i;
+    f.tools.resize(2);
+    f.tools[0].occluded = false;
+    f.tools[0].tracking_status = "tracking";
+    const bool hidden = (i >= 3 && i <= 6) || i >= 11;
+    f.tools[1].occluded = hidden;
+    f.tools[1].tracking_status =
+        (i >= 4 && i <= 8) ? "lost" : (i == 3 || i >= 9 ? "tracking" : "initialising");
+    acc.add(f);
+  }
+  const MetricsSummary s = acc.summary();
+  ASSERT_EQ(s.occlusions.size(), 2U);
+  EXPECT_EQ(s.occlusions[0].tool, 1U);
+  EXPECT_EQ(s.occlusions[0].start, 300 * kMs);
+  ASSERT_TRUE(s.occlusions[0].end.has_value());
+  EXPECT_EQ(*s.occlusions[0].end, 700 * kMs);
+  EXPECT_NEAR(*s.occlusions[0].lost_after_s, 0.1, 1e-9);
+  EXPECT_NEAR(*s.occlusions[0].reacquired_after_s, 0.2, 1e-9);
+  EXPECT_EQ(s.occlusions[1].start, 1100 * kMs);
+  EXPECT_FALSE(s.occlusions[1].end.has_value());
+  EXPECT_FALSE(s.occlusions[1].lost_after_s.has_value());
+  EXPECT_FALSE(s.occlusions[1].reacquired_after_s.has_value());
+  const json j = metricsJson(s, run());
+  ASSERT_EQ(j["tracking"]["occlusions"].size(), 2U);
+  EXPECT_EQ(j["tracking"]["occlusions"][0]["tool"], "PSM2");
+  EXPECT_DOUBLE_EQ(j["tracking"]["occlusions"][0]["start_s"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j["tracking"]["occlusions"][0]["duration_s"].get<double>(), 0.4);
+  EXPECT_DOUBLE_EQ(j["tracking"]["occlusions"][0]["reacquired_after_s"].get<double>(), 0.2);
+  EXPECT_TRUE(j["tracking"]["occlusions"][1]["reacquired_after_s"].is_null());
+}
+
 TEST(MetricsJson, StableKeysUnitsAndNulls) {
   const json j = metricsJson(sampleSummary(), run());
   for (const char* key :

@@ -59,8 +59,16 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   // The parts outlive this function and may be used from another thread: they share the
   // scenario (read-only) instead of copying the recording into each closure.
   parts.make_commands = [scenario] { return scenario->commands(); };
-  const SimulatedRobotOptions robot{
-      .frame_rate_hz = o.frame_rate_hz, .half_delay = parts.half_delay, .seed = o.seed};
+  std::vector<std::string> arm_names;
+  for (const ArmSetup& arm : parts.world.arms)
+    arm_names.push_back(arm.name);
+  for (const OcclusionWindow& w : o.occlusions)
+    (void)occludedArmIndex(w, arm_names);  // an unknown arm is an error now, not at the first frame
+  const SimulatedRobotOptions robot{.frame_rate_hz = o.frame_rate_hz,
+                                    .half_delay = parts.half_delay,
+                                    .seed = o.seed,
+                                    .occlusions = o.occlusions,
+                                    .occluder = {}};
   parts.make_robot = [scenario, robot]() -> std::unique_ptr<RobotSide> {
     return std::make_unique<SimulatedRobot>(scenario->world, scenario->events, robot);
   };
@@ -107,7 +115,12 @@ void PipelineOptions::validate() const {
                                          fmt::join(names, ", ")));
     if (calibration.empty())
       throw Error::inOptions(kOptions, "calibration", "the endoscope calibration file is not set");
+  } else if (!occlusions.empty()) {
+    throw Error::inOptions(kOptions, "occlusions",
+                           "a dataset's images are recorded: occlusions need the simulator");
   }
+  for (const OcclusionWindow& w : occlusions)
+    w.validate();
 }
 
 PipelineParts makePipelineParts(const PipelineOptions& options) {

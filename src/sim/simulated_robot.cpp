@@ -17,6 +17,12 @@ SimulatedRobotOptions validated(SimulatedRobotOptions options) {
   return options;
 }
 
+/// The world's scene meshes, with the flap's when the run has occlusions.
+SceneMeshes withOccluder(SceneMeshes meshes, const SimulatedRobotOptions& options) {
+  if (!options.occlusions.empty()) meshes.occluder = occluderMesh(options.occluder);
+  return meshes;
+}
+
 EndoscopeLookOptions lookWithSeed(std::uint64_t seed) {
   EndoscopeLookOptions look;
   look.seed = seed;
@@ -36,13 +42,17 @@ void SimulatedRobotOptions::validate() const {
   if (half_delay < 0)
     throw Error::inOptions("SimulatedRobotOptions", "half_delay",
                            fmt::format("must be >= 0, got {} ns", half_delay));
+  for (const OcclusionWindow& w : occlusions)
+    w.validate();
+  occluder.validate();
 }
 
 SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferEvent> events,
                                SimulatedRobotOptions options)
     : options_(validated(options)),
       psms_(world.psms()),
-      camera_(world.rig, toolMeshes(psms_), world.scene_meshes, lookWithSeed(options.seed)),
+      camera_(world.rig, toolMeshes(psms_), withOccluder(world.scene_meshes, options_),
+              lookWithSeed(options.seed)),
       world_(world.scene),
       events_(std::move(events)),
       ring_holder_(world.scene.T_cam_ring.size()),
@@ -53,6 +63,11 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
     slaves_.emplace_back(psms_[a], teleop::SimulatedPsmOptions{}, world.arms[a].q0,
                          world.arms[a].jaw0);
   }
+  std::vector<std::string> arm_names;
+  for (const ArmSetup& arm : world.arms)
+    arm_names.push_back(arm.name);
+  for (const OcclusionWindow& w : options_.occlusions)
+    occluded_arm_.push_back(occludedArmIndex(w, arm_names));
   std::stable_sort(events_.begin(), events_.end(),
                    [](const auto& x, const auto& y) { return x.stamp < y.stamp; });
 }
@@ -93,6 +108,15 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
     T_cam_tip_true[a] = T_cam_base_true_[a] * tool.fk.T_base_tip();
     world_.tools.push_back(tool);
   }
+  world_.T_cam_occluder.clear();
+  std::vector<bool> occluded(arms, false);
+  for (std::size_t k = 0; k < options_.occlusions.size(); ++k) {
+    const std::size_t a = occluded_arm_[k];
+    if (!options_.occlusions[k].activeAt(teleop::nsToSeconds(t))) continue;
+    occluded[a] = true;
+    world_.T_cam_occluder.push_back(
+        occluderPoseHiding(world_.tools[a].fk, T_cam_base_true_[a], options_.occluder));
+  }
   // Grasps and releases happen on the robot d/2 after the operator's time of the event.
   while (next_event_ < events_.size() && events_[next_event_].stamp + options_.half_delay <= t) {
     const PegTransferEvent& e = events_[next_event_++];
@@ -124,6 +148,7 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
     out.truth.p_tip_cam.push_back(T_cam_tip_true[a].translation());
   }
   out.truth.tool_masks_left = std::move(image.tool_masks_left);
+  out.truth.occluded = std::move(occluded);
   out.truth.scene = world_;
   ++next_frame_;
   return out;

@@ -46,6 +46,8 @@ struct ToolFrameMetrics {
   /// The tracker's confidence in [0, 1] and status ("initialising", "tracking", "lost").
   std::optional<double> tracking_confidence;
   std::optional<std::string> tracking_status;
+  /// Simulator ground truth: a flap of tissue hides the tool (sim/occlusion.hpp).
+  std::optional<bool> occluded;
 };
 
 /// One displayed frame.
@@ -100,6 +102,18 @@ struct QuantitySummary {
   std::size_t non_finite = 0;
 };
 
+/// One stretch of frames in which a tool was hidden (ToolFrameMetrics::occluded), and how the
+/// tracker took it: the time from the first hidden frame to its first "lost" status while
+/// hidden, and from the first frame it showed again to its first "tracking" status (nullopt:
+/// never, or the run ended first).
+struct OcclusionSummary {
+  std::size_t tool = 0;
+  TimeNs start = 0;           ///< first hidden frame
+  std::optional<TimeNs> end;  ///< first frame visible again
+  std::optional<double> lost_after_s;
+  std::optional<double> reacquired_after_s;
+};
+
 struct MetricsSummary {
   std::size_t frames = 0;             ///< frames added in total
   std::size_t frames_summarised = 0;  ///< frames at or after summary_from
@@ -124,6 +138,8 @@ struct MetricsSummary {
   /// Per tool (pooled in `all`): the share of summarised frames in which the tracker's status
   /// was "tracking"; empty when tracking is off.
   std::optional<double> tracking_share;
+  /// Every occlusion of the run, warm-up included, in the order they started.
+  std::vector<OcclusionSummary> occlusions;
 };
 
 struct MetricsOptions {

@@ -26,6 +26,7 @@
 
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/metrics.hpp>
+#include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/world_setup.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
@@ -62,6 +63,8 @@ struct PipelineOptions {
   /// A dataset folder (docs/datasets.md): the robot side replays it, the console sends its
   /// commands; scenario, seed, hand-eye and rates come from the dataset.
   std::filesystem::path dataset;
+  /// Tools hidden behind a flap of tissue for a while (occlusion.hpp); the simulated robot only.
+  std::vector<OcclusionWindow> occlusions;
 
   /// Throws sarpd::Error::inOptions("PipelineOptions", field, ...).
   void validate() const;

@@ -27,6 +27,9 @@ struct FrameTruth {
   std::vector<double> jaw;
   std::vector<cv::Mat> tool_masks_left;  ///< CV_8UC1 0/255, each tool's visible silhouette, left
   std::vector<Vec3> p_tip_cam;           ///< true tool tips in the left camera, m
+  /// Per arm: a flap of tissue hides the tool in this frame (occlusion.hpp); empty when the
+  /// robot side knows of none.
+  std::vector<bool> occluded;
   /// What the camera saw (tools at their true joints and hand-eye, the rings where they were):
   /// the predicted silhouettes are drawn in this scene so that occlusions agree.
   SceneState scene;

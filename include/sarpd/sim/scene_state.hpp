@@ -30,13 +30,16 @@ struct SceneState {
   Pose T_cam_board = Pose::Identity();
   std::vector<Pose> T_cam_peg;   ///< each peg's base centre, z along the peg (up)
   std::vector<Pose> T_cam_ring;  ///< each ring's centre, z along its axis
+  /// Flaps of tissue in front of a tool (occlusion.hpp), each drawn with SceneMeshes::occluder.
+  std::vector<Pose> T_cam_occluder;
 };
 
 /// The meshes of the scene objects, each in its own frame (scene_meshes.hpp).
 struct SceneMeshes {
-  render::Mesh board;  ///< board frame; may be empty (no board drawn)
-  render::Mesh peg;    ///< peg frame; may be empty
-  render::Mesh ring;   ///< ring frame; may be empty
+  render::Mesh board;     ///< board frame; may be empty (no board drawn)
+  render::Mesh peg;       ///< peg frame; may be empty
+  render::Mesh ring;      ///< ring frame; may be empty
+  render::Mesh occluder;  ///< occluder frame (occluderMesh); may be empty (none drawn)
 };
 
 /// Board, peg and ring meshes matching a peg-transfer layout (its peg and ring sizes).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/world_setup.hpp>
@@ -23,6 +24,9 @@ struct SimulatedRobotOptions {
   /// The one-way delay: a ring event stamped in master time happens on the robot this much later.
   TimeNs half_delay = 0;
   std::uint64_t seed = 1;  ///< the camera's noise and tissue texture
+  /// Tools hidden behind a flap of tissue for a while (robot time; occlusion.hpp).
+  std::vector<OcclusionWindow> occlusions;
+  OccluderShape occluder;
 
   /// Throws sarpd::Error::inOptions("SimulatedRobotOptions", field, ...).
   void validate() const;
@@ -51,6 +55,7 @@ class SimulatedRobot final : public RobotSide {
   std::vector<std::optional<std::size_t>> ring_holder_;
   std::vector<Pose> T_tip_ring_;
   std::vector<std::array<double, 3>> wrist_offsets_;  ///< ArmSetup::wrist_offset_rad
+  std::vector<std::size_t> occluded_arm_;             ///< per options_.occlusions entry
   std::uint64_t next_frame_ = 0;
   TimeNs last_t_ = 0;
 };
