@@ -56,9 +56,14 @@ enum class TrackingEyes {
 
 struct HandEyeTrackerOptions {
   /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames
-  /// (the depth of a small tool is weakly seen in one image).
-  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.0002,
-                        .sigma_rotation_per_sqrt_s = 0.0008,
+  /// (the depth of a small tool is weakly seen in one image, and a rotation about the shaft
+  /// through the remote centre moves the wrist by a fraction of a pixel). 0.02 mm and 0.003 deg
+  /// per root second instead of 0.2 mm and 0.046 deg took the 10 s peg transfer's hand-eye
+  /// rotation error from 1.39 to 0.41 deg and its tip error from 0.34 to 0.17 mm
+  /// (docs/tracking.md). A robot whose effective hand-eye changes with its pose (kinematic
+  /// errors) wants a faster walk.
+  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.00002,
+                        .sigma_rotation_per_sqrt_s = 0.00005,
                         .initial_sigma_translation_m = 0.01,
                         .initial_sigma_rotation_rad = 0.07,
                         .sigma_pixel = 2.0,
