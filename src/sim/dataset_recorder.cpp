@@ -10,6 +10,7 @@
 #include <sarpd/sim/dataset_recorder.hpp>
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
+#include <sarpd/sim/zero_delay_drive.hpp>
 
 namespace sarpd::sim {
 
@@ -65,29 +66,22 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
   SimulatedRobot robot(scenario.world, scenario.events, robot_options);
   const std::unique_ptr<CommandSource> commands = scenario.commands();
 
-  const TimeNs control_period = teleop::secondsToNs(1.0 / options.control_rate_hz);
-  std::uint64_t master_index = 0;
   RecordResult result;
-  // The pipeline's robot-side steps, in its order, with the link's delay 0.
-  while (true) {
-    const TimeNs next_master = static_cast<TimeNs>(master_index) * control_period;
-    const TimeNs next_frame = *robot.nextFrameTime();
-    const TimeNs t = std::min(next_master, next_frame);
-    if (t > end) break;
-    if (t == next_master) {
-      const ConsoleCommand command = commands->at(t);
-      writer.addCommand(command);
-      robot.command(command.targets, t);
-      ++master_index;
-      ++result.commands;
-    }
-    robot.advance(t);
-    if (t == next_frame) {
-      writer.addFrame(robot.capture(t));
-      ++result.frames;
-      if (progress) progress(teleop::nsToSeconds(t) / teleop::nsToSeconds(end));
-    }
-  }
+  ZeroDelayDrive drive;
+  drive.control_period = teleop::secondsToNs(1.0 / options.control_rate_hz);
+  drive.end = end;
+  drive.on_command = [&](const ConsoleCommand& command) {
+    writer.addCommand(command);
+    ++result.commands;
+  };
+  drive.on_frame = [&](RobotFrame&& frame) {
+    const TimeNs t = frame.stamp;
+    writer.addFrame(std::move(frame));
+    ++result.frames;
+    if (progress) progress(teleop::nsToSeconds(t) / teleop::nsToSeconds(end));
+    return true;
+  };
+  driveWithoutDelay(robot, *commands, drive);
   result.image_bytes = writer.imageBytes();
   result.dir = writer.finish(end);
   result.wall_s =

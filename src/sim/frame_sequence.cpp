@@ -1,9 +1,12 @@
+#include <limits>
 #include <memory>
+#include <utility>
 
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/frame_sequence.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
+#include <sarpd/sim/zero_delay_drive.hpp>
 
 namespace sarpd::sim {
 
@@ -18,20 +21,15 @@ FrameSequence simulateFrames(const ScenarioOptions& options, std::size_t count,
   robot_options.seed = options.seed;
   SimulatedRobot robot(scenario.world, scenario.events, robot_options);
   const std::unique_ptr<CommandSource> commands = scenario.commands();
-  const TimeNs control_period = teleop::secondsToNs(1.0 / control_rate_hz);
-  std::uint64_t master_index = 0;
-  while (out.frames.size() < count) {
-    const TimeNs next_master = static_cast<TimeNs>(master_index) * control_period;
-    const std::optional<TimeNs> next_frame = robot.nextFrameTime();
-    if (!next_frame) break;
-    const TimeNs t = std::min(next_master, *next_frame);
-    if (t == next_master) {
-      robot.command(commands->at(t).targets, t);
-      ++master_index;
-    }
-    robot.advance(t);
-    if (t == *next_frame) out.frames.push_back(robot.capture(t));
-  }
+  if (count == 0) return out;
+  ZeroDelayDrive drive;
+  drive.control_period = teleop::secondsToNs(1.0 / control_rate_hz);
+  drive.end = std::numeric_limits<TimeNs>::max();
+  drive.on_frame = [&](RobotFrame&& frame) {
+    out.frames.push_back(std::move(frame));
+    return out.frames.size() < count;
+  };
+  driveWithoutDelay(robot, *commands, drive);
   return out;
 }
 
