@@ -220,6 +220,18 @@ Mesh cylinderMesh(double radius, std::span<const double> z_rings, int segments) 
   return prismMesh(circle, z_rings);
 }
 
+Mesh rectangleMesh(double size_x, double size_y) {
+  if (!(std::isfinite(size_x) && size_x > 0.0 && std::isfinite(size_y) && size_y > 0.0))
+    throw Error(fmt::format("rectangleMesh: sizes {} x {} must be finite and > 0", size_x, size_y));
+  const auto hx = static_cast<float>(0.5 * size_x);
+  const auto hy = static_cast<float>(0.5 * size_y);
+  Mesh m;
+  m.positions = {{-hx, -hy, 0.0F}, {hx, -hy, 0.0F}, {hx, hy, 0.0F}, {-hx, hy, 0.0F}};
+  m.normals.assign(4, Eigen::Vector3f::UnitZ());
+  m.indices = {0, 1, 2, 0, 2, 3};
+  return m;
+}
+
 Mesh boxMesh(const Eigen::Vector3d& min, const Eigen::Vector3d& max) {
   std::array<Eigen::Vector3d, 8> c;
   c[0] = Eigen::Vector3d(min.x(), min.y(), min.z());

@@ -145,6 +145,16 @@ TEST(Mesh, CylinderVolumeIsThePolygonPrismAndNearPiR2H) {
   EXPECT_NEAR(signedVolume(cylinderMesh(r, -h, 0.0, 64)), kPi * r * r * h, 0.01 * kPi * r * r * h);
 }
 
+TEST(Mesh, RectangleFacesPlusZ) {
+  const Mesh m = rectangleMesh(0.09, 0.035);
+  EXPECT_NO_THROW(m.validate());
+  ASSERT_EQ(m.triangleCount(), 2U);
+  test::expectBounds(m, Eigen::Vector3d(-0.045, -0.0175, 0.0), Eigen::Vector3d(0.045, 0.0175, 0.0));
+  EXPECT_EQ(test::trianglesAgainstNormals(m), 0U);  // wound counter-clockwise seen from +z
+  EXPECT_THROW((void)rectangleMesh(0.0, 1.0), Error);
+  EXPECT_THROW((void)rectangleMesh(1.0, std::nan("")), Error);
+}
+
 TEST(Mesh, BoxAndHexahedron) {
   const Eigen::Vector3d lo(-1, -2, -3);
   const Eigen::Vector3d hi(4, 5, 6);

@@ -48,15 +48,6 @@ bool finitePose(const Pose& T) {
 }
 
 /// A square in the xy plane of its frame, facing +z.
-render::Mesh squareMesh(double size) {
-  const auto h = static_cast<float>(0.5 * size);
-  render::Mesh m;
-  m.positions = {{-h, -h, 0.0F}, {h, -h, 0.0F}, {h, h, 0.0F}, {-h, h, 0.0F}};
-  m.normals.assign(4, Eigen::Vector3f::UnitZ());
-  m.indices = {0, 1, 2, 0, 2, 3};
-  return m;
-}
-
 struct PartGl {
   kinematics::PsmLink link;
   bool shaft = false;
@@ -211,7 +202,8 @@ struct EndoscopeRenderer::Impl {
     peg = optionalMesh(scene.peg, "EndoscopeRenderer peg");
     ring = optionalMesh(scene.ring, "EndoscopeRenderer ring");
     occluder = optionalMesh(scene.occluder, "EndoscopeRenderer occluder");
-    tissue.emplace(squareMesh(look.tissue_size_m), "EndoscopeRenderer tissue");
+    tissue.emplace(render::rectangleMesh(look.tissue_size_m, look.tissue_size_m),
+                   "EndoscopeRenderer tissue");
 
     tissue_bgr = makeTissueTexture(look);
     tissue_texture =

@@ -35,13 +35,7 @@ void OccluderShape::validate() const {
 
 render::Mesh occluderMesh(const OccluderShape& shape) {
   shape.validate();
-  const auto hx = static_cast<float>(0.5 * shape.length_m);
-  const auto hy = static_cast<float>(0.5 * shape.width_m);
-  render::Mesh m;
-  m.positions = {{-hx, -hy, 0.0F}, {hx, -hy, 0.0F}, {hx, hy, 0.0F}, {-hx, hy, 0.0F}};
-  m.normals.assign(4, Eigen::Vector3f::UnitZ());
-  m.indices = {0, 1, 2, 0, 2, 3};  // counter-clockwise seen from +z
-  return m;
+  return render::rectangleMesh(shape.length_m, shape.width_m);
 }
 
 geometry::Pose occluderPoseHiding(const kinematics::PsmFk& fk, const geometry::Pose& T_cam_base,

@@ -59,9 +59,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   // The parts outlive this function and may be used from another thread: they share the
   // scenario (read-only) instead of copying the recording into each closure.
   parts.make_commands = [scenario] { return scenario->commands(); };
-  std::vector<std::string> arm_names;
-  for (const ArmSetup& arm : parts.world.arms)
-    arm_names.push_back(arm.name);
+  const std::vector<std::string> arm_names = parts.world.armNames();
   for (const OcclusionWindow& w : o.occlusions)
     (void)occludedArmIndex(w, arm_names);  // an unknown arm is an error now, not at the first frame
   const SimulatedRobotOptions robot{.frame_rate_hz = o.frame_rate_hz,

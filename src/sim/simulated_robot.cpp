@@ -63,9 +63,7 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
     slaves_.emplace_back(psms_[a], teleop::SimulatedPsmOptions{}, world.arms[a].q0,
                          world.arms[a].jaw0);
   }
-  std::vector<std::string> arm_names;
-  for (const ArmSetup& arm : world.arms)
-    arm_names.push_back(arm.name);
+  const std::vector<std::string> arm_names = world.armNames();
   for (const OcclusionWindow& w : options_.occlusions)
     occluded_arm_.push_back(occludedArmIndex(w, arm_names));
   std::stable_sort(events_.begin(), events_.end(),

@@ -14,6 +14,13 @@ std::vector<kinematics::Psm> WorldSetup::psms() const {
   return out;
 }
 
+std::vector<std::string> WorldSetup::armNames() const {
+  std::vector<std::string> out;
+  for (const ArmSetup& arm : arms)
+    out.push_back(arm.name);
+  return out;
+}
+
 std::vector<tracking::TrackerTool> trackerTools(const WorldSetup& world,
                                                 const std::vector<kinematics::Psm>& psms) {
   std::vector<tracking::TrackerTool> out;

@@ -212,8 +212,11 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
                 PnpInitializer(options_.pnp_frames),
                 TrackStatus::kInitialising,
                 std::nullopt,
+                std::nullopt,
                 0,
                 0.0};
+    for (std::size_t k = 0; k < s.tool.parts.size(); ++k)
+      if (s.tool.parts[k].cylinder) s.shaft_part = k;
     resetTool(s);
     tools_.push_back(std::move(s));
   }
@@ -296,6 +299,12 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     }
   }
 
+  // A search window: three standard deviations of the predicted position, plus a margin, within
+  // the options' bounds.
+  const auto windowRadius = [&](double sigma, int margin_px) {
+    return std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + margin_px,
+                      options_.search_radius_min_px, options_.search_radius_max_px);
+  };
   // Rasters, templates, response maps and matches: independent per tool and eye.
   cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
     for (int i = range.start; i < range.end; ++i) {
@@ -334,8 +343,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           const Eigen::Matrix2d S = J * s.ekf.P * J.transpose();
           const double sigma = std::sqrt(std::max(
               0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()));
-          radius = std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + options_.gradient.spread,
-                              options_.search_radius_min_px, options_.search_radius_max_px);
+          radius = windowRadius(sigma, options_.gradient.spread);
         }
         const cv::Point anchor(static_cast<int>(std::lround(uv->x())),
                                static_cast<int>(std::lround(uv->y())));
@@ -386,9 +394,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       }
       // The shaft's silhouette lines: the tangent points of its circle seen from the eye, at
       // heights up the shaft from its wrist end.
-      const render::ToolPartMesh* shaft = nullptr;
-      for (const auto& part : s.tool.parts)
-        if (part.cylinder) shaft = &part;
+      const render::ToolPartMesh* shaft = s.shaft_part ? &s.tool.parts[*s.shaft_part] : nullptr;
       if (shaft != nullptr && s.status != TrackStatus::kInitialising &&
           options_.shaft_edge_length_m > 0.0) {
         const geometry::Pose T_eye_link = T_eye_base * fk.link(shaft->link);
@@ -416,10 +422,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
               const geometry::Vec2 normal = outward.normalized();
               const Eigen::Matrix<double, 1, 6> h = normal.transpose() * (J_eye * Ad);
               const double sigma = std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)));
-              const int radius =
-                  std::clamp(static_cast<int>(std::ceil(3.0 * sigma)) + 2,
-                             options_.search_radius_min_px, options_.search_radius_max_px);
-              task.edges.push_back({*uv, normal, p_base, radius, std::nullopt});
+              task.edges.push_back({*uv, normal, p_base, windowRadius(sigma, 2), std::nullopt});
             }
           }
         }
@@ -431,8 +434,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
                             options_.edge_ambiguity);
       }
       if (task.searches.empty()) continue;
-      const ResponseMaps maps = computeResponseMaps(working[static_cast<std::size_t>(task.eye)],
-                                                    region & image, options_.gradient);
+      const ResponseMaps maps = computeResponseMaps(eye_image, region & image, options_.gradient);
       for (Search& search : task.searches) {
         search.match = matchTemplate(maps, search.templ,
                                      cv::Point2d(search.predicted.x(), search.predicted.y()),

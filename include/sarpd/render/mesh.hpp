@@ -63,6 +63,9 @@ struct ProfilePoint {
 [[nodiscard]] Mesh cylinderMesh(double radius, double z_begin, double z_end, int segments);
 /// The same with a ring of side vertices at every z of z_rings (increasing, at least two).
 [[nodiscard]] Mesh cylinderMesh(double radius, std::span<const double> z_rings, int segments);
+/// A flat rectangle in z = 0 centred on the origin, size_x by size_y, facing +z (counter-clockwise
+/// seen from +z, normals +z): a plane of tissue, a flap. Open: one face, no back.
+[[nodiscard]] Mesh rectangleMesh(double size_x, double size_y);
 /// Axis-aligned box from min to max, flat faces.
 [[nodiscard]] Mesh boxMesh(const Eigen::Vector3d& min, const Eigen::Vector3d& max);
 /// Convex hexahedron with flat faces from its corners: c[0..3] one face (a quad loop), c[4..7] the

@@ -45,6 +45,8 @@ struct WorldSetup {
 
   /// Each arm's kinematics, in order.
   [[nodiscard]] std::vector<kinematics::Psm> psms() const;
+  /// The arms' names, in order.
+  [[nodiscard]] std::vector<std::string> armNames() const;
 };
 
 /// What the tracker knows of each arm's tool (tracking::makeTrackerTool): its name, its tool's

@@ -207,6 +207,8 @@ class HandEyeTracker {
     geometry::HandEyeFilter filter;
     PnpInitializer pnp;
     TrackStatus status = TrackStatus::kInitialising;
+    /// The part of tool.parts that is its shaft (a cylinder), for its silhouette lines.
+    std::optional<std::size_t> shaft_part;
     std::optional<std::int64_t> last_update_ns;
     int consecutive = 0;
     double confidence = 0.0;
