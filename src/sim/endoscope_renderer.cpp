@@ -47,7 +47,6 @@ bool finitePose(const Pose& T) {
   return T.matrix().allFinite();
 }
 
-/// A square in the xy plane of its frame, facing +z.
 struct PartGl {
   kinematics::PsmLink link;
   bool shaft = false;
