@@ -12,3 +12,9 @@ sarpd_add_module(file_storage
   SOURCES file_storage.cpp
   PUBLIC_DEPS sarpd::common opencv_core
   PRIVATE_DEPS fmt::fmt)
+
+# The JSON vocabulary of sarpd's files (poses, joints, stamps; errors naming file and field).
+sarpd_add_module(json_fields
+  SOURCES json_fields.cpp
+  PUBLIC_DEPS sarpd::common Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE_DEPS fmt::fmt)

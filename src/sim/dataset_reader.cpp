@@ -9,19 +9,18 @@
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
-
-#include "dataset_json.hpp"
 
 namespace sarpd::sim {
 
 namespace {
 
 namespace fs = std::filesystem;
-using namespace dataset_json;
+using namespace json_fields;
 
 json readJson(const fs::path& file) {
   std::ifstream in(file, std::ios::binary);

@@ -8,17 +8,16 @@
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/report.hpp>
-
-#include "dataset_json.hpp"
 
 namespace sarpd::sim {
 
 namespace {
 
 namespace fs = std::filesystem;
-using namespace dataset_json;
+using namespace json_fields;
 
 fs::path partialFolder(const fs::path& out) {
   fs::path p = out;

@@ -1,21 +1,16 @@
-#include "dataset_json.hpp"
-
 #include <cmath>
 #include <limits>
 
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 
-namespace sarpd::sim::dataset_json {
+namespace sarpd::json_fields {
 
-namespace {
-
-[[noreturn]] void fail(const Place& at, const std::string& problem) {
+void fail(const Place& at, const std::string& problem) {
   throw Error::inFile(at.file, at.field, problem);
 }
-
-}  // namespace
 
 json fromPose(const geometry::Pose& T) {
   json rows = json::array();
@@ -28,7 +23,7 @@ json fromPose(const geometry::Pose& T) {
   return rows;
 }
 
-json fromJoints(const kinematics::PsmJoints& q) {
+json fromJoints(const Joints6& q) {
   json out = json::array();
   for (const double v : q)
     out.push_back(v);
@@ -63,10 +58,10 @@ std::uint64_t unsignedInteger(const json& j, const Place& at) {
   return j.get<std::uint64_t>();
 }
 
-teleop::TimeNs stamp(const json& j, const Place& at) {
+StampNs stamp(const json& j, const Place& at) {
   if (!j.is_number_integer())
     fail(at, fmt::format("expected integer nanoseconds, got {}", j.dump()));
-  const teleop::TimeNs t = j.get<teleop::TimeNs>();
+  const StampNs t = j.get<StampNs>();
   if (t < 0) fail(at, fmt::format("a stamp must be >= 0, got {}", t));
   return t;
 }
@@ -111,8 +106,8 @@ geometry::Pose pose(const json& j, const Place& at) {
   return T;
 }
 
-kinematics::PsmJoints joints(const json& j, const Place& at) {
-  kinematics::PsmJoints q{};
+Joints6 joints(const json& j, const Place& at) {
+  Joints6 q{};
   (void)array(j, at, q.size());
   for (std::size_t i = 0; i < q.size(); ++i)
     q[i] = finiteNumber(j[i], at[i]);
@@ -124,4 +119,4 @@ geometry::Vec3 vec3(const json& j, const Place& at) {
   return {finiteNumber(j[0], at[0]), finiteNumber(j[1], at[1]), finiteNumber(j[2], at[2])};
 }
 
-}  // namespace sarpd::sim::dataset_json
+}  // namespace sarpd::json_fields
