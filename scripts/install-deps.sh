@@ -10,6 +10,7 @@ packages=(
   # core libraries (see README, "Dependencies")
   libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev
+  libceres-dev  # the hand-eye calibration's solve (eq. 10)
   # rendering: OpenGL 3.3 through libepoxy, EGL headless (Mesa llvmpipe here), GLFW windows,
   # Assimp for STL/OBJ/DAE meshes; Xvfb for window tests without a display
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev
