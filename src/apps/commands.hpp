@@ -28,6 +28,7 @@ void addDemoCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addSimCommands(CLI::App& app);
 void addTrackCommands(CLI::App& app);
+void addCalibrateCommands(CLI::App& app);
 
 /// --no-tracking and --tracking-eyes (mono|stereo), as `sarpd demo` and `sarpd replay` spell them.
 void addTrackingOptions(CLI::App& command, bool& no_tracking, std::string& eyes);

@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addSimCommands(app);
   sarpd::apps::addReplayCommands(app);
   sarpd::apps::addTrackCommands(app);
+  sarpd::apps::addCalibrateCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,7 @@
 // `sarpd sim record`: a simulated scenario's robot side (and the commands sent to it) written as
 // a dataset (docs/datasets.md).
 
+#include <algorithm>
 #include <cstdio>
 #include <memory>
 #include <string>
@@ -9,6 +10,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/dataset_recorder.hpp>
+#include <sarpd/sim/handeye_capture.hpp>
 
 #include "commands.hpp"
 #include "pipeline_outputs.hpp"
@@ -23,9 +25,36 @@ struct RecordArgs {
   WorldArgs world;
   std::string image_format = "png";
   int jpeg_quality = 95;
+  // --scenario handeye-calibration
+  std::string arm = "PSM1";
+  int captures = 20;
+  double corner_noise_px = 0.3;
 };
 
+void runHandEyeCaptures(const RecordArgs& args) {
+  WorldArgs world = args.world;
+  world.scenario = "peg-transfer";
+  world.check();
+  sim::HandEyeCaptureOptions options;
+  options.world = world.scenarioOptions();
+  options.arm = args.arm;
+  options.captures = args.captures;
+  options.glare_captures = std::max(1, args.captures / 10);
+  options.corner_noise_px = args.corner_noise_px;
+  Progress progress("sarpd sim record");
+  const sim::HandEyeCaptureResult r =
+      sim::recordHandEyeCaptures(options, args.out, [&](double f) { progress.update(f); });
+  progress.update(1.0);
+  std::printf(
+      "sarpd sim record: %d hand-eye captures of %s (%d with a glare) in %.1f s; wrote %s\n",
+      r.captures, args.arm.c_str(), options.glare_captures, r.wall_s, r.dir.string().c_str());
+}
+
 void runRecord(const RecordArgs& args) {
+  if (args.world.scenario == "handeye-calibration") {
+    runHandEyeCaptures(args);
+    return;
+  }
   args.world.check();
   sim::RecordOptions options;
   args.world.applyTo(options);
@@ -53,6 +82,13 @@ void addSimCommands(CLI::App& app) {
   record->add_option("--image-format", args->image_format,
                      "png (lossless, default) or jpg (about 8x smaller, lossy)");
   record->add_option("--jpeg-quality", args->jpeg_quality, "1-100 for jpg (default 95)");
+  record->add_option("--arm", args->arm,
+                     "--scenario handeye-calibration: the arm with the board (default PSM1)");
+  record->add_option("--captures", args->captures,
+                     "--scenario handeye-calibration: images (default 20, a tenth with a glare)");
+  record->add_option(
+      "--corner-noise-px", args->corner_noise_px,
+      "--scenario handeye-calibration: RMS of the corners' displacement (default 0.3)");
   record->callback([args] { runRecord(*args); });
 }
 

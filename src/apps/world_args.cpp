@@ -41,8 +41,10 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
 }
 
 void addWorldOptions(CLI::App& command, WorldArgs& args) {
-  command.add_option("--scenario", args.scenario,
-                     "peg-transfer (default) or davinci-replay (the recorded da Vinci motion)");
+  command.add_option(
+      "--scenario", args.scenario,
+      "peg-transfer (default), davinci-replay (the recorded da Vinci motion); sim record "
+      "also handeye-calibration (a checkerboard capture set, docs/calibration.md)");
   command.add_option(
       "--duration", args.duration_s,
       "simulated seconds (default 30; davinci-replay: at most the recording's 12.4)");

@@ -1,0 +1,209 @@
+// `sarpd calibrate handeye`: the hand-eye of one arm from a checkerboard capture set (issue 7,
+// docs/calibration.md).
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include <sarpd/calibration/capture_set.hpp>
+#include <sarpd/calibration/hand_eye_calibration.hpp>
+#include <sarpd/calibration/hand_eye_file.hpp>
+#include <sarpd/calibration/opencv_hand_eye.hpp>
+#include <sarpd/common/error.hpp>
+#include <sarpd/geometry/so3.hpp>
+#include <sarpd/kinematics/builtin.hpp>
+
+#include "commands.hpp"
+#include "pipeline_outputs.hpp"
+
+namespace sarpd::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct HandEyeArgs {
+  std::string dataset;
+  std::string out;
+  std::string board;  ///< empty: the set's
+  double square_m = 0.0;
+  std::string report;
+};
+
+nlohmann::json poseJson(const geometry::Pose& T) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (int r = 0; r < 4; ++r) {
+    nlohmann::json row = nlohmann::json::array();
+    for (int c = 0; c < 4; ++c)
+      row.push_back(T.matrix()(r, c));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+struct PoseError {
+  double mm = 0.0;
+  double deg = 0.0;
+};
+PoseError poseError(const geometry::Pose& a, const geometry::Pose& b) {
+  return {1e3 * (a.translation() - b.translation()).norm(),
+          geometry::so3Minus(a.linear(), b.linear()).norm() * 180.0 / M_PI};
+}
+
+void runHandEye(const HandEyeArgs& args) {
+  calibration::CaptureSet set = calibration::readCaptureSet(args.dataset);
+  if (!args.board.empty()) {
+    const auto [cols, rows] = calibration::parseBoardSize(args.board, "--board");
+    set.mount.board.cols = cols;
+    set.mount.board.rows = rows;
+  }
+  if (args.square_m != 0.0) set.mount.board.square_m = args.square_m;
+  try {
+    set.mount.board.validate();
+  } catch (const Error& e) {
+    throw Error(fmt::format("--board/--square: {}", e.what()));
+  }
+  const camera::StereoRig rig = calibration::readCaptureRig(set);
+  const kinematics::Psm psm(kinematics::builtinArm(set.arm_model),
+                            kinematics::builtinTool(set.tool_model));
+  const std::optional<calibration::CaptureTruth> truth =
+      calibration::readCaptureTruth(args.dataset);
+
+  Progress progress("sarpd calibrate handeye: corners");
+  std::vector<calibration::CaptureObservation> observations;
+  for (std::size_t j = 0; j < set.images.size(); ++j) {
+    const fs::path image_path = set.dir / set.images[j].left;
+    const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_COLOR);
+    if (image.empty())
+      throw Error(fmt::format("{}: cannot be read as an image", image_path.string()));
+    if (image.cols != rig.left.width || image.rows != rig.left.height)
+      throw Error(fmt::format("{}: {}x{}, the rig's left camera is {}x{}", image_path.string(),
+                              image.cols, image.rows, rig.left.width, rig.left.height));
+    observations.push_back({calibration::detectCheckerboard(image, set.mount.board),
+                            psm.fk(set.joints[j], set.jaws[j]).link(set.mount.link)});
+    progress.update(static_cast<double>(j + 1) / static_cast<double>(set.images.size()));
+  }
+
+  const calibration::HandEyeCalibrationResult r =
+      calibration::calibrateHandEye(rig.left, set.mount, observations);
+  const std::vector<calibration::OpenCvHandEyeRow> cv_rows =
+      calibration::openCvHandEye(rig.left, set.mount, observations, r);
+
+  // Per image, then the comparison.
+  std::printf("image  used  reading   RMS px  reason\n");
+  for (std::size_t j = 0; j < r.images.size(); ++j) {
+    const calibration::ImageReport& im = r.images[j];
+    std::printf("%5zu  %-4s  %-8s  %6.3f  %s\n", j, im.used ? "yes" : "no",
+                im.T_cam_board ? (im.reversed ? "reversed" : "as found") : "-", im.rms_px,
+                im.reason.c_str());
+  }
+  std::printf(
+      "\n%zu of %zu images used; RMS %.3f px (%.3f px at the average of the per-image "
+      "estimates); square %.5f mm; %d solver iterations\n\n",
+      r.used, r.images.size(), r.rms_px, r.initial_rms_px, 1e3 * r.square_m, r.iterations);
+  std::printf("%-22s %9s %s\n", "method", "RMS px",
+              truth ? "  translation error mm  rotation error deg" : "");
+  const auto row = [&](const std::string& name, double rms, const geometry::Pose& T) {
+    if (truth) {
+      const PoseError e = poseError(T, truth->T_cam_base);
+      std::printf("%-22s %9.3f %21.3f %19.4f\n", name.c_str(), rms, e.mm, e.deg);
+    } else {
+      std::printf("%-22s %9.3f\n", name.c_str(), rms);
+    }
+  };
+  row("sarpd (eq. 10, Ceres)", r.rms_px, r.T_cam_base);
+  row("per-image average", r.initial_rms_px, r.T_cam_base_initial);
+  for (const auto& c : cv_rows) {
+    if (c.ok)
+      row("cv::" + c.method, c.rms_px, c.T_cam_base);
+    else
+      std::printf("cv::%-18s failed: %s\n", c.method.c_str(), c.problem.c_str());
+  }
+  if (truth)
+    std::printf("\nsquare size error %.3f %%\n", 100.0 * (r.square_m / truth->square_m - 1.0));
+
+  const fs::path out(args.out);
+  if (out.has_parent_path()) fs::create_directories(out.parent_path());
+  calibration::HandEyeFile file;
+  file.arm = set.arm_name;
+  file.T_cam_base = r.T_cam_base;
+  file.board_link = std::string(kinematics::psmLinkName(set.mount.link));
+  file.T_link_board = r.T_link_board;
+  file.square_m = r.square_m;
+  file.rms_px = r.rms_px;
+  file.images_used = static_cast<int>(r.used);
+  calibration::writeHandEyeYaml(out, file);
+  const fs::path stem = out.parent_path() / out.stem();
+  const fs::path cv_json = stem.string() + "-registration-open-cv.json";
+  const fs::path dvrk_json = stem.string() + "-registration-dVRK.json";
+  calibration::writeDvrkRegistrationJson(cv_json, r.T_cam_base, "camera", false);
+  calibration::writeDvrkRegistrationJson(dvrk_json, r.T_cam_base, "camera", true);
+
+  nlohmann::json report = {{"arm", set.arm_name},
+                           {"images", r.images.size()},
+                           {"used", r.used},
+                           {"rms_px", r.rms_px},
+                           {"initial_rms_px", r.initial_rms_px},
+                           {"square_m", r.square_m},
+                           {"T_cam_base", poseJson(r.T_cam_base)},
+                           {"T_link_board", poseJson(r.T_link_board)}};
+  nlohmann::json per_image = nlohmann::json::array();
+  for (const auto& im : r.images)
+    per_image.push_back({{"used", im.used},
+                         {"reason", im.reason},
+                         {"rms_px", im.rms_px},
+                         {"reversed", im.reversed}});
+  report["per_image"] = per_image;
+  nlohmann::json methods = nlohmann::json::array();
+  const auto methodJson = [&](const std::string& name, bool ok, double rms,
+                              const geometry::Pose& T) {
+    nlohmann::json m = {{"method", name}, {"ok", ok}};
+    if (ok) {
+      m["rms_px"] = rms;
+      m["T_cam_base"] = poseJson(T);
+      if (truth) {
+        const PoseError e = poseError(T, truth->T_cam_base);
+        m["translation_error_mm"] = e.mm;
+        m["rotation_error_deg"] = e.deg;
+      }
+    }
+    methods.push_back(m);
+  };
+  methodJson("sarpd", true, r.rms_px, r.T_cam_base);
+  methodJson("average", true, r.initial_rms_px, r.T_cam_base_initial);
+  for (const auto& c : cv_rows)
+    methodJson(c.method, c.ok, c.rms_px, c.T_cam_base);
+  report["methods"] = methods;
+  if (truth) report["square_error"] = r.square_m / truth->square_m - 1.0;
+  const fs::path report_path =
+      args.report.empty() ? fs::path(stem.string() + "-report.json") : fs::path(args.report);
+  std::ofstream(report_path) << report.dump(2) << '\n';
+  std::printf("\nwrote %s, %s, %s and %s\n", out.string().c_str(), cv_json.string().c_str(),
+              dvrk_json.string().c_str(), report_path.string().c_str());
+}
+
+}  // namespace
+
+void addCalibrateCommands(CLI::App& app) {
+  CLI::App* calibrate = app.add_subcommand("calibrate", "calibrations (docs/calibration.md)");
+  calibrate->require_subcommand(1);
+  auto args = std::make_shared<HandEyeArgs>();
+  CLI::App* handeye = calibrate->add_subcommand(
+      "handeye", "an arm's hand-eye from a checkerboard on its tool (eq. 9-10)");
+  handeye->add_option("DATASET", args->dataset, "capture folder (docs/calibration.md)")->required();
+  handeye->add_option("--out", args->out, "the hand-eye YAML to write")->required();
+  handeye->add_option("--board", args->board, "COLSxROWS inner corners (default: the set's)");
+  handeye->add_option("--square", args->square_m,
+                      "the square's side in metres (default: the set's)");
+  handeye->add_option("--report", args->report,
+                      "JSON report (default: beside --out, <stem>-report.json)");
+  handeye->callback([args] { runHandEye(*args); });
+}
+
+}  // namespace sarpd::apps
