@@ -1,5 +1,5 @@
-// `sarpd calibrate handeye`: the hand-eye of one arm from a checkerboard capture set (issue 7,
-// docs/calibration.md).
+// `sarpd calibrate handeye` and `sarpd calibrate stereo`: an arm's hand-eye and the endoscope's
+// stereo calibration from a checkerboard capture set (issue 7, docs/calibration.md).
 
 #include <cstdio>
 #include <filesystem>
@@ -15,6 +15,9 @@
 #include <sarpd/calibration/hand_eye_calibration.hpp>
 #include <sarpd/calibration/hand_eye_file.hpp>
 #include <sarpd/calibration/opencv_hand_eye.hpp>
+#include <sarpd/calibration/stereo_calibration.hpp>
+#include <sarpd/camera/camera_info_yaml.hpp>
+#include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
@@ -56,19 +59,27 @@ PoseError poseError(const geometry::Pose& a, const geometry::Pose& b) {
           geometry::so3Minus(a.linear(), b.linear()).norm() * 180.0 / M_PI};
 }
 
-void runHandEye(const HandEyeArgs& args) {
-  calibration::CaptureSet set = calibration::readCaptureSet(args.dataset);
-  if (!args.board.empty()) {
-    const auto [cols, rows] = calibration::parseBoardSize(args.board, "--board");
-    set.mount.board.cols = cols;
-    set.mount.board.rows = rows;
+/// The set's board with --board / --square applied.
+calibration::CheckerboardSpec boardOf(const calibration::CaptureSet& set, const std::string& board,
+                                      double square_m) {
+  calibration::CheckerboardSpec spec = set.mount.board;
+  if (!board.empty()) {
+    const auto [cols, rows] = calibration::parseBoardSize(board, "--board");
+    spec.cols = cols;
+    spec.rows = rows;
   }
-  if (args.square_m != 0.0) set.mount.board.square_m = args.square_m;
+  if (square_m != 0.0) spec.square_m = square_m;
   try {
-    set.mount.board.validate();
+    spec.validate();
   } catch (const Error& e) {
     throw Error(fmt::format("--board/--square: {}", e.what()));
   }
+  return spec;
+}
+
+void runHandEye(const HandEyeArgs& args) {
+  calibration::CaptureSet set = calibration::readCaptureSet(args.dataset);
+  set.mount.board = boardOf(set, args.board, args.square_m);
   const camera::StereoRig rig = calibration::readCaptureRig(set);
   const kinematics::Psm psm(kinematics::builtinArm(set.arm_model),
                             kinematics::builtinTool(set.tool_model));
@@ -188,6 +199,69 @@ void runHandEye(const HandEyeArgs& args) {
               dvrk_json.string().c_str(), report_path.string().c_str());
 }
 
+struct StereoArgs {
+  std::string dataset;
+  std::string out;
+  std::string board;
+  double square_m = 0.0;
+  bool rational = false;
+};
+
+void runStereo(const StereoArgs& args) {
+  const calibration::CaptureSet set = calibration::readCaptureSet(args.dataset);
+  const calibration::CheckerboardSpec board = boardOf(set, args.board, args.square_m);
+  const camera::StereoRig previous = calibration::readCaptureRig(set);
+  Progress progress("sarpd calibrate stereo: corners");
+  std::vector<calibration::StereoView> views;
+  cv::Size size;
+  for (std::size_t j = 0; j < set.images.size(); ++j) {
+    if (set.images[j].right.empty())
+      throw Error(fmt::format("{}: images[{}] has no right image; stereo calibration needs both",
+                              (set.dir / "captures.json").string(), j));
+    calibration::StereoView view;
+    for (int eye = 0; eye < 2; ++eye) {
+      const fs::path path = set.dir / (eye == 0 ? set.images[j].left : set.images[j].right);
+      const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
+      if (image.empty()) throw Error(fmt::format("{}: cannot be read as an image", path.string()));
+      if (size.empty()) size = image.size();
+      if (image.size() != size)
+        throw Error(fmt::format("{}: {}x{}, the first image is {}x{}", path.string(), image.cols,
+                                image.rows, size.width, size.height));
+      (eye == 0 ? view.left : view.right) = calibration::detectCheckerboard(image, board);
+    }
+    views.push_back(std::move(view));
+    progress.update(static_cast<double>(j + 1) / static_cast<double>(set.images.size()));
+  }
+  calibration::StereoCalibrationOptions options;
+  options.rational_model = args.rational;
+  const calibration::StereoCalibrationResult r =
+      calibration::calibrateStereo(board, size.width, size.height, views, options);
+  for (std::size_t v = 0; v < r.reasons.size(); ++v)
+    if (!r.reasons[v].empty()) std::printf("view %zu not used: %s\n", v, r.reasons[v].c_str());
+  std::printf("%zu of %zu views used; RMS %.3f px (left alone %.3f, right alone %.3f)\n", r.used,
+              views.size(), r.rms_px, r.left_rms_px, r.right_rms_px);
+  std::printf("%-10s %12s %12s\n", "", "calibrated", "set's rig");
+  const auto line = [](const char* name, double a, double b) {
+    std::printf("%-10s %12.4f %12.4f\n", name, a, b);
+  };
+  line("left fx", r.rig.left.K.fx, previous.left.K.fx);
+  line("left fy", r.rig.left.K.fy, previous.left.K.fy);
+  line("left cx", r.rig.left.K.cx, previous.left.K.cx);
+  line("left cy", r.rig.left.K.cy, previous.left.K.cy);
+  line("right fx", r.rig.right.K.fx, previous.right.K.fx);
+  line("right fy", r.rig.right.K.fy, previous.right.K.fy);
+  line("baseline mm", 1e3 * r.rig.baseline(), 1e3 * previous.baseline());
+
+  const fs::path out(args.out);
+  fs::create_directories(out);
+  const auto [left, right] = camera::cameraInfosFromStereoRig(r.rig, "left", "right");
+  camera::writeCameraInfoYaml(out / "left.yaml", left);
+  camera::writeCameraInfoYaml(out / "right.yaml", right);
+  camera::writeOpenCvStereoCalibration(out / "rig.xml", r.rig, 1e-3);
+  std::printf("wrote %s, %s and %s\n", (out / "left.yaml").string().c_str(),
+              (out / "right.yaml").string().c_str(), (out / "rig.xml").string().c_str());
+}
+
 }  // namespace
 
 void addCalibrateCommands(CLI::App& app) {
@@ -204,6 +278,22 @@ void addCalibrateCommands(CLI::App& app) {
   handeye->add_option("--report", args->report,
                       "JSON report (default: beside --out, <stem>-report.json)");
   handeye->callback([args] { runHandEye(*args); });
+
+  auto stereo_args = std::make_shared<StereoArgs>();
+  CLI::App* stereo = calibrate->add_subcommand(
+      "stereo", "the endoscope's stereo calibration from the checkerboard views of a capture set");
+  stereo->add_option("DATASET", stereo_args->dataset, "capture folder with left and right images")
+      ->required();
+  stereo
+      ->add_option("--out", stereo_args->out,
+                   "folder for left.yaml and right.yaml (ROS camera_info) and rig.xml (OpenCV, mm)")
+      ->required();
+  stereo->add_option("--board", stereo_args->board, "COLSxROWS inner corners (default: the set's)");
+  stereo->add_option("--square", stereo_args->square_m,
+                     "the square's side in metres (default: the set's)");
+  stereo->add_flag("--rational", stereo_args->rational,
+                   "OpenCV's rational model (8 coefficients) instead of plumb_bob");
+  stereo->callback([stereo_args] { runStereo(*stereo_args); });
 }
 
 }  // namespace sarpd::apps

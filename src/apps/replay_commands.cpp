@@ -12,6 +12,7 @@
 
 #include "commands.hpp"
 #include "pipeline_outputs.hpp"
+#include "world_args.hpp"
 
 namespace sarpd::apps {
 
@@ -24,6 +25,7 @@ struct ReplayArgs {
   bool no_prediction = false;
   bool no_tracking = false;
   std::string tracking_eyes = "stereo";
+  std::vector<std::string> handeye_files;
 };
 
 void runReplay(const ReplayArgs& args) {
@@ -37,6 +39,7 @@ void runReplay(const ReplayArgs& args) {
   options.prediction = !args.no_prediction;
   options.tracking = !args.no_tracking;
   options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
+  options.calibrated_handeyes = readArmHandEyes(args.handeye_files);
   runPipelineAndWrite(options, false, args.out, "sarpd replay");
 }
 
@@ -51,6 +54,7 @@ void addReplayCommands(CLI::App& app) {
   sub->add_option("dataset", args->dataset, "dataset folder (docs/datasets.md)")->required();
   sub->add_option("--out", args->out, "output folder (default replay-out)");
   sub->add_option("--delay", args->delay_s, "round-trip delay d applied on replay (default 1.0)");
+  addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->no_tracking, args->tracking_eyes);
   sub->callback([args] { runReplay(*args); });

@@ -22,6 +22,7 @@
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
 #include "commands.hpp"
+#include "world_args.hpp"
 
 namespace sarpd::apps {
 
@@ -42,6 +43,7 @@ struct TrackArgs {
   bool pnp = false;
   double warmup_s = 1.0;
   int max_frames = 0;
+  std::vector<std::string> handeye_files;
 };
 
 nlohmann::json optionalNumber(const std::optional<double>& v, double scale = 1.0) {
@@ -64,7 +66,8 @@ void runTrack(const TrackArgs& args) {
                             out_dir.string()));
   if (std::filesystem::is_directory(out_path))
     throw Error(fmt::format("--out: {} is a folder; give a file name", args.out));
-  const sim::Dataset dataset = sim::readDataset(args.dataset);
+  sim::Dataset dataset = sim::readDataset(args.dataset);
+  sim::setCalibratedHandEyes(dataset.world, readArmHandEyes(args.handeye_files));
   const std::vector<kinematics::Psm> psms = dataset.world.psms();
   const std::vector<tracking::TrackerTool> tools = sim::trackerTools(dataset.world, psms);
   tracking::HandEyeTrackerOptions options;
@@ -316,6 +319,7 @@ void addTrackCommands(CLI::App& app) {
       ->required();
   sub->add_option("--eyes", args->eyes,
                   "stereo (default: keypoints in both images) or mono (the left image only)");
+  addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--pnp", args->pnp,
                 "start with PnP over a few frames (default: the EKF from the calibration)");
   sub->add_option("--warmup", args->warmup_s,

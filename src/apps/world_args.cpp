@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <sarpd/calibration/hand_eye_file.hpp>
 #include <sarpd/common/error.hpp>
 
 #include "commands.hpp"
@@ -37,7 +38,31 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
     o.image_height = size.height;
   }
   o.calibration = calibration;
+  o.calibrated_handeyes = readArmHandEyes(handeye_files);
   return o;
+}
+
+std::vector<sim::ArmHandEye> readArmHandEyes(const std::vector<std::string>& files) {
+  std::vector<sim::ArmHandEye> out;
+  for (const std::string& f : files) {
+    calibration::HandEyeFile file;
+    try {
+      file = calibration::readHandEyeYaml(f);
+    } catch (const Error& e) {
+      throw Error(fmt::format("--handeye: {}", e.what()));
+    }
+    for (const sim::ArmHandEye& h : out)
+      if (h.arm == file.arm)
+        throw Error(fmt::format("--handeye: two files for arm {} ({} is the second)", file.arm, f));
+    out.push_back({file.arm, file.T_cam_base});
+  }
+  return out;
+}
+
+void addHandEyeOption(CLI::App& command, std::vector<std::string>& files) {
+  command.add_option("--handeye", files,
+                     "hand-eye YAML of an arm (sarpd calibrate handeye) for the console to use "
+                     "instead of its calibration; once per arm");
 }
 
 void addWorldOptions(CLI::App& command, WorldArgs& args) {
@@ -61,6 +86,7 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
   command.add_option("--calibration", args.calibration,
                      "OpenCV stereo calibration of the endoscope, T in mm (default: the recorded "
                      "da Vinci rig)");
+  addHandEyeOption(command, args.handeye_files);
 }
 
 }  // namespace sarpd::apps

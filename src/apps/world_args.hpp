@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
 
@@ -23,6 +24,8 @@ struct WorldArgs {
   double wrist_offset_deg = 0.5;
   std::string image_size;  ///< empty: the calibration's
   std::string calibration = kDefaultCalibrationFile;
+  /// --handeye: hand-eye YAMLs (sarpd calibrate handeye) the console uses instead.
+  std::vector<std::string> handeye_files;
 
   /// The checks a CLI user gets as "--option: ..." (sarpd::Error); the rest is the options
   /// structs' validate().
@@ -43,8 +46,16 @@ struct WorldArgs {
     options.image_width = world.image_width;
     options.image_height = world.image_height;
     options.calibration = world.calibration;
+    options.calibrated_handeyes = world.calibrated_handeyes;
   }
 };
+
+/// The hand-eyes of --handeye files (calibration::readHandEyeYaml), one per arm; sarpd::Error
+/// naming the option for an unreadable file or two files for one arm.
+[[nodiscard]] std::vector<sim::ArmHandEye> readArmHandEyes(const std::vector<std::string>& files);
+
+/// Adds --handeye FILE (repeatable) to `command`.
+void addHandEyeOption(CLI::App& command, std::vector<std::string>& files);
 
 /// Adds --scenario --duration --seed --handeye-error-mm --handeye-error-deg --wrist-offset-deg
 /// --image-size --calibration to `command`, stored in `args` (which must outlive the parse).

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <utility>
 
+#include <Eigen/Core>
 #include <opencv2/calib3d.hpp>
+
+// After Eigen's own headers (OpenCV's utility header needs them first).
 #include <opencv2/core/eigen.hpp>
 
 #include <sarpd/calibration/opencv_hand_eye.hpp>

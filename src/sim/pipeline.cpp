@@ -46,6 +46,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.image_width = o.image_width;
   so.image_height = o.image_height;
   so.calibration = o.calibration;
+  so.calibrated_handeyes = o.calibrated_handeyes;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
   parts.world = scenario->world;
@@ -77,6 +78,7 @@ PipelineParts fromDataset(const PipelineOptions& o) {
   auto dataset = std::make_shared<const Dataset>(readDataset(o.dataset));
   PipelineParts parts;
   parts.world = dataset->world;
+  setCalibratedHandEyes(parts.world, o.calibrated_handeyes);
   parts.run = runInfo(o, parts.world, dataset->seed);
   parts.frame_rate_hz = dataset->frame_rate_hz;
   parts.control_rate_hz = dataset->control_rate_hz;

@@ -161,8 +161,10 @@ Scenario makeScenario(const ScenarioOptions& options) {
   options.validate();
   camera::StereoRig rig = camera::readOpenCvStereoCalibration(options.calibration, 1e-3);
   if (options.image_width > 0) rig = rig.resampled(options.image_width, options.image_height);
-  if (options.name == "davinci-replay") return davinciReplay(options, rig);
-  return pegTransfer(options, rig);
+  Scenario s =
+      options.name == "davinci-replay" ? davinciReplay(options, rig) : pegTransfer(options, rig);
+  setCalibratedHandEyes(s.world, options.calibrated_handeyes);
+  return s;
 }
 
 std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed, std::size_t arm) {

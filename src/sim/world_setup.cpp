@@ -1,3 +1,9 @@
+#include <algorithm>
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/world_setup.hpp>
 
@@ -5,6 +11,19 @@ namespace sarpd::sim {
 
 kinematics::Psm ArmSetup::psm() const {
   return {kinematics::builtinArm(arm_model), kinematics::builtinTool(tool_model)};
+}
+
+void setCalibratedHandEyes(WorldSetup& world, const std::vector<ArmHandEye>& handeyes) {
+  for (const ArmHandEye& h : handeyes) {
+    const auto arm = std::find_if(world.arms.begin(), world.arms.end(),
+                                  [&](const ArmSetup& a) { return a.name == h.arm; });
+    if (arm == world.arms.end())
+      throw Error(
+          fmt::format("a hand-eye is given for arm '{}', which this world does not have "
+                      "(its arms: {})",
+                      h.arm, fmt::join(world.armNames(), ", ")));
+    arm->T_cam_base_calibrated = h.T_cam_base;
+  }
 }
 
 std::vector<kinematics::Psm> WorldSetup::psms() const {

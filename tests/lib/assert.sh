@@ -31,3 +31,12 @@ expect_one_line_stderr() {
   n=$(wc -l <"$WORK/err")
   [ "$n" -eq 1 ] || fail "stderr has $n lines, expected 1: $(cat "$WORK/err")"
 }
+
+# For commands that report progress on stderr before they can know the input is bad: exactly one
+# error line, and it is the last.
+expect_one_error_line() {
+  local n
+  n=$(grep -c "error" "$WORK/err" || true)
+  [ "$n" -eq 1 ] || fail "stderr has $n error lines, expected 1: $(cat "$WORK/err")"
+  tail -n 1 "$WORK/err" | grep -q "^sarpd: error: " || fail "the error is not last: $(cat "$WORK/err")"
+}

@@ -25,7 +25,8 @@ struct RecordOptions {
   double wrist_offset_deg = 0.5;  ///< ScenarioOptions::wrist_offset_deg
   int image_width = 0;            ///< ScenarioOptions::image_width (0 x 0: the calibration's size)
   int image_height = 0;
-  std::filesystem::path calibration;  ///< OpenCV stereo calibration (T in mm)
+  std::filesystem::path calibration;            ///< OpenCV stereo calibration (T in mm)
+  std::vector<ArmHandEye> calibrated_handeyes;  ///< ScenarioOptions::calibrated_handeyes
   DatasetWriterOptions writer;
 
   /// Throws sarpd::Error::inOptions("RecordOptions", field, ...).

@@ -63,6 +63,9 @@ struct PipelineOptions {
   /// A dataset folder (docs/datasets.md): the robot side replays it, the console sends its
   /// commands; scenario, seed, hand-eye and rates come from the dataset.
   std::filesystem::path dataset;
+  /// Calibrated hand-eyes for the console instead of the scenario's or dataset's
+  /// (setCalibratedHandEyes).
+  std::vector<ArmHandEye> calibrated_handeyes;
   /// Tools hidden behind a flap of tissue for a while (occlusion.hpp); the simulated robot only.
   std::vector<OcclusionWindow> occlusions;
 

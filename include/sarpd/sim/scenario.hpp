@@ -46,6 +46,9 @@ struct ScenarioOptions {
   /// davinci-replay: the folder with sim-PSM1-*.xml, sim-PSM2-*.xml and out_handeye_data.xml;
   /// empty: the calibration file's folder.
   std::filesystem::path davinci_recording;
+  /// Calibrated hand-eyes that replace the drawn ones (setCalibratedHandEyes) after the true
+  /// ones are drawn from them: the camera sees the same world, the console knows it better.
+  std::vector<ArmHandEye> calibrated_handeyes;
 
   /// Throws sarpd::Error::inOptions("ScenarioOptions", field, ...).
   void validate() const;

@@ -49,6 +49,16 @@ struct WorldSetup {
   [[nodiscard]] std::vector<std::string> armNames() const;
 };
 
+/// A calibrated hand-eye for one arm, e.g. from `sarpd calibrate handeye` (its YAML).
+struct ArmHandEye {
+  std::string arm;
+  Pose T_cam_base = Pose::Identity();
+};
+
+/// Gives the named arms these calibrated hand-eyes (what the console knows); the true ones, which
+/// the camera sees, stay. Throws sarpd::Error naming an arm the world does not have.
+void setCalibratedHandEyes(WorldSetup& world, const std::vector<ArmHandEye>& handeyes);
+
 /// What the tracker knows of each arm's tool (tracking::makeTrackerTool): its name, its tool's
 /// geometry from `psms` (world.psms(), in order) and the CALIBRATED hand-eye.
 [[nodiscard]] std::vector<tracking::TrackerTool> trackerTools(
