@@ -19,6 +19,7 @@
 #include <sarpd/camera/camera_info_yaml.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 
@@ -38,17 +39,6 @@ struct HandEyeArgs {
   double square_m = 0.0;
   std::string report;
 };
-
-nlohmann::json poseJson(const geometry::Pose& T) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c)
-      row.push_back(T.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
 
 struct PoseError {
   double mm = 0.0;
@@ -162,8 +152,8 @@ void runHandEye(const HandEyeArgs& args) {
                            {"rms_px", r.rms_px},
                            {"initial_rms_px", r.initial_rms_px},
                            {"square_m", r.square_m},
-                           {"T_cam_base", poseJson(r.T_cam_base)},
-                           {"T_link_board", poseJson(r.T_link_board)}};
+                           {"T_cam_base", json_fields::fromPose(r.T_cam_base)},
+                           {"T_link_board", json_fields::fromPose(r.T_link_board)}};
   nlohmann::json per_image = nlohmann::json::array();
   for (const auto& im : r.images)
     per_image.push_back({{"used", im.used},
@@ -177,7 +167,7 @@ void runHandEye(const HandEyeArgs& args) {
     nlohmann::json m = {{"method", name}, {"ok", ok}};
     if (ok) {
       m["rms_px"] = rms;
-      m["T_cam_base"] = poseJson(T);
+      m["T_cam_base"] = json_fields::fromPose(T);
       if (truth) {
         const PoseError e = poseError(T, truth->T_cam_base);
         m["translation_error_mm"] = e.mm;

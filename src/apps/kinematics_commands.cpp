@@ -12,6 +12,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 #include <sarpd/geometry/se3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/dvrk_json.hpp>
@@ -109,17 +110,6 @@ std::vector<double> parseNumbers(const std::string& option, const std::string& t
   return out;
 }
 
-json matrixJson(const kin::Pose& T) {
-  json rows = json::array();
-  for (int r = 0; r < 4; ++r) {
-    json row = json::array();
-    for (int c = 0; c < 4; ++c)
-      row.push_back(T.matrix()(r, c));
-    rows.push_back(row);
-  }
-  return rows;
-}
-
 json vectorJson(const kin::Vec3& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
@@ -196,7 +186,8 @@ void runFk(const FkArgs& a) {
   if (a.psm.json) {
     json links = json::object();
     for (std::size_t i = 0; i < kin::kPsmLinkCount; ++i) {
-      links[std::string(kin::psmLinkName(kin::psmLinkAt(i)))] = matrixJson(fk.T_base_link[i]);
+      links[std::string(kin::psmLinkName(kin::psmLinkAt(i)))] =
+          json_fields::fromPose(fk.T_base_link[i]);
     }
     json points = json::object();
     for (const kin::BaseKeypoint& k : keypoints)
@@ -207,7 +198,7 @@ void runFk(const FkArgs& a) {
         {"joints", q},
         {"jaw", a.jaw},
         {"outside_limits", outside},
-        {"T_base_tip", matrixJson(fk.T_base_tip())},
+        {"T_base_tip", json_fields::fromPose(fk.T_base_tip())},
         {"links", links},
         {"jaw_tips",
          {{"jaw_1", vectorJson(fk.p_jaw_1_tip_base)}, {"jaw_2", vectorJson(fk.p_jaw_2_tip_base)}}},
@@ -258,7 +249,7 @@ void runIk(const IkArgs& a) {
                       {"joints", r.q},
                       {"position_error_m", r.position_error_m},
                       {"rotation_error_rad", r.rotation_error_rad},
-                      {"T_base_tip", matrixJson(psm.tipPose(r.q))}};
+                      {"T_base_tip", json_fields::fromPose(psm.tipPose(r.q))}};
     std::cout << out.dump(2) << "\n";
     return;
   }

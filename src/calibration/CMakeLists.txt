@@ -4,7 +4,7 @@ find_package(Ceres 2.1 REQUIRED)
 sarpd_add_module(calibration
   SOURCES checkerboard.cpp capture_set.cpp board_reprojection_cost.cpp hand_eye_calibration.cpp
           opencv_hand_eye.cpp hand_eye_file.cpp capture_planner.cpp
-          stereo_calibration.cpp
+          stereo_calibration.cpp view_rejection.cpp
   PUBLIC_DEPS sarpd::camera sarpd::kinematics sarpd::geometry sarpd::common Eigen3::Eigen
               opencv_core
   PRIVATE_DEPS sarpd::json_fields Ceres::ceres opencv_calib3d opencv_imgproc yaml-cpp fmt::fmt)

@@ -16,6 +16,7 @@
 #include <sarpd/geometry/so3.hpp>
 
 #include "board_reprojection_cost.hpp"
+#include "view_rejection.hpp"
 
 namespace sarpd::calibration {
 
@@ -352,20 +353,13 @@ HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
                           result.T_link_board, readingOf(j));
       rms.push_back(result.images[j].rms_px);
     }
-    std::vector<double> sorted = rms;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
-                     sorted.end());
-    const double limit =
-        std::max(options.max_image_rms_px, options.image_rms_factor * sorted[sorted.size() / 2]);
+    const detail::ViewRejection rejection =
+        detail::rejectViews(rms, options.max_image_rms_px, options.image_rms_factor);
     std::vector<std::size_t> kept;
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      if (rms[k] <= limit) {
-        kept.push_back(used[k]);
-        continue;
-      }
-      result.images[used[k]].reason =
-          fmt::format("reprojection RMS {:.2f} px after the fit (limit {:.2f} px)", rms[k], limit);
-    }
+    for (const std::size_t k : rejection.kept)
+      kept.push_back(used[k]);
+    for (const auto& [k, reason] : rejection.rejected)
+      result.images[used[k]].reason = reason;
     if (kept.size() == used.size()) break;
     used = kept;
     requireEnough();

@@ -9,6 +9,7 @@
 
 #include <sarpd/calibration/hand_eye_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/json_fields.hpp>
 #include <sarpd/geometry/so3.hpp>
 
 namespace sarpd::calibration {
@@ -115,17 +116,11 @@ void writeHandEyeYaml(const std::filesystem::path& path, const HandEyeFile& file
 
 void writeDvrkRegistrationJson(const std::filesystem::path& path, const geometry::Pose& T_cam_base,
                                const std::string& reference_frame, bool dvrk_axes) {
-  Eigen::Matrix4d M = T_cam_base.matrix();
-  if (dvrk_axes) M.topRows<2>() *= -1.0;  // diag(-1, -1, 1, 1) * T
-  nlohmann::json transform = nlohmann::json::array();
-  for (int r = 0; r < 4; ++r) {
-    nlohmann::json row = nlohmann::json::array();
-    for (int c = 0; c < 4; ++c)
-      row.push_back(M(r, c));
-    transform.push_back(row);
-  }
+  geometry::Pose T = T_cam_base;
+  if (dvrk_axes) T.matrix().topRows<2>() *= -1.0;  // diag(-1, -1, 1, 1) * T: still a rotation
   const nlohmann::json j = {
-      {"base-frame", {{"reference-frame", reference_frame}, {"transform", transform}}}};
+      {"base-frame",
+       {{"reference-frame", reference_frame}, {"transform", json_fields::fromPose(T)}}}};
   std::ofstream f(path);
   f << j.dump(2) << '\n';
   if (!f) throw Error::inFile(path.string(), "", "cannot be written");

@@ -10,6 +10,8 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/so3.hpp>
 
+#include "view_rejection.hpp"
+
 namespace sarpd::calibration {
 
 void StereoCalibrationOptions::validate() const {
@@ -122,20 +124,13 @@ StereoCalibrationResult calibrateStereo(const CheckerboardSpec& board, int width
     std::vector<double> rms;
     for (int i = 0; i < per_view.rows; ++i)
       rms.push_back(std::max(per_view.at<double>(i, 0), per_view.at<double>(i, 1)));
-    std::vector<double> sorted = rms;
-    std::nth_element(sorted.begin(), sorted.begin() + static_cast<long>(sorted.size() / 2),
-                     sorted.end());
-    const double limit =
-        std::max(options.max_view_rms_px, options.view_rms_factor * sorted[sorted.size() / 2]);
+    const detail::ViewRejection rejection =
+        detail::rejectViews(rms, options.max_view_rms_px, options.view_rms_factor);
     std::vector<std::size_t> kept;
-    for (std::size_t k = 0; k < used.size(); ++k) {
-      if (rms[k] <= limit) {
-        kept.push_back(used[k]);
-        continue;
-      }
-      result.reasons[used[k]] =
-          fmt::format("reprojection RMS {:.2f} px after the fit (limit {:.2f} px)", rms[k], limit);
-    }
+    for (const std::size_t k : rejection.kept)
+      kept.push_back(used[k]);
+    for (const auto& [k, reason] : rejection.rejected)
+      result.reasons[used[k]] = reason;
     if (kept.size() == used.size()) break;
     used = kept;
     requireEnough();
