@@ -1,6 +1,7 @@
 // `sarpd calibrate handeye` and `sarpd calibrate stereo`: an arm's hand-eye and the endoscope's
 // stereo calibration from a checkerboard capture set (issue 7, docs/calibration.md).
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +39,7 @@ struct HandEyeArgs {
   std::string board;  ///< empty: the set's
   double square_m = 0.0;
   std::string report;
+  bool left_only = false;
 };
 
 struct PoseError {
@@ -77,32 +79,45 @@ void runHandEye(const HandEyeArgs& args) {
       calibration::readCaptureTruth(args.dataset);
 
   Progress progress("sarpd calibrate handeye: corners");
+  const auto corners = [&](const fs::path& name, const camera::CameraModel& camera,
+                           const char* eye) {
+    const fs::path path = set.dir / name;
+    const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
+    if (image.empty()) throw Error(fmt::format("{}: cannot be read as an image", path.string()));
+    if (image.cols != camera.width || image.rows != camera.height)
+      throw Error(fmt::format("{}: {}x{}, the rig's {} camera is {}x{}", path.string(), image.cols,
+                              image.rows, eye, camera.width, camera.height));
+    return calibration::detectCheckerboard(image, set.mount.board);
+  };
   std::vector<calibration::CaptureObservation> observations;
+  bool stereo = !args.left_only;
   for (std::size_t j = 0; j < set.images.size(); ++j) {
-    const fs::path image_path = set.dir / set.images[j].left;
-    const cv::Mat image = cv::imread(image_path.string(), cv::IMREAD_COLOR);
-    if (image.empty())
-      throw Error(fmt::format("{}: cannot be read as an image", image_path.string()));
-    if (image.cols != rig.left.width || image.rows != rig.left.height)
-      throw Error(fmt::format("{}: {}x{}, the rig's left camera is {}x{}", image_path.string(),
-                              image.cols, image.rows, rig.left.width, rig.left.height));
-    observations.push_back({calibration::detectCheckerboard(image, set.mount.board),
-                            psm.fk(set.joints[j], set.jaws[j]).link(set.mount.link)});
+    const bool right = stereo && !set.images[j].right.empty();
+    observations.push_back(
+        {corners(set.images[j].left, rig.left, "left"),
+         psm.fk(set.joints[j], set.jaws[j]).link(set.mount.link),
+         right ? corners(set.images[j].right, rig.right, "right") : std::nullopt});
     progress.update(static_cast<double>(j + 1) / static_cast<double>(set.images.size()));
   }
+  stereo = stereo && std::any_of(observations.begin(), observations.end(),
+                                 [](const auto& o) { return o.right_corners_px.has_value(); });
 
-  const calibration::HandEyeCalibrationResult r =
+  // The paper's (left images) always, for the comparison with OpenCV's methods on the same
+  // images; both cameras' when the set has right images, and that is the result written.
+  const calibration::HandEyeCalibrationResult left =
       calibration::calibrateHandEye(rig.left, set.mount, observations);
+  const calibration::HandEyeCalibrationResult r =
+      stereo ? calibration::calibrateHandEye(rig, set.mount, observations) : left;
   const std::vector<calibration::OpenCvHandEyeRow> cv_rows =
-      calibration::openCvHandEye(rig.left, set.mount, observations, r);
+      calibration::openCvHandEye(rig.left, set.mount, observations, left);
 
   // Per image, then the comparison.
-  std::printf("image  used  reading   RMS px  reason\n");
+  std::printf("image  used  reading   right  RMS px  reason\n");
   for (std::size_t j = 0; j < r.images.size(); ++j) {
     const calibration::ImageReport& im = r.images[j];
-    std::printf("%5zu  %-4s  %-8s  %6.3f  %s\n", j, im.used ? "yes" : "no",
-                im.T_cam_board ? (im.reversed ? "reversed" : "as found") : "-", im.rms_px,
-                im.reason.c_str());
+    std::printf("%5zu  %-4s  %-8s  %-5s  %6.3f  %s\n", j, im.used ? "yes" : "no",
+                im.T_cam_board ? (im.reversed ? "reversed" : "as found") : "-",
+                im.right_used ? "yes" : "no", im.rms_px, im.reason.c_str());
   }
   std::printf(
       "\n%zu of %zu images used; RMS %.3f px (%.3f px at the average of the per-image "
@@ -118,7 +133,8 @@ void runHandEye(const HandEyeArgs& args) {
       std::printf("%-22s %9.3f\n", name.c_str(), rms);
     }
   };
-  row("sarpd (eq. 10, Ceres)", r.rms_px, r.T_cam_base);
+  if (stereo) row("sarpd, both images", r.rms_px, r.T_cam_base);
+  row("sarpd, left images", left.rms_px, left.T_cam_base);
   row("per-image average", r.initial_rms_px, r.T_cam_base_initial);
   for (const auto& c : cv_rows) {
     if (c.ok)
@@ -147,6 +163,7 @@ void runHandEye(const HandEyeArgs& args) {
   calibration::writeDvrkRegistrationJson(dvrk_json, r.T_cam_base, "camera", true);
 
   nlohmann::json report = {{"arm", set.arm_name},
+                           {"both_images", stereo},
                            {"images", r.images.size()},
                            {"used", r.used},
                            {"rms_px", r.rms_px},
@@ -159,7 +176,8 @@ void runHandEye(const HandEyeArgs& args) {
     per_image.push_back({{"used", im.used},
                          {"reason", im.reason},
                          {"rms_px", im.rms_px},
-                         {"reversed", im.reversed}});
+                         {"reversed", im.reversed},
+                         {"right_used", im.right_used}});
   report["per_image"] = per_image;
   nlohmann::json methods = nlohmann::json::array();
   const auto methodJson = [&](const std::string& name, bool ok, double rms,
@@ -177,6 +195,7 @@ void runHandEye(const HandEyeArgs& args) {
     methods.push_back(m);
   };
   methodJson("sarpd", true, r.rms_px, r.T_cam_base);
+  methodJson("sarpd_left", true, left.rms_px, left.T_cam_base);
   methodJson("average", true, r.initial_rms_px, r.T_cam_base_initial);
   for (const auto& c : cv_rows)
     methodJson(c.method, c.ok, c.rms_px, c.T_cam_base);
@@ -265,6 +284,8 @@ void addCalibrateCommands(CLI::App& app) {
   handeye->add_option("--board", args->board, "COLSxROWS inner corners (default: the set's)");
   handeye->add_option("--square", args->square_m,
                       "the square's side in metres (default: the set's)");
+  handeye->add_flag("--left-only", args->left_only,
+                    "the left images only (the paper's method), even where the set has right ones");
   handeye->add_option("--report", args->report,
                       "JSON report (default: beside --out, <stem>-report.json)");
   handeye->callback([args] { runHandEye(*args); });

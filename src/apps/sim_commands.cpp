@@ -29,6 +29,7 @@ struct RecordArgs {
   std::string arm = "PSM1";
   int captures = 20;
   double corner_noise_px = 0.3;
+  double mount_tilt_deg = 30.0;
 };
 
 void runHandEyeCaptures(const RecordArgs& args) {
@@ -41,6 +42,7 @@ void runHandEyeCaptures(const RecordArgs& args) {
   options.captures = args.captures;
   options.glare_captures = std::max(1, args.captures / 10);
   options.corner_noise_px = args.corner_noise_px;
+  options.mount_tilt_deg = args.mount_tilt_deg;
   Progress progress("sarpd sim record");
   const sim::HandEyeCaptureResult r =
       sim::recordHandEyeCaptures(options, args.out, [&](double f) { progress.update(f); });
@@ -89,6 +91,9 @@ void addSimCommands(CLI::App& app) {
   record->add_option(
       "--corner-noise-px", args->corner_noise_px,
       "--scenario handeye-calibration: RMS of the corners' displacement (default 0.3)");
+  record->add_option(
+      "--mount-tilt-deg", args->mount_tilt_deg,
+      "--scenario handeye-calibration: the board's tilt on its bracket (default 30)");
   record->callback([args] { runRecord(*args); });
 }
 

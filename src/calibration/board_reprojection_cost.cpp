@@ -25,13 +25,15 @@ BoardReprojectionCost::BoardReprojectionCost(const camera::CameraModel& camera,
                                              const geometry::Pose& T_base_link,
                                              const geometry::Pose& T0_link_board,
                                              const geometry::Vec3& corner_squares,
-                                             const geometry::Vec2& corner_px)
+                                             const geometry::Vec2& corner_px,
+                                             const geometry::Pose& T_eye_cam)
     : camera_(camera),
       T0_cam_base_(T0_cam_base),
       T_base_link_(T_base_link),
       T0_link_board_(T0_link_board),
       corner_(corner_squares),
-      z_(corner_px) {}
+      z_(corner_px),
+      T_eye_cam_(T_eye_cam) {}
 
 bool BoardReprojectionCost::Evaluate(double const* const* parameters, double* residuals,
                                      double** jacobians) const {
@@ -42,9 +44,10 @@ bool BoardReprojectionCost::Evaluate(double const* const* parameters, double* re
   const Vec3 p_link = T_link_board * p_board;
   const Vec3 p_base = T_base_link_ * p_link;
   const Vec3 p_cam = T_cam_base * p_base;
-  geometry::Mat23 J_uv_p;
-  const std::optional<geometry::Vec2> uv = camera::project(camera_, p_cam, &J_uv_p);
+  geometry::Mat23 J_uv_eye;
+  const std::optional<geometry::Vec2> uv = camera::project(camera_, T_eye_cam_ * p_cam, &J_uv_eye);
   if (!uv) return false;  // behind the camera: Ceres rejects the step
+  const geometry::Mat23 J_uv_p = J_uv_eye * T_eye_cam_.linear();
   residuals[0] = uv->x() - z_.x();
   residuals[1] = uv->y() - z_.y();
   if (jacobians == nullptr) return true;

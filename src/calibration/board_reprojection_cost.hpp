@@ -8,7 +8,9 @@
 //   hand_eye[6] = (rho, theta):  T_cam_base   = (Exp(theta) R0_cam_base,   t0_cam_base + rho)
 //   mount[6]    = (rho, theta):  T_link_board = (Exp(theta) R0_link_board, t0_link_board + rho)
 //   square[1]   = s
-// Residual: project(T_cam_base * T_base_link * T_link_board * (s * c)) - z, pixels.
+// Residual: project(T_eye_cam * T_cam_base * T_base_link * T_link_board * (s * c)) - z, pixels,
+// where T_eye_cam is the identity for the left camera (the hand-eye's) and the rig's
+// T_right_left for the right one.
 
 #include <ceres/ceres.h>
 
@@ -26,7 +28,8 @@ class BoardReprojectionCost final : public ceres::SizedCostFunction<2, 6, 6, 1> 
   /// where it was found. The camera must outlive the cost.
   BoardReprojectionCost(const camera::CameraModel& camera, const geometry::Pose& T0_cam_base,
                         const geometry::Pose& T_base_link, const geometry::Pose& T0_link_board,
-                        const geometry::Vec3& corner_squares, const geometry::Vec2& corner_px);
+                        const geometry::Vec3& corner_squares, const geometry::Vec2& corner_px,
+                        const geometry::Pose& T_eye_cam = geometry::Pose::Identity());
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override;
@@ -38,6 +41,7 @@ class BoardReprojectionCost final : public ceres::SizedCostFunction<2, 6, 6, 1> 
   geometry::Pose T0_link_board_;
   geometry::Vec3 corner_;
   geometry::Vec2 z_;
+  geometry::Pose T_eye_cam_;
 };
 
 }  // namespace sarpd::calibration::detail

@@ -18,7 +18,8 @@
 namespace sarpd::calibration::testing {
 
 struct SyntheticCapture {
-  camera::CameraModel camera;
+  camera::StereoRig rig;
+  camera::CameraModel camera;  ///< rig.left
   kinematics::Psm psm;
   BoardMount design;
   geometry::Pose T_cam_base_true = geometry::Pose::Identity();
@@ -28,16 +29,17 @@ struct SyntheticCapture {
   std::vector<CaptureObservation> observations;
 };
 
-inline camera::CameraModel daVinciLeftCamera() {
+inline camera::StereoRig daVinciRig() {
   return camera::readOpenCvStereoCalibration(
-             SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml", 1e-3)
-      .left;
+      SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml", 1e-3);
 }
 
 /// noise_px: the RMS of each corner's 2D displacement (each axis noise_px / sqrt 2).
 inline SyntheticCapture syntheticCapture(int images, double noise_px, std::uint64_t seed) {
+  const camera::StereoRig rig = daVinciRig();
   SyntheticCapture s{
-      daVinciLeftCamera(),
+      rig,
+      rig.left,
       kinematics::Psm(kinematics::builtinArm("PSM-Classic"), kinematics::builtinTool("LND400006")),
       shaftBoardMount({8, 5, 0.003}),
       {},
@@ -76,6 +78,16 @@ inline SyntheticCapture syntheticCapture(int images, double noise_px, std::uint6
       px.push_back(*camera::project(s.camera, T_cam_board * c) +
                    geometry::Vec2(noise(rng), noise(rng)));
     o.corners_px = px;
+    // The right image's, where it sees the whole board.
+    std::vector<geometry::Vec2> right;
+    for (const geometry::Vec3& c : corners) {
+      const auto uv = camera::project(s.rig.right, s.rig.T_right_left * T_cam_board * c);
+      if (!uv || uv->x() < 0 || uv->y() < 0 || uv->x() > s.rig.right.width - 1 ||
+          uv->y() > s.rig.right.height - 1)
+        break;
+      right.push_back(*uv + geometry::Vec2(noise(rng), noise(rng)));
+    }
+    if (right.size() == corners.size()) o.right_corners_px = right;
     s.observations.push_back(o);
   }
   return s;

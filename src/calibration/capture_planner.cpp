@@ -28,13 +28,18 @@ void CapturePlanOptions::validate() const {
   if (max_draws < count) throw Error::inOptions(kOptions, "max_draws", "must be >= count");
 }
 
-BoardMount shaftBoardMount(const CheckerboardSpec& board) {
+BoardMount shaftBoardMount(const CheckerboardSpec& board, double tilt_rad) {
   BoardMount mount;
   mount.board = board;
   mount.link = kinematics::PsmLink::kRoll;
-  mount.T_link_board.translation() =
-      geometry::Vec3(0.012 - 0.5 * (board.cols - 1) * board.square_m,
-                     -0.5 * (board.rows - 1) * board.square_m, -0.02);
+  // The board's centre at (12 mm, 0, -20 mm), the board turned about its rows' direction.
+  geometry::Pose T_link_centre = geometry::Pose::Identity();
+  T_link_centre.translation() = geometry::Vec3(0.012, 0.0, -0.02);
+  T_link_centre.linear() = Eigen::AngleAxisd(tilt_rad, geometry::Vec3::UnitX()).toRotationMatrix();
+  geometry::Pose T_centre_board = geometry::Pose::Identity();
+  T_centre_board.translation() = geometry::Vec3(-0.5 * (board.cols - 1) * board.square_m,
+                                                -0.5 * (board.rows - 1) * board.square_m, 0.0);
+  mount.T_link_board = T_link_centre * T_centre_board;
   return mount;
 }
 

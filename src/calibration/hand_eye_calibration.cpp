@@ -156,10 +156,13 @@ void checkRotationSpread(std::span<const Mat3> rotations, const HandEyeCalibrati
 
 }  // namespace
 
-HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
-                                          const BoardMount& design,
-                                          std::span<const CaptureObservation> captures,
-                                          const HandEyeCalibrationOptions& options) {
+namespace {
+
+/// Both overloads: `rig` non-null adds the right images.
+HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const camera::StereoRig* rig,
+                                   const BoardMount& design,
+                                   std::span<const CaptureObservation> captures,
+                                   const HandEyeCalibrationOptions& options) {
   options.validate();
   design.board.validate();
   camera.validate();
@@ -296,12 +299,39 @@ HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
   const auto readingOf = [&](std::size_t j) {
     return chosen[j]->reversed ? reversedCorners(*captures[j].corners_px) : *captures[j].corners_px;
   };
+  // The right images' readings: the end whose first corner lies where the left PnP puts it.
+  std::vector<std::optional<std::vector<Vec2>>> right_reading(captures.size());
+  if (rig != nullptr) {
+    const Vec3 first = boardCorners(board).front();
+    for (const std::size_t j : used) {
+      const auto& right = captures[j].right_corners_px;
+      if (!right || static_cast<int>(right->size()) != board.cornerCount()) continue;
+      const std::optional<Vec2> predicted =
+          camera::project(rig->right, rig->T_right_left * chosen[j]->view.T_cam_board * first);
+      if (!predicted) continue;
+      const double as_found = (right->front() - *predicted).norm();
+      const double reversed = (right->back() - *predicted).norm();
+      if (std::min(as_found, reversed) > 20.0) continue;
+      right_reading[j] = as_found <= reversed ? *right : reversedCorners(*right);
+      result.images[j].right_used = true;
+    }
+  }
+  // An image's RMS: over its left corners, and its right ones where used.
+  const auto imageRms = [&](std::size_t j, double square_m, const Pose& T_cam_base,
+                            const Pose& T_link_board) {
+    const double left = reprojectionRms(camera, board, square_m, T_cam_base,
+                                        captures[j].T_base_link, T_link_board, readingOf(j));
+    if (!right_reading[j]) return left;
+    const double right =
+        reprojectionRms(rig->right, board, square_m, rig->T_right_left * T_cam_base,
+                        captures[j].T_base_link, T_link_board, *right_reading[j]);
+    return std::sqrt(0.5 * (left * left + right * right));
+  };
   {
     double sum = 0.0;
     for (const std::size_t j : used) {
       const double rms =
-          reprojectionRms(camera, board, board.square_m, result.T_cam_base_initial,
-                          captures[j].T_base_link, design.T_link_board, readingOf(j));
+          imageRms(j, board.square_m, result.T_cam_base_initial, design.T_link_board);
       sum += rms * rms;
     }
     result.initial_rms_px = std::sqrt(sum / static_cast<double>(used.size()));
@@ -315,14 +345,18 @@ HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
   const std::vector<Vec3> corners_squares = boardCorners(board, 1.0);
   for (int round = 0; round < 3; ++round) {
     ceres::Problem problem;
-    for (const std::size_t j : used) {
-      const std::vector<Vec2> reading = readingOf(j);
+    const auto addCorners = [&](const camera::CameraModel& eye, const Pose& T_eye_cam,
+                                std::size_t j, const std::vector<Vec2>& reading) {
       for (std::size_t i = 0; i < reading.size(); ++i)
-        problem.AddResidualBlock(new detail::BoardReprojectionCost(
-                                     camera, result.T_cam_base_initial, captures[j].T_base_link,
-                                     design.T_link_board, corners_squares[i], reading[i]),
-                                 new ceres::HuberLoss(options.huber_px), hand_eye.data(),
-                                 mount.data(), &square);
+        problem.AddResidualBlock(
+            new detail::BoardReprojectionCost(eye, result.T_cam_base_initial,
+                                              captures[j].T_base_link, design.T_link_board,
+                                              corners_squares[i], reading[i], T_eye_cam),
+            new ceres::HuberLoss(options.huber_px), hand_eye.data(), mount.data(), &square);
+    };
+    for (const std::size_t j : used) {
+      addCorners(camera, Pose::Identity(), j, readingOf(j));
+      if (right_reading[j]) addCorners(rig->right, rig->T_right_left, j, *right_reading[j]);
     }
     if (!options.estimate_mount) problem.SetParameterBlockConstant(mount.data());
     if (!options.estimate_square) problem.SetParameterBlockConstant(&square);
@@ -348,9 +382,7 @@ HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
     result.square_m = square;
     std::vector<double> rms;
     for (const std::size_t j : used) {
-      result.images[j].rms_px =
-          reprojectionRms(camera, board, square, result.T_cam_base, captures[j].T_base_link,
-                          result.T_link_board, readingOf(j));
+      result.images[j].rms_px = imageRms(j, square, result.T_cam_base, result.T_link_board);
       rms.push_back(result.images[j].rms_px);
     }
     const detail::ViewRejection rejection =
@@ -369,13 +401,32 @@ HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
   std::size_t corners = 0;
   for (const std::size_t j : used) {
     result.images[j].used = true;
-    sum += result.images[j].rms_px * result.images[j].rms_px *
-           static_cast<double>(board.cornerCount());
-    corners += static_cast<std::size_t>(board.cornerCount());
+    const std::size_t n =
+        static_cast<std::size_t>(board.cornerCount()) * (right_reading[j] ? 2U : 1U);
+    sum += result.images[j].rms_px * result.images[j].rms_px * static_cast<double>(n);
+    corners += n;
   }
+  for (std::size_t j = 0; j < captures.size(); ++j)
+    if (!result.images[j].used) result.images[j].right_used = false;
   result.used = used.size();
   result.rms_px = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, corners)));
   return result;
+}
+
+}  // namespace
+
+HandEyeCalibrationResult calibrateHandEye(const camera::CameraModel& camera,
+                                          const BoardMount& design,
+                                          std::span<const CaptureObservation> captures,
+                                          const HandEyeCalibrationOptions& options) {
+  return calibrate(camera, nullptr, design, captures, options);
+}
+
+HandEyeCalibrationResult calibrateHandEye(const camera::StereoRig& rig, const BoardMount& design,
+                                          std::span<const CaptureObservation> captures,
+                                          const HandEyeCalibrationOptions& options) {
+  rig.right.validate();
+  return calibrate(rig.left, &rig, design, captures, options);
 }
 
 }  // namespace sarpd::calibration

@@ -57,6 +57,28 @@ TEST(HandEyeCalibration, HalvesTheTranslationErrorOfOpenCvsBestMethod) {
   EXPECT_LE(translationError(r.T_cam_base, s.T_cam_base_true), 0.5 * best);
 }
 
+TEST(HandEyeCalibration, BothCamerasOfTheRig) {
+  for (const std::uint64_t seed : {1U, 2U, 3U}) {
+    testing::SyntheticCapture s = syntheticCapture(20, 0.3, seed);
+    // The right images read from the other end now and then: the solve finds which.
+    for (std::size_t j = 0; j < s.observations.size(); j += 3)
+      if (s.observations[j].right_corners_px)
+        s.observations[j].right_corners_px = reversedCorners(*s.observations[j].right_corners_px);
+    const HandEyeCalibrationResult left = calibrateHandEye(s.camera, s.design, s.observations);
+    const HandEyeCalibrationResult both = calibrateHandEye(s.rig, s.design, s.observations);
+    std::size_t right_used = 0;
+    for (std::size_t j = 0; j < both.images.size(); ++j) {
+      EXPECT_EQ(both.images[j].right_used, s.observations[j].right_corners_px.has_value());
+      right_used += both.images[j].right_used ? 1 : 0;
+      EXPECT_FALSE(left.images[j].right_used);
+    }
+    EXPECT_GT(right_used, 10U);
+    EXPECT_LT(translationError(both.T_cam_base, s.T_cam_base_true), 0.0005) << "seed " << seed;
+    EXPECT_LT(rotationErrorDeg(both.T_cam_base, s.T_cam_base_true), 0.1) << "seed " << seed;
+    EXPECT_LT(both.rms_px, 0.5);
+  }
+}
+
 TEST(HandEyeCalibration, ReadsEachImageFromTheRightEnd) {
   testing::SyntheticCapture s = syntheticCapture(10, 0.2, 6);
   for (std::size_t j = 0; j < s.observations.size(); j += 2)

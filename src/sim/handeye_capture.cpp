@@ -40,6 +40,7 @@ void HandEyeCaptureOptions::validate() const {
                              fmt::format("must be in [{}, {}], got {}", lo, hi, v));
   };
   in("square_print_error", square_print_error, -0.1, 0.1);
+  in("mount_tilt_deg", mount_tilt_deg, -60.0, 60.0);
   in("mount_error_mm", mount_error_mm, 0.0, 20.0);
   in("mount_error_deg", mount_error_deg, 0.0, 20.0);
   in("corner_noise_px", corner_noise_px, 0.0, 5.0);
@@ -167,7 +168,8 @@ HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
   set.arm_model = arm.arm_model;
   set.tool_model = arm.tool_model;
   set.mount =
-      calibration::shaftBoardMount({options.board_cols, options.board_rows, options.square_m});
+      calibration::shaftBoardMount({options.board_cols, options.board_rows, options.square_m},
+                                   options.mount_tilt_deg * M_PI / 180.0);
   calibration::CaptureTruth truth;
   truth.T_cam_base = arm.T_cam_base_true;
   truth.T_link_board =

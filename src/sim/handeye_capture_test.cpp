@@ -38,8 +38,10 @@ TEST(HandEyeCaptures, CalibrateToIssueSevensAccuracy) {
     const cv::Mat image = cv::imread((dir / set.images[j].left).string());
     ASSERT_FALSE(image.empty());
     ASSERT_TRUE(std::filesystem::exists(dir / set.images[j].right));
+    const cv::Mat right = cv::imread((dir / set.images[j].right).string());
     observations.push_back({calibration::detectCheckerboard(image, set.mount.board),
-                            psm.fk(set.joints[j]).link(set.mount.link)});
+                            psm.fk(set.joints[j]).link(set.mount.link),
+                            calibration::detectCheckerboard(right, set.mount.board)});
     const auto& found = observations.back().corners_px;
     if (!found) continue;
     // The detector's corners against the drawn truth (either reading): the noise drawn in.
@@ -57,6 +59,7 @@ TEST(HandEyeCaptures, CalibrateToIssueSevensAccuracy) {
   EXPECT_GT(corner_rms, 0.2);  // the drawn 0.3 px, and what the detector adds
   EXPECT_LT(corner_rms, 0.5);
 
+  // The paper's method (left images), against OpenCV's on the same images; then both cameras.
   const calibration::HandEyeCalibrationResult r =
       calibration::calibrateHandEye(rig.left, set.mount, observations);
   EXPECT_EQ(r.used, 18U);  // the two with a glare are not found
@@ -74,6 +77,15 @@ TEST(HandEyeCaptures, CalibrateToIssueSevensAccuracy) {
       best =
           std::min(best, (row.T_cam_base.translation() - truth->T_cam_base.translation()).norm());
   EXPECT_LE(t_error, 0.5 * best);
+
+  const calibration::HandEyeCalibrationResult both =
+      calibration::calibrateHandEye(rig, set.mount, observations);
+  std::size_t right_used = 0;
+  for (const auto& im : both.images)
+    right_used += im.right_used ? 1 : 0;
+  EXPECT_GE(right_used, 15U);
+  EXPECT_LT((both.T_cam_base.translation() - truth->T_cam_base.translation()).norm(), 0.0005);
+  EXPECT_LT(both.rms_px, 0.5);
 }
 
 TEST(HandEyeCaptures, BadOptionsAndAnExistingFolderAreErrors) {

@@ -24,9 +24,12 @@ assert s["translation_error_mm"] <= 0.5, s
 assert s["rotation_error_deg"] <= 0.1, s
 assert abs(r["square_error"]) <= 0.005, r["square_error"]
 assert r["rms_px"] <= 0.5, r["rms_px"]
-best = min(x["translation_error_mm"] for k, x in m.items() if k not in ("sarpd", "average") and x["ok"])
+best = min(x["translation_error_mm"] for k, x in m.items() if k not in ("sarpd", "sarpd_left", "average") and x["ok"])
 assert s["translation_error_mm"] <= 0.5 * best, (s["translation_error_mm"], best)
 assert r["used"] == 18 and len(r["per_image"]) == 20, (r["used"], len(r["per_image"]))
+# Both cameras by default; the paper's left-image result beside it.
+assert r["both_images"] and sum(p["right_used"] for p in r["per_image"]) >= 15, r["per_image"]
+assert m["sarpd_left"]["translation_error_mm"] <= 0.5, m["sarpd_left"]
 assert r["per_image"][19]["reason"] == "board not found", r["per_image"][19]
 for name in ("PSM1-registration-open-cv.json", "PSM1-registration-dVRK.json"):
     t = json.load(open(d + "/" + name))["base-frame"]["transform"]

@@ -36,10 +36,12 @@ struct CapturePlanOptions {
 };
 
 /// The mounting the simulator's calibration scenario designs: the board on a bracket clamped to
-/// the shaft (the roll link), across the shaft, its centre 20 mm behind the shaft's end and
-/// 12 mm off its axis (so the shaft does not hide it), its printed face towards the shaft's
-/// proximal end, where the endoscope is.
-[[nodiscard]] BoardMount shaftBoardMount(const CheckerboardSpec& board);
+/// the shaft (the roll link), its centre 20 mm behind the shaft's end and 12 mm off its axis (so
+/// the shaft does not hide it), its printed face towards the shaft's proximal end, where the
+/// endoscope is, and turned tilt_rad out of the shaft's cross-section about its rows' direction
+/// (as dVRK's angled marker mount): turning the roll then turns the board's normal about a cone,
+/// which shows the camera the board tilted several ways (what a camera's own calibration needs).
+[[nodiscard]] BoardMount shaftBoardMount(const CheckerboardSpec& board, double tilt_rad = 0.0);
 
 /// The board's pose in the camera at joints q.
 [[nodiscard]] geometry::Pose boardInCamera(const kinematics::Psm& psm,

@@ -26,6 +26,7 @@
 
 #include <sarpd/calibration/capture_set.hpp>
 #include <sarpd/camera/camera_model.hpp>
+#include <sarpd/camera/stereo_rig.hpp>
 #include <sarpd/geometry/types.hpp>
 
 namespace sarpd::calibration {
@@ -59,12 +60,15 @@ struct HandEyeCalibrationOptions {
 struct CaptureObservation {
   std::optional<std::vector<geometry::Vec2>> corners_px;
   geometry::Pose T_base_link = geometry::Pose::Identity();
+  /// The corners found in the right image of a stereo rig (the stereo overload uses them).
+  std::optional<std::vector<geometry::Vec2>> right_corners_px;
 };
 
 struct ImageReport {
   bool used = false;
   std::string reason;       ///< why not, when not used
   bool reversed = false;    ///< the corners were read from the board's other end
+  bool right_used = false;  ///< its right image's corners entered the solve too
   double rms_px = 0.0;      ///< under the final estimate (0 when the board was not found)
   double pnp_rms_px = 0.0;  ///< of the image's own PnP
   /// The image's own hand-eye estimate (step 1), when it has one.
@@ -85,8 +89,18 @@ struct HandEyeCalibrationResult {
   std::vector<ImageReport> images;
 };
 
+/// From the left images alone (the paper's method). ImageReport::rms_px is the left image's.
 [[nodiscard]] HandEyeCalibrationResult calibrateHandEye(
     const camera::CameraModel& camera, const BoardMount& design,
+    std::span<const CaptureObservation> captures, const HandEyeCalibrationOptions& options = {});
+
+/// The same with the right images' corners as well, where found (an image's right corners are
+/// read from the end that agrees with its left PnP, and left out when neither end lies within
+/// 20 px of it): eq. 10 over both cameras through the rig's T_right_left, which adds a second
+/// view of every board and the stereo baseline's depth. ImageReport::rms_px is then over both
+/// images' corners. The steps before the solve use the left images only.
+[[nodiscard]] HandEyeCalibrationResult calibrateHandEye(
+    const camera::StereoRig& rig, const BoardMount& design,
     std::span<const CaptureObservation> captures, const HandEyeCalibrationOptions& options = {});
 
 /// The RMS reprojection error (pixels) of `corners_px` under a hand-eye, mounting and square.

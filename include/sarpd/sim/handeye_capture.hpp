@@ -32,7 +32,10 @@ struct HandEyeCaptureOptions {
   int board_rows = 5;
   double square_m = 0.003;            ///< the design's
   double square_print_error = 0.006;  ///< the printed squares are (1 + this) times the design's
-  double mount_error_mm = 1.5;        ///< the mounting's error (directions from the seed)
+  /// The bracket turns the board this far out of the shaft's cross-section
+  /// (calibration::shaftBoardMount).
+  double mount_tilt_deg = 30.0;
+  double mount_error_mm = 1.5;  ///< the mounting's error (directions from the seed)
   double mount_error_deg = 1.5;
   double corner_noise_px = 0.3;
   double blur_sigma_px = 0.6;
