@@ -2,6 +2,7 @@
 // stereo calibration from a checkerboard capture set (issue 7, docs/calibration.md).
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -142,8 +143,29 @@ void runHandEye(const HandEyeArgs& args) {
     else
       std::printf("cv::%-18s failed: %s\n", c.method.c_str(), c.problem.c_str());
   }
-  if (truth)
-    std::printf("\nsquare size error %.3f %%\n", 100.0 * (r.square_m / truth->square_m - 1.0));
+  // A simulated set: how far the detector's corners (in the reading used) lie from the drawn
+  // corners' ideal pixels, i.e. the corner noise the solve actually saw.
+  std::optional<double> corner_error_px;
+  if (truth) {
+    double sum = 0.0;
+    std::size_t n = 0;
+    for (std::size_t j = 0; j < observations.size() && j < truth->corners_left_px.size(); ++j) {
+      const auto& found = observations[j].corners_px;
+      const auto& drawn = truth->corners_left_px[j];
+      if (!found || !left.images[j].T_cam_board || found->size() != drawn.size()) continue;
+      const std::vector<geometry::Vec2> reading =
+          left.images[j].reversed ? calibration::reversedCorners(*found) : *found;
+      for (std::size_t i = 0; i < reading.size(); ++i)
+        sum += (reading[i] - drawn[i]).squaredNorm();
+      n += reading.size();
+    }
+    if (n > 0) corner_error_px = std::sqrt(sum / static_cast<double>(n));
+    std::printf("\nsquare size error %.3f %%", 100.0 * (r.square_m / truth->square_m - 1.0));
+    if (corner_error_px)
+      std::printf("; detected corners %.3f px (RMS) from the drawn ones (%.2f px drawn in)",
+                  *corner_error_px, truth->corner_noise_px);
+    std::printf("\n");
+  }
 
   const fs::path out(args.out);
   if (out.has_parent_path()) fs::create_directories(out.parent_path());
@@ -201,6 +223,7 @@ void runHandEye(const HandEyeArgs& args) {
     methodJson(c.method, c.ok, c.rms_px, c.T_cam_base);
   report["methods"] = methods;
   if (truth) report["square_error"] = r.square_m / truth->square_m - 1.0;
+  if (corner_error_px) report["corner_error_px"] = *corner_error_px;
   const fs::path report_path =
       args.report.empty() ? fs::path(stem.string() + "-report.json") : fs::path(args.report);
   std::ofstream(report_path) << report.dump(2) << '\n';

@@ -71,7 +71,7 @@ RayMap rayMap(const camera::CameraModel& camera) {
 }
 
 /// The board drawn through the rays: corners displaced by `offsets` (board metres, one per
-/// corner, bilinear between), a one-square white margin, tissue elsewhere.
+/// corner), a one-square white margin, tissue elsewhere.
 cv::Mat drawBoard(const RayMap& rays, const calibration::CheckerboardSpec& board, double square,
                   const Pose& T_cam_board, const std::vector<Vec2>& offsets) {
   const Pose T_board_cam = T_cam_board.inverse();
@@ -79,18 +79,15 @@ cv::Mat drawBoard(const RayMap& rays, const calibration::CheckerboardSpec& board
   const geometry::Mat3 R = T_board_cam.linear();
   cv::Mat out(rays.height, rays.width, CV_8UC3);
   const cv::Vec3b tissue(71, 77, 184);
+  // Each corner's neighbourhood moves with it: rigidly within 0.3 squares of the corner (what a
+  // detector looks at), blending to none at 0.5 squares, where the next corner's begins.
   const auto offsetAt = [&](double bx, double by) -> Vec2 {
-    const double fc = std::clamp(bx / square, 0.0, board.cols - 1.0);
-    const double fr = std::clamp(by / square, 0.0, board.rows - 1.0);
-    const int c0 = std::min(static_cast<int>(fc), board.cols - 2);
-    const int r0 = std::min(static_cast<int>(fr), board.rows - 2);
-    const double a = fc - c0;
-    const double b = fr - r0;
-    const auto at = [&](int r, int c) -> const Vec2& {
-      return offsets[static_cast<std::size_t>(r * board.cols + c)];
-    };
-    return (1 - a) * (1 - b) * at(r0, c0) + a * (1 - b) * at(r0, c0 + 1) +
-           (1 - a) * b * at(r0 + 1, c0) + a * b * at(r0 + 1, c0 + 1);
+    const int c = static_cast<int>(std::lround(bx / square));
+    const int r = static_cast<int>(std::lround(by / square));
+    if (c < 0 || c >= board.cols || r < 0 || r >= board.rows) return Vec2::Zero();
+    const double d = std::max(std::abs(bx / square - c), std::abs(by / square - r));
+    const double w = d <= 0.3 ? 1.0 : d >= 0.5 ? 0.0 : 0.5 + 0.5 * std::cos(M_PI * (d - 0.3) / 0.2);
+    return w * offsets[static_cast<std::size_t>(r * board.cols + c)];
   };
   for (int v = 0; v < rays.height; ++v)
     for (int u = 0; u < rays.width; ++u) {
@@ -204,14 +201,17 @@ HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
     const kinematics::PsmJoints& q = poses[static_cast<std::size_t>(c)];
     const Pose T_cam_board =
         arm.T_cam_base_true * psm.fk(trueJoints(q)).link(set.mount.link) * truth.T_link_board;
-    // Each corner's displacement, in board metres: corner_noise_px RMS in the left image.
-    const double depth = (T_cam_board * corners[corners.size() / 2]).z();
-    const double metres_per_px = depth / world.rig.left.K.fx;
+    // Each corner's displacement in the board's plane, chosen so that in the left image it is a
+    // pixel offset of corner_noise_px RMS (each axis corner_noise_px / sqrt 2): the pixel offset
+    // drawn, mapped back through the projection's local Jacobian on the board's plane.
     std::vector<Vec2> offsets;
-    for (std::size_t k = 0; k < corners.size(); ++k)
-      offsets.emplace_back(unit(rng), unit(rng));
-    for (Vec2& d : offsets)
-      d *= options.corner_noise_px / std::sqrt(2.0) * metres_per_px;
+    for (const Vec3& p : corners) {
+      geometry::Mat23 J_uv_p;
+      (void)camera::project(world.rig.left, T_cam_board * p, &J_uv_p);
+      const Eigen::Matrix2d J_uv_board = J_uv_p * T_cam_board.linear().leftCols<2>();
+      const Vec2 offset_px = options.corner_noise_px / std::sqrt(2.0) * Vec2(unit(rng), unit(rng));
+      offsets.push_back(J_uv_board.inverse() * offset_px);
+    }
     std::vector<Vec2> corners_px;
     for (const Vec3& p : corners)
       corners_px.push_back(*camera::project(world.rig.left, T_cam_board * p));

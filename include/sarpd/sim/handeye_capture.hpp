@@ -9,10 +9,10 @@
 // with squares a little off their design size; the arm is moved through planned poses (the wrist
 // joints' encoder offsets included, as in the demo); each image is the board ray-cast exactly
 // through the lens model (4 rays a pixel) over a tissue-coloured background, its corners
-// displaced by corner_noise_px (RMS, a field smooth between corners: what a real detector's
-// error and the print's waviness look like), blurred and noised. Some captures have a specular
-// glare across the board, so that its detection fails, as real captures sometimes do.
-// The tool itself is not drawn (only the board matters to the calibration).
+// displaced by corner_noise_px (RMS in the left image, each corner on its own: what a real
+// detector's error and the print's waviness look like), blurred and noised. Some captures have a
+// specular glare across the board, so that its detection fails, as real captures sometimes do. The
+// tool itself is not drawn (only the board matters to the calibration).
 
 #include <cstdint>
 #include <filesystem>
@@ -37,6 +37,8 @@ struct HandEyeCaptureOptions {
   double mount_tilt_deg = 30.0;
   double mount_error_mm = 1.5;  ///< the mounting's error (directions from the seed)
   double mount_error_deg = 1.5;
+  /// RMS of each corner's drawn 2D displacement in the left image (cv::findChessboardCornersSB
+  /// returns about 0.8 of it: docs/calibration.md).
   double corner_noise_px = 0.3;
   double blur_sigma_px = 0.6;
   double noise_sigma_grey = 2.0;
