@@ -70,6 +70,23 @@ calibration::CheckerboardSpec boardOf(const calibration::CaptureSet& set, const 
   return spec;
 }
 
+/// The board's corners in one image of the set (nullopt: not found). The image must be
+/// `expected` in size (set it from the first image when it is empty); sarpd::Error naming the
+/// file otherwise, or when it cannot be read.
+std::optional<std::vector<geometry::Vec2>> cornersIn(const calibration::CaptureSet& set,
+                                                     const fs::path& name,
+                                                     const calibration::CheckerboardSpec& board,
+                                                     cv::Size& expected, const char* what) {
+  const fs::path path = set.dir / name;
+  const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
+  if (image.empty()) throw Error(fmt::format("{}: cannot be read as an image", path.string()));
+  if (expected.empty()) expected = image.size();
+  if (image.size() != expected)
+    throw Error(fmt::format("{}: {}x{}, {} is {}x{}", path.string(), image.cols, image.rows, what,
+                            expected.width, expected.height));
+  return calibration::detectCheckerboard(image, board);
+}
+
 void runHandEye(const HandEyeArgs& args) {
   calibration::CaptureSet set = calibration::readCaptureSet(args.dataset);
   set.mount.board = boardOf(set, args.board, args.square_m);
@@ -80,24 +97,18 @@ void runHandEye(const HandEyeArgs& args) {
       calibration::readCaptureTruth(args.dataset);
 
   Progress progress("sarpd calibrate handeye: corners");
-  const auto corners = [&](const fs::path& name, const camera::CameraModel& camera,
-                           const char* eye) {
-    const fs::path path = set.dir / name;
-    const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
-    if (image.empty()) throw Error(fmt::format("{}: cannot be read as an image", path.string()));
-    if (image.cols != camera.width || image.rows != camera.height)
-      throw Error(fmt::format("{}: {}x{}, the rig's {} camera is {}x{}", path.string(), image.cols,
-                              image.rows, eye, camera.width, camera.height));
-    return calibration::detectCheckerboard(image, set.mount.board);
-  };
+  cv::Size left_size(rig.left.width, rig.left.height);
+  cv::Size right_size(rig.right.width, rig.right.height);
   std::vector<calibration::CaptureObservation> observations;
   bool stereo = !args.left_only;
   for (std::size_t j = 0; j < set.images.size(); ++j) {
     const bool right = stereo && !set.images[j].right.empty();
     observations.push_back(
-        {corners(set.images[j].left, rig.left, "left"),
+        {cornersIn(set, set.images[j].left, set.mount.board, left_size, "the rig's left camera"),
          psm.fk(set.joints[j], set.jaws[j]).link(set.mount.link),
-         right ? corners(set.images[j].right, rig.right, "right") : std::nullopt});
+         right ? cornersIn(set, set.images[j].right, set.mount.board, right_size,
+                           "the rig's right camera")
+               : std::nullopt});
     progress.update(static_cast<double>(j + 1) / static_cast<double>(set.images.size()));
   }
   stereo = stereo && std::any_of(observations.begin(), observations.end(),
@@ -149,12 +160,10 @@ void runHandEye(const HandEyeArgs& args) {
   if (truth) {
     double sum = 0.0;
     std::size_t n = 0;
-    for (std::size_t j = 0; j < observations.size() && j < truth->corners_left_px.size(); ++j) {
-      const auto& found = observations[j].corners_px;
+    for (std::size_t j = 0; j < left.images.size() && j < truth->corners_left_px.size(); ++j) {
+      const std::vector<geometry::Vec2>& reading = left.images[j].corners_px;
       const auto& drawn = truth->corners_left_px[j];
-      if (!found || !left.images[j].T_cam_board || found->size() != drawn.size()) continue;
-      const std::vector<geometry::Vec2> reading =
-          left.images[j].reversed ? calibration::reversedCorners(*found) : *found;
+      if (reading.empty() || reading.size() != drawn.size()) continue;
       for (std::size_t i = 0; i < reading.size(); ++i)
         sum += (reading[i] - drawn[i]).squaredNorm();
       n += reading.size();
@@ -251,16 +260,8 @@ void runStereo(const StereoArgs& args) {
       throw Error(fmt::format("{}: images[{}] has no right image; stereo calibration needs both",
                               (set.dir / "captures.json").string(), j));
     calibration::StereoView view;
-    for (int eye = 0; eye < 2; ++eye) {
-      const fs::path path = set.dir / (eye == 0 ? set.images[j].left : set.images[j].right);
-      const cv::Mat image = cv::imread(path.string(), cv::IMREAD_COLOR);
-      if (image.empty()) throw Error(fmt::format("{}: cannot be read as an image", path.string()));
-      if (size.empty()) size = image.size();
-      if (image.size() != size)
-        throw Error(fmt::format("{}: {}x{}, the first image is {}x{}", path.string(), image.cols,
-                                image.rows, size.width, size.height));
-      (eye == 0 ? view.left : view.right) = calibration::detectCheckerboard(image, board);
-    }
+    view.left = cornersIn(set, set.images[j].left, board, size, "the first image");
+    view.right = cornersIn(set, set.images[j].right, board, size, "the first image");
     views.push_back(std::move(view));
     progress.update(static_cast<double>(j + 1) / static_cast<double>(set.images.size()));
   }

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <memory>
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/SVD>
@@ -34,6 +33,7 @@ void HandEyeCalibrationOptions::validate() const {
   positive("huber_px", huber_px);
   positive("max_image_rms_px", max_image_rms_px);
   positive("max_pnp_rms_px", max_pnp_rms_px);
+  positive("right_match_px", right_match_px);
   positive("agree_translation_m", agree_translation_m);
   positive("agree_rotation_rad", agree_rotation_rad);
   positive("min_rotation_spread_rad", min_rotation_spread_rad);
@@ -154,10 +154,6 @@ void checkRotationSpread(std::span<const Mat3> rotations, const HandEyeCalibrati
         rotations.size(), 100.0 * l(1) / l(2)));
 }
 
-}  // namespace
-
-namespace {
-
 /// Both overloads: `rig` non-null adds the right images.
 HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const camera::StereoRig* rig,
                                    const BoardMount& design,
@@ -254,6 +250,8 @@ HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const came
       report.pnp_rms_px = chosen[j]->view.rms_px;
       report.T_cam_base_single = chosen[j]->T_cam_base;
       report.T_cam_board = chosen[j]->view.T_cam_board;
+      report.corners_px =
+          report.reversed ? reversedCorners(*captures[j].corners_px) : *captures[j].corners_px;
       if (!agree(chosen[j]->T_cam_base, reference)) {
         report.reason = fmt::format(
             "its hand-eye estimate is {:.1f} mm and {:.1f} deg from the others' (do its joints "
@@ -296,11 +294,7 @@ HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const came
     result.T_cam_base_initial.linear() = meanRotation(rotations);
     result.T_cam_base_initial.translation() = t / static_cast<double>(used.size());
   }
-  const auto readingOf = [&](std::size_t j) {
-    return chosen[j]->reversed ? reversedCorners(*captures[j].corners_px) : *captures[j].corners_px;
-  };
   // The right images' readings: the end whose first corner lies where the left PnP puts it.
-  std::vector<std::optional<std::vector<Vec2>>> right_reading(captures.size());
   if (rig != nullptr) {
     const Vec3 first = boardCorners(board).front();
     for (const std::size_t j : used) {
@@ -311,20 +305,22 @@ HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const came
       if (!predicted) continue;
       const double as_found = (right->front() - *predicted).norm();
       const double reversed = (right->back() - *predicted).norm();
-      if (std::min(as_found, reversed) > 20.0) continue;
-      right_reading[j] = as_found <= reversed ? *right : reversedCorners(*right);
-      result.images[j].right_used = true;
+      if (std::min(as_found, reversed) > options.right_match_px) continue;
+      ImageReport& report = result.images[j];
+      report.right_corners_px = as_found <= reversed ? *right : reversedCorners(*right);
+      report.right_used = true;
     }
   }
   // An image's RMS: over its left corners, and its right ones where used.
   const auto imageRms = [&](std::size_t j, double square_m, const Pose& T_cam_base,
                             const Pose& T_link_board) {
+    const ImageReport& report = result.images[j];
     const double left = reprojectionRms(camera, board, square_m, T_cam_base,
-                                        captures[j].T_base_link, T_link_board, readingOf(j));
-    if (!right_reading[j]) return left;
+                                        captures[j].T_base_link, T_link_board, report.corners_px);
+    if (!report.right_used) return left;
     const double right =
         reprojectionRms(rig->right, board, square_m, rig->T_right_left * T_cam_base,
-                        captures[j].T_base_link, T_link_board, *right_reading[j]);
+                        captures[j].T_base_link, T_link_board, report.right_corners_px);
     return std::sqrt(0.5 * (left * left + right * right));
   };
   {
@@ -355,8 +351,9 @@ HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const came
             new ceres::HuberLoss(options.huber_px), hand_eye.data(), mount.data(), &square);
     };
     for (const std::size_t j : used) {
-      addCorners(camera, Pose::Identity(), j, readingOf(j));
-      if (right_reading[j]) addCorners(rig->right, rig->T_right_left, j, *right_reading[j]);
+      const ImageReport& report = result.images[j];
+      addCorners(camera, Pose::Identity(), j, report.corners_px);
+      if (report.right_used) addCorners(rig->right, rig->T_right_left, j, report.right_corners_px);
     }
     if (!options.estimate_mount) problem.SetParameterBlockConstant(mount.data());
     if (!options.estimate_square) problem.SetParameterBlockConstant(&square);
@@ -402,12 +399,15 @@ HandEyeCalibrationResult calibrate(const camera::CameraModel& camera, const came
   for (const std::size_t j : used) {
     result.images[j].used = true;
     const std::size_t n =
-        static_cast<std::size_t>(board.cornerCount()) * (right_reading[j] ? 2U : 1U);
+        static_cast<std::size_t>(board.cornerCount()) * (result.images[j].right_used ? 2U : 1U);
     sum += result.images[j].rms_px * result.images[j].rms_px * static_cast<double>(n);
     corners += n;
   }
-  for (std::size_t j = 0; j < captures.size(); ++j)
-    if (!result.images[j].used) result.images[j].right_used = false;
+  for (ImageReport& report : result.images)
+    if (!report.used) {
+      report.right_used = false;
+      report.right_corners_px.clear();
+    }
   result.used = used.size();
   result.rms_px = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, corners)));
   return result;

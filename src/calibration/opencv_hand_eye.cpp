@@ -92,12 +92,9 @@ std::vector<OpenCvHandEyeRow> openCvHandEye(const camera::CameraModel& camera,
         mean_t / static_cast<double>(std::max<std::size_t>(1, images.size()));
     double sum = 0.0;
     for (const std::size_t j : images) {
-      const std::vector<geometry::Vec2> reading = result.images[j].reversed
-                                                      ? reversedCorners(*captures[j].corners_px)
-                                                      : *captures[j].corners_px;
       const double rms =
           reprojectionRms(camera, design.board, design.board.square_m, row.T_cam_base,
-                          captures[j].T_base_link, row.T_link_board, reading);
+                          captures[j].T_base_link, row.T_link_board, result.images[j].corners_px);
       sum += rms * rms;
     }
     row.rms_px = std::sqrt(sum / static_cast<double>(std::max<std::size_t>(1, images.size())));

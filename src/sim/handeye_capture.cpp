@@ -125,18 +125,6 @@ cv::Mat drawBoard(const RayMap& rays, const calibration::CheckerboardSpec& board
   return out;
 }
 
-Pose errorPose(double translation_m, double rotation_rad, std::mt19937_64& rng) {
-  std::normal_distribution<double> n(0.0, 1.0);
-  Vec3 a(n(rng), n(rng), n(rng));
-  Vec3 b(n(rng), n(rng), n(rng));
-  geometry::Vec6 tau;
-  tau << translation_m * a.normalized(), rotation_rad * b.normalized();
-  Pose T = Pose::Identity();
-  T.linear() = geometry::so3Exp(tau.tail<3>());
-  T.translation() = tau.head<3>();
-  return T;
-}
-
 }  // namespace
 
 HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
@@ -169,9 +157,9 @@ HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
                                    options.mount_tilt_deg * M_PI / 180.0);
   calibration::CaptureTruth truth;
   truth.T_cam_base = arm.T_cam_base_true;
-  truth.T_link_board =
-      set.mount.T_link_board *
-      errorPose(1e-3 * options.mount_error_mm, options.mount_error_deg * M_PI / 180.0, rng);
+  truth.T_link_board = poseWithError(set.mount.T_link_board, 1e-3 * options.mount_error_mm,
+                                     options.mount_error_deg * M_PI / 180.0,
+                                     mixSeed(options.world.seed, 0x4d4f), arm_index);
   truth.square_m = options.square_m * (1.0 + options.square_print_error);
   truth.corner_noise_px = options.corner_noise_px;
   calibration::BoardMount true_mount = set.mount;

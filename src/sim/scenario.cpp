@@ -178,13 +178,18 @@ std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed, std::size
   return out;
 }
 
-Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
-                 std::uint64_t seed, std::size_t arm) {
-  const std::uint64_t base = 4 * static_cast<std::uint64_t>(arm);
+Pose poseWithError(const Pose& T, double error_m, double error_rad, std::uint64_t seed,
+                   std::size_t index) {
+  const std::uint64_t base = 4 * static_cast<std::uint64_t>(index);
   Pose T_error = Pose::Identity();
   T_error.translation() = error_m * unitVector(seed, base);
   T_error.linear() = Eigen::AngleAxisd(error_rad, unitVector(seed, base + 2)).toRotationMatrix();
-  return T_cam_base_calibrated * T_error;
+  return T * T_error;
+}
+
+Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
+                 std::uint64_t seed, std::size_t arm) {
+  return poseWithError(T_cam_base_calibrated, error_m, error_rad, seed, arm);
 }
 
 }  // namespace sarpd::sim

@@ -40,6 +40,9 @@ struct HandEyeCalibrationOptions {
   double image_rms_factor = 3.0;
   /// A PnP whose own RMS is above this is no view of a flat board (pixels).
   double max_pnp_rms_px = 5.0;
+  /// An image's right corners are read from the end whose first corner lies within this of
+  /// where the left PnP puts it (pixels), and left out when neither does.
+  double right_match_px = 20.0;
   /// Per-image estimates agree when within these of each other.
   double agree_translation_m = 0.02;
   double agree_rotation_rad = 0.175;
@@ -75,6 +78,10 @@ struct ImageReport {
   std::optional<geometry::Pose> T_cam_base_single;
   /// Its board pose from PnP (design square size), in the reading used.
   std::optional<geometry::Pose> T_cam_board;
+  /// The corners in the reading used, in the board's order (boardCorners): the left image's
+  /// once the image has a PnP pose, the right image's where right_used; empty otherwise.
+  std::vector<geometry::Vec2> corners_px;
+  std::vector<geometry::Vec2> right_corners_px;
 };
 
 struct HandEyeCalibrationResult {
@@ -96,9 +103,9 @@ struct HandEyeCalibrationResult {
 
 /// The same with the right images' corners as well, where found (an image's right corners are
 /// read from the end that agrees with its left PnP, and left out when neither end lies within
-/// 20 px of it): eq. 10 over both cameras through the rig's T_right_left, which adds a second
-/// view of every board and the stereo baseline's depth. ImageReport::rms_px is then over both
-/// images' corners. The steps before the solve use the left images only.
+/// right_match_px of it): eq. 10 over both cameras through the rig's T_right_left, which adds a
+/// second view of every board and the stereo baseline's depth. ImageReport::rms_px is then over
+/// both images' corners. The steps before the solve use the left images only.
 [[nodiscard]] HandEyeCalibrationResult calibrateHandEye(
     const camera::StereoRig& rig, const BoardMount& design,
     std::span<const CaptureObservation> captures, const HandEyeCalibrationOptions& options = {});

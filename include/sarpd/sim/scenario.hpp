@@ -75,6 +75,12 @@ struct Scenario {
 [[nodiscard]] std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed,
                                                  std::size_t arm);
 
+/// T * T_error, T_error a translation of error_m and a rotation of error_rad about directions
+/// drawn from the seed for `index` (platform-independent): trueHandEye's error, and any other
+/// pose the simulator builds off its design (the calibration board's mounting).
+[[nodiscard]] Pose poseWithError(const Pose& T, double error_m, double error_rad,
+                                 std::uint64_t seed, std::size_t index);
+
 [[nodiscard]] Pose trueHandEye(const Pose& T_cam_base_calibrated, double error_m, double error_rad,
                                std::uint64_t seed, std::size_t arm);
 
