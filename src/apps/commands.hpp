@@ -30,8 +30,10 @@ void addSimCommands(CLI::App& app);
 void addTrackCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
 
-/// --no-tracking and --tracking-eyes (mono|stereo), as `sarpd demo` and `sarpd replay` spell them.
-void addTrackingOptions(CLI::App& command, bool& no_tracking, std::string& eyes);
+/// --no-tracking, --no-acquisition and --tracking-eyes (mono|stereo), as `sarpd demo` and
+/// `sarpd replay` spell them.
+void addTrackingOptions(CLI::App& command, bool& no_tracking, bool& no_acquisition,
+                        std::string& eyes);
 /// "mono" or "stereo"; sarpd::Error naming --tracking-eyes otherwise.
 [[nodiscard]] tracking::TrackingEyes parseTrackingEyes(const std::string& eyes);
 

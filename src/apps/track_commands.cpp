@@ -30,6 +30,9 @@ using geometry::Pose;
 
 namespace {
 
+constexpr const char* kNoAcquisitionHelp =
+    "no region-based search for a tool the keypoints' windows miss (docs/tracking.md)";
+
 tracking::TrackingEyes parseEyes(const std::string& eyes, const char* option) {
   if (eyes == "mono") return tracking::TrackingEyes::kMono;
   if (eyes == "stereo") return tracking::TrackingEyes::kStereo;
@@ -41,6 +44,7 @@ struct TrackArgs {
   std::string out;
   std::string eyes = "stereo";
   bool pnp = false;
+  bool no_acquisition = false;
   double warmup_s = 1.0;
   int max_frames = 0;
   std::vector<std::string> handeye_files;
@@ -73,6 +77,7 @@ void runTrack(const TrackArgs& args) {
   tracking::HandEyeTrackerOptions options;
   options.eyes = eyes;
   options.pnp_initialisation = args.pnp;
+  options.acquisition = !args.no_acquisition;
   tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
 
   sim::MetricsOptions metrics_options;
@@ -132,6 +137,9 @@ void runTrack(const TrackArgs& args) {
            {"kept", r.kept},
            {"used", r.used},
            {"search_radius_px", r.search_radius_px},
+           {"acquisition_score",
+            r.acquisition_ran ? nlohmann::json(r.acquisition_score) : nlohmann::json()},
+           {"acquired", r.acquired},
            {"problem", r.problem},
            {"keypoints", nlohmann::json::array()}});
       // Each keypoint's search, with where the truth puts it (pixels of its eye).
@@ -283,9 +291,11 @@ void benchTrack(const BenchTrackArgs& args) {
 
 }  // namespace
 
-void addTrackingOptions(CLI::App& command, bool& no_tracking, std::string& eyes) {
+void addTrackingOptions(CLI::App& command, bool& no_tracking, bool& no_acquisition,
+                        std::string& eyes) {
   command.add_flag("--no-tracking", no_tracking,
                    "no hand-eye correction: the console draws with the calibrated hand-eye");
+  command.add_flag("--no-acquisition", no_acquisition, kNoAcquisitionHelp);
   command.add_option("--tracking-eyes", eyes,
                      "stereo (default: keypoints in both images) or mono (the left image, as the "
                      "paper)");
@@ -322,6 +332,7 @@ void addTrackCommands(CLI::App& app) {
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--pnp", args->pnp,
                 "start with PnP over a few frames (default: the EKF from the calibration)");
+  sub->add_flag("--no-acquisition", args->no_acquisition, kNoAcquisitionHelp);
   sub->add_option("--warmup", args->warmup_s,
                   "seconds left out of the summary at the start (default 1)");
   sub->add_option("--max-frames", args->max_frames, "track at most this many frames (0: all)");

@@ -87,6 +87,7 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
     std::vector<tracking::TrackerTool> tools = trackerTools(world_, psms_);
     tracking::HandEyeTrackerOptions tracker_options;
     tracker_options.eyes = options_.tracking_eyes;
+    tracker_options.acquisition = options_.tracking_acquisition;
     tracker_ = std::make_unique<TrackerRunner>(
         tracking::HandEyeTracker(world_.rig, std::move(tools), tracker_options),
         options_.asynchronous_tracking ? TrackerRunner::Mode::kAsynchronous

@@ -29,6 +29,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
                        .prediction = options.prediction,
                        .tracking = options.tracking,
                        .tracking_eyes = options.tracking_eyes,
+                       .tracking_acquisition = options.tracking_acquisition,
                        .asynchronous_tracking = false});
 
   // The link, one channel per direction (eq. 3).

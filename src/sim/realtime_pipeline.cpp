@@ -127,6 +127,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
                                  .prediction = options.prediction,
                                  .tracking = options.tracking,
                                  .tracking_eyes = options.tracking_eyes,
+                                 .tracking_acquisition = options.tracking_acquisition,
                                  .asynchronous_tracking = true});
           return std::pair{std::move(context), std::move(console)};
         },

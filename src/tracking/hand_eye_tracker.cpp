@@ -155,6 +155,8 @@ void HandEyeTrackerOptions::validate() const {
   reinit.validate();
   filter.validate();
   raster.validate();
+  acquisition_search.validate();
+  acquisition_colours.validate();
   const auto positive_int = [](const char* field, int v, int lo, int hi) {
     if (v < lo || v > hi)
       throw Error::inOptions(kOptions, field,
@@ -166,6 +168,7 @@ void HandEyeTrackerOptions::validate() const {
   positive_int("max_working_width", max_working_width, 160, 100000);
   positive_int("confirm_updates", confirm_updates, 1, 1000);
   positive_int("surface_keypoints", surface_keypoints, 0, 256);
+  positive_int("acquisition_min_pixels", acquisition_min_pixels, 1, 1000000);
   if (min_keypoints < 1)
     throw Error::inOptions(kOptions, "min_keypoints", "must be at least 1, got 0");
   const auto positive = [](const char* field, double v) {
@@ -177,6 +180,15 @@ void HandEyeTrackerOptions::validate() const {
   positive("initial_gate_chi2", initial_gate_chi2);
   positive("pnp_sigma_translation_m", pnp_sigma_translation_m);
   positive("pnp_sigma_rotation_rad", pnp_sigma_rotation_rad);
+  positive("acquisition_interval_s", acquisition_interval_s);
+  positive("acquired_sigma_translation_m", acquired_sigma_translation_m);
+  positive("acquired_sigma_rotation_rad", acquired_sigma_rotation_rad);
+  if (!(acquisition_min_score > -1.0 && acquisition_min_score <= 1.0))
+    throw Error::inOptions(kOptions, "acquisition_min_score",
+                           fmt::format("must be in (-1, 1], got {}", acquisition_min_score));
+  if (!(std::isfinite(acquisition_min_gain) && acquisition_min_gain >= 0.0))
+    throw Error::inOptions(kOptions, "acquisition_min_gain",
+                           fmt::format("must be finite and >= 0, got {}", acquisition_min_gain));
 }
 
 HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> tools,
@@ -205,11 +217,15 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
     if (!t.T_cam_base_calib.matrix().allFinite())
       throw Error(fmt::format("HandEyeTracker: tool '{}': T_cam_base_calib is not finite", t.name));
     ToolRasterizer raster(t.parts, options_.raster);
+    ToolAcquirer acquirer(t.parts, options_.acquisition_search);
     ToolState s{std::move(t),
                 std::move(raster),
                 {},
                 geometry::HandEyeFilter(options_.filter),
                 PnpInitializer(options_.pnp_frames),
+                std::move(acquirer),
+                std::nullopt,
+                std::nullopt,
                 TrackStatus::kInitialising,
                 std::nullopt,
                 std::nullopt,
@@ -231,6 +247,8 @@ void HandEyeTracker::resetTool(ToolState& s) const {
   s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf);
   s.filter.reset();
   s.pnp.reset();
+  s.last_acquisition_ns.reset();
+  s.initialising_since_ns.reset();
   s.status = TrackStatus::kInitialising;
   s.last_update_ns.reset();
   s.consecutive = 0;
@@ -283,6 +301,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
   std::vector<const kinematics::PsmFk*> fks(n, nullptr);
   for (std::size_t t = 0; t < n; ++t) {
     ToolState& s = tools_[t];
+    if (!s.initialising_since_ns) s.initialising_since_ns = stamp_ns;
     predictHandEye(s.ekf, dt, options_.ekf);
     ToolTrackResult& r = out[t];
     if (!images_ok) {
@@ -296,6 +315,73 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       if (!frame_problem.empty()) r.problem = frame_problem;
       tasks.push_back({t, 0, {}, {}, 0.0});
       if (use_right) tasks.push_back({t, 1, {}, {}, 0.0});
+    }
+  }
+
+  // The region-based search for tools still initialising, in the left image at the search's
+  // scoring size; the tools being tracked are left out of the image it scores against (their
+  // pixels count nothing), so that one tool's search does not settle on the other tool.
+  if (options_.acquisition && images_ok) {
+    std::vector<std::size_t> searching;
+    for (std::size_t t = 0; t < n; ++t) {
+      const ToolState& s = tools_[t];
+      if (fks[t] == nullptr || s.status == TrackStatus::kTracking) continue;
+      // Only once the keypoints have had their chance: where they find the tool, they place it
+      // better than any silhouette (and it is tracked before the interval is over).
+      std::int64_t since = s.initialising_since_ns.value();
+      if (s.status == TrackStatus::kLost && s.last_update_ns)
+        since = std::max(since, *s.last_update_ns);
+      if (s.last_acquisition_ns) since = std::max(since, *s.last_acquisition_ns);
+      if (1e-9 * static_cast<double>(stamp_ns - since) < options_.acquisition_interval_s) continue;
+      searching.push_back(t);
+    }
+    if (!searching.empty()) {
+      const camera::CameraModel cam = scoringCamera(working_rig_.left, options_.acquisition_search);
+      cv::Mat small;
+      cv::resize(working[0], small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
+      cv::Mat log_odds = instrumentLogOdds(small, options_.acquisition_colours);
+      for (std::size_t t = 0; t < n; ++t) {
+        const ToolState& s = tools_[t];
+        if (fks[t] == nullptr || s.status != TrackStatus::kTracking) continue;
+        cv::Mat other = s.acquirer.silhouette(cam, s.ekf.T_cam_base, *fks[t]);
+        cv::dilate(other, other, cv::Mat(), cv::Point(-1, -1), 2);
+        log_odds.setTo(0.0F, other);
+      }
+      std::vector<ToolAcquisitionResult> found(searching.size());
+      std::vector<SilhouetteScore> current(searching.size());
+      cv::parallel_for_(cv::Range(0, static_cast<int>(searching.size())), [&](const cv::Range& rg) {
+        for (int i = rg.start; i < rg.end; ++i) {
+          const std::size_t t = searching[static_cast<std::size_t>(i)];
+          // Around the calibration: the truth is within its error of it, while the estimate
+          // may have been taken anywhere by wrong matches.
+          const ToolState& s = tools_[t];
+          found[static_cast<std::size_t>(i)] =
+              s.acquirer.acquire(cam, log_odds, s.tool.T_cam_base_calib, *fks[t]);
+          current[static_cast<std::size_t>(i)] =
+              s.acquirer.score(cam, log_odds, s.ekf.T_cam_base, *fks[t]);
+        }
+      });
+      for (std::size_t i = 0; i < searching.size(); ++i) {
+        ToolState& s = tools_[searching[i]];
+        ToolTrackResult& r = out[searching[i]];
+        const ToolAcquisitionResult& a = found[i];
+        s.last_acquisition_ns = stamp_ns;
+        r.acquisition_ran = true;
+        r.acquisition_score = a.best.normalised;
+        if (a.best.normalised >= options_.acquisition_min_score &&
+            a.best.silhouette_px >= options_.acquisition_min_pixels &&
+            a.best.score > std::max(a.prior.score, current[i].score) &&
+            a.best.normalised >= std::max(a.prior.normalised, current[i].normalised) +
+                                     options_.acquisition_min_gain) {
+          s.ekf.T_cam_base = a.T_cam_base;
+          s.ekf.P = diagonalCovariance(options_.acquired_sigma_translation_m,
+                                       options_.acquired_sigma_rotation_rad);
+          // A lost tool found elsewhere starts again from there.
+          s.status = TrackStatus::kInitialising;
+          s.filter.reset();
+          r.acquired = true;
+        }
+      }
     }
   }
 
@@ -545,9 +631,15 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
          1e-9 * static_cast<double>(stamp_ns - *s.last_update_ns) > options_.lost_after_s)) {
       s.status = TrackStatus::kLost;
     }
-    if (s.status == TrackStatus::kTracking &&
-        needsReinit(s.ekf.T_cam_base, s.tool.T_cam_base_calib, options_.reinit)) {
-      resetTool(s);
+    if (needsReinit(s.ekf.T_cam_base, s.tool.T_cam_base_calib, options_.reinit)) {
+      if (s.status == TrackStatus::kTracking) {
+        resetTool(s);
+      } else {
+        // Wrong matches took an estimate that was never confirmed beyond what the calibration
+        // may be off: back to the calibration, the search's timers kept.
+        s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf);
+        s.consecutive = 0;
+      }
       r.reinitialised = true;
     }
     if (s.status == TrackStatus::kTracking) (void)s.filter.update(s.ekf.T_cam_base);

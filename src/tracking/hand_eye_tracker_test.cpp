@@ -1,8 +1,7 @@
-// The tracker end to end on synthetic frames: a needle driver moving in front of a barrel-distorted
-// camera whose calibrated hand-eye is 8 mm / 4 deg off. The "camera" images are drawn with the
-// TRUE hand-eye and a look of their own (a dark shaft, a brighter wrist, a textured red
-// background, blur and noise), not the templates' grey shading. The simulator's own images are
-// tested through the pipeline (sim_pipeline_test) and `sarpd track` (tests/cli/track.sh).
+// The tracker end to end on synthetic frames (tracking_test_scene.hpp): a needle driver moving in
+// front of a barrel-distorted camera whose calibrated hand-eye is 8 mm / 4 deg off (15 mm /
+// 8 deg for the acquisition). The simulator's own images are tested through the pipeline
+// (sim_pipeline_test) and `sarpd track` (tests/cli/track.sh).
 
 #include <cmath>
 #include <random>
@@ -13,9 +12,9 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/se3.hpp>
-#include <sarpd/kinematics/builtin.hpp>
-#include <sarpd/kinematics/psm.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
+
+#include "tracking_test_scene.hpp"
 
 namespace sarpd::tracking {
 namespace {
@@ -23,118 +22,10 @@ namespace {
 using geometry::Pose;
 using geometry::Vec3;
 using geometry::Vec6;
-
-camera::StereoRig testRig() {
-  camera::StereoRig rig;
-  rig.left.width = 720;
-  rig.left.height = 576;
-  rig.left.K = {800.0, 800.0, 360.0, 288.0};
-  rig.left.D = camera::Distortion::plumbBob(-0.25, 0.12, 0.0, 0.0, 0.0);
-  rig.right = rig.left;
-  rig.T_right_left.translation() = Vec3(-0.0055, 0.0, 0.0);
-  return rig;
-}
-
-/// The true hand-eye of the dataset's PSM1 (its base beside and above the camera).
-Pose trueHandEye() {
-  Pose T = Pose::Identity();
-  T.linear() << 0.8716, 0.0, 0.4903, 0.0, -1.0, 0.0, 0.4903, 0.0, -0.8716;
-  T.linear() = Eigen::Quaterniond(T.linear()).normalized().toRotationMatrix();
-  T.translation() = Vec3(0.09, 0.0, -0.05);
-  return T;
-}
-
-/// 8 mm / 4 deg off the truth, in a fixed direction.
-Pose calibratedHandEye() {
-  Vec6 x;
-  x << Vec3(0.6, -0.5, 0.62).normalized() * 0.008,
-      Vec3(-0.3, 0.8, 0.5).normalized() * (4.0 * M_PI / 180.0);
-  return geometry::se3Exp(x) * trueHandEye();
-}
-
-class Scene {
- public:
-  Scene()
-      : psm_(kinematics::builtinArm("PSM-Classic"), kinematics::builtinTool("LND400006")),
-        tool_(makeTrackerTool("PSM1", psm_.tool().geometry, calibratedHandEye())),
-        raster_(tool_.parts) {
-    std::mt19937 rng(3);
-    // A smooth red-brown texture: low-pass noise, so it has gradients of its own.
-    cv::Mat noise(576 / 8, 720 / 8, CV_32FC1);
-    cv::randn(noise, 0.0, 1.0);
-    cv::resize(noise, noise, cv::Size(720, 576), 0, 0, cv::INTER_CUBIC);
-    background_ = cv::Mat(576, 720, CV_8UC3);
-    for (int y = 0; y < 576; ++y) {
-      for (int x = 0; x < 720; ++x) {
-        const float n = 20.0F * noise.at<float>(y, x);
-        background_.at<cv::Vec3b>(y, x) =
-            cv::Vec3b(cv::saturate_cast<uchar>(70 + n), cv::saturate_cast<uchar>(80 + n),
-                      cv::saturate_cast<uchar>(170 + n));
-      }
-    }
-  }
-
-  /// Joints at frame k: a slow sweep of the outer joints and the wrist (30 Hz).
-  [[nodiscard]] kinematics::PsmJoints joints(int k) const {
-    const double t = k / 30.0;
-    return {0.10 + 0.04 * std::sin(0.9 * t), 0.02 * std::sin(1.3 * t), 0.16 + 0.01 * std::sin(t),
-            0.3 * std::sin(0.7 * t),         0.3 * std::sin(1.1 * t),  0.2 * std::sin(0.8 * t)};
-  }
-  [[nodiscard]] kinematics::PsmFk fk(int k) const { return psm_.fk(joints(k), 0.3); }
-
-  /// The camera's image of frame k through `T_eye_base` (the true pose for that eye).
-  [[nodiscard]] cv::Mat image(const camera::CameraModel& camera, const Pose& T_eye_base,
-                              const kinematics::PsmFk& fk, int k) const {
-    cv::Mat out = background_.clone();
-    const ToolRaster r = raster_.draw(camera, T_eye_base, fk);
-    for (int y = 0; y < r.roi.height; ++y) {
-      for (int x = 0; x < r.roi.width; ++x) {
-        const int label = r.part.at<std::uint8_t>(y, x);
-        if (label == 0) continue;
-        const bool shaft = tool_.parts[static_cast<std::size_t>(label - 1)].cylinder.has_value();
-        const int s = r.shade.at<std::uint8_t>(y, x);
-        const auto v = static_cast<uchar>(shaft ? 20 + s / 8 : 90 + s / 2);
-        out.at<cv::Vec3b>(y + r.roi.y, x + r.roi.x) = cv::Vec3b(v, v, v);
-      }
-    }
-    cv::GaussianBlur(out, out, cv::Size(3, 3), 0.8);
-    cv::Mat noise(out.size(), CV_16SC3);
-    cv::randn(noise, 0.0, 4.0 + (k % 3));
-    cv::Mat noisy;
-    out.convertTo(noisy, CV_16SC3);
-    noisy += noise;
-    noisy.convertTo(out, CV_8UC3);
-    return out;
-  }
-
-  /// Tracks frame k (both eyes); `black` gives black images (an occlusion of the whole view).
-  std::vector<ToolTrackResult> track(HandEyeTracker& tracker, int k, bool black = false) const {
-    const kinematics::PsmFk f = fk(k);
-    const camera::StereoRig rig = testRig();
-    cv::Mat left = image(rig.left, trueHandEye(), f, k);
-    cv::Mat right = image(rig.right, rig.T_right_left * trueHandEye(), f, k);
-    if (black) {
-      left.setTo(cv::Scalar::all(0));
-      right.setTo(cv::Scalar::all(0));
-    }
-    const std::vector<ToolObservation> obs{{f}};
-    return tracker.track(static_cast<std::int64_t>(k) * 33'333'333, left, right, obs);
-  }
-
-  /// The tip error (m) of a hand-eye at frame k.
-  [[nodiscard]] double tipError(const Pose& T_cam_base, int k) const {
-    const Vec3 p = fk(k).T_base_tip().translation();
-    return (T_cam_base * p - trueHandEye() * p).norm();
-  }
-
-  [[nodiscard]] const TrackerTool& tool() const { return tool_; }
-
- private:
-  kinematics::Psm psm_;
-  TrackerTool tool_;
-  ToolRasterizer raster_;
-  cv::Mat background_;
-};
+using test::calibratedHandEye;
+using test::Scene;
+using test::testRig;
+using test::trueHandEye;
 
 TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
   const Scene scene;
@@ -167,6 +58,56 @@ TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
     EXPECT_LT(mean, 0.25 * before);
     EXPECT_EQ(tracking, counted);
     EXPECT_GT(tracker.results()[0].confidence, 0.5);
+  }
+}
+
+// With the calibration 15 mm / 8 degrees off, the keypoints' windows may miss the tool, and
+// their wrong matches lead the EKF astray: the region-based search (tool_acquisition.hpp) finds
+// it. One such calibration, found among ten random ones (in four of the others the windows
+// alone reach 1-3 mm here and the search is not run; in two, wrong matches are confirmed as
+// tracking and the search is not run either: docs/tracking.md).
+TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
+  struct Case {
+    Vec6 x;  // the calibration: truth * Exp(x)
+    int first_frame;
+  };
+  const std::vector<Case> cases{
+      {(Vec6() << -0.012187, 0.007901, -0.003748, -0.095930, 0.101107, -0.008387).finished(), 20}};
+  for (const Case& c : cases) {
+    const Pose calib = trueHandEye() * geometry::se3Exp(c.x);
+    ASSERT_NEAR(c.x.head<3>().norm(), 0.015, 1e-5);
+    ASSERT_NEAR(c.x.tail<3>().norm(), 8.0 * M_PI / 180.0, 1e-5);
+    cv::theRNG().state = 7;  // the background's texture
+    const Scene scene(calib);
+    for (const bool acquisition : {false, true}) {
+      cv::theRNG().state = 7;  // the images' noise
+      HandEyeTrackerOptions options;
+      options.acquisition = acquisition;
+      HandEyeTracker tracker(testRig(), {scene.tool()}, options);
+      double sum = 0.0;
+      int counted = 0;
+      int acquired = 0;
+      for (int f = 0; f < 60; ++f) {
+        const int k = c.first_frame + f;
+        const std::vector<ToolTrackResult> r = scene.track(tracker, k);
+        acquired += r[0].acquired ? 1 : 0;
+        if (f >= 30) {
+          sum += scene.tipError(r[0].T_cam_base, k);
+          ++counted;
+        }
+      }
+      const double mean = sum / counted;
+      std::printf("from frame %d, search %s: tip error %.2f mm from 1 s, %d hand-eyes taken\n",
+                  c.first_frame, acquisition ? "on" : "off", 1e3 * mean, acquired);
+      if (acquisition) {
+        EXPECT_LT(mean, 0.0015);
+        EXPECT_GE(acquired, 1);
+        EXPECT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+      } else {
+        EXPECT_GT(mean, 0.005);  // what the search is there for
+        EXPECT_EQ(acquired, 0);
+      }
+    }
   }
 }
 

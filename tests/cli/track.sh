@@ -92,6 +92,28 @@ eyes = {k["eye"] for f in j["per_frame"] for t in f["tools"] for k in t["keypoin
 assert eyes == {"left", "right"}, eyes
 PY
 
+# The calibration 15 mm / 8 deg off (seed 1: PSM1 is predicted off its wrist, PSM2 out of view):
+# the region-based search finds the tools the keypoints' windows miss; without it
+# (--no-acquisition) the tracker stays near the calibration's error.
+FAR="$WORK/far"
+expect_exit 0 "$SARPD" sim record --out "$FAR" --duration 2 --seed 1 --handeye-error-mm 15 \
+  --handeye-error-deg 8
+expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far.json"
+expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far-none.json" --no-acquisition
+python3 - "$WORK/far.json" "$WORK/far-none.json" <<'PY' || fail "the search at 15 mm / 8 deg"
+import json, sys
+on, off = (json.load(open(p)) for p in sys.argv[1:3])
+tools = lambda j: [t for f in j["per_frame"] for t in f["tools"]]
+ran = [t for t in tools(on) if t["acquisition_score"] is not None]
+assert ran and any(t["acquired"] for t in ran), "the search never ran or never took a hand-eye"
+assert all(-1.0 <= t["acquisition_score"] <= 1.0 for t in ran), ran
+assert all(t["acquisition_score"] is None and not t["acquired"] for t in tools(off))
+a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
+assert b > 10.0, b  # the windows alone do not find them
+assert a < 0.2 * b, (a, b)
+print(f"15 mm / 8 deg: tip error {a:.2f} mm with the search, {b:.2f} mm without")
+PY
+
 # Errors: exit 2, one line naming the cause, no output file.
 expect_exit 2 "$SARPD" track "$WORK/no-such-dataset" --out "$WORK/bad.json"
 expect_stderr_contains "$WORK/no-such-dataset"

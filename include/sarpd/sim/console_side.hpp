@@ -36,6 +36,8 @@ struct ConsoleSideOptions {
   /// The tracker corrects each arm's hand-eye on the delayed frames (false: the calibration).
   bool tracking = true;
   tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
+  /// The tracker's region-based search for tools its keypoints miss (HandEyeTrackerOptions).
+  bool tracking_acquisition = true;
   /// On a worker thread with the newest frame (real time) or at once on the display's thread
   /// (lock-step: deterministic).
   bool asynchronous_tracking = false;

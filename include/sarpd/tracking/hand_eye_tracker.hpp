@@ -36,6 +36,7 @@
 #include <sarpd/tracking/hand_eye_ekf.hpp>
 #include <sarpd/tracking/pnp_initializer.hpp>
 #include <sarpd/tracking/template_match.hpp>
+#include <sarpd/tracking/tool_acquisition.hpp>
 #include <sarpd/tracking/tool_raster.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
@@ -124,6 +125,25 @@ struct HandEyeTrackerOptions {
   /// The covariance after a PnP start, as standard deviations.
   double pnp_sigma_translation_m = 0.002;
   double pnp_sigma_rotation_rad = 0.02;
+  /// The region-based search over the hand-eye (tool_acquisition.hpp) for a tool that is
+  /// initialising, acquisition_interval_s after it started and every acquisition_interval_s
+  /// after, until it is tracked, while the keypoints find nothing. It finds tools the keypoints'
+  /// windows cannot reach (a calibration 15 mm / 8 degrees off moves a tool near the lens 500-700
+  /// px); false: the windows alone.
+  bool acquisition = true;
+  ToolAcquisitionOptions acquisition_search;
+  ToolColourOptions acquisition_colours;
+  double acquisition_interval_s = 0.3;
+  /// The search's best hypothesis replaces the estimate only when it shows at least
+  /// acquisition_min_pixels (at the search's scoring size) with a normalised score of at least
+  /// acquisition_min_score, and beats the estimate's and the calibration's own scores, the
+  /// normalised ones by acquisition_min_gain.
+  int acquisition_min_pixels = 60;
+  double acquisition_min_score = 0.4;
+  double acquisition_min_gain = 0.1;
+  /// The covariance after an acquisition, as standard deviations.
+  double acquired_sigma_translation_m = 0.004;
+  double acquired_sigma_rotation_rad = 0.035;
   /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", field, ...) (and the nested
   /// options' own errors).
   void validate() const;
@@ -150,6 +170,10 @@ struct ToolTrackResult {
   double rms_residual_px = 0.0;
   int search_radius_px = 0;
   bool pnp_started = false;  ///< PnP set the estimate in this frame
+  /// The region-based search ran in this frame, and whether its hypothesis was taken.
+  bool acquisition_ran = false;
+  bool acquired = false;
+  double acquisition_score = 0.0;  ///< its best normalised score, when it ran
   bool reinitialised = false;
   /// Why nothing was measured, when nothing was ("no joints", "joints not finite", "left image
   /// is 640x480, the calibration's is 720x576", ...); empty otherwise.
@@ -206,6 +230,10 @@ class HandEyeTracker {
     HandEyeEkfState ekf;
     geometry::HandEyeFilter filter;
     PnpInitializer pnp;
+    ToolAcquirer acquirer;
+    std::optional<std::int64_t> last_acquisition_ns;
+    /// When the tool last started initialising (its first frame, or a re-initialisation).
+    std::optional<std::int64_t> initialising_since_ns;
     TrackStatus status = TrackStatus::kInitialising;
     /// The part of tool.parts that is its shaft (a cylinder), for its silhouette lines.
     std::optional<std::size_t> shaft_part;

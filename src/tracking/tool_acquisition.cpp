@@ -1,0 +1,314 @@
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <random>
+#include <utility>
+
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/geometry/se3.hpp>
+#include <sarpd/tracking/tool_acquisition.hpp>
+
+namespace sarpd::tracking {
+
+namespace {
+
+constexpr const char* kColourOptions = "ToolColourOptions";
+constexpr const char* kOptions = "ToolAcquisitionOptions";
+
+void requirePositive(const char* type, const char* field, double v) {
+  if (!(std::isfinite(v) && v > 0.0))
+    throw Error::inOptions(type, field, fmt::format("must be finite and > 0, got {}", v));
+}
+
+void requireProbability(const char* field, double p) {
+  if (!(p > 0.0 && p < 1.0))
+    throw Error::inOptions(kColourOptions, field, fmt::format("must be in (0, 1), got {}", p));
+}
+
+void requireRange(const char* field, int v, int lo, int hi) {
+  if (v < lo || v > hi)
+    throw Error::inOptions(kOptions, field, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+}
+
+float logOdds(double p) {
+  return static_cast<float>(std::log(p / (1.0 - p)));
+}
+
+std::vector<render::ToolPartMesh> partsWhere(std::span<const render::ToolPartMesh> parts,
+                                             bool cylinder) {
+  std::vector<render::ToolPartMesh> out;
+  for (const render::ToolPartMesh& p : parts)
+    if (p.cylinder.has_value() == cylinder) out.push_back(p);
+  if (!cylinder && out.empty())
+    throw Error("ToolAcquirer: the tool has no parts besides its shaft (a wrist to draw)");
+  return out;
+}
+
+/// A point of the unit ball in `dims` dimensions, uniformly.
+template <int N>
+Eigen::Matrix<double, N, 1> uniformInBall(std::mt19937_64& rng) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  Eigen::Matrix<double, N, 1> d;
+  for (int i = 0; i < N; ++i)
+    d[i] = normal(rng);
+  const double n = d.norm();
+  if (n < 1e-12) return Eigen::Matrix<double, N, 1>::Zero();
+  return d / n * std::pow(uniform(rng), 1.0 / N);
+}
+
+}  // namespace
+
+void ToolColourOptions::validate() const {
+  requirePositive(kColourOptions, "max_chroma_ratio", max_chroma_ratio);
+  if (!std::isfinite(max_warmth))
+    throw Error::inOptions(kColourOptions, "max_warmth", "must be finite");
+  if (!(std::isfinite(ambiguous_warmth) && ambiguous_warmth >= max_warmth)) {
+    throw Error::inOptions(
+        kColourOptions, "ambiguous_warmth",
+        fmt::format("must be finite and >= max_warmth ({}), got {}", max_warmth, ambiguous_warmth));
+  }
+  requirePositive(kColourOptions, "dark_floor", dark_floor);
+  if (!(std::isfinite(min_value) && min_value >= 0.0))
+    throw Error::inOptions(kColourOptions, "min_value",
+                           fmt::format("must be finite and >= 0, got {}", min_value));
+  requireProbability("instrument_probability", instrument_probability);
+  requireProbability("ambiguous_probability", ambiguous_probability);
+  requireProbability("background_probability", background_probability);
+}
+
+cv::Mat instrumentLogOdds(const cv::Mat& bgr, const ToolColourOptions& options) {
+  options.validate();
+  if (bgr.empty() || bgr.type() != CV_8UC3)
+    throw Error("instrumentLogOdds: the image must be BGR 8-bit and not empty");
+  const float instrument = logOdds(options.instrument_probability);
+  const float ambiguous = logOdds(options.ambiguous_probability);
+  const float background = logOdds(options.background_probability);
+  cv::Mat out(bgr.size(), CV_32FC1);
+  for (int y = 0; y < bgr.rows; ++y) {
+    const auto* in = bgr.ptr<cv::Vec3b>(y);
+    auto* o = out.ptr<float>(y);
+    for (int x = 0; x < bgr.cols; ++x) {
+      const int b = in[x][0];
+      const int g = in[x][1];
+      const int r = in[x][2];
+      if (std::max({b, g, r}) < options.min_value) {  // too dark to have a colour
+        o[x] = ambiguous;
+        continue;
+      }
+      const double v = std::max(static_cast<double>(std::max({b, g, r})), options.dark_floor);
+      const double chroma = (std::max({b, g, r}) - std::min({b, g, r})) / v;
+      const double warmth = (r - b) / v;
+      if (chroma > options.max_chroma_ratio || warmth > options.ambiguous_warmth) {
+        o[x] = background;
+      } else {
+        o[x] = warmth <= options.max_warmth ? instrument : ambiguous;
+      }
+    }
+  }
+  return out;
+}
+
+void ToolAcquisitionOptions::validate() const {
+  requireRange("width", width, 32, 4000);
+  requirePositive(kOptions, "max_translation_m", max_translation_m);
+  requirePositive(kOptions, "max_rotation_rad", max_rotation_rad);
+  if (max_rotation_rad > 1.0)
+    throw Error::inOptions(kOptions, "max_rotation_rad",
+                           fmt::format("must be at most 1 rad, got {}", max_rotation_rad));
+  requireRange("samples", samples, 1, 1'000'000);
+  requireRange("iterations", iterations, 0, 1000);
+  requireRange("population", population, 2, 100'000);
+  requireRange("elites", elites, 1, population);
+  if (!(std::isfinite(prior_weight) && prior_weight >= 0.0))
+    throw Error::inOptions(kOptions, "prior_weight",
+                           fmt::format("must be finite and >= 0, got {}", prior_weight));
+  requirePositive(kOptions, "near_m", near_m);
+  requirePositive(kOptions, "shaft_step_m", shaft_step_m);
+}
+
+camera::CameraModel scoringCamera(const camera::CameraModel& camera,
+                                  const ToolAcquisitionOptions& options) {
+  const int width = std::min(options.width, camera.width);
+  const int height = std::max(
+      1, static_cast<int>(std::lround(static_cast<double>(camera.height) * width / camera.width)));
+  return camera::resampled(camera, width, height);
+}
+
+ToolAcquirer::ToolAcquirer(std::span<const render::ToolPartMesh> parts,
+                           ToolAcquisitionOptions options)
+    : wrist_(partsWhere(parts, false), ToolRasterOptions{.near_m = options.near_m}),
+      shafts_(partsWhere(parts, true)),
+      options_(options) {
+  options_.validate();
+}
+
+cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
+                                 const geometry::Pose& T_cam_base,
+                                 const kinematics::PsmFk& fk) const {
+  cv::Mat mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
+  const ToolRaster wrist = wrist_.draw(camera, T_cam_base, fk, 0);
+  if (!wrist.roi.empty()) {
+    cv::Mat roi = mask(wrist.roi);
+    roi.setTo(255, wrist.part > 0);
+  }
+  // The shaft section by section: the two tangent points of its circle seen from the camera
+  // (its silhouette lines) at each height, joined into quadrilaterals. A section nearer than
+  // near_m or beyond where the lens model folds over ends the drawing there.
+  const double r_max = monotoneRadius(camera.D);
+  for (const render::ToolPartMesh& shaft : shafts_) {
+    const geometry::Pose T_cam_link = T_cam_base * fk.link(shaft.link);
+    const geometry::Vec3 eye = T_cam_link.inverse().translation();
+    const double radius = shaft.cylinder->radius;
+    const double d = eye.head<2>().norm();
+    if (d <= radius * 1.01) continue;  // looking along the shaft: no silhouette lines
+    const double phi = std::atan2(eye.y(), eye.x());
+    const double beta = std::acos(radius / d);
+    const double z_top = shaft.cylinder->z_rings.back();
+    const double z_bottom = shaft.cylinder->z_rings.front();
+    std::optional<std::array<cv::Point, 2>> previous;
+    for (double z = z_top; z >= z_bottom - 1e-12; z -= options_.shaft_step_m) {
+      std::array<cv::Point, 2> section;
+      bool ok = true;
+      for (int side = 0; side < 2 && ok; ++side) {
+        const double a = phi + (side == 0 ? -beta : beta);
+        const geometry::Vec3 p =
+            T_cam_link * geometry::Vec3(radius * std::cos(a), radius * std::sin(a), z);
+        if (p.z() < options_.near_m || p.head<2>().norm() / p.z() > r_max) {
+          ok = false;
+          break;
+        }
+        const auto uv = camera::project(camera, p);
+        if (!uv || !uv->allFinite() || uv->cwiseAbs().maxCoeff() > 1e5) {
+          ok = false;
+          break;
+        }
+        section[static_cast<std::size_t>(side)] = cv::Point(static_cast<int>(std::lround(uv->x())),
+                                                            static_cast<int>(std::lround(uv->y())));
+      }
+      if (!ok) {
+        previous.reset();
+        continue;
+      }
+      if (previous) {
+        const std::array<cv::Point, 4> quad{(*previous)[0], (*previous)[1], section[1], section[0]};
+        cv::fillConvexPoly(mask, quad.data(), 4, cv::Scalar(255));
+      }
+      previous = section;
+    }
+  }
+  return mask;
+}
+
+SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv::Mat& log_odds,
+                                    const geometry::Pose& T_cam_base,
+                                    const kinematics::PsmFk& fk) const {
+  if (log_odds.type() != CV_32FC1 || log_odds.cols != camera.width ||
+      log_odds.rows != camera.height) {
+    throw Error(fmt::format("ToolAcquirer: the log-odds image must be CV_32FC1 of {}x{}",
+                            camera.width, camera.height));
+  }
+  const cv::Mat inside = silhouette(camera, T_cam_base, fk);
+  SilhouetteScore s;
+  s.silhouette_px = cv::countNonZero(inside);
+  if (s.silhouette_px == 0) return s;
+  s.score = cv::mean(log_odds, inside)[0] * s.silhouette_px;
+  double top = 0.0;
+  cv::minMaxLoc(log_odds, nullptr, &top);
+  if (top > 0.0) s.normalised = s.score / (top * s.silhouette_px);
+  return s;
+}
+
+ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
+                                            const cv::Mat& log_odds,
+                                            const geometry::Pose& T_cam_base_prior,
+                                            const kinematics::PsmFk& fk) const {
+  using Vec6 = geometry::Vec6;
+  ToolAcquisitionResult result;
+  const auto hypothesis = [&](const Vec6& x) { return T_cam_base_prior * geometry::se3Exp(x); };
+  const auto clamp = [&](Vec6 x) {
+    const double t = x.head<3>().norm();
+    const double r = x.tail<3>().norm();
+    if (t > options_.max_translation_m) x.head<3>() *= options_.max_translation_m / t;
+    if (r > options_.max_rotation_rad) x.tail<3>() *= options_.max_rotation_rad / r;
+    return x;
+  };
+  struct Scored {
+    Vec6 x;
+    double score;
+  };
+  std::vector<Scored> scored;
+  // The objective: the score less the prior's log-density (up to a constant), so that of the
+  // hypotheses the picture cannot tell apart (a tool partly in view fixes only some of the six
+  // degrees of freedom) the one nearest the calibration wins.
+  const double st = 0.5 * options_.max_translation_m;
+  const double sr = 0.5 * options_.max_rotation_rad;
+  const auto objective = [&](const Vec6& x, const SilhouetteScore& s) {
+    return s.score -
+           options_.prior_weight * 0.5 *
+               (x.head<3>().squaredNorm() / (st * st) + x.tail<3>().squaredNorm() / (sr * sr));
+  };
+  double best_objective = -std::numeric_limits<double>::infinity();
+  Vec6 best_x = Vec6::Zero();
+  const auto evaluate = [&](const Vec6& x) {
+    const SilhouetteScore s = score(camera, log_odds, hypothesis(x), fk);
+    ++result.hypotheses;
+    const double o = objective(x, s);
+    scored.push_back({x, o});
+    if (o > best_objective) {
+      best_objective = o;
+      best_x = x;
+      result.best = s;
+    }
+    return s;
+  };
+  result.prior = evaluate(Vec6::Zero());
+  std::mt19937_64 rng(options_.seed);
+  for (int i = 0; i < options_.samples; ++i) {
+    Vec6 x;
+    x << uniformInBall<3>(rng) * options_.max_translation_m,
+        uniformInBall<3>(rng) * options_.max_rotation_rad;
+    (void)evaluate(x);
+  }
+  // The cross-entropy method: the elites' mean and spread, sampled again. Not when no
+  // hypothesis covers more of an instrument than of the background: nothing to refine (the
+  // tool is out of view or hidden).
+  std::normal_distribution<double> normal(0.0, 1.0);
+  const int iterations = result.best.score > 0.0 ? options_.iterations : 0;
+  for (int it = 0; it < iterations; ++it) {
+    const std::size_t n_elite = std::min(scored.size(), static_cast<std::size_t>(options_.elites));
+    std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(n_elite),
+                      scored.end(),
+                      [](const Scored& a, const Scored& b) { return a.score > b.score; });
+    Vec6 mean = Vec6::Zero();
+    for (std::size_t e = 0; e < n_elite; ++e)
+      mean += scored[e].x;
+    mean /= static_cast<double>(n_elite);
+    Vec6 var = Vec6::Zero();
+    for (std::size_t e = 0; e < n_elite; ++e)
+      var += (scored[e].x - mean).cwiseAbs2();
+    var /= static_cast<double>(n_elite);
+    // A floor on the spread: the elites of one iteration may coincide.
+    Vec6 sigma = var.cwiseSqrt();
+    for (int k = 0; k < 3; ++k) {
+      sigma[k] = std::max(sigma[k], 0.02 * options_.max_translation_m);
+      sigma[k + 3] = std::max(sigma[k + 3], 0.02 * options_.max_rotation_rad);
+    }
+    scored.resize(n_elite);  // the elites stay candidates for the next iteration
+    for (int p = 0; p < options_.population; ++p) {
+      Vec6 x;
+      for (int k = 0; k < 6; ++k)
+        x[k] = mean[k] + sigma[k] * normal(rng);
+      (void)evaluate(clamp(x));
+    }
+  }
+  result.T_cam_base = hypothesis(best_x);
+  return result;
+}
+
+}  // namespace sarpd::tracking
