@@ -13,6 +13,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/se3.hpp>
+#include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
 
 #include "tracking_test_scene.hpp"
@@ -84,12 +85,7 @@ TEST(InstrumentLogOdds, Checks) {
   EXPECT_THROW((void)instrumentLogOdds(cv::Mat()), Error);
   ToolColourOptions o;
   o.ambiguous_warmth = 0.0;  // below max_warmth
-  try {
-    o.validate();
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("ambiguous_warmth"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("ambiguous_warmth"), std::string::npos);
   o = {};
   o.instrument_probability = 1.0;
   EXPECT_THROW(o.validate(), Error);
@@ -204,12 +200,7 @@ TEST(ToolAcquirer, DeterministicAndChecked) {
   // Options name their field.
   ToolAcquisitionOptions bad;
   bad.elites = bad.population + 1;
-  try {
-    bad.validate();
-    FAIL() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("elites"), std::string::npos) << e.what();
-  }
+  EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("elites"), std::string::npos);
   bad = {};
   bad.max_rotation_rad = 2.0;
   EXPECT_THROW(ToolAcquirer(scene.tool().parts, bad), Error);
