@@ -125,11 +125,11 @@ struct HandEyeTrackerOptions {
   /// The covariance after a PnP start, as standard deviations.
   double pnp_sigma_translation_m = 0.002;
   double pnp_sigma_rotation_rad = 0.02;
-  /// The region-based search over the hand-eye (tool_acquisition.hpp) for a tool that is
-  /// initialising, acquisition_interval_s after it started and every acquisition_interval_s
-  /// after, until it is tracked, while the keypoints find nothing. It finds tools the keypoints'
-  /// windows cannot reach (a calibration 15 mm / 8 degrees off moves a tool near the lens 500-700
-  /// px); false: the windows alone.
+  /// The region-based search over the hand-eye (tool_acquisition.hpp), around the calibration,
+  /// for a tool not tracked: acquisition_interval_s after it started initialising (or, lost,
+  /// after its last update) and every acquisition_interval_s after, until it is tracked. It
+  /// finds tools the keypoints' windows cannot reach (a calibration 15 mm / 8 degrees off moves
+  /// a tool near the lens 500-700 px); false: the windows alone.
   bool acquisition = true;
   ToolAcquisitionOptions acquisition_search;
   ToolColourOptions acquisition_colours;
