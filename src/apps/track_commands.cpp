@@ -138,7 +138,7 @@ void runTrack(const TrackArgs& args) {
            {"used", r.used},
            {"search_radius_px", r.search_radius_px},
            {"acquisition_score",
-            r.acquisition_ran ? nlohmann::json(r.acquisition_score) : nlohmann::json()},
+            r.acquisition_score ? nlohmann::json(*r.acquisition_score) : nlohmann::json()},
            {"acquired", r.acquired},
            {"problem", r.problem},
            {"keypoints", nlohmann::json::array()}});

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/geometry/cylinder_silhouette.hpp>
 
 namespace sarpd::render::detail {
 
@@ -55,10 +56,11 @@ Mesh ViewAlignedCylinder::build(const Eigen::Vector3d& eye,
                                 const std::vector<double>& z_rings) const {
   // The eye's direction about the axis, and the half angle between the two tangent points seen
   // from it: the ray to (r cos t, r sin t) grazes the circle where cos(t - alpha) = r / rho.
-  const double rho = std::hypot(eye.x(), eye.y());
-  const double alpha = rho > 0.0 ? std::atan2(eye.y(), eye.x()) : 0.0;
-  const double beta =
-      rho > radius_ * (1.0 + 1e-9) ? std::acos(radius_ / rho) : 0.5 * std::numbers::pi;
+  // An eye on or inside the surface sees no silhouette lines: half the circle either way.
+  const std::optional<geometry::CylinderTangents> tangents =
+      geometry::cylinderTangents(eye, radius_, 1.0 + 1e-9);
+  const double alpha = tangents ? tangents->alpha : std::atan2(eye.y(), eye.x());
+  const double beta = tangents ? tangents->beta : 0.5 * std::numbers::pi;
   std::vector<ProfilePoint> profile;
   profile.reserve(static_cast<std::size_t>(front_segments_ + back_segments_));
   const auto add = [&](double t) {

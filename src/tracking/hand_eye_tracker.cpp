@@ -9,6 +9,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/geometry/cylinder_silhouette.hpp>
 #include <sarpd/geometry/se3.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
@@ -366,7 +367,6 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         ToolTrackResult& r = out[searching[i]];
         const ToolAcquisitionResult& a = found[i];
         s.last_acquisition_ns = stamp_ns;
-        r.acquisition_ran = true;
         r.acquisition_score = a.best.normalised;
         if (a.best.normalised >= options_.acquisition_min_score &&
             a.best.silhouette_px >= options_.acquisition_min_pixels &&
@@ -484,22 +484,19 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       if (shaft != nullptr && s.status != TrackStatus::kInitialising &&
           options_.shaft_edge_length_m > 0.0) {
         const geometry::Pose T_eye_link = T_eye_base * fk.link(shaft->link);
-        const geometry::Vec3 c = T_eye_link.inverse().translation();  // the eye, link frame
         const double r = shaft->cylinder->radius;
-        const double d = c.head<2>().norm();
         const double z_end = shaft->cylinder->z_rings.back();
-        if (d > r * 1.01) {
-          const double phi = std::atan2(c.y(), c.x());
-          const double beta = std::acos(r / d);
+        // The eye in the link frame; not when looking along the shaft.
+        if (const auto tangents =
+                geometry::cylinderTangents(T_eye_link.inverse().translation(), r, 1.01)) {
           for (double dz = 0.003; dz <= options_.shaft_edge_length_m + 1e-9;
                dz += options_.shaft_edge_step_m) {
             const double z = z_end - dz;
             const auto axis_uv = camera::project(cam, T_eye_link * geometry::Vec3(0.0, 0.0, z));
             if (!axis_uv) continue;
-            for (const double side : {-1.0, 1.0}) {
-              const double a = phi + side * beta;
-              const geometry::Vec3 p_link(r * std::cos(a), r * std::sin(a), z);
-              const geometry::Vec3 p_base = fk.link(shaft->link) * p_link;
+            for (const int side : {-1, 1}) {
+              const geometry::Vec3 p_base =
+                  fk.link(shaft->link) * geometry::cylinderTangentPoint(*tangents, r, z, side);
               geometry::Mat26 J_eye;
               const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
               if (!uv) continue;

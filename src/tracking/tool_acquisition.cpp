@@ -10,6 +10,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/geometry/cylinder_silhouette.hpp>
 #include <sarpd/geometry/se3.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
 
@@ -47,6 +48,19 @@ std::vector<render::ToolPartMesh> partsWhere(std::span<const render::ToolPartMes
   if (!cylinder && out.empty())
     throw Error("ToolAcquirer: the tool has no parts besides its shaft (a wrist to draw)");
   return out;
+}
+
+/// The largest log-odds of the image (what a normalised score is relative to), after checking
+/// that the image is CV_32FC1 of the camera's size.
+double largestLogOdds(const camera::CameraModel& camera, const cv::Mat& log_odds) {
+  if (log_odds.type() != CV_32FC1 || log_odds.cols != camera.width ||
+      log_odds.rows != camera.height) {
+    throw Error(fmt::format("ToolAcquirer: the log-odds image must be CV_32FC1 of {}x{}",
+                            camera.width, camera.height));
+  }
+  double largest = 0.0;
+  cv::minMaxLoc(log_odds, nullptr, &largest);
+  return largest;
 }
 
 /// A point of the unit ball in `dims` dimensions, uniformly.
@@ -163,12 +177,10 @@ cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
   const double r_max = monotoneRadius(camera.D);
   for (const render::ToolPartMesh& shaft : shafts_) {
     const geometry::Pose T_cam_link = T_cam_base * fk.link(shaft.link);
-    const geometry::Vec3 eye = T_cam_link.inverse().translation();
     const double radius = shaft.cylinder->radius;
-    const double d = eye.head<2>().norm();
-    if (d <= radius * 1.01) continue;  // looking along the shaft: no silhouette lines
-    const double phi = std::atan2(eye.y(), eye.x());
-    const double beta = std::acos(radius / d);
+    const auto tangents =
+        geometry::cylinderTangents(T_cam_link.inverse().translation(), radius, 1.01);
+    if (!tangents) continue;  // looking along the shaft: no silhouette lines
     const double z_top = shaft.cylinder->z_rings.back();
     const double z_bottom = shaft.cylinder->z_rings.front();
     std::optional<std::array<cv::Point, 2>> previous;
@@ -176,9 +188,8 @@ cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
       std::array<cv::Point, 2> section;
       bool ok = true;
       for (int side = 0; side < 2 && ok; ++side) {
-        const double a = phi + (side == 0 ? -beta : beta);
         const geometry::Vec3 p =
-            T_cam_link * geometry::Vec3(radius * std::cos(a), radius * std::sin(a), z);
+            T_cam_link * geometry::cylinderTangentPoint(*tangents, radius, z, side == 0 ? -1 : 1);
         if (p.z() < options_.near_m || p.head<2>().norm() / p.z() > r_max) {
           ok = false;
           break;
@@ -208,19 +219,19 @@ cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
 SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv::Mat& log_odds,
                                     const geometry::Pose& T_cam_base,
                                     const kinematics::PsmFk& fk) const {
-  if (log_odds.type() != CV_32FC1 || log_odds.cols != camera.width ||
-      log_odds.rows != camera.height) {
-    throw Error(fmt::format("ToolAcquirer: the log-odds image must be CV_32FC1 of {}x{}",
-                            camera.width, camera.height));
-  }
+  return scoreAgainst(camera, log_odds, largestLogOdds(camera, log_odds), T_cam_base, fk);
+}
+
+SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
+                                           const cv::Mat& log_odds, double largest,
+                                           const geometry::Pose& T_cam_base,
+                                           const kinematics::PsmFk& fk) const {
   const cv::Mat inside = silhouette(camera, T_cam_base, fk);
   SilhouetteScore s;
   s.silhouette_px = cv::countNonZero(inside);
   if (s.silhouette_px == 0) return s;
   s.score = cv::mean(log_odds, inside)[0] * s.silhouette_px;
-  double top = 0.0;
-  cv::minMaxLoc(log_odds, nullptr, &top);
-  if (top > 0.0) s.normalised = s.score / (top * s.silhouette_px);
+  if (largest > 0.0) s.normalised = s.score / (largest * s.silhouette_px);
   return s;
 }
 
@@ -229,6 +240,7 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
                                             const geometry::Pose& T_cam_base_prior,
                                             const kinematics::PsmFk& fk) const {
   using Vec6 = geometry::Vec6;
+  const double largest = largestLogOdds(camera, log_odds);  // checks the image, once
   ToolAcquisitionResult result;
   const auto hypothesis = [&](const Vec6& x) { return T_cam_base_prior * geometry::se3Exp(x); };
   const auto clamp = [&](Vec6 x) {
@@ -256,7 +268,7 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
   double best_objective = -std::numeric_limits<double>::infinity();
   Vec6 best_x = Vec6::Zero();
   const auto evaluate = [&](const Vec6& x) {
-    const SilhouetteScore s = score(camera, log_odds, hypothesis(x), fk);
+    const SilhouetteScore s = scoreAgainst(camera, log_odds, largest, hypothesis(x), fk);
     ++result.hypotheses;
     const double o = objective(x, s);
     scored.push_back({x, o});

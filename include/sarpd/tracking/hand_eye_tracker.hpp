@@ -170,10 +170,10 @@ struct ToolTrackResult {
   double rms_residual_px = 0.0;
   int search_radius_px = 0;
   bool pnp_started = false;  ///< PnP set the estimate in this frame
-  /// The region-based search ran in this frame, and whether its hypothesis was taken.
-  bool acquisition_ran = false;
+  /// The region-based search's best normalised score when it ran in this frame, and whether its
+  /// hypothesis was taken.
+  std::optional<double> acquisition_score;
   bool acquired = false;
-  double acquisition_score = 0.0;  ///< its best normalised score, when it ran
   bool reinitialised = false;
   /// Why nothing was measured, when nothing was ("no joints", "joints not finite", "left image
   /// is 640x480, the calibration's is 720x576", ...); empty otherwise.

@@ -135,6 +135,12 @@ class ToolAcquirer {
   [[nodiscard]] const ToolAcquisitionOptions& options() const { return options_; }
 
  private:
+  /// score() with the image's largest log-odds given (the search computes it once).
+  [[nodiscard]] SilhouetteScore scoreAgainst(const camera::CameraModel& camera,
+                                             const cv::Mat& log_odds, double largest,
+                                             const geometry::Pose& T_cam_base,
+                                             const kinematics::PsmFk& fk) const;
+
   ToolRasterizer wrist_;
   std::vector<render::ToolPartMesh> shafts_;
   ToolAcquisitionOptions options_;
