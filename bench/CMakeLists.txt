@@ -36,3 +36,10 @@ if(TARGET opencv_rgbd)
 else()
   message(STATUS "sarpd: opencv_rgbd not found, sarpd-bench-line2d is not built")
 endif()
+
+#   build/release/sarpd-bench-window       the tracker's window solve over 10 and 50 frames
+add_executable(sarpd-bench-window hand_eye_window_bench.cpp)
+target_link_libraries(sarpd-bench-window PRIVATE sarpd::tracking benchmark::benchmark
+                                                 benchmark::benchmark_main)
+set_target_properties(sarpd-bench-window PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-window)

@@ -9,6 +9,7 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include <sarpd/sim/pipeline.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
 namespace sarpd::apps {
@@ -30,10 +31,17 @@ void addSimCommands(CLI::App& app);
 void addTrackCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
 
-/// --no-tracking, --no-acquisition and --tracking-eyes (mono|stereo), as `sarpd demo` and
-/// `sarpd replay` spell them.
-void addTrackingOptions(CLI::App& command, bool& no_tracking, bool& no_acquisition,
-                        std::string& eyes);
+/// The tracker's switches of `sarpd demo` and `sarpd replay`: --no-tracking, --no-acquisition,
+/// --no-window-solve and --tracking-eyes (mono|stereo).
+struct TrackingArgs {
+  bool no_tracking = false;
+  bool no_acquisition = false;
+  bool no_window_solve = false;
+  std::string eyes = "stereo";
+  /// Sets the pipeline's tracking fields; sarpd::Error naming --tracking-eyes for a bad value.
+  void applyTo(sim::PipelineOptions& options) const;
+};
+void addTrackingOptions(CLI::App& command, TrackingArgs& args);
 /// "mono" or "stereo"; sarpd::Error naming --tracking-eyes otherwise.
 [[nodiscard]] tracking::TrackingEyes parseTrackingEyes(const std::string& eyes);
 

@@ -25,9 +25,7 @@ struct DemoArgs {
   double delay_s = 1.0;
   WorldArgs world;
   bool no_prediction = false;
-  bool no_tracking = false;
-  bool no_acquisition = false;
-  std::string tracking_eyes = "stereo";
+  TrackingArgs tracking;
   bool realtime = false;
   std::vector<std::string> occlusions;  ///< ARM:START:DURATION
 };
@@ -41,9 +39,7 @@ void runDemo(const DemoArgs& args) {
   args.world.applyTo(options);
   options.delay_s = args.delay_s;
   options.prediction = !args.no_prediction;
-  options.tracking = !args.no_tracking;
-  options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
-  options.tracking_acquisition = !args.no_acquisition;
+  args.tracking.applyTo(options);
   for (const std::string& o : args.occlusions)
     options.occlusions.push_back(sim::parseOcclusion(o));
   options.validate();  // before anything is written
@@ -62,7 +58,7 @@ void addDemoCommands(CLI::App& app) {
   sub->add_option("--delay", args->delay_s, "round-trip delay d in seconds (default 1.0)");
   addWorldOptions(*sub, args->world);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
-  addTrackingOptions(*sub, args->no_tracking, args->no_acquisition, args->tracking_eyes);
+  addTrackingOptions(*sub, args->tracking);
   sub->add_option("--occlude", args->occlusions,
                   "hide an arm's tool behind a flap of tissue: ARM:START:DURATION in seconds of "
                   "robot time, e.g. PSM1:4:2 (repeatable)");

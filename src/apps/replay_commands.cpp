@@ -23,9 +23,7 @@ struct ReplayArgs {
   std::string out = "replay-out";
   double delay_s = 1.0;
   bool no_prediction = false;
-  bool no_tracking = false;
-  bool no_acquisition = false;
-  std::string tracking_eyes = "stereo";
+  TrackingArgs tracking;
   std::vector<std::string> handeye_files;
 };
 
@@ -38,9 +36,7 @@ void runReplay(const ReplayArgs& args) {
   options.delay_s = args.delay_s;
   options.duration_s = 3600.0;  // the dataset's own length
   options.prediction = !args.no_prediction;
-  options.tracking = !args.no_tracking;
-  options.tracking_eyes = parseTrackingEyes(args.tracking_eyes);
-  options.tracking_acquisition = !args.no_acquisition;
+  args.tracking.applyTo(options);
   options.calibrated_handeyes = readArmHandEyes(args.handeye_files);
   runPipelineAndWrite(options, false, args.out, "sarpd replay");
 }
@@ -58,7 +54,7 @@ void addReplayCommands(CLI::App& app) {
   sub->add_option("--delay", args->delay_s, "round-trip delay d applied on replay (default 1.0)");
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
-  addTrackingOptions(*sub, args->no_tracking, args->no_acquisition, args->tracking_eyes);
+  addTrackingOptions(*sub, args->tracking);
   sub->callback([args] { runReplay(*args); });
 }
 

@@ -32,6 +32,8 @@ namespace {
 
 constexpr const char* kNoAcquisitionHelp =
     "no region-based search for a tool the keypoints' windows miss (docs/tracking.md)";
+constexpr const char* kNoWindowSolveHelp =
+    "no solve of the hand-eye over the last seconds' keypoints: the EKF alone (docs/tracking.md)";
 
 tracking::TrackingEyes parseEyes(const std::string& eyes, const char* option) {
   if (eyes == "mono") return tracking::TrackingEyes::kMono;
@@ -45,6 +47,7 @@ struct TrackArgs {
   std::string eyes = "stereo";
   bool pnp = false;
   bool no_acquisition = false;
+  bool no_window_solve = false;
   double warmup_s = 1.0;
   int max_frames = 0;
   std::vector<std::string> handeye_files;
@@ -78,6 +81,7 @@ void runTrack(const TrackArgs& args) {
   options.eyes = eyes;
   options.pnp_initialisation = args.pnp;
   options.acquisition = !args.no_acquisition;
+  options.window_solve = !args.no_window_solve;
   tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
 
   sim::MetricsOptions metrics_options;
@@ -140,6 +144,7 @@ void runTrack(const TrackArgs& args) {
            {"acquisition_score",
             r.acquisition_score ? nlohmann::json(*r.acquisition_score) : nlohmann::json()},
            {"acquired", r.acquired},
+           {"window_solved", r.window_solved},
            {"problem", r.problem},
            {"keypoints", nlohmann::json::array()}});
       // Each keypoint's search, with where the truth puts it (pixels of its eye).
@@ -291,14 +296,21 @@ void benchTrack(const BenchTrackArgs& args) {
 
 }  // namespace
 
-void addTrackingOptions(CLI::App& command, bool& no_tracking, bool& no_acquisition,
-                        std::string& eyes) {
-  command.add_flag("--no-tracking", no_tracking,
+void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
+  command.add_flag("--no-tracking", args.no_tracking,
                    "no hand-eye correction: the console draws with the calibrated hand-eye");
-  command.add_flag("--no-acquisition", no_acquisition, kNoAcquisitionHelp);
-  command.add_option("--tracking-eyes", eyes,
+  command.add_flag("--no-acquisition", args.no_acquisition, kNoAcquisitionHelp);
+  command.add_flag("--no-window-solve", args.no_window_solve, kNoWindowSolveHelp);
+  command.add_option("--tracking-eyes", args.eyes,
                      "stereo (default: keypoints in both images) or mono (the left image, as the "
                      "paper)");
+}
+
+void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
+  options.tracking = !no_tracking;
+  options.tracking_eyes = parseTrackingEyes(eyes);
+  options.tracking_acquisition = !no_acquisition;
+  options.tracking_window_solve = !no_window_solve;
 }
 
 tracking::TrackingEyes parseTrackingEyes(const std::string& eyes) {
@@ -333,6 +345,7 @@ void addTrackCommands(CLI::App& app) {
   sub->add_flag("--pnp", args->pnp,
                 "start with PnP over a few frames (default: the EKF from the calibration)");
   sub->add_flag("--no-acquisition", args->no_acquisition, kNoAcquisitionHelp);
+  sub->add_flag("--no-window-solve", args->no_window_solve, kNoWindowSolveHelp);
   sub->add_option("--warmup", args->warmup_s,
                   "seconds left out of the summary at the start (default 1)");
   sub->add_option("--max-frames", args->max_frames, "track at most this many frames (0: all)");

@@ -88,6 +88,7 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
     tracking::HandEyeTrackerOptions tracker_options;
     tracker_options.eyes = options_.tracking_eyes;
     tracker_options.acquisition = options_.tracking_acquisition;
+    tracker_options.window_solve = options_.tracking_window_solve;
     tracker_ = std::make_unique<TrackerRunner>(
         tracking::HandEyeTracker(world_.rig, std::move(tools), tracker_options),
         options_.asynchronous_tracking ? TrackerRunner::Mode::kAsynchronous

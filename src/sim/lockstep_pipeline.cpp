@@ -30,6 +30,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
                        .tracking = options.tracking,
                        .tracking_eyes = options.tracking_eyes,
                        .tracking_acquisition = options.tracking_acquisition,
+                       .tracking_window_solve = options.tracking_window_solve,
                        .asynchronous_tracking = false});
 
   // The link, one channel per direction (eq. 3).

@@ -128,6 +128,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
                                  .tracking = options.tracking,
                                  .tracking_eyes = options.tracking_eyes,
                                  .tracking_acquisition = options.tracking_acquisition,
+                                 .tracking_window_solve = options.tracking_window_solve,
                                  .asynchronous_tracking = true});
           return std::pair{std::move(context), std::move(console)};
         },

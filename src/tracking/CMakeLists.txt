@@ -2,7 +2,7 @@
 sarpd_add_module(tracking
   SOURCES hand_eye_ekf.cpp tool_raster.cpp gradient_orientations.cpp gradient_template.cpp
           template_match.cpp geometric_context.cpp pnp_initializer.cpp tracker_tool.cpp
-          tool_acquisition.cpp
+          tool_acquisition.cpp hand_eye_window.cpp
           hand_eye_tracker.cpp
   PUBLIC_DEPS sarpd::camera sarpd::geometry sarpd::kinematics sarpd::render sarpd::common
               Eigen3::Eigen opencv_core
@@ -10,7 +10,7 @@ sarpd_add_module(tracking
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(tracking_test
-    SOURCES hand_eye_ekf_test.cpp tool_raster_test.cpp gradient_template_test.cpp
+    SOURCES hand_eye_ekf_test.cpp hand_eye_window_test.cpp tool_raster_test.cpp gradient_template_test.cpp
             tool_acquisition_test.cpp
             geometric_context_test.cpp pnp_initializer_test.cpp hand_eye_tracker_test.cpp
     DEPS sarpd::tracking sarpd::testing opencv_imgproc)

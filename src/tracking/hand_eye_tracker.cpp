@@ -158,6 +158,7 @@ void HandEyeTrackerOptions::validate() const {
   raster.validate();
   acquisition_search.validate();
   acquisition_colours.validate();
+  window.validate();
   const auto positive_int = [](const char* field, int v, int lo, int hi) {
     if (v < lo || v > hi)
       throw Error::inOptions(kOptions, field,
@@ -184,6 +185,7 @@ void HandEyeTrackerOptions::validate() const {
   positive("acquisition_interval_s", acquisition_interval_s);
   positive("acquired_sigma_translation_m", acquired_sigma_translation_m);
   positive("acquired_sigma_rotation_rad", acquired_sigma_rotation_rad);
+  positive("window_solve_interval_s", window_solve_interval_s);
   if (!(acquisition_min_score > -1.0 && acquisition_min_score <= 1.0))
     throw Error::inOptions(kOptions, "acquisition_min_score",
                            fmt::format("must be in (-1, 1], got {}", acquisition_min_score));
@@ -225,13 +227,16 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
                 geometry::HandEyeFilter(options_.filter),
                 PnpInitializer(options_.pnp_frames),
                 std::move(acquirer),
+                HandEyeWindow(options_.window),
+                std::nullopt,
                 std::nullopt,
                 std::nullopt,
                 TrackStatus::kInitialising,
                 std::nullopt,
                 std::nullopt,
                 0,
-                0.0};
+                0.0,
+                false};
     for (std::size_t k = 0; k < s.tool.parts.size(); ++k)
       if (s.tool.parts[k].cylinder) s.shaft_part = k;
     resetTool(s);
@@ -248,12 +253,15 @@ void HandEyeTracker::resetTool(ToolState& s) const {
   s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf);
   s.filter.reset();
   s.pnp.reset();
+  s.window.reset();
+  s.last_window_solve_ns.reset();
   s.last_acquisition_ns.reset();
   s.initialising_since_ns.reset();
   s.status = TrackStatus::kInitialising;
   s.last_update_ns.reset();
   s.consecutive = 0;
   s.confidence = 0.0;
+  s.acquired = false;
 }
 
 void HandEyeTracker::reset() {
@@ -379,6 +387,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           // A lost tool found elsewhere starts again from there.
           s.status = TrackStatus::kInitialising;
           s.filter.reset();
+          s.window.reset();
+          s.acquired = true;
           r.acquired = true;
         }
       }
@@ -535,6 +545,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     double score_sum = 0.0;
     double sq_sum = 0.0;
     std::vector<KeypointMeasurement> left_kept;
+    std::vector<WindowMeasurement> window_frame;
     if (measured) {
       for (EyeTask& task : tasks) {
         if (task.tool != t) continue;
@@ -577,6 +588,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           if (!e.offset) continue;
           kept.push_back({e.predicted + *e.offset * e.normal, e.p_base, e.normal});
         }
+        for (const KeypointMeasurement& k : kept)
+          window_frame.push_back({static_cast<std::size_t>(task.eye), k});
         // While PnP starts the track, the EKF waits for it: its gate is no guard yet against a
         // consistent set of wrong matches.
         if (kept.empty() || (pnp_start && s.status == TrackStatus::kInitialising)) continue;
@@ -636,10 +649,35 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         // may be off: back to the calibration, the search's timers kept.
         s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf);
         s.consecutive = 0;
+        s.acquired = false;
       }
       r.reinitialised = true;
     }
-    if (s.status == TrackStatus::kTracking) (void)s.filter.update(s.ekf.T_cam_base);
+    if (options_.window_solve && s.status == TrackStatus::kTracking) {
+      // The kept measurements of tracked frames only: while initialising, a consistent set of
+      // wrong matches may still pass the context.
+      if (counted) (void)s.window.addFrame(stamp_ns, window_frame);
+      const bool due = !s.last_window_solve_ns ||
+                       1e-9 * static_cast<double>(stamp_ns - *s.last_window_solve_ns) >=
+                           options_.window_solve_interval_s;
+      if (due && s.window.ready()) {
+        s.last_window_solve_ns = stamp_ns;
+        std::vector<WindowEye> eyes{{working_rig_.left, geometry::Pose::Identity()}};
+        if (options_.eyes == TrackingEyes::kStereo)
+          eyes.push_back({working_rig_.right, working_rig_.T_right_left});
+        const std::vector<WindowMeasurement> stored = s.window.measurements();
+        const auto solved = solveHandEyeWindow(eyes, stored, s.ekf.T_cam_base, options_.window);
+        if (solved && solved->cost < solved->cost_start) {
+          s.ekf.T_cam_base = solved->T_cam_base;
+          r.window_solved = true;
+        }
+      }
+    }
+    // An acquired estimate passed the search's tests against the calibration: it is drawn while
+    // the keypoints confirm it (3 frames), not the calibration it beat.
+    if (s.status == TrackStatus::kTracking ||
+        (s.status == TrackStatus::kInitialising && s.acquired))
+      (void)s.filter.update(s.ekf.T_cam_base);
 
     const double instant =
         counted && r.templates > 0

@@ -91,6 +91,11 @@ TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
         const int k = c.first_frame + f;
         const std::vector<ToolTrackResult> r = scene.track(tracker, k);
         acquired += r[0].acquired ? 1 : 0;
+        // The acquired hand-eye is drawn at once, not the calibration it beat.
+        if (r[0].acquired) {
+          EXPECT_EQ(r[0].status, TrackStatus::kInitialising);
+          EXPECT_LT(scene.tipError(r[0].T_cam_base, k), 0.3 * scene.tipError(calib, k));
+        }
         if (f >= 30) {
           sum += scene.tipError(r[0].T_cam_base, k);
           ++counted;
@@ -109,6 +114,49 @@ TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
       }
     }
   }
+}
+
+// Started 15 mm / 8 degrees off, the EKF keeps what it learned from keypoints linearised far
+// from the truth; solving again over the window of the last frames' keypoints (hand_eye_window.hpp)
+// lets it go. The window is shortened here (a frame every 0.1 s, solves from 0.5 s of them) to
+// fit the scene's 3 s.
+TEST(HandEyeTracker, TheWindowSolveCorrectsWhatTheEkfLearnedFarOff) {
+  cv::theRNG().state = 3;  // the background's texture
+  const Scene scene(calibratedHandEye(0.015, 8.0));
+  double tip_on = 0.0;
+  double tip_off = 0.0;
+  for (const bool window : {false, true}) {
+    cv::theRNG().state = 3;  // the images' noise
+    HandEyeTrackerOptions options;
+    options.window_solve = window;
+    options.window.frame_interval_s = 0.1;
+    options.window.min_frames = 5;
+    options.window_solve_interval_s = 0.5;
+    HandEyeTracker tracker(testRig(), {scene.tool()}, options);
+    double sum = 0.0;
+    int counted = 0;
+    int solved = 0;
+    for (int k = 0; k < 90; ++k) {
+      const std::vector<ToolTrackResult> r = scene.track(tracker, k);
+      solved += r[0].window_solved ? 1 : 0;
+      if (k >= 30) {
+        sum += scene.tipError(r[0].T_cam_base, k);
+        ++counted;
+      }
+    }
+    const double mean = sum / counted;
+    std::printf("window solve %s: tip error %.2f mm from 1 s, %d solutions taken\n",
+                window ? "on" : "off", 1e3 * mean, solved);
+    (window ? tip_on : tip_off) = mean;
+    if (window) {
+      EXPECT_GE(solved, 2);
+      EXPECT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+    } else {
+      EXPECT_EQ(solved, 0);
+    }
+  }
+  EXPECT_LT(tip_on, 0.001);
+  EXPECT_LT(tip_on, 0.6 * tip_off);
 }
 
 TEST(HandEyeTracker, LostWhenTheViewGoesBlackAndBackWhenItReturns) {

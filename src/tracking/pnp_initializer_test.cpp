@@ -24,17 +24,13 @@ namespace sarpd::tracking {
 namespace {
 
 using test::calibrated;
+using test::randomCorrection;
 using test::randomUnit;
 using test::testCamera;
 using test::toolKeypoints;
+using test::worstErrorMm;
 
 constexpr double kDeg = 3.14159265358979 / 180.0;
-
-Pose randomCorrection(std::mt19937& rng, double mm, double deg) {
-  Vec6 x;
-  x << randomUnit(rng) * mm * 1e-3, randomUnit(rng) * deg * kDeg;
-  return geometry::se3Exp(x);
-}
 
 /// `frames` frames of the tool at random configurations within 3 cm of the base origin (the camera
 /// sees it at 10 to 20 cm), projected through T_true with Gaussian pixel noise. Every keypoint
@@ -63,18 +59,6 @@ std::vector<KeypointMeasurement> frames(const Pose& T_true, std::mt19937& rng, i
     ++f;
   }
   return out;
-}
-
-/// Worst error of T against T_true at the tool's working volume (mm), as the overlay shows it.
-double worstErrorMm(const Pose& T, const Pose& T_true) {
-  double worst = 0.0;
-  for (double x : {-0.03, 0.03})
-    for (double y : {-0.03, 0.03})
-      for (double z : {-0.03, 0.03}) {
-        const Vec3 p(x, y, z);
-        worst = std::max(worst, 1e3 * (T * p - T_true * p).norm());
-      }
-  return worst;
 }
 
 /// The q-quantile of v (sorted in place).

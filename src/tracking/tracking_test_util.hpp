@@ -1,14 +1,17 @@
 #pragma once
 
 // What the tracking module's tests share: a barrel-distorted 720x576 camera, a calibrated
-// hand-eye with the base 15 cm in front of it, the keypoints of a tool tip and random directions.
+// hand-eye with the base 15 cm in front of it, the keypoints of a tool tip, random directions and
+// corrections, and the error of a hand-eye over the tool's working volume.
 
+#include <algorithm>
 #include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include <sarpd/camera/camera_model.hpp>
+#include <sarpd/geometry/se3.hpp>
 #include <sarpd/geometry/types.hpp>
 
 namespace sarpd::tracking::test {
@@ -42,6 +45,26 @@ inline std::vector<geometry::Vec3> toolKeypoints() {
 inline geometry::Vec3 randomUnit(std::mt19937& rng) {
   std::normal_distribution<double> n(0.0, 1.0);
   return geometry::Vec3(n(rng), n(rng), n(rng)).normalized();
+}
+
+/// A correction of `mm` millimetres and `deg` degrees in random directions.
+inline geometry::Pose randomCorrection(std::mt19937& rng, double mm, double deg) {
+  geometry::Vec6 x;
+  x << randomUnit(rng) * mm * 1e-3, randomUnit(rng) * deg * (3.14159265358979 / 180.0);
+  return geometry::se3Exp(x);
+}
+
+/// The largest 3D error of T against T_true over the tool's working volume (a 6 cm cube about
+/// the base origin), mm: what the overlay would show.
+inline double worstErrorMm(const geometry::Pose& T, const geometry::Pose& T_true) {
+  double worst = 0.0;
+  for (double x : {-0.03, 0.03})
+    for (double y : {-0.03, 0.03})
+      for (double z : {-0.03, 0.03}) {
+        const geometry::Vec3 p(x, y, z);
+        worst = std::max(worst, 1e3 * (T * p - T_true * p).norm());
+      }
+  return worst;
 }
 
 }  // namespace sarpd::tracking::test

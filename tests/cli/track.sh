@@ -28,7 +28,7 @@ stamps = [f["stamp_ns"] for f in pf]
 assert all(b > a for a, b in zip(stamps, stamps[1:])), "stamps do not increase"
 keys = {"name", "status", "confidence", "tip_error_mm", "kinematics_only_tip_error_mm",
         "reprojection_error_px", "handeye_error_mm", "handeye_error_deg", "templates", "found",
-        "kept", "used", "search_radius_px", "problem", "keypoints"}
+        "kept", "used", "search_radius_px", "problem", "keypoints", "acquired", "window_solved"}
 for f in pf:
     assert len(f["tools"]) == 2, f
     assert len({t["name"] for t in f["tools"]}) == 2, [t["name"] for t in f["tools"]]
@@ -112,6 +112,31 @@ a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
 assert b > 10.0, b  # the windows alone do not find them
 assert a < 0.2 * b, (a, b)
 print(f"15 mm / 8 deg: tip error {a:.2f} mm with the search, {b:.2f} mm without")
+PY
+
+# The solve over the last seconds' keypoints (hand_eye_window.hpp) runs once a tool has been
+# tracked for 1.8 s (10 frames stored 0.2 s apart), then every second; --no-window-solve leaves the EKF
+# alone. Seed 5 at 15 mm / 8 deg is where it matters (docs/tracking.md).
+WIN="$WORK/win"
+expect_exit 0 "$SARPD" sim record --out "$WIN" --duration 4 --seed 5 --handeye-error-mm 15 \
+  --handeye-error-deg 8
+expect_exit 0 "$SARPD" track "$WIN" --out "$WORK/win.json"
+expect_exit 0 "$SARPD" track "$WIN" --out "$WORK/win-none.json" --no-window-solve
+python3 - "$WORK/win.json" "$WORK/win-none.json" <<'PY' || fail "the window solve"
+import json, sys
+on, off = (json.load(open(p)) for p in sys.argv[1:3])
+tools = lambda j: [t for f in j["per_frame"] for t in f["tools"]]
+solved = [f["stamp_ns"] for f in on["per_frame"] for t in f["tools"] if t["window_solved"]]
+assert solved, "the window solve never replaced the estimate"
+# 10 frames stored 0.2 s apart: the first solve comes 1.8 s after tracking started, at the
+# earliest.
+assert min(solved) >= on["per_frame"][0]["stamp_ns"] + 1_800_000_000, min(solved)
+assert not any(t["window_solved"] for t in tools(off)), "--no-window-solve solved"
+a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
+ha, hb = on["tracking"]["handeye_error_mm_mean"], off["tracking"]["handeye_error_mm_mean"]
+assert ha < hb and a <= b, (a, b, ha, hb)
+print(f"window solve: tip error {a:.2f} mm, hand-eye {ha:.2f} mm with it; {b:.2f} mm, {hb:.2f} mm "
+      f"without; {len(solved)} solutions taken")
 PY
 
 # Errors: exit 2, one line naming the cause, no output file.

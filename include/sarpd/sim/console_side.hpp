@@ -38,6 +38,8 @@ struct ConsoleSideOptions {
   tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
   /// The tracker's region-based search for tools its keypoints miss (HandEyeTrackerOptions).
   bool tracking_acquisition = true;
+  /// The tracker's solve over the last seconds' keypoints (HandEyeTrackerOptions::window_solve).
+  bool tracking_window_solve = true;
   /// On a worker thread with the newest frame (real time) or at once on the display's thread
   /// (lock-step: deterministic).
   bool asynchronous_tracking = false;

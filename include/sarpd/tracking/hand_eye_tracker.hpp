@@ -9,6 +9,8 @@
 //  4. the EKF on the hand-eye (hand_eye_ekf) updated with the kept keypoints, each gated by its
 //     Mahalanobis distance; PnP over a few frames (pnp_initializer) to start, and again after a
 //     re-initialisation when the correction drifts past HandEyeReinitOptions;
+//  4b. every second, the hand-eye solved again, robustly, over the kept keypoints of the last
+//     10 s (hand_eye_window): the EKF's relinearisation;
 //  5. the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's output: what the
 //     display draws with.
 // The rasters, response maps and matches of all tools (and both eyes in stereo mode) run in
@@ -34,6 +36,7 @@
 #include <sarpd/tracking/gradient_orientations.hpp>
 #include <sarpd/tracking/gradient_template.hpp>
 #include <sarpd/tracking/hand_eye_ekf.hpp>
+#include <sarpd/tracking/hand_eye_window.hpp>
 #include <sarpd/tracking/pnp_initializer.hpp>
 #include <sarpd/tracking/template_match.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
@@ -144,6 +147,15 @@ struct HandEyeTrackerOptions {
   /// The covariance after an acquisition, as standard deviations.
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;
+  /// The EKF's relinearisation (hand_eye_window.hpp): a tool's kept keypoints of the last
+  /// seconds are stored while it is tracked, and every window_solve_interval_s the hand-eye is
+  /// solved again over them, robustly, from the EKF's estimate; the solution replaces the
+  /// estimate (the covariance is kept). Without it an EKF started 15 mm / 8 degrees off keeps
+  /// what it learned from linearisations far from the truth (docs/tracking.md). false: the EKF
+  /// alone.
+  bool window_solve = true;
+  HandEyeWindowOptions window;
+  double window_solve_interval_s = 1.0;
   /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", field, ...) (and the nested
   /// options' own errors).
   void validate() const;
@@ -174,6 +186,8 @@ struct ToolTrackResult {
   /// hypothesis was taken.
   std::optional<double> acquisition_score;
   bool acquired = false;
+  /// The window's solve replaced the EKF's estimate in this frame.
+  bool window_solved = false;
   bool reinitialised = false;
   /// Why nothing was measured, when nothing was ("no joints", "joints not finite", "left image
   /// is 640x480, the calibration's is 720x576", ...); empty otherwise.
@@ -231,6 +245,8 @@ class HandEyeTracker {
     geometry::HandEyeFilter filter;
     PnpInitializer pnp;
     ToolAcquirer acquirer;
+    HandEyeWindow window;
+    std::optional<std::int64_t> last_window_solve_ns;
     std::optional<std::int64_t> last_acquisition_ns;
     /// When the tool last started initialising (its first frame, or a re-initialisation).
     std::optional<std::int64_t> initialising_since_ns;
@@ -240,6 +256,9 @@ class HandEyeTracker {
     std::optional<std::int64_t> last_update_ns;
     int consecutive = 0;
     double confidence = 0.0;
+    /// The search took the estimate and it has not been reset since: while it is confirmed
+    /// (initialising), the display draws with it rather than with the calibration.
+    bool acquired = false;
   };
 
   void resetTool(ToolState& tool) const;
