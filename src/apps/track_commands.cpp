@@ -30,10 +30,15 @@ using geometry::Pose;
 
 namespace {
 
-constexpr const char* kNoAcquisitionHelp =
-    "no region-based search for a tool the keypoints' windows miss (docs/tracking.md)";
-constexpr const char* kNoWindowSolveHelp =
-    "no solve of the hand-eye over the last seconds' keypoints: the EKF alone (docs/tracking.md)";
+/// --no-acquisition and --no-window-solve, as `track`, `demo` and `replay` spell them.
+void addTrackerSwitches(CLI::App& command, bool& no_acquisition, bool& no_window_solve) {
+  command.add_flag("--no-acquisition", no_acquisition,
+                   "no region-based search for a tool the keypoints' windows miss "
+                   "(docs/tracking.md)");
+  command.add_flag("--no-window-solve", no_window_solve,
+                   "no solve of the hand-eye over the last seconds' keypoints: the EKF alone "
+                   "(docs/tracking.md)");
+}
 
 tracking::TrackingEyes parseEyes(const std::string& eyes, const char* option) {
   if (eyes == "mono") return tracking::TrackingEyes::kMono;
@@ -299,8 +304,7 @@ void benchTrack(const BenchTrackArgs& args) {
 void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
   command.add_flag("--no-tracking", args.no_tracking,
                    "no hand-eye correction: the console draws with the calibrated hand-eye");
-  command.add_flag("--no-acquisition", args.no_acquisition, kNoAcquisitionHelp);
-  command.add_flag("--no-window-solve", args.no_window_solve, kNoWindowSolveHelp);
+  addTrackerSwitches(command, args.no_acquisition, args.no_window_solve);
   command.add_option("--tracking-eyes", args.eyes,
                      "stereo (default: keypoints in both images) or mono (the left image, as the "
                      "paper)");
@@ -344,8 +348,7 @@ void addTrackCommands(CLI::App& app) {
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--pnp", args->pnp,
                 "start with PnP over a few frames (default: the EKF from the calibration)");
-  sub->add_flag("--no-acquisition", args->no_acquisition, kNoAcquisitionHelp);
-  sub->add_flag("--no-window-solve", args->no_window_solve, kNoWindowSolveHelp);
+  addTrackerSwitches(*sub, args->no_acquisition, args->no_window_solve);
   sub->add_option("--warmup", args->warmup_s,
                   "seconds left out of the summary at the start (default 1)");
   sub->add_option("--max-frames", args->max_frames, "track at most this many frames (0: all)");

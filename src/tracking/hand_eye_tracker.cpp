@@ -214,6 +214,10 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
                                              rig_.right.height / working_factor_);
     }
   }
+  window_eyes_.push_back({working_rig_.left, geometry::Pose::Identity()});
+  if (options_.eyes == TrackingEyes::kStereo)
+    window_eyes_.push_back({working_rig_.right, working_rig_.T_right_left});
+  scoring_camera_ = scoringCamera(working_rig_.left, options_.acquisition_search);
   for (TrackerTool& t : tools) {
     if (t.keypoints.empty())
       throw Error(fmt::format("HandEyeTracker: tool '{}' has no keypoints", t.name));
@@ -345,7 +349,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       searching.push_back(t);
     }
     if (!searching.empty()) {
-      const camera::CameraModel cam = scoringCamera(working_rig_.left, options_.acquisition_search);
+      const camera::CameraModel& cam = scoring_camera_;
       cv::Mat small;
       cv::resize(working[0], small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
       cv::Mat log_odds = instrumentLogOdds(small, options_.acquisition_colours);
@@ -588,8 +592,10 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           if (!e.offset) continue;
           kept.push_back({e.predicted + *e.offset * e.normal, e.p_base, e.normal});
         }
-        for (const KeypointMeasurement& k : kept)
-          window_frame.push_back({static_cast<std::size_t>(task.eye), k});
+        if (options_.window_solve) {
+          for (const KeypointMeasurement& k : kept)
+            window_frame.push_back({static_cast<std::size_t>(task.eye), k});
+        }
         // While PnP starts the track, the EKF waits for it: its gate is no guard yet against a
         // consistent set of wrong matches.
         if (kept.empty() || (pnp_start && s.status == TrackStatus::kInitialising)) continue;
@@ -662,11 +668,9 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
                            options_.window_solve_interval_s;
       if (due && s.window.ready()) {
         s.last_window_solve_ns = stamp_ns;
-        std::vector<WindowEye> eyes{{working_rig_.left, geometry::Pose::Identity()}};
-        if (options_.eyes == TrackingEyes::kStereo)
-          eyes.push_back({working_rig_.right, working_rig_.T_right_left});
         const std::vector<WindowMeasurement> stored = s.window.measurements();
-        const auto solved = solveHandEyeWindow(eyes, stored, s.ekf.T_cam_base, options_.window);
+        const auto solved =
+            solveHandEyeWindow(window_eyes_, stored, s.ekf.T_cam_base, options_.window);
         if (solved && solved->cost < solved->cost_start) {
           s.ekf.T_cam_base = solved->T_cam_base;
           r.window_solved = true;

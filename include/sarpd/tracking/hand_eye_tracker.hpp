@@ -266,6 +266,10 @@ class HandEyeTracker {
   camera::StereoRig rig_;
   camera::StereoRig working_rig_;  ///< the rig at the working size
   int working_factor_ = 1;
+  /// The eyes the window solve measures in (the working rig's; the right one in stereo mode) and
+  /// the left camera at the search's scoring size: fixed by the rig and the options.
+  std::vector<WindowEye> window_eyes_;
+  camera::CameraModel scoring_camera_;
   HandEyeTrackerOptions options_;
   std::vector<ToolState> tools_;
   std::vector<ToolTrackResult> results_;
