@@ -362,18 +362,16 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       }
       std::vector<ToolAcquisitionResult> found(searching.size());
       std::vector<SilhouetteScore> current(searching.size());
-      cv::parallel_for_(cv::Range(0, static_cast<int>(searching.size())), [&](const cv::Range& rg) {
-        for (int i = rg.start; i < rg.end; ++i) {
-          const std::size_t t = searching[static_cast<std::size_t>(i)];
-          // Around the calibration: the truth is within its error of it, while the estimate
-          // may have been taken anywhere by wrong matches.
-          const ToolState& s = tools_[t];
-          found[static_cast<std::size_t>(i)] =
-              s.acquirer.acquire(cam, log_odds, s.tool.T_cam_base_calib, *fks[t]);
-          current[static_cast<std::size_t>(i)] =
-              s.acquirer.score(cam, log_odds, s.ekf.T_cam_base, *fks[t]);
-        }
-      });
+      // One tool after the other: each search scores its hypotheses in parallel (a search in a
+      // parallel loop over the tools would run serially, and one tool searching is the usual case).
+      for (std::size_t i = 0; i < searching.size(); ++i) {
+        const std::size_t t = searching[i];
+        // Around the calibration: the truth is within its error of it, while the estimate may
+        // have been taken anywhere by wrong matches.
+        const ToolState& s = tools_[t];
+        found[i] = s.acquirer.acquire(cam, log_odds, s.tool.T_cam_base_calib, *fks[t]);
+        current[i] = s.acquirer.score(cam, log_odds, s.ekf.T_cam_base, *fks[t]);
+      }
       for (std::size_t i = 0; i < searching.size(); ++i) {
         ToolState& s = tools_[searching[i]];
         ToolTrackResult& r = out[searching[i]];

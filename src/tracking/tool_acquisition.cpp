@@ -7,6 +7,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
@@ -136,6 +137,9 @@ void ToolAcquisitionOptions::validate() const {
     throw Error::inOptions(kOptions, "max_rotation_rad",
                            fmt::format("must be at most 1 rad, got {}", max_rotation_rad));
   requireRange("samples", samples, 1, 1'000'000);
+  if (!(anchored_share >= 0.0 && anchored_share <= 1.0))
+    throw Error::inOptions(kOptions, "anchored_share",
+                           fmt::format("must be in [0, 1], got {}", anchored_share));
   requireRange("iterations", iterations, 0, 1000);
   requireRange("population", population, 2, 100'000);
   requireRange("elites", elites, 1, population);
@@ -160,21 +164,66 @@ ToolAcquirer::ToolAcquirer(std::span<const render::ToolPartMesh> parts,
       shafts_(partsWhere(parts, true)),
       options_(options) {
   options_.validate();
+  for (const render::ToolPartMesh& shaft : shafts_) {
+    const double z_top = shaft.cylinder->z_rings.back();
+    for (double z = shaft.cylinder->z_rings.front(); z <= z_top + 1e-12; z += options_.shaft_step_m)
+      shaft_points_.push_back({shaft.link, geometry::Vec3(0.0, 0.0, z)});
+  }
+  for (const render::ToolPartMesh& part : wrist_.parts()) {
+    if (part.mesh_link.positions.empty()) continue;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3f& v : part.mesh_link.positions)
+      sum += v.cast<double>();
+    wrist_points_.push_back(
+        {part.link, sum / static_cast<double>(part.mesh_link.positions.size())});
+  }
+}
+
+std::optional<geometry::Vec6> ToolAcquirer::anchoredHypothesis(
+    const camera::CameraModel& camera, const geometry::Pose& T_cam_base_prior,
+    const kinematics::PsmFk& fk, const geometry::Vec3& rotation, const ToolPoint& point,
+    const cv::Point& pixel) const {
+  // T = T_prior * [R, t] with R = Exp(rotation) about the base frame's origin; t moves the point
+  // sideways, at its depth, onto the pixel's ray: R_prior * t = p_on_ray - p_cam.
+  geometry::Vec6 x_rotation;
+  x_rotation << geometry::Vec3::Zero(), rotation;
+  geometry::Pose T_base_correction = geometry::se3Exp(x_rotation);
+  const geometry::Vec3 p_cam =
+      T_cam_base_prior * (T_base_correction * (fk.link(point.link) * point.p_link));
+  if (p_cam.z() < options_.near_m) return std::nullopt;
+  const auto xy =
+      camera::undistortToNormalized(camera, geometry::Vec2(pixel.x + 0.5, pixel.y + 0.5));
+  if (!xy) return std::nullopt;
+  const geometry::Vec3 p_on_ray = geometry::Vec3(xy->x(), xy->y(), 1.0) * p_cam.z();
+  T_base_correction.translation() = T_cam_base_prior.linear().transpose() * (p_on_ray - p_cam);
+  const geometry::Vec6 x = geometry::se3Log(T_base_correction);
+  if (!x.allFinite() || x.head<3>().norm() > options_.max_translation_m) return std::nullopt;
+  return x;
 }
 
 cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
                                  const geometry::Pose& T_cam_base,
                                  const kinematics::PsmFk& fk) const {
+  cv::Rect bounds;
+  return silhouetteWithin(camera, monotoneRadius(camera.D), T_cam_base, fk, bounds);
+}
+
+cv::Mat ToolAcquirer::silhouetteWithin(const camera::CameraModel& camera, double monotone_radius,
+                                       const geometry::Pose& T_cam_base,
+                                       const kinematics::PsmFk& fk, cv::Rect& bounds) const {
+  const cv::Rect image(0, 0, camera.width, camera.height);
+  bounds = cv::Rect();
   cv::Mat mask(camera.height, camera.width, CV_8UC1, cv::Scalar(0));
-  const ToolRaster wrist = wrist_.draw(camera, T_cam_base, fk, 0);
+  const ToolRaster wrist = wrist_.draw(camera, monotone_radius, T_cam_base, fk, 0);
   if (!wrist.roi.empty()) {
     cv::Mat roi = mask(wrist.roi);
     roi.setTo(255, wrist.part > 0);
+    bounds = wrist.roi;
   }
   // The shaft section by section: the two tangent points of its circle seen from the camera
   // (its silhouette lines) at each height, joined into quadrilaterals. A section nearer than
   // near_m or beyond where the lens model folds over ends the drawing there.
-  const double r_max = monotoneRadius(camera.D);
+  const double r_max = monotone_radius;
   for (const render::ToolPartMesh& shaft : shafts_) {
     const geometry::Pose T_cam_link = T_cam_base * fk.link(shaft.link);
     const double radius = shaft.cylinder->radius;
@@ -209,6 +258,9 @@ cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
       if (previous) {
         const std::array<cv::Point, 4> quad{(*previous)[0], (*previous)[1], section[1], section[0]};
         cv::fillConvexPoly(mask, quad.data(), 4, cv::Scalar(255));
+        const cv::Rect drawn =
+            cv::boundingRect(std::vector<cv::Point>(quad.begin(), quad.end())) & image;
+        if (!drawn.empty()) bounds = bounds.empty() ? drawn : (bounds | drawn);
       }
       previous = section;
     }
@@ -219,18 +271,24 @@ cv::Mat ToolAcquirer::silhouette(const camera::CameraModel& camera,
 SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv::Mat& log_odds,
                                     const geometry::Pose& T_cam_base,
                                     const kinematics::PsmFk& fk) const {
-  return scoreAgainst(camera, log_odds, largestLogOdds(camera, log_odds), T_cam_base, fk);
+  return scoreAgainst(camera, monotoneRadius(camera.D), log_odds, largestLogOdds(camera, log_odds),
+                      T_cam_base, fk);
 }
 
 SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
-                                           const cv::Mat& log_odds, double largest,
-                                           const geometry::Pose& T_cam_base,
+                                           double monotone_radius, const cv::Mat& log_odds,
+                                           double largest, const geometry::Pose& T_cam_base,
                                            const kinematics::PsmFk& fk) const {
-  const cv::Mat inside = silhouette(camera, T_cam_base, fk);
+  // Counted within the silhouette's bounding rectangle only: the search scores hundreds of
+  // hypotheses, each covering a small part of the image.
+  cv::Rect bounds;
+  const cv::Mat mask = silhouetteWithin(camera, monotone_radius, T_cam_base, fk, bounds);
   SilhouetteScore s;
+  if (bounds.empty()) return s;
+  const cv::Mat inside = mask(bounds);
   s.silhouette_px = cv::countNonZero(inside);
   if (s.silhouette_px == 0) return s;
-  s.score = cv::mean(log_odds, inside)[0] * s.silhouette_px;
+  s.score = cv::mean(log_odds(bounds), inside)[0] * s.silhouette_px;
   if (largest > 0.0) s.normalised = s.score / (largest * s.silhouette_px);
   return s;
 }
@@ -241,8 +299,8 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
                                             const kinematics::PsmFk& fk) const {
   using Vec6 = geometry::Vec6;
   const double largest = largestLogOdds(camera, log_odds);  // checks the image, once
+  const double monotone_radius = monotoneRadius(camera.D);
   ToolAcquisitionResult result;
-  const auto hypothesis = [&](const Vec6& x) { return T_cam_base_prior * geometry::se3Exp(x); };
   const auto clamp = [&](Vec6 x) {
     const double t = x.head<3>().norm();
     const double r = x.tail<3>().norm();
@@ -267,26 +325,69 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
   };
   double best_objective = -std::numeric_limits<double>::infinity();
   Vec6 best_x = Vec6::Zero();
-  const auto evaluate = [&](const Vec6& x) {
-    const SilhouetteScore s = scoreAgainst(camera, log_odds, largest, hypothesis(x), fk);
-    ++result.hypotheses;
-    const double o = objective(x, s);
-    scored.push_back({x, o});
-    if (o > best_objective) {
-      best_objective = o;
-      best_x = x;
-      result.best = s;
+  // A batch of hypotheses is drawn first and scored in parallel (the silhouettes are most of the
+  // cost), then taken in the order drawn: the result does not depend on the threads.
+  std::vector<SilhouetteScore> scores;
+  const auto evaluate = [&](const std::vector<Vec6>& batch) {
+    scores.assign(batch.size(), SilhouetteScore{});
+    cv::parallel_for_(cv::Range(0, static_cast<int>(batch.size())), [&](const cv::Range& r) {
+      for (int i = r.start; i < r.end; ++i) {
+        const auto k = static_cast<std::size_t>(i);
+        scores[k] = scoreAgainst(camera, monotone_radius, log_odds, largest,
+                                 T_cam_base_prior * geometry::se3Exp(batch[k]), fk);
+      }
+    });
+    for (std::size_t k = 0; k < batch.size(); ++k) {
+      ++result.hypotheses;
+      const double o = objective(batch[k], scores[k]);
+      scored.push_back({batch[k], o});
+      if (o > best_objective) {
+        best_objective = o;
+        best_x = batch[k];
+        result.best = scores[k];
+      }
     }
-    return s;
   };
-  result.prior = evaluate(Vec6::Zero());
+  std::vector<Vec6> batch{Vec6::Zero()};  // the prior itself first
   std::mt19937_64 rng(options_.seed);
+  // The anchors: the pixels that look like an instrument (the tracked tools' are 0 already).
+  std::vector<cv::Point> anchors;
+  for (int y = 0; y < log_odds.rows; ++y) {
+    const auto* row = log_odds.ptr<float>(y);
+    for (int u = 0; u < log_odds.cols; ++u)
+      if (row[u] > 0.0F) anchors.emplace_back(u, y);
+  }
+  const int anchored =
+      anchors.empty() ? 0
+                      : static_cast<int>(std::lround(options_.anchored_share * options_.samples));
+  const auto pick = [&rng](std::size_t count) {
+    return std::uniform_int_distribution<std::size_t>(0, count - 1)(rng);
+  };
   for (int i = 0; i < options_.samples; ++i) {
     Vec6 x;
-    x << uniformInBall<3>(rng) * options_.max_translation_m,
-        uniformInBall<3>(rng) * options_.max_rotation_rad;
-    (void)evaluate(x);
+    if (i < anchored) {
+      const geometry::Vec3 rotation = uniformInBall<3>(rng) * options_.max_rotation_rad;
+      // Half on the shaft, half on the wrist: a sliver at the border may be either.
+      const bool on_shaft = shaft_points_.empty()   ? false
+                            : wrist_points_.empty() ? true
+                                                    : (pick(2) == 0);
+      const std::vector<ToolPoint>& points = on_shaft ? shaft_points_ : wrist_points_;
+      const ToolPoint& point = points[pick(points.size())];
+      const auto a = anchoredHypothesis(camera, T_cam_base_prior, fk, rotation, point,
+                                        anchors[pick(anchors.size())]);
+      if (a) {
+        x = *a;
+      } else {  // the rotation kept, the translation drawn
+        x << uniformInBall<3>(rng) * options_.max_translation_m, rotation;
+      }
+    } else {
+      x.head<3>() = uniformInBall<3>(rng) * options_.max_translation_m;
+      x.tail<3>() = uniformInBall<3>(rng) * options_.max_rotation_rad;
+    }
+    batch.push_back(x);
   }
+  evaluate(batch);
+  result.prior = scores.front();
   // The cross-entropy method: the elites' mean and spread, sampled again. Not when no
   // hypothesis covers more of an instrument than of the background: nothing to refine (the
   // tool is out of view or hidden).
@@ -312,14 +413,16 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
       sigma[k + 3] = std::max(sigma[k + 3], 0.02 * options_.max_rotation_rad);
     }
     scored.resize(n_elite);  // the elites stay candidates for the next iteration
+    batch.clear();
     for (int p = 0; p < options_.population; ++p) {
       Vec6 x;
       for (int k = 0; k < 6; ++k)
         x[k] = mean[k] + sigma[k] * normal(rng);
-      (void)evaluate(clamp(x));
+      batch.push_back(clamp(x));
     }
+    evaluate(batch);
   }
-  result.T_cam_base = hypothesis(best_x);
+  result.T_cam_base = T_cam_base_prior * geometry::se3Exp(best_x);
   return result;
 }
 

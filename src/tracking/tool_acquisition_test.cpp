@@ -95,8 +95,8 @@ TEST(ToolAcquirer, TheSilhouetteCoversTheRasterAndTheShaftBeyondIt) {
   const Scene scene;
   const ToolAcquirer acquirer(scene.tool().parts);
   const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
-  EXPECT_EQ(cam.width, 180);
-  EXPECT_EQ(cam.height, 144);
+  EXPECT_EQ(cam.width, 360);
+  EXPECT_EQ(cam.height, 288);
   const ToolRasterizer raster(scene.tool().parts);
   for (int k = 0; k < 120; k += 15) {
     const kinematics::PsmFk fk = scene.fk(k);
@@ -145,9 +145,10 @@ TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
         trial, before, after, a.best.normalised, truth.normalised, a.prior.normalised, a.hypotheses,
         seconds);
     EXPECT_EQ(a.hypotheses, options.samples + 1 + options.iterations * options.population);
-    // The search scores at least what the truth does (it maximises the score, less a small
-    // prior), and well enough for the tracker to take it.
-    EXPECT_GT(a.best.score, 0.9 * truth.score) << "trial " << trial;
+    // The search scores nearly what the truth does (it maximises the score, less a small
+    // prior; at the scoring width of 360 px a silhouette a pixel off loses more of its score
+    // than at 180, where this bound was 0.9), and well enough for the tracker to take it.
+    EXPECT_GT(a.best.score, 0.8 * truth.score) << "trial " << trial;
     EXPECT_GE(a.best.normalised, tracker.acquisition_min_score) << "trial " << trial;
     EXPECT_GE(a.best.silhouette_px, tracker.acquisition_min_pixels) << "trial " << trial;
     worst = std::max(worst, after);
@@ -157,6 +158,96 @@ TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
   // The keypoints' windows are 8 to 160 px: the search brings the tool well within them.
   EXPECT_LT(worst, 40.0);
   EXPECT_LT(after_sum, 0.15 * before_sum);
+}
+
+TEST(ToolAcquirer, TheScoreIsTheSumOfTheLogOddsUnderTheSilhouette) {
+  const Scene scene;
+  const ToolAcquirer acquirer(scene.tool().parts);
+  const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
+  std::mt19937 rng(2);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int k = 10 * trial;
+    // Hypotheses up to 20 mm / 10 degrees off: some of them partly out of view.
+    const Pose T = offCalibration(rng, 0.02 * (trial % 4) / 3.0, 0.175 * (trial % 3) / 2.0);
+    const cv::Mat log_odds = sceneLogOdds(scene, cam, k);
+    const SilhouetteScore s = acquirer.score(cam, log_odds, T, scene.fk(k));
+    const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
+    cv::Mat masked = cv::Mat::zeros(log_odds.size(), CV_32FC1);
+    log_odds.copyTo(masked, inside);
+    EXPECT_EQ(s.silhouette_px, cv::countNonZero(inside)) << "trial " << trial;
+    EXPECT_NEAR(s.score, cv::sum(masked)[0], 1e-3 * (1.0 + std::abs(s.score))) << "trial " << trial;
+  }
+}
+
+/// Intersection over union of two masks.
+double iou(const cv::Mat& a, const cv::Mat& b) {
+  const int both = cv::countNonZero(a & b);
+  const int either = cv::countNonZero(a | b);
+  return either > 0 ? static_cast<double>(both) / either : 0.0;
+}
+
+// A tool entering the view: a sliver of it at the border (as the simulator's seed 1 starts,
+// docs/tracking.md), beside grey distractors that look like an instrument (the simulator's
+// pegs). Uniform hypotheses seldom put a silhouette on the sliver; anchored ones do.
+TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
+  const Scene scene;
+  const ToolAcquisitionOptions anchored;
+  ToolAcquisitionOptions uniform = anchored;
+  uniform.anchored_share = 0.0;
+  const ToolAcquirer with_anchors(scene.tool().parts, anchored);
+  const ToolAcquirer without(scene.tool().parts, uniform);
+  const HandEyeTrackerOptions tracker;  // its acceptance of a search's result
+  const camera::CameraModel full = testRig().left;
+  const camera::CameraModel cam = scoringCamera(full, anchored);
+  const int k = 0;
+  const kinematics::PsmFk fk = scene.fk(k);
+  // The truth: the tests' hand-eye moved sideways in the camera frame, away from the image's
+  // centre, until 120-400 px of the tool are in view at the scoring size.
+  Pose truth = trueHandEye();
+  cv::Mat truth_mask = with_anchors.silhouette(cam, truth, fk);
+  const cv::Moments m = cv::moments(truth_mask, true);
+  ASSERT_GT(m.m00, 0.0);
+  const double side = m.m10 / m.m00 > 0.5 * cam.width ? 1.0 : -1.0;
+  for (int step = 0; step < 400 && cv::countNonZero(truth_mask) > 400; ++step) {
+    Pose shift = Pose::Identity();
+    shift.translation() = Vec3(side * 0.0005, 0.0, 0.0);
+    truth = shift * truth;
+    truth_mask = with_anchors.silhouette(cam, truth, fk);
+  }
+  const int sliver_px = cv::countNonZero(truth_mask);
+  ASSERT_GE(sliver_px, 120);
+  ASSERT_LE(sliver_px, 400);
+  cv::Mat image = scene.image(full, truth, fk, k);
+  for (int i = 0; i < 5; ++i) {
+    const cv::Point centre(120 + 120 * i, 150 + 60 * (i % 3));
+    cv::circle(image, centre, 14, cv::Scalar(112, 110, 108), cv::FILLED);
+  }
+  cv::Mat small;
+  cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
+  const cv::Mat log_odds = instrumentLogOdds(small);
+  std::mt19937 rng(5);
+  const int trials = 6;
+  int found_with = 0;
+  int found_without = 0;
+  for (int trial = 0; trial < trials; ++trial) {
+    Vec6 x;
+    x << test::randomUnit(rng) * 0.015, test::randomUnit(rng) * (8.0 * M_PI / 180.0);
+    const Pose calib = truth * geometry::se3Exp(x);
+    const auto found = [&](const ToolAcquirer& acquirer) {
+      const ToolAcquisitionResult a = acquirer.acquire(cam, log_odds, calib, fk);
+      const double overlap = iou(acquirer.silhouette(cam, a.T_cam_base, fk), truth_mask);
+      const bool taken = a.best.normalised >= tracker.acquisition_min_score &&
+                         a.best.silhouette_px >= tracker.acquisition_min_pixels;
+      std::printf("trial %d, %s: %d px in view (truth %d), score %.2f, IoU with the truth %.2f\n",
+                  trial, &acquirer == &with_anchors ? "anchored" : "uniform ", a.best.silhouette_px,
+                  sliver_px, a.best.normalised, overlap);
+      return taken && overlap >= 0.5;
+    };
+    found_with += found(with_anchors) ? 1 : 0;
+    found_without += found(without) ? 1 : 0;
+  }
+  EXPECT_GE(found_with, 4);
+  EXPECT_GE(found_with, found_without + 2);
 }
 
 TEST(ToolAcquirer, FindsNothingWhereNoToolIs) {
@@ -201,6 +292,9 @@ TEST(ToolAcquirer, DeterministicAndChecked) {
   ToolAcquisitionOptions bad;
   bad.elites = bad.population + 1;
   EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("elites"), std::string::npos);
+  bad = {};
+  bad.anchored_share = 1.5;
+  EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("anchored_share"), std::string::npos);
   bad = {};
   bad.max_rotation_rad = 2.0;
   EXPECT_THROW(ToolAcquirer(scene.tool().parts, bad), Error);

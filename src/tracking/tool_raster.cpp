@@ -81,8 +81,14 @@ ToolRasterizer::ToolRasterizer(std::vector<render::ToolPartMesh> parts, ToolRast
 
 ToolRaster ToolRasterizer::draw(const camera::CameraModel& camera, const geometry::Pose& T_cam_base,
                                 const kinematics::PsmFk& fk, int margin_px, cv::Rect clip) const {
+  return draw(camera, monotoneRadius(camera.D), T_cam_base, fk, margin_px, clip);
+}
+
+ToolRaster ToolRasterizer::draw(const camera::CameraModel& camera, double monotone_radius,
+                                const geometry::Pose& T_cam_base, const kinematics::PsmFk& fk,
+                                int margin_px, cv::Rect clip) const {
   ToolRaster out;
-  const double r_max = monotoneRadius(camera.D);
+  const double r_max = monotone_radius;
   std::vector<std::vector<ScreenVertex>> projected(parts_.size());
   double u_min = std::numeric_limits<double>::infinity();
   double v_min = u_min;

@@ -106,7 +106,9 @@ on, off = (json.load(open(p)) for p in sys.argv[1:3])
 tools = lambda j: [t for f in j["per_frame"] for t in f["tools"]]
 ran = [t for t in tools(on) if t["acquisition_score"] is not None]
 assert ran and any(t["acquired"] for t in ran), "the search never ran or never took a hand-eye"
-assert all(-1.0 <= t["acquisition_score"] <= 1.0 for t in ran), ran
+# The mean log-odds over the largest: from log(0.1/0.9)/log(0.85/0.15) = -1.27 (every pixel
+# covered is background's, with the default colours) to 1.
+assert all(-1.27 <= t["acquisition_score"] <= 1.0 for t in ran), ran
 assert all(t["acquisition_score"] is None and not t["acquired"] for t in tools(off))
 a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
 assert b > 10.0, b  # the windows alone do not find them
@@ -115,7 +117,7 @@ print(f"15 mm / 8 deg: tip error {a:.2f} mm with the search, {b:.2f} mm without"
 PY
 
 # The solve over the last seconds' keypoints (hand_eye_window.hpp) runs once a tool has been
-# tracked for 1.8 s (10 frames stored 0.2 s apart), then every second; --no-window-solve leaves the EKF
+# tracked for 0.6 s (4 frames stored 0.2 s apart), then every 0.5 s; --no-window-solve leaves the EKF
 # alone. Seed 5 at 15 mm / 8 deg is where it matters (docs/tracking.md).
 WIN="$WORK/win"
 expect_exit 0 "$SARPD" sim record --out "$WIN" --duration 4 --seed 5 --handeye-error-mm 15 \
@@ -128,9 +130,9 @@ on, off = (json.load(open(p)) for p in sys.argv[1:3])
 tools = lambda j: [t for f in j["per_frame"] for t in f["tools"]]
 solved = [f["stamp_ns"] for f in on["per_frame"] for t in f["tools"] if t["window_solved"]]
 assert solved, "the window solve never replaced the estimate"
-# 10 frames stored 0.2 s apart: the first solve comes 1.8 s after tracking started, at the
+# 4 frames stored 0.2 s apart: the first solve comes 0.6 s after tracking started, at the
 # earliest.
-assert min(solved) >= on["per_frame"][0]["stamp_ns"] + 1_800_000_000, min(solved)
+assert min(solved) >= on["per_frame"][0]["stamp_ns"] + 600_000_000, min(solved)
 assert not any(t["window_solved"] for t in tools(off)), "--no-window-solve solved"
 a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
 ha, hb = on["tracking"]["handeye_error_mm_mean"], off["tracking"]["handeye_error_mm_mean"]

@@ -132,16 +132,19 @@ struct HandEyeTrackerOptions {
   /// for a tool not tracked: acquisition_interval_s after it started initialising (or, lost,
   /// after its last update) and every acquisition_interval_s after, until it is tracked. It
   /// finds tools the keypoints' windows cannot reach (a calibration 15 mm / 8 degrees off moves
-  /// a tool near the lens 500-700 px); false: the windows alone.
+  /// a tool near the lens 500-700 px); false: the windows alone. Every 0.1 s: a tool entering
+  /// the view grows by a few hundred pixels a frame, and each search that comes later than the
+  /// first one that could find it leaves it drawn where the calibration puts it (20 ms a
+  /// search on this project's 2-core machine, docs/tracking.md).
   bool acquisition = true;
   ToolAcquisitionOptions acquisition_search;
   ToolColourOptions acquisition_colours;
-  double acquisition_interval_s = 0.3;
+  double acquisition_interval_s = 0.1;
   /// The search's best hypothesis replaces the estimate only when it shows at least
-  /// acquisition_min_pixels (at the search's scoring size) with a normalised score of at least
-  /// acquisition_min_score, and beats the estimate's and the calibration's own scores, the
-  /// normalised ones by acquisition_min_gain.
-  int acquisition_min_pixels = 60;
+  /// acquisition_min_pixels (at the search's scoring size: 240 at 360 px wide is about 960 of a
+  /// 720x576 image) with a normalised score of at least acquisition_min_score, and beats the
+  /// estimate's and the calibration's own scores, the normalised ones by acquisition_min_gain.
+  int acquisition_min_pixels = 240;
   double acquisition_min_score = 0.4;
   double acquisition_min_gain = 0.1;
   /// The covariance after an acquisition, as standard deviations.
@@ -155,7 +158,9 @@ struct HandEyeTrackerOptions {
   /// alone.
   bool window_solve = true;
   HandEyeWindowOptions window;
-  double window_solve_interval_s = 1.0;
+  /// Every 0.5 s: 3 ms per solve over a full window (sarpd-bench-window), about 1 % of the
+  /// tracker's time for two tools.
+  double window_solve_interval_s = 0.5;
   /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", field, ...) (and the nested
   /// options' own errors).
   void validate() const;

@@ -36,8 +36,11 @@ struct HandEyeWindowOptions {
   double frame_interval_s = 0.2;
   /// The oldest frames are dropped beyond this many (50 at 0.2 s: the last 10 s).
   std::size_t max_frames = 50;
-  /// A solve needs at least this many stored frames.
-  std::size_t min_frames = 10;
+  /// A solve needs at least this many stored frames: 4 (0.8 s at 0.2 s). A tool acquired from a
+  /// sliver at the border is placed well only in the directions its sliver fixes; the sooner
+  /// the window solves, the sooner the frames after it correct the rest (from 10 frames, the
+  /// first solve came 2 s after the tool was tracked; docs/tracking.md).
+  std::size_t min_frames = 4;
   /// The Cauchy loss's scale, pixels: residuals well beyond it weigh little.
   double loss_scale_px = 2.0;
   /// Levenberg-Marquardt iterations of one solve.

@@ -16,8 +16,15 @@
 // error about the arm's remote centre, as a hand-eye error is), drawn uniformly within the
 // largest error the calibration may have, then refined by the cross-entropy method (the best
 // few fit a Gaussian, which is sampled again). Deterministic for a given seed.
+//
+// Some of the first hypotheses are drawn from the image rather than uniformly (anchored): a
+// rotation drawn uniformly, then the translation that puts a point of the tool (on its shaft's
+// axis or a wrist part) on a pixel that looks like an instrument. A tool of which only a sliver
+// is in view (entering at the border) is covered by a thin set of hypotheses that uniform
+// draws rarely hit; anchored ones land on every instrument-coloured pixel, the sliver's too.
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -62,8 +69,10 @@ struct ToolColourOptions {
 
 struct ToolAcquisitionOptions {
   /// The images are scored at this width (the camera resampled to it): the search needs the
-  /// silhouette's place, not its edges to the pixel.
-  int width = 180;
+  /// silhouette's place, not its edges to the pixel. Half a 720-px image: at a quarter (180 px)
+  /// a tool entering the view with 700 full-size pixels is 44 px, too few for any silhouette
+  /// to be placed on it; at 360 it is 175.
+  int width = 360;
   /// The largest calibration error searched: translation (m) and rotation (rad) of the
   /// correction in the base frame. 20 mm and 10 degrees: beyond the 15 mm / 8 degrees the
   /// issue allows for.
@@ -72,6 +81,8 @@ struct ToolAcquisitionOptions {
   /// Uniform hypotheses first, then the cross-entropy iterations (none when no uniform
   /// hypothesis scores above 0: nothing of an instrument in view).
   int samples = 600;
+  /// The share of the first hypotheses anchored on instrument pixels (see above), in [0, 1].
+  double anchored_share = 0.5;
   int iterations = 8;
   int population = 80;
   int elites = 10;
@@ -95,7 +106,8 @@ struct SilhouetteScore {
   double score = 0.0;
   int silhouette_px = 0;  ///< pixels of the silhouette in view
   /// score / silhouette_px over the largest log-odds: 1 when every pixel covered is an
-  /// instrument's, negative when most are background's; 0 with nothing in view.
+  /// instrument's, negative when most are background's (-1.27 when all are, with the default
+  /// colours: log(0.1 / 0.9) over log(0.85 / 0.15)); 0 with nothing in view.
   double normalised = 0.0;
 };
 
@@ -104,6 +116,12 @@ struct ToolAcquisitionResult {
   SilhouetteScore best;
   SilhouetteScore prior;  ///< the prior's own score
   int hypotheses = 0;     ///< scored in all
+};
+
+/// A point fixed in one of the tool's links.
+struct ToolPoint {
+  kinematics::PsmLink link = kinematics::PsmLink::kRoll;
+  geometry::Vec3 p_link = geometry::Vec3::Zero();
 };
 
 /// One tool's silhouettes and the search over its hand-eye.
@@ -135,14 +153,32 @@ class ToolAcquirer {
   [[nodiscard]] const ToolAcquisitionOptions& options() const { return options_; }
 
  private:
-  /// score() with the image's largest log-odds given (the search computes it once).
+  /// silhouette(), with the rectangle of the image holding every pixel drawn (empty for none).
+  /// `monotone_radius` is monotoneRadius(camera.D), which the search computes once.
+  [[nodiscard]] cv::Mat silhouetteWithin(const camera::CameraModel& camera, double monotone_radius,
+                                         const geometry::Pose& T_cam_base,
+                                         const kinematics::PsmFk& fk, cv::Rect& bounds) const;
+
+  /// score() with the image's largest log-odds and the camera's monotone radius given (the
+  /// search computes them once).
   [[nodiscard]] SilhouetteScore scoreAgainst(const camera::CameraModel& camera,
-                                             const cv::Mat& log_odds, double largest,
-                                             const geometry::Pose& T_cam_base,
+                                             double monotone_radius, const cv::Mat& log_odds,
+                                             double largest, const geometry::Pose& T_cam_base,
                                              const kinematics::PsmFk& fk) const;
+
+  /// A hypothesis that puts a tool point on an instrument pixel, or none when that needs more
+  /// translation than the search allows or the point is behind the camera.
+  [[nodiscard]] std::optional<geometry::Vec6> anchoredHypothesis(
+      const camera::CameraModel& camera, const geometry::Pose& T_cam_base_prior,
+      const kinematics::PsmFk& fk, const geometry::Vec3& rotation, const ToolPoint& point,
+      const cv::Point& pixel) const;
 
   ToolRasterizer wrist_;
   std::vector<render::ToolPartMesh> shafts_;
+  /// The points anchored hypotheses put on instrument pixels: along each shaft's axis, and each
+  /// wrist part's centroid.
+  std::vector<ToolPoint> shaft_points_;
+  std::vector<ToolPoint> wrist_points_;
   ToolAcquisitionOptions options_;
 };
 

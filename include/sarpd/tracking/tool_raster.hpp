@@ -61,6 +61,12 @@ class ToolRasterizer {
                                 const kinematics::PsmFk& fk, int margin_px = 2,
                                 cv::Rect clip = {}) const;
 
+  /// The same with the camera's monotoneRadius(camera.D) given: a search draws hundreds of
+  /// hypotheses through one camera, and the radius takes thousands of steps to find.
+  [[nodiscard]] ToolRaster draw(const camera::CameraModel& camera, double monotone_radius,
+                                const geometry::Pose& T_cam_base, const kinematics::PsmFk& fk,
+                                int margin_px, cv::Rect clip = {}) const;
+
   [[nodiscard]] std::span<const render::ToolPartMesh> parts() const { return parts_; }
 
  private:
