@@ -43,3 +43,13 @@ target_link_libraries(sarpd-bench-window PRIVATE sarpd::tracking benchmark::benc
                                                  benchmark::benchmark_main)
 set_target_properties(sarpd-bench-window PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-window)
+
+#   build/release/sarpd-bench-acquisition  the tracker's search for a tool the keypoints miss
+add_executable(sarpd-bench-acquisition tool_acquisition_bench.cpp)
+target_link_libraries(sarpd-bench-acquisition PRIVATE sarpd::tracking sarpd::kinematics
+                                                      benchmark::benchmark benchmark::benchmark_main)
+# The tracker tests' synthetic scene (a header of src/tracking, shared, not copied).
+target_include_directories(sarpd-bench-acquisition PRIVATE "${PROJECT_SOURCE_DIR}/src/tracking")
+set_target_properties(sarpd-bench-acquisition PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                         "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-acquisition)
