@@ -251,6 +251,13 @@ ResponseMaps computeResponseMaps(const cv::Mat& image, cv::Rect roi,
   for (int bin = 0; bin < kOrientationBins; ++bin)
     cv::LUT(spread, tables[bin], maps.spread[bin]);
   maps.gradient = field.gradient(in_around).clone();
+  maps.gradient_norm2 = cv::Mat(maps.gradient.size(), CV_32SC1);
+  for (int y = 0; y < maps.gradient.rows; ++y) {
+    const auto* g = maps.gradient.ptr<std::int16_t>(y);
+    auto* n2 = maps.gradient_norm2.ptr<std::int32_t>(y);
+    for (int x = 0; x < maps.gradient.cols; ++x)
+      n2[x] = g[2 * x] * g[2 * x] + g[2 * x + 1] * g[2 * x + 1];
+  }
   maps.roi = inner;
   maps.spreading = options.spread;
   return maps;

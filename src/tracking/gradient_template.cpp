@@ -125,8 +125,7 @@ TemplateExtraction extractTemplate(const cv::Mat& render, cv::Rect patch, cv::Po
     for (int x = inside.x - around.x; x < inside.x - around.x + inside.width; ++x) {
       if (q[x] == 0 || m[x] < options.strong_threshold) continue;
       const auto g = sobel.at<cv::Vec2s>(y, x);
-      edges.push_back(
-          {around.x + x, around.y + y, static_cast<float>(g[0]), static_cast<float>(g[1])});
+      edges.push_back({around.x + x, around.y + y, g[0], g[1]});
       const int bin = binOf(q[x]);
       const cv::Point step = kAcross[bin];
       const cv::Point a(x + step.x, y + step.y);

@@ -45,6 +45,29 @@ class Scorer {
     return sum;
   }
 
+  /// The scores at every position of `block` (image pixels), row-major: operator() at each,
+  /// computed a row of positions at a time so that the inner loop reads a map's row in order.
+  void scores(cv::Rect block, std::vector<double>& out) const {
+    out.assign(static_cast<std::size_t>(block.area()), 0.0);
+    std::vector<int> sum(static_cast<std::size_t>(block.width));
+    for (int r = 0; r < block.height; ++r) {
+      std::fill(sum.begin(), sum.end(), 0);
+      const int ly = block.y + r - roi_.y;
+      for (const TemplateFeature& f : t_.features) {
+        const int v = ly + f.dy;
+        if (v < 0 || v >= roi_.height) continue;
+        // The positions of the row whose feature pixel u = u0 + k is inside the maps.
+        const int u0 = block.x - roi_.x + f.dx;
+        const int first = std::max(0, -u0);
+        const int last = std::min(block.width, roi_.width - u0);
+        const std::uint8_t* row = maps_[f.bin].ptr<std::uint8_t>(v) + u0;
+        for (int k = first; k < last; ++k)
+          sum[static_cast<std::size_t>(k)] += row[k];
+      }
+      std::copy(sum.begin(), sum.end(), out.begin() + static_cast<std::ptrdiff_t>(r) * block.width);
+    }
+  }
+
  private:
   const std::array<cv::Mat, kOrientationBins>& maps_;
   cv::Rect roi_;
@@ -58,8 +81,18 @@ class Scorer {
 /// score, which is flat over the edges' width plus T.
 class GradientScorer {
  public:
-  GradientScorer(const cv::Mat& gradient, cv::Rect roi, const GradientTemplate& t)
-      : gradient_(gradient), roi_(roi), t_(t) {
+  GradientScorer(const ResponseMaps& maps, const GradientTemplate& t)
+      : gradient_(maps.gradient), norm2_(maps.gradient_norm2), roi_(maps.roi), t_(t) {
+    // Maps put together by hand may lack the squared norms.
+    if (norm2_.size() != gradient_.size() || norm2_.type() != CV_32SC1) {
+      own_norm2_ = cv::Mat(gradient_.size(), CV_32SC1);
+      for (int y = 0; y < gradient_.rows; ++y)
+        for (int x = 0; x < gradient_.cols; ++x) {
+          const cv::Vec2s g = gradient_.at<cv::Vec2s>(y, x);
+          own_norm2_.at<std::int32_t>(y, x) = g[0] * g[0] + g[1] * g[1];
+        }
+      norm2_ = own_norm2_;
+    }
     // Each orientation weighs the same in all: a tool's patch is mostly long parallel edges (the
     // shaft, the jaws), which make a ridge along them; the few across (a tip, the joint) place
     // the top on it, and counted by pixels they would hardly count.
@@ -74,26 +107,53 @@ class GradientScorer {
       weight_[b] = count[b] > 0 ? 1.0 / count[b] : 0.0;
   }
 
-  [[nodiscard]] double operator()(int x, int y) const {
-    double dot = 0.0;
-    double g2 = 0.0;
-    double t2 = 0.0;
-    for (std::size_t i = 0; i < t_.edges.size(); ++i) {
-      const TemplateEdgePixel& e = t_.edges[i];
-      const int u = x - roi_.x + e.dx;
-      const int v = y - roi_.y + e.dy;
-      if (u < 0 || v < 0 || u >= roi_.width || v >= roi_.height) continue;
-      const std::int16_t* g = gradient_.ptr<std::int16_t>(v) + 2 * u;
-      const double w = weight_[bins_[i]];
-      dot += w * std::abs(e.gx * g[0] + e.gy * g[1]);
-      g2 += w * (static_cast<double>(g[0]) * g[0] + static_cast<double>(g[1]) * g[1]);
-      t2 += w * (static_cast<double>(e.gx) * e.gx + static_cast<double>(e.gy) * e.gy);
+  /// The scores at every position of `block` (image pixels), row-major; the edges that fall
+  /// outside the maps give nothing. A row of positions at a time: their sums are independent
+  /// and go side by side. The products are exact in int (Sobel values of 8 bits are at most
+  /// 1020), each position's sums are taken edge by edge in the template's order.
+  void scores(cv::Rect block, std::vector<double>& out) const {
+    out.assign(static_cast<std::size_t>(block.area()), 0.0);
+    const auto width = static_cast<std::size_t>(block.width);
+    std::vector<double> dot(width);
+    std::vector<double> g2(width);
+    std::vector<double> t2(width);
+    for (int r = 0; r < block.height; ++r) {
+      std::fill(dot.begin(), dot.end(), 0.0);
+      std::fill(g2.begin(), g2.end(), 0.0);
+      std::fill(t2.begin(), t2.end(), 0.0);
+      const int ly = block.y + r - roi_.y;
+      for (std::size_t i = 0; i < t_.edges.size(); ++i) {
+        const TemplateEdgePixel& e = t_.edges[i];
+        const int v = ly + e.dy;
+        if (v < 0 || v >= roi_.height) continue;
+        // The positions of the row whose edge pixel u = u0 + k is inside the maps.
+        const int u0 = block.x - roi_.x + e.dx;
+        const int first = std::max(0, -u0);
+        const int last = std::min(block.width, roi_.width - u0);
+        const std::int16_t* g =
+            gradient_.ptr<std::int16_t>(v) + 2 * static_cast<std::ptrdiff_t>(u0);
+        const std::int32_t* n2 = norm2_.ptr<std::int32_t>(v) + u0;
+        const int tx = e.gx;
+        const int ty = e.gy;
+        const double w = weight_[bins_[i]];
+        const double te = w * static_cast<double>(tx * tx + ty * ty);
+        for (int k = first; k < last; ++k) {
+          const auto j = static_cast<std::size_t>(k);
+          dot[j] += w * static_cast<double>(std::abs(tx * g[2 * k] + ty * g[2 * k + 1]));
+          g2[j] += w * static_cast<double>(n2[k]);
+          t2[j] += te;
+        }
+      }
+      double* o = out.data() + static_cast<std::ptrdiff_t>(r) * block.width;
+      for (std::size_t j = 0; j < width; ++j)
+        o[j] = g2[j] > 0.0 && t2[j] > 0.0 ? dot[j] / std::sqrt(t2[j] * g2[j]) : 0.0;
     }
-    return g2 > 0.0 && t2 > 0.0 ? dot / std::sqrt(t2 * g2) : 0.0;
   }
 
  private:
   const cv::Mat& gradient_;
+  cv::Mat norm2_;
+  cv::Mat own_norm2_;
   cv::Rect roi_;
   const GradientTemplate& t_;
   std::vector<int> bins_;
@@ -116,14 +176,16 @@ int chebyshev(const Peak& a, const Peak& b) {
 template <typename Score>
 Peak refine(const Score& score, const Peak& p, int reach, cv::Rect window,
             const Peak* away_from = nullptr, int radius = 0) {
+  const cv::Rect block = cv::Rect(p.x - reach, p.y - reach, 2 * reach + 1, 2 * reach + 1) & window;
+  std::vector<double> s;
+  score.scores(block, s);
   Peak best;
-  for (int y = std::max(p.y - reach, window.y); y <= std::min(p.y + reach, window.br().y - 1); ++y)
-    for (int x = std::max(p.x - reach, window.x); x <= std::min(p.x + reach, window.br().x - 1);
-         ++x) {
+  for (int y = block.y, i = 0; y < block.br().y; ++y)
+    for (int x = block.x; x < block.br().x; ++x, ++i) {
       const Peak q{x, y, 0};
       if (away_from != nullptr && chebyshev(q, *away_from) < radius) continue;
-      const double s = score(x, y);
-      if (s > best.score) best = {x, y, s};
+      if (s[static_cast<std::size_t>(i)] > best.score)
+        best = {x, y, s[static_cast<std::size_t>(i)]};
     }
   return best;
 }
@@ -142,11 +204,13 @@ cv::Point2d subPixelTop(const Score& score, cv::Point top) {
     // f = k0 + k1 x + k2 y + k3 x^2 + k4 xy + k5 y^2 on x, y in {-1, 0, 1}.
     Eigen::Matrix<double, 9, 6> A;
     Eigen::Matrix<double, 9, 1> f;
+    std::vector<double> s;
+    score.scores(cv::Rect(c.x - 1, c.y - 1, 3, 3), s);
     int i = 0;
     for (int y = -1; y <= 1; ++y)
       for (int x = -1; x <= 1; ++x, ++i) {
         A.row(i) << 1.0, x, y, x * x, x * y, y * y;
-        f(i) = score(c.x + x, c.y + y);
+        f(i) = s[static_cast<std::size_t>(i)];
       }
     const Eigen::Matrix<double, 6, 1> k = (A.transpose() * A).ldlt().solve(A.transpose() * f);
     Eigen::Matrix2d H;
@@ -243,7 +307,7 @@ MatchResult matchTemplate(const ResponseMaps& maps, const GradientTemplate& temp
   if (maps.empty() || window.empty()) return result;
 
   const Scorer spread(maps.spread, maps.roi, templ);
-  const GradientScorer fine(maps.gradient, maps.roi, templ);
+  const GradientScorer fine(maps, templ);
   const int step = options.coarse_step > 0 ? options.coarse_step : std::max(1, maps.spreading);
 
   // Coarse grid, its last row and column on the window's border so that nothing is left out.

@@ -76,6 +76,9 @@ struct ResponseMaps {
   /// refinement correlates the template's gradients with it (the quantised score is flat over
   /// the edges' width plus T).
   cv::Mat gradient;
+  /// dx^2 + dy^2 of `gradient` per pixel (CV_32SC1, exact: at most 2 * 1020^2 for 8 bits), which
+  /// the refinement would otherwise compute once for every template edge over it.
+  cv::Mat gradient_norm2;
 
   [[nodiscard]] bool empty() const { return roi.empty(); }
 };

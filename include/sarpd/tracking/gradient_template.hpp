@@ -5,6 +5,7 @@
 // set of that patch's strong-gradient pixels as features (offset from the keypoint, quantised
 // orientation). It is matched in the endoscope image by template_match.hpp.
 
+#include <cstdint>
 #include <string_view>
 #include <vector>
 
@@ -25,8 +26,8 @@ struct TemplateFeature {
 struct TemplateEdgePixel {
   int dx = 0;
   int dy = 0;
-  float gx = 0.0f;  ///< Sobel of the strongest channel
-  float gy = 0.0f;
+  std::int16_t gx = 0;  ///< Sobel of the strongest channel
+  std::int16_t gy = 0;
 };
 
 struct GradientTemplate {
