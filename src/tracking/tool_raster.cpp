@@ -162,12 +162,47 @@ ToolRaster ToolRasterizer::draw(const camera::CameraModel& camera, double monoto
       const int py1 = std::min(h - 1, static_cast<int>(std::floor(std::max({ay, by, cy}))));
       if (px0 > px1 || py0 > py1) continue;
       const float inv_area = 1.0F / area;
+      // Along a row each weight times the area is linear in x: K + beta x. The row's pixels are
+      // scanned only where all three can be >= 0, found in double with a margin (delta, in
+      // px^2) some 20 times the float test's rounding, so that the test below still decides
+      // every pixel (the raster is unchanged) but a long thin triangle (a shaft's side) is not
+      // scanned over its whole bounding box.
+      const double sign = area > 0.0F ? 1.0 : -1.0;
+      const double extent = std::max({std::abs(ax), std::abs(ay), std::abs(bx), std::abs(by),
+                                      std::abs(cx), std::abs(cy)}) +
+                            static_cast<double>(w + h);
+      const double delta =
+          1.0 + 1e-5 * extent * extent + 1e-5 * std::abs(static_cast<double>(area));
       for (int y = py0; y <= py1; ++y) {
         const float fy = static_cast<float>(y);
+        const double dy = fy;
+        double lo = px0;
+        double hi = px1;
+        const auto bound = [&](double k, double beta) {
+          k *= sign;
+          beta *= sign;
+          if (std::abs(beta) < 1e-9) {
+            if (k < -delta) hi = lo - 2.0;  // never >= 0 on this row
+            return;
+          }
+          const double x = (-delta - k) / beta;
+          if (beta > 0.0)
+            lo = std::max(lo, x);
+          else
+            hi = std::min(hi, x);
+        };
+        const double ka = double{bx} * (double{cy} - dy) - double{cx} * (double{by} - dy);
+        const double kb = double{cx} * (double{ay} - dy) - double{ax} * (double{cy} - dy);
+        bound(ka, double{by} - double{cy});
+        bound(kb, double{cy} - double{ay});
+        bound(static_cast<double>(area) - ka - kb, double{ay} - double{by});
+        if (!(lo <= hi)) continue;
+        const int x_from = std::max(px0, static_cast<int>(std::ceil(lo)) - 1);
+        const int x_to = std::min(px1, static_cast<int>(std::floor(hi)) + 1);
         auto* depth_row = depth.ptr<float>(y);
         auto* shade_row = out.shade.ptr<std::uint8_t>(y);
         auto* part_row = out.part.ptr<std::uint8_t>(y);
-        for (int x = px0; x <= px1; ++x) {
+        for (int x = x_from; x <= x_to; ++x) {
           const float fx = static_cast<float>(x);
           // Barycentric weights of a, b, c; same sign as the area inside the triangle.
           const float wa = ((bx - fx) * (cy - fy) - (by - fy) * (cx - fx)) * inv_area;
