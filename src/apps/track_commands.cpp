@@ -268,11 +268,16 @@ void benchTrack(const BenchTrackArgs& args) {
     (void)step(i);  // converge first: the rate of tracking, not of initialising, is measured
   double total_s = 0.0;
   double templates_s = 0.0;
+  tracking::TrackTiming stages;
   std::size_t tracking_frames = 0;
   for (int i = 0; i < args.frames; ++i) {
     const std::vector<tracking::ToolTrackResult> r = step(n + static_cast<std::size_t>(i));
-    total_s += tracker.timing().total_s;
-    templates_s += tracker.timing().templates_s;
+    const tracking::TrackTiming& timing = tracker.timing();
+    total_s += timing.total_s;
+    templates_s += timing.templates_s;
+    stages.edges_s += timing.edges_s;
+    stages.response_maps_s += timing.response_maps_s;
+    stages.matching_s += timing.matching_s;
     for (const auto& t : r)
       if (t.status == tracking::TrackStatus::kTracking) ++tracking_frames;
   }
@@ -285,6 +290,11 @@ void benchTrack(const BenchTrackArgs& args) {
   j["track_hz"] = static_cast<double>(args.frames) / total_s;
   j["template_hz"] = static_cast<double>(args.frames) / templates_s;
   j["track_ms"] = 1e3 * total_s / args.frames;
+  // CPU time a frame per stage, summed over tools and eyes (they run in parallel).
+  j["stage_cpu_ms"] = {{"templates", 1e3 * templates_s / args.frames},
+                       {"edges", 1e3 * stages.edges_s / args.frames},
+                       {"response_maps", 1e3 * stages.response_maps_s / args.frames},
+                       {"matching", 1e3 * stages.matching_s / args.frames}};
   j["tracking_share"] =
       static_cast<double>(tracking_frames) / static_cast<double>(args.frames * psms.size());
   if (args.json) {

@@ -89,6 +89,9 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
     tracker_options.eyes = options_.tracking_eyes;
     tracker_options.acquisition = options_.tracking_acquisition;
     tracker_options.window_solve = options_.tracking_window_solve;
+    // On its own thread on the wall clock, a search's time is frames the keypoints miss: at most
+    // a quarter of the tracker's time (the 2-core machine's search at 360 px takes 20-150 ms).
+    if (options_.asynchronous_tracking) tracker_options.acquisition_max_share = 0.25;
     tracker_ = std::make_unique<TrackerRunner>(
         tracking::HandEyeTracker(world_.rig, std::move(tools), tracker_options),
         options_.asynchronous_tracking ? TrackerRunner::Mode::kAsynchronous

@@ -40,13 +40,28 @@ struct EdgeSearch {
   std::optional<double> offset;  ///< along the normal, when an edge was found
 };
 
+/// A point whose template is still to be cut from the raster: a search once it has one.
+struct PendingSearch {
+  Search search;
+  cv::Rect patch;      ///< in the raster
+  cv::Point2d anchor;  ///< in the raster
+  bool ok = false;     ///< the template was cut
+  double seconds = 0.0;
+};
+
 /// The work of one tool in one eye: its raster, templates, response maps and matches.
 struct EyeTask {
   std::size_t tool = 0;
   int eye = 0;
+  ToolRaster raster;
+  std::vector<PendingSearch> pending;
   std::vector<Search> searches;
   std::vector<EdgeSearch> edges;
+  ResponseMaps maps;  ///< of the eye's image over the searches' windows
   double templates_s = 0.0;
+  double edges_s = 0.0;
+  double response_maps_s = 0.0;
+  double matching_s = 0.0;
 };
 
 /// Mean of the colour channels at a sub-pixel position (bilinear); nullopt outside the image.
@@ -189,6 +204,10 @@ void HandEyeTrackerOptions::validate() const {
   if (!(acquisition_min_score > -1.0 && acquisition_min_score <= 1.0))
     throw Error::inOptions(kOptions, "acquisition_min_score",
                            fmt::format("must be in (-1, 1], got {}", acquisition_min_score));
+  if (!(acquisition_max_share >= 0.0 && acquisition_max_share <= 1.0))
+    throw Error::inOptions(
+        kOptions, "acquisition_max_share",
+        fmt::format("must be in [0, 1] (0 = no limit), got {}", acquisition_max_share));
   if (!(std::isfinite(acquisition_min_gain) && acquisition_min_gain >= 0.0))
     throw Error::inOptions(kOptions, "acquisition_min_gain",
                            fmt::format("must be finite and >= 0, got {}", acquisition_min_gain));
@@ -272,6 +291,7 @@ void HandEyeTracker::reset() {
   for (ToolState& s : tools_)
     resetTool(s);
   last_stamp_ns_.reset();
+  next_acquisition_ns_.reset();
 }
 
 std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const cv::Mat& left,
@@ -326,8 +346,12 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     } else {
       fks[t] = &*observations[t].fk;
       if (!frame_problem.empty()) r.problem = frame_problem;
-      tasks.push_back({t, 0, {}, {}, 0.0});
-      if (use_right) tasks.push_back({t, 1, {}, {}, 0.0});
+      for (int eye = 0; eye < (use_right ? 2 : 1); ++eye) {
+        EyeTask task;
+        task.tool = t;
+        task.eye = eye;
+        tasks.push_back(std::move(task));
+      }
     }
   }
 
@@ -348,7 +372,10 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       if (1e-9 * static_cast<double>(stamp_ns - since) < options_.acquisition_interval_s) continue;
       searching.push_back(t);
     }
+    // The share of the time the searches may take, on the wall clock.
+    if (next_acquisition_ns_ && stamp_ns < *next_acquisition_ns_) searching.clear();
     if (!searching.empty()) {
+      const auto search_start = std::chrono::steady_clock::now();
       const camera::CameraModel& cam = scoring_camera_;
       cv::Mat small;
       cv::resize(working[0], small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
@@ -371,6 +398,11 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         const ToolState& s = tools_[t];
         found[i] = s.acquirer.acquire(cam, log_odds, s.tool.T_cam_base_calib, *fks[t]);
         current[i] = s.acquirer.score(cam, log_odds, s.ekf.T_cam_base, *fks[t]);
+      }
+      if (options_.acquisition_max_share > 0.0) {
+        const double share = options_.acquisition_max_share;
+        const double wait_s = secondsSince(search_start) * (1.0 - share) / share;
+        next_acquisition_ns_ = stamp_ns + static_cast<std::int64_t>(1e9 * wait_s);
       }
       for (std::size_t i = 0; i < searching.size(); ++i) {
         ToolState& s = tools_[searching[i]];
@@ -425,11 +457,12 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
                          2 * m + 1);
       }
       if (clip.empty()) continue;
-      const ToolRaster raster = s.raster.draw(cam, T_eye_base, fk, options_.patch_radius_px, clip);
+      task.raster = s.raster.draw(cam, T_eye_base, fk, options_.patch_radius_px, clip);
+      const ToolRaster& raster = task.raster;
       if (raster.roi.empty()) continue;
       const cv::Rect image(0, 0, cam.width, cam.height);
-      cv::Rect region;
-      // One search per point: its template cut from the raster around its projection.
+      // One search per point: its template cut from the raster around its projection (in the
+      // next loop, where the cuts of all tools and eyes share the threads).
       const auto add = [&](std::size_t keypoint, const geometry::Vec3& p_base) {
         geometry::Mat26 J_eye;
         const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
@@ -451,15 +484,12 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         if (!raster.visible(*uv, (T_eye_base * p_base).z(), options_.keypoint_depth_tolerance_m))
           return;
         const int pr = options_.patch_radius_px;
-        const cv::Rect patch(anchor.x - pr - raster.roi.x, anchor.y - pr - raster.roi.y, 2 * pr + 1,
-                             2 * pr + 1);
-        const TemplateExtraction e = extractTemplate(
-            raster.shade, patch, cv::Point2d(uv->x() - raster.roi.x, uv->y() - raster.roi.y),
-            options_.gradient, options_.templates);
-        if (e.status != TemplateStatus::kOk) return;
-        Search search{keypoint, *uv, p_base, e.templ, radius, {}};
-        region |= searchRegion(search.templ, cv::Point2d(uv->x(), uv->y()), radius);
-        task.searches.push_back(std::move(search));
+        PendingSearch pending;
+        pending.search = {keypoint, *uv, p_base, {}, radius, {}};
+        pending.patch = cv::Rect(anchor.x - pr - raster.roi.x, anchor.y - pr - raster.roi.y,
+                                 2 * pr + 1, 2 * pr + 1);
+        pending.anchor = cv::Point2d(uv->x() - raster.roi.x, uv->y() - raster.roi.y);
+        task.pending.push_back(std::move(pending));
       };
       for (std::size_t k = 0; k < s.tool.keypoints.size(); ++k) {
         const kinematics::ToolKeypoint& key = s.tool.keypoints[k];
@@ -523,20 +553,80 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
         }
       }
       task.templates_s = secondsSince(task_start);
+    }
+  });
+  // The templates, cut from the rasters: a tool's share of them differs from the other's by
+  // several times (its size in the image, its keypoints in view), and the tasks are only four.
+  std::vector<std::pair<std::size_t, std::size_t>> cuts;  // (task, pending search)
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    for (std::size_t k = 0; k < tasks[i].pending.size(); ++k)
+      cuts.emplace_back(i, k);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(cuts.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const auto cut_start = std::chrono::steady_clock::now();
+      const auto [t, k] = cuts[static_cast<std::size_t>(i)];
+      PendingSearch& p = tasks[t].pending[k];
+      TemplateExtraction e = extractTemplate(tasks[t].raster.shade, p.patch, p.anchor,
+                                             options_.gradient, options_.templates);
+      p.ok = e.status == TemplateStatus::kOk;
+      if (p.ok) p.search.templ = std::move(e.templ);
+      p.seconds = secondsSince(cut_start);
+    }
+  });
+  // In the order the points were added; the windows of a task's searches make the region of
+  // its response maps.
+  std::vector<cv::Rect> regions(tasks.size());
+  for (std::size_t i = 0; i < tasks.size(); ++i) {
+    EyeTask& task = tasks[i];
+    for (PendingSearch& p : task.pending) {
+      task.templates_s += p.seconds;
+      if (!p.ok) continue;
+      regions[i] |=
+          searchRegion(p.search.templ, cv::Point2d(p.search.predicted.x(), p.search.predicted.y()),
+                       p.search.radius);
+      task.searches.push_back(std::move(p.search));
+    }
+    task.pending.clear();
+  }
+  cv::parallel_for_(cv::Range(0, static_cast<int>(tasks.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      EyeTask& task = tasks[static_cast<std::size_t>(i)];
+      const camera::CameraModel& cam = task.eye == 0 ? working_rig_.left : working_rig_.right;
+      const auto edges_start = std::chrono::steady_clock::now();
       const cv::Mat& eye_image = working[static_cast<std::size_t>(task.eye)];
       for (EdgeSearch& e : task.edges) {
         e.offset = findEdge(eye_image, e.predicted, e.normal, e.radius, options_.edge_min_step,
                             options_.edge_ambiguity);
       }
+      task.edges_s = secondsSince(edges_start);
       if (task.searches.empty()) continue;
-      const ResponseMaps maps = computeResponseMaps(eye_image, region & image, options_.gradient);
-      for (Search& search : task.searches) {
-        search.match = matchTemplate(maps, search.templ,
-                                     cv::Point2d(search.predicted.x(), search.predicted.y()),
-                                     search.radius, options_.match);
-      }
+      const auto maps_start = std::chrono::steady_clock::now();
+      task.maps = computeResponseMaps(
+          eye_image, regions[static_cast<std::size_t>(i)] & cv::Rect(0, 0, cam.width, cam.height),
+          options_.gradient);
+      task.response_maps_s = secondsSince(maps_start);
     }
   });
+  // The matches in a loop of their own: a tool's share of them differs from the other's by
+  // several times (its size in the image, its keypoints in view), and the tasks are only four.
+  std::vector<std::pair<std::size_t, std::size_t>> matches;  // (task, search)
+  for (std::size_t i = 0; i < tasks.size(); ++i)
+    for (std::size_t k = 0; k < tasks[i].searches.size(); ++k)
+      matches.emplace_back(i, k);
+  std::vector<double> match_s(matches.size(), 0.0);
+  cv::parallel_for_(cv::Range(0, static_cast<int>(matches.size())), [&](const cv::Range& range) {
+    for (int i = range.start; i < range.end; ++i) {
+      const auto match_start = std::chrono::steady_clock::now();
+      const auto [t, k] = matches[static_cast<std::size_t>(i)];
+      Search& search = tasks[t].searches[k];
+      search.match = matchTemplate(tasks[t].maps, search.templ,
+                                   cv::Point2d(search.predicted.x(), search.predicted.y()),
+                                   search.radius, options_.match);
+      match_s[static_cast<std::size_t>(i)] = secondsSince(match_start);
+    }
+  });
+  for (std::size_t i = 0; i < matches.size(); ++i)
+    tasks[matches[i].first].matching_s += match_s[i];
 
   // Per tool: the context, the EKF, the status.
   for (std::size_t t = 0; t < n; ++t) {
@@ -694,9 +784,13 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
     r.T_cam_base = s.filter.estimate().value_or(s.tool.T_cam_base_calib);
   }
   results_ = out;
-  timing_.templates_s = 0.0;
-  for (const EyeTask& task : tasks)
+  timing_ = {};
+  for (const EyeTask& task : tasks) {
     timing_.templates_s += task.templates_s;
+    timing_.edges_s += task.edges_s;
+    timing_.response_maps_s += task.response_maps_s;
+    timing_.matching_s += task.matching_s;
+  }
   timing_.total_s = secondsSince(start);
   return out;
 }

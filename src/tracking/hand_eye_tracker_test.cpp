@@ -116,6 +116,27 @@ TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
   }
 }
 
+// On the wall clock the searches may take only a share of the tracker's time: after one, the
+// next waits for frame stamps t (1 - share) / share later, t the search's wall-clock time. A
+// search takes milliseconds, so at a share of 1e-6 the wait is far beyond this second of frames.
+// Black frames: the tool is never found, so without the share it is searched every 0.1 s (every
+// fourth frame: three frames of these stamps are 1 ns short of it), 7 times in the second.
+TEST(HandEyeTracker, TheSearchesKeepToTheirShareOfTheTime) {
+  const Scene scene;
+  for (const double share : {0.0, 1e-6}) {
+    HandEyeTrackerOptions options;
+    options.acquisition_max_share = share;
+    HandEyeTracker tracker(testRig(), {scene.tool()}, options);
+    int searches = 0;
+    for (int k = 0; k < 30; ++k)
+      searches += scene.track(tracker, k, true)[0].acquisition_score ? 1 : 0;
+    if (share == 0.0)
+      EXPECT_GE(searches, 6);
+    else
+      EXPECT_EQ(searches, 1);
+  }
+}
+
 // Started 15 mm / 8 degrees off, the EKF keeps what it learned from keypoints linearised far
 // from the truth; solving again over the window of the last frames' keypoints (hand_eye_window.hpp)
 // lets it go. The window is shortened here (a frame every 0.1 s, solves from 0.5 s of them) to
@@ -275,6 +296,14 @@ TEST(HandEyeTracker, ConstructionChecks) {
   options = {};
   options.lost_after_s = -1.0;
   EXPECT_THROW(HandEyeTracker(testRig(), {scene.tool()}, options), Error);
+  options = {};
+  options.acquisition_max_share = 1.5;
+  try {
+    HandEyeTracker t(testRig(), {scene.tool()}, options);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("acquisition_max_share"), std::string::npos) << e.what();
+  }
   // Before any frame: the calibration, initialising.
   const HandEyeTracker fresh(testRig(), {scene.tool()});
   EXPECT_EQ(fresh.results()[0].status, TrackStatus::kInitialising);

@@ -140,6 +140,12 @@ struct HandEyeTrackerOptions {
   ToolAcquisitionOptions acquisition_search;
   ToolColourOptions acquisition_colours;
   double acquisition_interval_s = 0.1;
+  /// When > 0, the searches take at most about this share of the tracker's time: after one that
+  /// took t seconds of wall clock, the next waits t (1 - share) / share seconds of frame stamps
+  /// besides the interval. For a tracker on the wall clock (the real-time pipeline), where a
+  /// search's time is frames the keypoints do not see; 0 (off) keeps a run that is not on the
+  /// wall clock the same from one machine to another.
+  double acquisition_max_share = 0.0;
   /// The search's best hypothesis replaces the estimate only when it shows at least
   /// acquisition_min_pixels (at the search's scoring size: 240 at 360 px wide is about 960 of a
   /// 720x576 image) with a normalised score of at least acquisition_min_score, and beats the
@@ -199,11 +205,14 @@ struct ToolTrackResult {
   std::string problem;
 };
 
-/// Where the last frame's time went (wall clock, seconds). The template generation is summed
-/// over the tools and eyes (it runs in parallel: this is its CPU time).
+/// Where the last frame's time went (wall clock, seconds). The stages per tool and eye are
+/// summed over the tools and eyes (they run in parallel: this is their CPU time).
 struct TrackTiming {
-  double templates_s = 0.0;  ///< rasters and template extraction
-  double total_s = 0.0;      ///< the whole track() call
+  double templates_s = 0.0;      ///< rasters and template extraction
+  double edges_s = 0.0;          ///< the shaft's silhouette lines
+  double response_maps_s = 0.0;  ///< gradient orientations, spreading, response maps
+  double matching_s = 0.0;       ///< the templates' searches in the response maps
+  double total_s = 0.0;          ///< the whole track() call
 };
 
 /// What one keypoint's search gave, for the display or diagnostics.
@@ -281,6 +290,8 @@ class HandEyeTracker {
   std::vector<KeypointTrace> traces_;
   TrackTiming timing_;
   std::optional<std::int64_t> last_stamp_ns_;
+  /// No search before this stamp (acquisition_max_share).
+  std::optional<std::int64_t> next_acquisition_ns_;
 };
 
 }  // namespace sarpd::tracking
