@@ -91,29 +91,81 @@ std::string_view toString(TemplateStatus status) {
   return "unknown";
 }
 
-TemplateExtraction extractTemplate(const cv::Mat& render, cv::Rect patch, cv::Point2d anchor_px,
-                                   const GradientOptions& gradient,
-                                   const TemplateOptions& options) {
-  options.validate();
+namespace {
+
+void checkAnchor(cv::Point2d anchor_px) {
   if (!(std::isfinite(anchor_px.x) && std::isfinite(anchor_px.y)))
     throw Error(fmt::format("extractTemplate: the anchor must be finite, got ({}, {})", anchor_px.x,
                             anchor_px.y));
   if (std::abs(anchor_px.x) > 1e6 || std::abs(anchor_px.y) > 1e6)
     throw Error(fmt::format("extractTemplate: the anchor ({}, {}) is far outside any image",
                             anchor_px.x, anchor_px.y));
-  TemplateExtraction out;
+}
+
+/// The patch grown by one pixel (the thinning's neighbours), clipped to the render.
+cv::Rect aroundPatch(cv::Rect inside, cv::Size render_size) {
+  return cv::Rect(inside.x - 1, inside.y - 1, inside.width + 2, inside.height + 2) &
+         cv::Rect(cv::Point(0, 0), render_size);
+}
+
+/// The template from the gradient pass over `around` (the render's pixels of the patch, inside,
+/// grown by one and clipped).
+TemplateExtraction cut(const cv::Mat& quantized, const cv::Mat& magnitude, const cv::Mat& sobel,
+                       cv::Rect around, cv::Rect inside, cv::Point2d anchor_px,
+                       const TemplateOptions& options);
+
+}  // namespace
+
+TemplateExtraction extractTemplate(const cv::Mat& render, cv::Rect patch, cv::Point2d anchor_px,
+                                   const GradientOptions& gradient,
+                                   const TemplateOptions& options) {
+  options.validate();
+  checkAnchor(anchor_px);
   const cv::Rect inside = patch & cv::Rect(0, 0, render.cols, render.rows);
   if (render.empty() || inside.empty()) {
     (void)quantizeOrientations(render, patch, gradient);  // the type check
-    return out;
+    return {};
   }
-  // One more pixel around the patch for the thinning's neighbours.
-  const cv::Rect around =
-      cv::Rect(inside.x - 1, inside.y - 1, inside.width + 2, inside.height + 2) &
-      cv::Rect(0, 0, render.cols, render.rows);
+  const cv::Rect around = aroundPatch(inside, render.size());
   cv::Mat magnitude;
   cv::Mat sobel;
   const cv::Mat quantized = quantizeOrientations(render, around, gradient, &magnitude, &sobel);
+  return cut(quantized, magnitude, sobel, around, inside, anchor_px, options);
+}
+
+RenderGradients renderGradients(const cv::Mat& render, cv::Rect roi,
+                                const GradientOptions& gradient) {
+  RenderGradients g;
+  g.render_size = render.size();
+  g.quantized = quantizeOrientations(render, roi, gradient, &g.magnitude, &g.sobel);
+  if (!g.quantized.empty()) g.roi = roi & cv::Rect(0, 0, render.cols, render.rows);
+  return g;
+}
+
+TemplateExtraction extractTemplate(const RenderGradients& gradients, cv::Rect patch,
+                                   cv::Point2d anchor_px, const TemplateOptions& options) {
+  options.validate();
+  checkAnchor(anchor_px);
+  const cv::Rect inside = patch & cv::Rect(cv::Point(0, 0), gradients.render_size);
+  if (inside.empty()) return {};
+  const cv::Rect around = aroundPatch(inside, gradients.render_size);
+  if ((around & gradients.roi) != around)
+    throw Error(fmt::format(
+        "extractTemplate: the patch needs the gradients of ({}, {}) {}x{}, which the pass over "
+        "({}, {}) {}x{} does not hold",
+        around.x, around.y, around.width, around.height, gradients.roi.x, gradients.roi.y,
+        gradients.roi.width, gradients.roi.height));
+  const cv::Rect in_roi = around - gradients.roi.tl();
+  return cut(gradients.quantized(in_roi), gradients.magnitude(in_roi), gradients.sobel(in_roi),
+             around, inside, anchor_px, options);
+}
+
+namespace {
+
+TemplateExtraction cut(const cv::Mat& quantized, const cv::Mat& magnitude, const cv::Mat& sobel,
+                       cv::Rect around, cv::Rect inside, cv::Point2d anchor_px,
+                       const TemplateOptions& options) {
+  TemplateExtraction out;
   std::vector<TemplateEdgePixel> edges;  // offsets from the render's origin for now
 
   // Candidates: strong pixels on the centre of their edge (a maximum of the magnitude along the
@@ -179,5 +231,7 @@ TemplateExtraction extractTemplate(const cv::Mat& render, cv::Rect patch, cv::Po
   out.status = TemplateStatus::kOk;
   return out;
 }
+
+}  // namespace
 
 }  // namespace sarpd::tracking

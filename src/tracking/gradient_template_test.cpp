@@ -350,6 +350,61 @@ TEST(GradientTemplate, KeepsScatteredStrongFeaturesOfThePatch) {
   RecordProperty("mean_nearest_px", std::to_string(mean_nearest));
 }
 
+// Cut from one gradient pass over a region holding the patches (the tracker's way): the same
+// templates as each cut from the render, in the render's middle and at its border.
+TEST(GradientTemplate, CutFromSharedGradientsIsTheSame) {
+  const ToolPose pose;
+  const cv::Mat r = render(pose);
+  const GradientOptions gradient;
+  const TemplateOptions options;
+  const std::vector<cv::Point2d> anchors{pose.apply(kJoint),
+                                         pose.apply(kJawTip),
+                                         pose.apply(kShaft),
+                                         {3.4, 200.6},
+                                         {kWidth - 2.2, 290.0}};
+  cv::Rect region;
+  for (const cv::Point2d& a : anchors) {
+    const cv::Rect p = patchAround(a);
+    region |= cv::Rect(p.x - 1, p.y - 1, p.width + 2, p.height + 2);
+  }
+  const RenderGradients shared = renderGradients(r, region, gradient);
+  int found = 0;
+  for (const cv::Point2d& a : anchors) {
+    const TemplateExtraction one = extractTemplate(r, patchAround(a), a, gradient, options);
+    const TemplateExtraction from = extractTemplate(shared, patchAround(a), a, options);
+    ASSERT_EQ(one.status, from.status);
+    EXPECT_EQ(one.candidates, from.candidates);
+    ASSERT_EQ(one.templ.features.size(), from.templ.features.size());
+    for (std::size_t i = 0; i < one.templ.features.size(); ++i) {
+      EXPECT_EQ(one.templ.features[i].dx, from.templ.features[i].dx);
+      EXPECT_EQ(one.templ.features[i].dy, from.templ.features[i].dy);
+      EXPECT_EQ(one.templ.features[i].bin, from.templ.features[i].bin);
+    }
+    ASSERT_EQ(one.templ.edges.size(), from.templ.edges.size());
+    for (std::size_t i = 0; i < one.templ.edges.size(); ++i) {
+      EXPECT_EQ(one.templ.edges[i].dx, from.templ.edges[i].dx);
+      EXPECT_EQ(one.templ.edges[i].gx, from.templ.edges[i].gx);
+      EXPECT_EQ(one.templ.edges[i].gy, from.templ.edges[i].gy);
+    }
+    EXPECT_EQ(one.templ.extent, from.templ.extent);
+    EXPECT_EQ(one.templ.anchor_offset, from.templ.anchor_offset);
+    found += one.status == TemplateStatus::kOk ? 1 : 0;
+  }
+  EXPECT_GE(found, 3);  // the tool's three keypoints
+  // A patch the pass does not hold is the caller's bug.
+  const cv::Rect small(300, 250, 20, 20);
+  const RenderGradients part = renderGradients(r, small, gradient);
+  EXPECT_NE(testing::errorOf([&] {
+              (void)extractTemplate(part, patchAround(pose.apply(kJoint)), pose.apply(kJoint),
+                                    options);
+            }).find("does not hold"),
+            std::string::npos);
+  // Outside the render: no template, as from the render itself.
+  EXPECT_EQ(extractTemplate(part, cv::Rect(kWidth + 10, 0, 20, 20), {kWidth + 20.0, 10.0}, options)
+                .status,
+            TemplateStatus::kEmptyPatch);
+}
+
 TEST(GradientTemplate, EmptyOrFeaturelessPatchesGiveNoTemplate) {
   const cv::Mat black(100, 100, CV_8UC3, cv::Scalar(0, 0, 0));
   const TemplateExtraction none =

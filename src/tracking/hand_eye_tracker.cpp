@@ -54,6 +54,7 @@ struct EyeTask {
   std::size_t tool = 0;
   int eye = 0;
   ToolRaster raster;
+  RenderGradients raster_gradients;  ///< over the pending searches' patches
   std::vector<PendingSearch> pending;
   std::vector<Search> searches;
   std::vector<EdgeSearch> edges;
@@ -552,6 +553,13 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
           }
         }
       }
+      // The raster's gradients once over all the patches, which overlap (a surface point every
+      // patch radius).
+      cv::Rect patches;
+      for (const PendingSearch& p : task.pending)
+        patches |= cv::Rect(p.patch.x - 1, p.patch.y - 1, p.patch.width + 2, p.patch.height + 2);
+      if (!task.pending.empty())
+        task.raster_gradients = renderGradients(raster.shade, patches, options_.gradient);
       task.templates_s = secondsSince(task_start);
     }
   });
@@ -566,8 +574,8 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       const auto cut_start = std::chrono::steady_clock::now();
       const auto [t, k] = cuts[static_cast<std::size_t>(i)];
       PendingSearch& p = tasks[t].pending[k];
-      TemplateExtraction e = extractTemplate(tasks[t].raster.shade, p.patch, p.anchor,
-                                             options_.gradient, options_.templates);
+      TemplateExtraction e =
+          extractTemplate(tasks[t].raster_gradients, p.patch, p.anchor, options_.templates);
       p.ok = e.status == TemplateStatus::kOk;
       if (p.ok) p.search.templ = std::move(e.templ);
       p.seconds = secondsSince(cut_start);

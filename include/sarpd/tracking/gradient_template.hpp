@@ -86,4 +86,27 @@ struct TemplateExtraction {
                                                  const GradientOptions& gradient,
                                                  const TemplateOptions& options);
 
+/// The gradient pass of a render over a region (clipped to the render), for cutting many
+/// templates from it: the patches of a tool's keypoints overlap, and each pixel's gradient is
+/// then computed once. The pass looks only a fixed distance around each pixel (replicating the
+/// render's border), so it gives every pixel what the pass over any region holding it gives.
+struct RenderGradients {
+  cv::Size render_size;
+  cv::Rect roi;       ///< in the render; empty when the region missed it
+  cv::Mat quantized;  ///< CV_8UC1, roi.size()
+  cv::Mat magnitude;  ///< CV_32FC1
+  cv::Mat sobel;      ///< CV_16SC2
+};
+
+/// Throws sarpd::Error for a render that is not CV_8UC1 or CV_8UC3 and for invalid options.
+[[nodiscard]] RenderGradients renderGradients(const cv::Mat& render, cv::Rect roi,
+                                              const GradientOptions& gradient);
+
+/// extractTemplate from gradients computed beforehand: the same result as from the render, for
+/// a patch whose pixels inside the render, grown by one and clipped to it, lie in
+/// gradients.roi (sarpd::Error otherwise, and for what the other form throws for).
+[[nodiscard]] TemplateExtraction extractTemplate(const RenderGradients& gradients, cv::Rect patch,
+                                                 cv::Point2d anchor_px,
+                                                 const TemplateOptions& options);
+
 }  // namespace sarpd::tracking
