@@ -615,8 +615,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       task.response_maps_s = secondsSince(maps_start);
     }
   });
-  // The matches in a loop of their own: a tool's share of them differs from the other's by
-  // several times (its size in the image, its keypoints in view), and the tasks are only four.
+  // The matches in a loop of their own too, for the same reason as the cuts.
   std::vector<std::pair<std::size_t, std::size_t>> matches;  // (task, search)
   for (std::size_t i = 0; i < tasks.size(); ++i)
     for (std::size_t k = 0; k < tasks[i].searches.size(); ++k)
