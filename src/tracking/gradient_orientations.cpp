@@ -234,6 +234,19 @@ int orientationSimilarity(int bin, std::uint8_t bits) {
   return best;
 }
 
+cv::Mat gradientNorm2(const cv::Mat& gradient) {
+  if (gradient.empty()) return {};
+  if (gradient.type() != CV_16SC2) throw Error("gradientNorm2: the gradient must be CV_16SC2");
+  cv::Mat norm2(gradient.size(), CV_32SC1);
+  for (int y = 0; y < gradient.rows; ++y) {
+    const auto* g = gradient.ptr<std::int16_t>(y);
+    auto* n2 = norm2.ptr<std::int32_t>(y);
+    for (int x = 0; x < gradient.cols; ++x)
+      n2[x] = g[2 * x] * g[2 * x] + g[2 * x + 1] * g[2 * x + 1];
+  }
+  return norm2;
+}
+
 ResponseMaps computeResponseMaps(const cv::Mat& image, cv::Rect roi,
                                  const GradientOptions& options) {
   options.validate();
@@ -251,13 +264,7 @@ ResponseMaps computeResponseMaps(const cv::Mat& image, cv::Rect roi,
   for (int bin = 0; bin < kOrientationBins; ++bin)
     cv::LUT(spread, tables[bin], maps.spread[bin]);
   maps.gradient = field.gradient(in_around).clone();
-  maps.gradient_norm2 = cv::Mat(maps.gradient.size(), CV_32SC1);
-  for (int y = 0; y < maps.gradient.rows; ++y) {
-    const auto* g = maps.gradient.ptr<std::int16_t>(y);
-    auto* n2 = maps.gradient_norm2.ptr<std::int32_t>(y);
-    for (int x = 0; x < maps.gradient.cols; ++x)
-      n2[x] = g[2 * x] * g[2 * x] + g[2 * x + 1] * g[2 * x + 1];
-  }
+  maps.gradient_norm2 = gradientNorm2(maps.gradient);
   maps.roi = inner;
   maps.spreading = options.spread;
   return maps;

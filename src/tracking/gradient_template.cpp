@@ -137,8 +137,10 @@ RenderGradients renderGradients(const cv::Mat& render, cv::Rect roi,
                                 const GradientOptions& gradient) {
   RenderGradients g;
   g.render_size = render.size();
-  g.quantized = quantizeOrientations(render, roi, gradient, &g.magnitude, &g.sobel);
-  if (!g.quantized.empty()) g.roi = roi & cv::Rect(0, 0, render.cols, render.rows);
+  const cv::Rect inside = roi & cv::Rect(0, 0, render.cols, render.rows);
+  const cv::Rect around = inside.empty() ? roi : aroundPatch(inside, render.size());
+  g.quantized = quantizeOrientations(render, around, gradient, &g.magnitude, &g.sobel);
+  if (!g.quantized.empty()) g.roi = around;
   return g;
 }
 

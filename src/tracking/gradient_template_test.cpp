@@ -363,10 +363,8 @@ TEST(GradientTemplate, CutFromSharedGradientsIsTheSame) {
                                          {3.4, 200.6},
                                          {kWidth - 2.2, 290.0}};
   cv::Rect region;
-  for (const cv::Point2d& a : anchors) {
-    const cv::Rect p = patchAround(a);
-    region |= cv::Rect(p.x - 1, p.y - 1, p.width + 2, p.height + 2);
-  }
+  for (const cv::Point2d& a : anchors)
+    region |= patchAround(a);
   const RenderGradients shared = renderGradients(r, region, gradient);
   int found = 0;
   for (const cv::Point2d& a : anchors) {

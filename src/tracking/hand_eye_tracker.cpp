@@ -557,7 +557,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
       // patch radius).
       cv::Rect patches;
       for (const PendingSearch& p : task.pending)
-        patches |= cv::Rect(p.patch.x - 1, p.patch.y - 1, p.patch.width + 2, p.patch.height + 2);
+        patches |= p.patch;
       if (!task.pending.empty())
         task.raster_gradients = renderGradients(raster.shade, patches, options_.gradient);
       task.templates_s = secondsSince(task_start);

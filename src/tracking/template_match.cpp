@@ -84,15 +84,8 @@ class GradientScorer {
   GradientScorer(const ResponseMaps& maps, const GradientTemplate& t)
       : gradient_(maps.gradient), norm2_(maps.gradient_norm2), roi_(maps.roi), t_(t) {
     // Maps put together by hand may lack the squared norms.
-    if (norm2_.size() != gradient_.size() || norm2_.type() != CV_32SC1) {
-      own_norm2_ = cv::Mat(gradient_.size(), CV_32SC1);
-      for (int y = 0; y < gradient_.rows; ++y)
-        for (int x = 0; x < gradient_.cols; ++x) {
-          const cv::Vec2s g = gradient_.at<cv::Vec2s>(y, x);
-          own_norm2_.at<std::int32_t>(y, x) = g[0] * g[0] + g[1] * g[1];
-        }
-      norm2_ = own_norm2_;
-    }
+    if (norm2_.size() != gradient_.size() || norm2_.type() != CV_32SC1)
+      norm2_ = gradientNorm2(gradient_);
     // Each orientation weighs the same in all: a tool's patch is mostly long parallel edges (the
     // shaft, the jaws), which make a ridge along them; the few across (a tip, the joint) place
     // the top on it, and counted by pixels they would hardly count.
@@ -153,7 +146,6 @@ class GradientScorer {
  private:
   const cv::Mat& gradient_;
   cv::Mat norm2_;
-  cv::Mat own_norm2_;
   cv::Rect roi_;
   const GradientTemplate& t_;
   std::vector<int> bins_;

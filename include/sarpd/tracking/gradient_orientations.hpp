@@ -83,6 +83,9 @@ struct ResponseMaps {
   [[nodiscard]] bool empty() const { return roi.empty(); }
 };
 
+/// dx^2 + dy^2 per pixel (CV_32SC1, exact) of a CV_16SC2 gradient such as ResponseMaps::gradient.
+[[nodiscard]] cv::Mat gradientNorm2(const cv::Mat& gradient);
+
 /// The response maps (CV_8UC1, roi-sized, values 0..kMaxSimilarity) of roi clipped to the image;
 /// the orientations are computed over roi grown by the spreading so the maps are right up to its
 /// border. Throws sarpd::Error for an image that is not CV_8UC1 or CV_8UC3 (and for invalid

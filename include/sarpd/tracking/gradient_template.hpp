@@ -86,9 +86,10 @@ struct TemplateExtraction {
                                                  const GradientOptions& gradient,
                                                  const TemplateOptions& options);
 
-/// The gradient pass of a render over a region (clipped to the render), for cutting many
-/// templates from it: the patches of a tool's keypoints overlap, and each pixel's gradient is
-/// then computed once. The pass looks only a fixed distance around each pixel (replicating the
+/// The gradient pass of a render for cutting the templates of the patches inside a region: the
+/// region clipped to the render, grown by the pixel the thinning looks beyond a patch and clipped
+/// again. The patches of a tool's keypoints overlap, and each pixel's gradient is then computed
+/// once. The pass looks only a fixed distance around each pixel (replicating the
 /// render's border), so it gives every pixel what the pass over any region holding it gives.
 struct RenderGradients {
   cv::Size render_size;
@@ -103,8 +104,8 @@ struct RenderGradients {
                                               const GradientOptions& gradient);
 
 /// extractTemplate from gradients computed beforehand: the same result as from the render, for
-/// a patch whose pixels inside the render, grown by one and clipped to it, lie in
-/// gradients.roi (sarpd::Error otherwise, and for what the other form throws for).
+/// a patch inside the region they were computed for (sarpd::Error for one that needs pixels
+/// beyond it, and for what the other form throws for).
 [[nodiscard]] TemplateExtraction extractTemplate(const RenderGradients& gradients, cv::Rect patch,
                                                  cv::Point2d anchor_px,
                                                  const TemplateOptions& options);
