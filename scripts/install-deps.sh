@@ -20,6 +20,13 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3  # the CLI tests check JSON output with an independent Python reference
+  # ROS 1 (src/ros, docs/ros.md): roscpp and the messages through pkg-config, topic_tools'
+  # ShapeShifter for the any-type delay relay; roscore, roslaunch, rosbag, and rospy with the
+  # messages' Python side for the ROS integration tests; iproute2 for their two-host test
+  ros-base-dev librosbag-dev
+  libtopic-tools-dev libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
+  ros-core python3-rospy python3-rostopic python3-roslaunch python3-rosbag iproute2
+  python3-sensor-msgs python3-geometry-msgs python3-std-msgs
 )
 
 missing=()

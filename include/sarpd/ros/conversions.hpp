@@ -1,0 +1,60 @@
+#pragma once
+
+// sarpd's value types to and from the ROS messages of the dVRK's CRTK topics (DESIGN §5). Every
+// reader checks what a sender can get wrong (lengths, encodings, sizes, NaN, a non-unit
+// quaternion) and says what, in words a log line can carry: a bad message is dropped, never
+// trusted, never a crash (DESIGN §3).
+
+#include <optional>
+#include <string>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/camera/camera_info.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/ros/messages.hpp>
+#include <sarpd/teleop/clock.hpp>
+
+namespace sarpd::ros1 {
+
+using geometry::Pose;
+using teleop::TimeNs;
+
+/// A value read from a message, or why it could not be.
+template <typename T>
+struct Checked {
+  std::optional<T> value;
+  std::string problem;  ///< set when value is empty
+  [[nodiscard]] explicit operator bool() const { return value.has_value(); }
+};
+
+[[nodiscard]] TimeNs toNs(const ::ros::Time& stamp);
+[[nodiscard]] ::ros::Time toRosTime(TimeNs t);
+
+[[nodiscard]] PoseStampedMsg toPoseStamped(const Pose& T, TimeNs stamp,
+                                           const std::string& frame_id);
+/// Finite position, finite quaternion of norm within 1e-3 of 1 (normalised).
+[[nodiscard]] Checked<Pose> fromPose(const PoseMsg& msg);
+
+/// A PSM's six joints (dVRK's measured_js: positions in joint order, metres for the insertion).
+[[nodiscard]] JointStateMsg toJointState(const kinematics::PsmJoints& q, TimeNs stamp);
+[[nodiscard]] Checked<kinematics::PsmJoints> fromPsmJointState(const JointStateMsg& msg);
+/// One position: the jaw (jaw/measured_js, jaw/servo_jp) or the MTM's gripper.
+[[nodiscard]] JointStateMsg toSingleJointState(double position, TimeNs stamp,
+                                               const std::string& name);
+[[nodiscard]] Checked<double> fromSingleJointState(const JointStateMsg& msg);
+
+/// A BGR image as sensor_msgs/Image (encoding bgr8), copied.
+[[nodiscard]] ImageMsg toImage(const cv::Mat& bgr, TimeNs stamp, const std::string& frame_id);
+/// A CV_8UC3 BGR image of exactly width x height from bgr8 or rgb8 (copied): the size, encoding,
+/// step and data length are checked before a byte is read.
+[[nodiscard]] Checked<cv::Mat> fromImage(const ImageMsg& msg, int width, int height);
+
+[[nodiscard]] CameraInfoMsg toCameraInfoMsg(const camera::CameraInfo& info, TimeNs stamp,
+                                            const std::string& frame_id);
+
+/// The console's clutch pedal (dVRK's /console/clutch: buttons[0] is 1 while pressed).
+[[nodiscard]] Checked<bool> fromPedal(const JoyMsg& msg);
+[[nodiscard]] JoyMsg toPedal(bool pressed, TimeNs stamp);
+
+}  // namespace sarpd::ros1

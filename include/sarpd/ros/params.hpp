@@ -1,0 +1,44 @@
+#pragma once
+
+// Reading a node's private parameters (~name) with the project's error rule (DESIGN §3): a
+// parameter of the wrong type is a configuration error that names it, thrown as sarpd::Error;
+// a missing one takes its default.
+
+#include <cstdint>
+#include <ros/ros.h>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+
+namespace sarpd::ros1 {
+
+template <typename T>
+[[nodiscard]] T param(const ::ros::NodeHandle& nh, const std::string& name, const T& fallback) {
+  if (!nh.hasParam(name)) return fallback;
+  T value;
+  if (!nh.getParam(name, value))
+    throw Error(fmt::format("parameter {}/{}: has the wrong type", nh.getNamespace(), name));
+  return value;
+}
+
+/// An unsigned integer parameter (ROS has int only): negative values are refused.
+[[nodiscard]] std::uint64_t unsignedParam(const ::ros::NodeHandle& nh, const std::string& name,
+                                          std::uint64_t fallback);
+/// A list of strings; a single string is a list of one.
+[[nodiscard]] std::vector<std::string> stringList(const ::ros::NodeHandle& nh,
+                                                  const std::string& name,
+                                                  const std::vector<std::string>& fallback);
+/// dVRK's pairing of masters and arms: PSM1 follows MTMR, PSM2 MTML; throws sarpd::Error for an
+/// arm with no default (name its master in the ~masters parameter).
+[[nodiscard]] std::vector<std::string> defaultMasters(const std::vector<std::string>& arms);
+/// ~masters, or defaultMasters(arms); one per arm.
+[[nodiscard]] std::vector<std::string> masterNames(const ::ros::NodeHandle& nh,
+                                                   const std::vector<std::string>& arms);
+/// `ns` + "/" + `name`, with one slash between, none doubled ("" + "PSM1" = "/PSM1" stays
+/// relative when ns is empty: "PSM1").
+[[nodiscard]] std::string joinTopic(const std::string& ns, const std::string& name);
+
+}  // namespace sarpd::ros1

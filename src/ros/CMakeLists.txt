@@ -1,0 +1,59 @@
+# ros: the ROS 1 adapter (DESIGN §2, docs/ros.md). Debian's ROS packages through pkg-config and
+# plain CMake, no catkin: the nodes are put, with the launch files and a package.xml, into
+# ${PROJECT_BINARY_DIR}/ros/sarpd, a ROS package that roslaunch finds through ROS_PACKAGE_PATH.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(SARPD_ROS1 IMPORTED_TARGET roscpp rosconsole roscpp_serialization rostime
+                  std_msgs sensor_msgs geometry_msgs topic_tools)
+if(NOT SARPD_ROS1_FOUND)
+  message(FATAL_ERROR "SARPD_WITH_ROS is ON but Debian's ROS 1 packages were not found by "
+                      "pkg-config: run scripts/install-deps.sh, or configure with "
+                      "-DSARPD_WITH_ROS=OFF to build without the ROS nodes")
+endif()
+
+# The adapter's library: conversions and the relay use ROS; the frame assembler, the link
+# monitor and the AR console are ROS-free (tested without a master).
+sarpd_add_module(ros
+  SOURCES frame_assembler.cpp link_monitor.cpp ar_console.cpp conversions.cpp delay_relay.cpp
+          params.cpp console_world.cpp
+  PUBLIC_DEPS sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render sarpd::teleop sarpd::camera
+              sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
+  PRIVATE_DEPS fmt::fmt)
+target_compile_definitions(sarpd_ros PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
+# GCC 12 reports a false -Wrestrict in std::string at -O3 (GCC bug 105329) in roscpp's headers.
+target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+
+set(SARPD_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/sarpd")
+# Targets ros_<node> (sarpd_sim is the simulator's library), programs sarpd_<node>.
+foreach(node console delay sim)
+  add_executable(ros_${node} ${node}_node.cpp)
+  target_link_libraries(ros_${node} PRIVATE sarpd::ros fmt::fmt)
+  target_compile_definitions(ros_${node} PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
+  set_target_properties(ros_${node} PROPERTIES OUTPUT_NAME sarpd_${node}
+                                               RUNTIME_OUTPUT_DIRECTORY "${SARPD_ROS_PACKAGE_DIR}/bin")
+  sarpd_set_warnings(ros_${node})
+endforeach()
+
+# The ROS package around them: package.xml and the launch files (copied at configure time).
+configure_file(package.xml.in "${SARPD_ROS_PACKAGE_DIR}/package.xml" @ONLY)
+file(GLOB SARPD_LAUNCH_FILES CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/launch/*.launch")
+foreach(launch IN LISTS SARPD_LAUNCH_FILES)
+  get_filename_component(name "${launch}" NAME)
+  configure_file("${launch}" "${SARPD_ROS_PACKAGE_DIR}/launch/${name}" COPYONLY)
+endforeach()
+
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(ros_test
+    SOURCES frame_assembler_test.cpp link_monitor_test.cpp conversions_test.cpp params_test.cpp
+    DEPS sarpd::ros)
+  # The nodes on a roscore of their own (a free port), as a lab runs them: tests/ros/.
+  find_program(SARPD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  file(GLOB SARPD_ROS_TESTS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/ros/test_*.py")
+  foreach(script IN LISTS SARPD_ROS_TESTS)
+    get_filename_component(test_name "${script}" NAME_WE)
+    add_test(NAME ros.${test_name}
+             COMMAND "${SARPD_SYSTEM_PYTHON}" "${script}" "${PROJECT_BINARY_DIR}/ros")
+    # Each starts a stack that wants both cores: one at a time.
+    set_tests_properties(ros.${test_name} PROPERTIES LABELS integration RUN_SERIAL TRUE
+                                                     TIMEOUT 300)
+  endforeach()
+endif()

@@ -1,0 +1,186 @@
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/render/hud.hpp>
+#include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/ros/ar_console.hpp>
+#include <sarpd/teleop/opacity.hpp>
+
+namespace sarpd::ros1 {
+
+namespace {
+
+ArConsoleOptions validated(ArConsoleOptions options) {
+  options.validate();
+  return options;
+}
+
+}  // namespace
+
+void ArConsoleOptions::validate() const {
+  if (!std::isfinite(delay_s) || delay_s < 0.0)
+    throw Error::inOptions("ArConsoleOptions", "delay_s",
+                           fmt::format("must be finite and >= 0, got {}", delay_s));
+}
+
+ArConsole::ArConsole(const sim::WorldSetup& world,
+                     std::vector<teleop::TeleopMappingOptions> mappings, ArConsoleOptions options)
+    : world_(world), options_(validated(options)), display_(world.rig) {
+  if (world_.arms.empty()) throw Error("ArConsole: no arms");
+  if (mappings.size() != world_.arms.size())
+    throw Error(
+        fmt::format("ArConsole: {} mappings for {} arms", mappings.size(), world_.arms.size()));
+  const std::vector<kinematics::Psm> psms = world_.psms();
+  for (std::size_t a = 0; a < world_.arms.size(); ++a) {
+    const sim::ArmSetup& setup = world_.arms[a];
+    mappings[a].validate();
+    arms_.push_back(
+        Arm{setup.name, psms[a], setup.T_cam_base_calibrated, mappings[a], std::nullopt,
+            teleop::Predictor(psms[a], teleop::PredictorOptions{}, setup.q0, setup.jaw0)});
+    display_.addTool(render::buildToolMeshes(psms[a].tool().geometry));
+  }
+  if (options_.tracking) {
+    tracking::HandEyeTrackerOptions tracker_options;
+    tracker_options.eyes = options_.tracking_eyes;
+    tracker_options.acquisition = options_.tracking_acquisition;
+    tracker_options.window_solve = options_.tracking_window_solve;
+    // On its own thread on the wall clock: searches get at most a quarter of its time, as in
+    // the real-time pipeline (docs/tracking.md).
+    tracker_options.acquisition_max_share = 0.25;
+    tracker_ = std::make_unique<sim::TrackerRunner>(
+        tracking::HandEyeTracker(world_.rig, sim::trackerTools(world_, psms), tracker_options),
+        sim::TrackerRunner::Mode::kAsynchronous);
+  }
+}
+
+ArConsole::~ArConsole() = default;
+
+const std::string& ArConsole::armName(std::size_t arm) const {
+  return arms_.at(arm).name;
+}
+
+void ArConsole::measured(std::size_t arm, const kinematics::PsmJoints& q, double jaw) {
+  const std::lock_guard lock(mutex_);
+  Arm& a = arms_.at(arm);
+  if (a.mapping) return;
+  teleop::SlaveTarget initial;
+  initial.T_base_tip = a.psm.tipPose(q);
+  initial.jaw = jaw;
+  a.mapping.emplace(a.mapping_options, initial);
+  a.predictor.reset(q, jaw);
+}
+
+std::optional<teleop::SlaveTarget> ArConsole::master(std::size_t arm,
+                                                     const teleop::MasterSample& sample,
+                                                     std::optional<teleop::MappingStatus>* status) {
+  const std::lock_guard lock(mutex_);
+  Arm& a = arms_.at(arm);
+  if (status) status->reset();
+  if (!a.mapping) return std::nullopt;
+  const teleop::MappingStatus s = a.mapping->update(sample);
+  if (status) *status = s;
+  if (teleop::isRejected(s)) return std::nullopt;
+  teleop::SlaveTarget target = a.mapping->target();
+  target.stamp = sample.stamp;
+  a.predictor.update(target);
+  return target;
+}
+
+void ArConsole::resync() {
+  const std::lock_guard lock(mutex_);
+  for (Arm& a : arms_)
+    a.mapping.reset();
+}
+
+bool ArConsole::started(std::size_t arm) const {
+  const std::lock_guard lock(mutex_);
+  return arms_.at(arm).mapping.has_value();
+}
+
+ArConsole::Shown ArConsole::display(const AssembledFrame& frame, double fps,
+                                    const std::string& status_line) {
+  return draw(frame, fps, status_line, true);
+}
+
+ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
+                                 const std::string& status_line, bool track) {
+  if (frame.q.size() != arms_.size() || frame.jaw.size() != arms_.size())
+    throw Error(fmt::format("ArConsole: a frame with joints for {} arms, expected {}",
+                            frame.q.size(), arms_.size()));
+  for (std::size_t a = 0; a < arms_.size(); ++a)
+    measured(a, frame.q[a], frame.jaw[a]);
+  Shown shown;
+  if (tracker_) {
+    if (track) {
+      sim::TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
+      for (std::size_t a = 0; a < arms_.size(); ++a)
+        job.tools.push_back({arms_[a].psm.fk(frame.q[a], frame.jaw[a])});
+      tracker_->submit(std::move(job));
+    }
+    shown.tracked = tracker_->latest();
+  }
+  std::vector<teleop::Prediction> predictions;
+  std::vector<bool> started;
+  {
+    const std::lock_guard lock(mutex_);
+    for (const Arm& a : arms_) {
+      predictions.push_back(a.predictor.current());
+      started.push_back(a.mapping.has_value());
+    }
+  }
+  const teleop::OpacityOptions opacity_options;
+  std::vector<render::ToolFrameInput> inputs(arms_.size());
+  render::HudInfo hud{.delay_s = options_.delay_s, .fps = fps, .tools = {}};
+  for (std::size_t a = 0; a < arms_.size(); ++a) {
+    const Arm& arm = arms_[a];
+    const teleop::Prediction& p = predictions[a];
+    // eq. 7-8: the prediction against the FK of the joints that came with this image.
+    const Pose T_base_tip_shown = arm.psm.tipPose(frame.q[a]);
+    const double alpha = teleop::opacity(p.T_base_tip.translation(), T_base_tip_shown.translation(),
+                                         opacity_options);
+    Pose T_cam_base = arm.T_cam_base_calibrated;
+    std::string tracking_line = "off (calibrated hand-eye)";
+    if (shown.tracked) {
+      if (shown.tracked->error.empty()) {
+        const tracking::ToolTrackResult& r = shown.tracked->results[a];
+        T_cam_base = r.T_cam_base;
+        tracking_line =
+            fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
+      } else {
+        tracking_line = "failed (calibrated hand-eye)";
+      }
+    }
+    const bool visible = options_.prediction && started[a];
+    shown.T_cam_base.push_back(T_cam_base);
+    inputs[a].fk = arm.psm.fk(p.q, p.jaw);
+    inputs[a].T_cam_base = T_cam_base;
+    inputs[a].alpha = static_cast<float>(alpha);
+    inputs[a].outline = true;
+    inputs[a].colour_rgb =
+        a % 2 == 0 ? Eigen::Vector3f(0.55F, 0.8F, 1.0F) : Eigen::Vector3f(1.0F, 0.85F, 0.45F);
+    inputs[a].visible = visible;
+    hud.tools.push_back({.name = arm.name,
+                         .tracking = started[a] ? tracking_line : "waiting for its joints",
+                         .alpha = visible ? static_cast<float>(alpha) : 0.0F});
+  }
+  std::vector<std::string> lines = render::hudLines(hud);
+  if (!status_line.empty()) lines.push_back(status_line);
+  display_.setImages(frame.left, frame.right);
+  display_.setHud(render::renderHud(lines));
+  (void)display_.render(inputs);
+  shown.left = display_.readEye(render::Eye::kLeft);
+  shown.right = display_.readEye(render::Eye::kRight);
+  last_frame_ = frame;
+  return shown;
+}
+
+std::optional<ArConsole::Shown> ArConsole::redisplay(double fps, const std::string& status_line) {
+  if (!last_frame_) return std::nullopt;
+  const AssembledFrame frame = *last_frame_;  // draw() replaces last_frame_
+  return draw(frame, fps, status_line, false);
+}
+
+}  // namespace sarpd::ros1

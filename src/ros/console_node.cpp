@@ -1,0 +1,287 @@
+// sarpd_console: the master side on ROS (docs/ros.md, DESIGN §1). In: each master's pose and
+// gripper (/<mtm>/measured_cp, /<mtm>/gripper/measured_js), the clutch (/console/clutch), and
+// under ~feedback_ns the delayed robot side: each arm's measured_js and jaw/measured_js and the
+// stereo images (/<rig>/left|right/image_raw). Out, under ~command_ns: each arm's servo_cp and
+// jaw/servo_jp; and the AR display on /sarpd/left/image_ar and /sarpd/right/image_ar (stamped
+// with the delayed frame's stamp), the hand-eye drawn with on /sarpd/<arm>/T_cam_base, the
+// robot side's state on /sarpd/status (latched).
+//
+// Threads: the masters' callbacks run on a spinner of their own (a command never waits for a
+// frame being drawn); images and joints are queued on the main thread, which assembles frames,
+// tracks (on the tracker's worker) and draws. When no frame has come for ~link_timeout_s the
+// robot side is lost: said once in the log and on /sarpd/status, and the last frame is shown
+// with the loss on its HUD a few times a second; the first frame after it says how long it was
+// gone, and the arms restart from the robot's measured joints.
+
+#include <chrono>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/render/gl_context.hpp>
+#include <sarpd/ros/ar_console.hpp>
+#include <sarpd/ros/conversions.hpp>
+#include <sarpd/ros/frame_assembler.hpp>
+#include <sarpd/ros/link_monitor.hpp>
+#include <sarpd/ros/messages.hpp>
+#include <sarpd/ros/params.hpp>
+#include <sarpd/ros/problem_log.hpp>
+
+#include "console_world.hpp"
+
+namespace {
+
+using namespace sarpd;
+using namespace sarpd::ros1;
+
+teleop::TimeNs steadyNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+/// The latest of each master's inputs, and the problems seen, for the masters' thread.
+struct MasterState {
+  std::mutex mutex;
+  std::vector<double> gripper;
+  bool clutch = false;
+  ProblemLog problems;
+};
+
+void warnOnce(ProblemLog& log, const std::string& topic, const std::string& problem) {
+  if (log.first(topic + ": " + problem))
+    ROS_WARN("sarpd_console: %s: %s: dropped (said once; more like it are counted)", topic.c_str(),
+             problem.c_str());
+}
+
+int run() {
+  ::ros::NodeHandle nh;
+  ::ros::NodeHandle pnh("~");
+  ConsoleWorld setup = consoleWorld(pnh);
+  ArConsoleOptions options;
+  options.delay_s = param<double>(pnh, "delay_s", options.delay_s);
+  options.prediction = param<bool>(pnh, "prediction", options.prediction);
+  options.tracking = param<bool>(pnh, "tracking", options.tracking);
+  const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
+  if (eyes != "stereo" && eyes != "mono")
+    throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));
+  options.tracking_eyes =
+      eyes == "mono" ? tracking::TrackingEyes::kMono : tracking::TrackingEyes::kStereo;
+  const std::string feedback_ns = param<std::string>(pnh, "feedback_ns", "");
+  const std::string command_ns = param<std::string>(pnh, "command_ns", "");
+  const std::string rig = param<std::string>(pnh, "rig", "endoscope");
+  const double link_timeout_s = param<double>(pnh, "link_timeout_s", 1.0);
+  if (!(link_timeout_s > 0.0 && link_timeout_s < 60.0))
+    throw Error(
+        fmt::format("parameter ~link_timeout_s: must be in (0, 60), got {}", link_timeout_s));
+  // A gap this long is a restart of the robot side (not a stall): the arms start again from its
+  // measured joints, as dVRK's teleop engages from the current poses.
+  const double resync_after_s = param<double>(pnh, "resync_after_s", 2.0);
+  const std::vector<std::string> arm_names = setup.world.armNames();
+  const std::vector<std::string> masters = masterNames(pnh, arm_names);
+  const std::size_t arms = arm_names.size();
+  const int width = setup.world.rig.left.width;
+  const int height = setup.world.rig.left.height;
+
+  render::GlContext context(render::GlContextOptions{.width = 2 * width, .height = height});
+  ArConsole console(setup.world, setup.mappings, options);
+  FrameAssembler assembler(FrameAssemblerOptions{.arms = arms});
+  ProblemLog problems;  // the main thread's
+
+  // Out.
+  std::vector<::ros::Publisher> servo_cp;
+  std::vector<::ros::Publisher> servo_jaw;
+  std::vector<::ros::Publisher> handeye;
+  for (const std::string& arm : arm_names) {
+    servo_cp.push_back(nh.advertise<PoseStampedMsg>(joinTopic(command_ns, arm + "/servo_cp"), 20));
+    servo_jaw.push_back(
+        nh.advertise<JointStateMsg>(joinTopic(command_ns, arm + "/jaw/servo_jp"), 20));
+    handeye.push_back(nh.advertise<PoseStampedMsg>("sarpd/" + arm + "/T_cam_base", 4));
+  }
+  ::ros::Publisher image_ar_left = nh.advertise<ImageMsg>("sarpd/left/image_ar", 4);
+  ::ros::Publisher image_ar_right = nh.advertise<ImageMsg>("sarpd/right/image_ar", 4);
+  ::ros::Publisher status = nh.advertise<StringMsg>("sarpd/status", 4, true);
+  const auto say = [&status](const std::string& text) {
+    StringMsg msg;
+    msg.data = rosString(text);
+    status.publish(msg);
+  };
+  say("waiting for the robot side");
+
+  // The masters: their own queue and thread.
+  ::ros::CallbackQueue master_queue;
+  ::ros::NodeHandle master_nh;
+  master_nh.setCallbackQueue(&master_queue);
+  MasterState master_state;
+  master_state.gripper.assign(arms, 0.0);
+  std::vector<::ros::Subscriber> master_subs;
+  const auto hints = ::ros::TransportHints().tcpNoDelay();
+  for (std::size_t a = 0; a < arms; ++a) {
+    const std::string pose_topic = masters[a] + "/measured_cp";
+    const std::string gripper_topic = masters[a] + "/gripper/measured_js";
+    master_subs.push_back(master_nh.subscribe<PoseStampedMsg>(
+        pose_topic, 20,
+        [&, a, pose_topic](const PoseStampedMsg::ConstPtr& msg) {
+          const Checked<Pose> pose = fromPose(msg->pose);
+          const std::lock_guard lock(master_state.mutex);
+          if (!pose) return warnOnce(master_state.problems, pose_topic, pose.problem);
+          teleop::MasterSample sample;
+          sample.stamp = toNs(msg->header.stamp);
+          sample.T_display_master = *pose.value;
+          sample.gripper = master_state.gripper[a];
+          sample.clutch_pressed = master_state.clutch;
+          std::optional<teleop::MappingStatus> why;
+          const std::optional<teleop::SlaveTarget> target = console.master(a, sample, &why);
+          if (why && teleop::isRejected(*why))
+            return warnOnce(master_state.problems, pose_topic,
+                            std::string(teleop::mappingStatusName(*why)));
+          if (!target) return;
+          servo_cp[a].publish(
+              toPoseStamped(target->T_base_tip, target->stamp, arm_names[a] + "_base"));
+          servo_jaw[a].publish(toSingleJointState(target->jaw, target->stamp, "jaw"));
+        },
+        ::ros::VoidConstPtr(), hints));
+    master_subs.push_back(master_nh.subscribe<JointStateMsg>(
+        gripper_topic, 20,
+        [&, a, gripper_topic](const JointStateMsg::ConstPtr& msg) {
+          const Checked<double> g = fromSingleJointState(*msg);
+          const std::lock_guard lock(master_state.mutex);
+          if (!g) return warnOnce(master_state.problems, gripper_topic, g.problem);
+          master_state.gripper[a] = *g.value;
+        },
+        ::ros::VoidConstPtr(), hints));
+  }
+  master_subs.push_back(master_nh.subscribe<JoyMsg>(
+      "console/clutch", 20,
+      [&](const JoyMsg::ConstPtr& msg) {
+        const Checked<bool> pressed = fromPedal(*msg);
+        const std::lock_guard lock(master_state.mutex);
+        if (!pressed) return warnOnce(master_state.problems, "/console/clutch", pressed.problem);
+        master_state.clutch = *pressed.value;
+      },
+      ::ros::VoidConstPtr(), hints));
+  ::ros::AsyncSpinner master_spinner(1, &master_queue);
+  master_spinner.start();
+
+  // The delayed robot side: on the main thread's queue.
+  std::vector<::ros::Subscriber> robot_subs;
+  const auto image_sub = [&](const std::string& eye) {
+    const std::string topic = joinTopic(feedback_ns, rig + "/" + eye + "/image_raw");
+    const bool left = eye == "left";
+    return nh.subscribe<ImageMsg>(
+        topic, 4,
+        [&, topic, left](const ImageMsg::ConstPtr& msg) {
+          Checked<cv::Mat> image = fromImage(*msg, width, height);
+          if (!image) return warnOnce(problems, topic, image.problem);
+          if (left)
+            assembler.addLeft(toNs(msg->header.stamp), std::move(*image.value));
+          else
+            assembler.addRight(toNs(msg->header.stamp), std::move(*image.value));
+        },
+        ::ros::VoidConstPtr(), hints);
+  };
+  robot_subs.push_back(image_sub("left"));
+  robot_subs.push_back(image_sub("right"));
+  for (std::size_t a = 0; a < arms; ++a) {
+    const std::string js = joinTopic(feedback_ns, arm_names[a] + "/measured_js");
+    const std::string jaw = joinTopic(feedback_ns, arm_names[a] + "/jaw/measured_js");
+    robot_subs.push_back(nh.subscribe<JointStateMsg>(
+        js, 50,
+        [&, a, js](const JointStateMsg::ConstPtr& msg) {
+          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
+          if (!q) return warnOnce(problems, js, q.problem);
+          assembler.addJoints(a, toNs(msg->header.stamp), *q.value);
+        },
+        ::ros::VoidConstPtr(), hints));
+    robot_subs.push_back(nh.subscribe<JointStateMsg>(
+        jaw, 50,
+        [&, a, jaw](const JointStateMsg::ConstPtr& msg) {
+          const Checked<double> j = fromSingleJointState(*msg);
+          if (!j) return warnOnce(problems, jaw, j.problem);
+          assembler.addJaw(a, toNs(msg->header.stamp), *j.value);
+        },
+        ::ros::VoidConstPtr(), hints));
+  }
+
+  ROS_INFO("sarpd_console: %zu arms, %d x %d stereo from '%s', commands to '%s', tracking %s", arms,
+           width, height, joinTopic(feedback_ns, rig).c_str(), command_ns.c_str(),
+           options.tracking ? "on" : "off");
+  LinkMonitor link(teleop::secondsToNs(link_timeout_s));
+  double fps = 0.0;
+  std::optional<teleop::TimeNs> last_shown;
+  std::optional<teleop::TimeNs> shown_stamp;
+  const teleop::TimeNs redisplay_period = 200'000'000;
+  const auto publish = [&](const ArConsole::Shown& shown, teleop::TimeNs stamp) {
+    image_ar_left.publish(toImage(shown.left, stamp, rig + "_left"));
+    image_ar_right.publish(toImage(shown.right, stamp, rig + "_right"));
+    for (std::size_t a = 0; a < arms && a < shown.T_cam_base.size(); ++a)
+      handeye[a].publish(toPoseStamped(shown.T_cam_base[a], stamp, rig + "_left"));
+  };
+  while (::ros::ok()) {
+    ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.002));
+    FrameAssembler::Taken taken = assembler.take();
+    if (!taken.problem.empty()) warnOnce(problems, "frames", taken.problem);
+    const teleop::TimeNs now = steadyNs();
+    if (taken.frame) {
+      if (const auto event = link.arrived(now)) {
+        if (link.lastArrival() && event->gap > 0) {
+          const bool restart = teleop::nsToSeconds(event->gap) >= resync_after_s;
+          ROS_WARN("sarpd_console: the robot side is back after %.2f s without a frame%s",
+                   teleop::nsToSeconds(event->gap),
+                   restart ? "; the arms restart from its measured joints" : "");
+          if (restart) console.resync();
+          say(fmt::format("robot side back after {:.2f} s", teleop::nsToSeconds(event->gap)));
+        } else {
+          ROS_INFO("sarpd_console: first frame from the robot side");
+          say("robot side up");
+        }
+      }
+      if (last_shown && now > *last_shown) {
+        const double rate = 1e9 / static_cast<double>(now - *last_shown);
+        fps = fps == 0.0 ? rate : 0.9 * fps + 0.1 * rate;
+      }
+      last_shown = now;
+      shown_stamp = taken.frame->stamp;
+      publish(console.display(*taken.frame, fps, ""), taken.frame->stamp);
+      continue;
+    }
+    if (const auto event = link.check(now)) {
+      ROS_ERROR(
+          "sarpd_console: the robot side is lost: no frame for %.2f s (the console keeps "
+          "running and shows the last frame)",
+          teleop::nsToSeconds(event->gap));
+      say(fmt::format("robot side lost: no frame for {:.2f} s", teleop::nsToSeconds(event->gap)));
+    }
+    if (link.state() == LinkMonitor::State::kLost && last_shown && shown_stamp &&
+        now - *last_shown >= redisplay_period) {
+      last_shown = now;
+      const double gone = teleop::nsToSeconds(now - link.lastArrival().value_or(now));
+      if (const auto shown = console.redisplay(0.0, fmt::format("ROBOT SIDE LOST {:.1f} s", gone)))
+        publish(*shown, *shown_stamp);  // the stamp of the images it shows
+    }
+  }
+  master_spinner.stop();
+  std::uint64_t dropped = problems.total();
+  {
+    const std::lock_guard lock(master_state.mutex);
+    dropped += master_state.problems.total();
+  }
+  ROS_INFO("sarpd_console: %lu malformed messages dropped, %lu frames skipped",
+           static_cast<unsigned long>(dropped),
+           static_cast<unsigned long>(assembler.framesDropped()));
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ::ros::init(argc, argv, "sarpd_console");
+  try {
+    return run();
+  } catch (const sarpd::Error& e) {
+    ROS_FATAL("sarpd_console: %s", e.what());
+    return 2;
+  }
+}

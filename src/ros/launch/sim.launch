@@ -1,0 +1,31 @@
+<!-- The whole simulated stack on one machine (docs/ros.md): roslaunch sarpd sim.launch
+     The AR display is on /sarpd/left/image_ar and /sarpd/right/image_ar. record:=true writes the
+     session (every topic but the AR images) to a bag. -->
+<launch>
+  <arg name="delay" default="1.0"/>
+  <arg name="seed" default="1"/>
+  <arg name="rig" default="endoscope"/>
+  <arg name="tracking" default="true"/>
+  <arg name="image_width" default="0"/>
+  <arg name="image_height" default="0"/>
+  <arg name="record" default="false"/>
+  <arg name="bag" default="sarpd-session.bag" doc="relative to ROS_HOME (~/.ros)"/>
+
+  <include file="$(find sarpd)/launch/sim_robot.launch">
+    <arg name="delay" value="$(arg delay)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rig" value="$(arg rig)"/>
+    <arg name="image_width" value="$(arg image_width)"/>
+    <arg name="image_height" value="$(arg image_height)"/>
+  </include>
+  <include file="$(find sarpd)/launch/console_sim.launch">
+    <arg name="delay" value="$(arg delay)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rig" value="$(arg rig)"/>
+    <arg name="tracking" value="$(arg tracking)"/>
+    <arg name="image_width" value="$(arg image_width)"/>
+    <arg name="image_height" value="$(arg image_height)"/>
+  </include>
+  <node if="$(arg record)" pkg="rosbag" type="record" name="sarpd_record"
+        args="-O $(arg bag) -x '/sarpd/(left|right)/image_ar' -a"/>
+</launch>

@@ -1,0 +1,62 @@
+#include <fmt/format.h>
+
+#include <sarpd/ros/params.hpp>
+
+namespace sarpd::ros1 {
+
+std::uint64_t unsignedParam(const ::ros::NodeHandle& nh, const std::string& name,
+                            std::uint64_t fallback) {
+  const int value = param<int>(nh, name, static_cast<int>(fallback));
+  if (value < 0)
+    throw Error(
+        fmt::format("parameter {}/{}: must be >= 0, got {}", nh.getNamespace(), name, value));
+  return static_cast<std::uint64_t>(value);
+}
+
+std::vector<std::string> stringList(const ::ros::NodeHandle& nh, const std::string& name,
+                                    const std::vector<std::string>& fallback) {
+  if (!nh.hasParam(name)) return fallback;
+  std::string one;
+  if (nh.getParam(name, one)) return {one};
+  std::vector<std::string> list;
+  if (!nh.getParam(name, list))
+    throw Error(
+        fmt::format("parameter {}/{}: expected a list of strings", nh.getNamespace(), name));
+  return list;
+}
+
+std::vector<std::string> defaultMasters(const std::vector<std::string>& arms) {
+  std::vector<std::string> masters;
+  for (const std::string& arm : arms) {
+    if (arm == "PSM1")
+      masters.emplace_back("MTMR");
+    else if (arm == "PSM2")
+      masters.emplace_back("MTML");
+    else
+      throw Error(fmt::format("arm {} has no default master: set ~masters, one per arm", arm));
+  }
+  return masters;
+}
+
+std::vector<std::string> masterNames(const ::ros::NodeHandle& nh,
+                                     const std::vector<std::string>& arms) {
+  if (!nh.hasParam("masters")) return defaultMasters(arms);
+  std::vector<std::string> masters = stringList(nh, "masters", {});
+  if (masters.size() != arms.size())
+    throw Error(fmt::format("parameter {}/masters: {} names for {} arms", nh.getNamespace(),
+                            masters.size(), arms.size()));
+  return masters;
+}
+
+std::string joinTopic(const std::string& ns, const std::string& name) {
+  std::string n = name;
+  while (!n.empty() && n.front() == '/')
+    n.erase(n.begin());
+  if (ns.empty()) return n;
+  std::string s = ns;
+  while (!s.empty() && s.back() == '/')
+    s.pop_back();
+  return s + "/" + n;
+}
+
+}  // namespace sarpd::ros1
