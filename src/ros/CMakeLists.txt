@@ -14,7 +14,7 @@ endif()
 # monitor and the AR console are ROS-free (tested without a master).
 sarpd_add_module(ros
   SOURCES frame_assembler.cpp link_monitor.cpp ar_console.cpp conversions.cpp delay_relay.cpp
-          params.cpp console_world.cpp
+          params.cpp console_world.cpp robot_side_inputs.cpp
   PUBLIC_DEPS sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render sarpd::teleop sarpd::camera
               sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
   PRIVATE_DEPS fmt::fmt)
@@ -24,7 +24,7 @@ target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 set(SARPD_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/sarpd")
 # Targets ros_<node> (sarpd_sim is the simulator's library), programs sarpd_<node>.
-foreach(node console delay sim)
+foreach(node console delay sim tracker)
   add_executable(ros_${node} ${node}_node.cpp)
   target_link_libraries(ros_${node} PRIVATE sarpd::ros fmt::fmt)
   target_compile_definitions(ros_${node} PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
@@ -53,7 +53,8 @@ if(SARPD_BUILD_TESTS)
     add_test(NAME ros.${test_name}
              COMMAND "${SARPD_SYSTEM_PYTHON}" "${script}" "${PROJECT_BINARY_DIR}/ros")
     # Each starts a stack that wants both cores: one at a time.
+    # 77: skipped, with the reason printed (the two-host test without root).
     set_tests_properties(ros.${test_name} PROPERTIES LABELS integration RUN_SERIAL TRUE
-                                                     TIMEOUT 300)
+                                                     TIMEOUT 300 SKIP_RETURN_CODE 77)
   endforeach()
 endif()

@@ -26,6 +26,17 @@ void ArConsoleOptions::validate() const {
                            fmt::format("must be finite and >= 0, got {}", delay_s));
 }
 
+tracking::HandEyeTrackerOptions realTimeTrackerOptions(const ArConsoleOptions& o) {
+  tracking::HandEyeTrackerOptions t;
+  t.eyes = o.tracking_eyes;
+  t.acquisition = o.tracking_acquisition;
+  t.window_solve = o.tracking_window_solve;
+  // On the wall clock a search's time is frames the keypoints miss: at most a quarter of the
+  // tracker's, as in the real-time pipeline.
+  t.acquisition_max_share = 0.25;
+  return t;
+}
+
 ArConsole::ArConsole(const sim::WorldSetup& world,
                      std::vector<teleop::TeleopMappingOptions> mappings, ArConsoleOptions options)
     : world_(world), options_(validated(options)), display_(world.rig) {
@@ -39,19 +50,14 @@ ArConsole::ArConsole(const sim::WorldSetup& world,
     mappings[a].validate();
     arms_.push_back(
         Arm{setup.name, psms[a], setup.T_cam_base_calibrated, mappings[a], std::nullopt,
-            teleop::Predictor(psms[a], teleop::PredictorOptions{}, setup.q0, setup.jaw0)});
+            teleop::Predictor(psms[a], teleop::PredictorOptions{}, setup.q0, setup.jaw0),
+            std::nullopt, ""});
     display_.addTool(render::buildToolMeshes(psms[a].tool().geometry));
   }
   if (options_.tracking) {
-    tracking::HandEyeTrackerOptions tracker_options;
-    tracker_options.eyes = options_.tracking_eyes;
-    tracker_options.acquisition = options_.tracking_acquisition;
-    tracker_options.window_solve = options_.tracking_window_solve;
-    // On its own thread on the wall clock: searches get at most a quarter of its time, as in
-    // the real-time pipeline (docs/tracking.md).
-    tracker_options.acquisition_max_share = 0.25;
     tracker_ = std::make_unique<sim::TrackerRunner>(
-        tracking::HandEyeTracker(world_.rig, sim::trackerTools(world_, psms), tracker_options),
+        tracking::HandEyeTracker(world_.rig, sim::trackerTools(world_, psms),
+                                 realTimeTrackerOptions(options_)),
         sim::TrackerRunner::Mode::kAsynchronous);
   }
 }
@@ -95,6 +101,13 @@ void ArConsole::resync() {
     a.mapping.reset();
 }
 
+void ArConsole::setHandEye(std::size_t arm, const Pose& T_cam_base, const std::string& source) {
+  const std::lock_guard lock(mutex_);
+  Arm& a = arms_.at(arm);
+  a.T_cam_base_external = T_cam_base;
+  a.external_source = source;
+}
+
 bool ArConsole::started(std::size_t arm) const {
   const std::lock_guard lock(mutex_);
   return arms_.at(arm).mapping.has_value();
@@ -124,11 +137,15 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
   }
   std::vector<teleop::Prediction> predictions;
   std::vector<bool> started;
+  std::vector<std::optional<Pose>> external;
+  std::vector<std::string> external_source;
   {
     const std::lock_guard lock(mutex_);
     for (const Arm& a : arms_) {
       predictions.push_back(a.predictor.current());
       started.push_back(a.mapping.has_value());
+      external.push_back(a.T_cam_base_external);
+      external_source.push_back(a.external_source);
     }
   }
   const teleop::OpacityOptions opacity_options;
@@ -143,6 +160,10 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
                                          opacity_options);
     Pose T_cam_base = arm.T_cam_base_calibrated;
     std::string tracking_line = "off (calibrated hand-eye)";
+    if (!shown.tracked && external[a]) {
+      T_cam_base = *external[a];
+      tracking_line = external_source[a];
+    }
     if (shown.tracked) {
       if (shown.tracked->error.empty()) {
         const tracking::ToolTrackResult& r = shown.tracked->results[a];

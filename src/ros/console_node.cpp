@@ -23,11 +23,12 @@
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/ros/ar_console.hpp>
 #include <sarpd/ros/conversions.hpp>
-#include <sarpd/ros/frame_assembler.hpp>
 #include <sarpd/ros/link_monitor.hpp>
 #include <sarpd/ros/messages.hpp>
+#include <sarpd/ros/node_main.hpp>
 #include <sarpd/ros/params.hpp>
 #include <sarpd/ros/problem_log.hpp>
+#include <sarpd/ros/robot_side_inputs.hpp>
 
 #include "console_world.hpp"
 
@@ -50,11 +51,7 @@ struct MasterState {
   ProblemLog problems;
 };
 
-void warnOnce(ProblemLog& log, const std::string& topic, const std::string& problem) {
-  if (log.first(topic + ": " + problem))
-    ROS_WARN("sarpd_console: %s: %s: dropped (said once; more like it are counted)", topic.c_str(),
-             problem.c_str());
-}
+constexpr const char* kNode = "sarpd_console";
 
 int run() {
   ::ros::NodeHandle nh;
@@ -63,7 +60,14 @@ int run() {
   ArConsoleOptions options;
   options.delay_s = param<double>(pnh, "delay_s", options.delay_s);
   options.prediction = param<bool>(pnh, "prediction", options.prediction);
-  options.tracking = param<bool>(pnh, "tracking", options.tracking);
+  // ~tracker: internal (the console tracks), external (sarpd_tracker's hand-eyes), off (the
+  // calibration). ~tracking: false is ~tracker: off.
+  std::string tracker = param<std::string>(pnh, "tracker", "internal");
+  if (tracker != "internal" && tracker != "external" && tracker != "off")
+    throw Error(fmt::format("parameter ~tracker: '{}', expected internal, external or off",
+                            tracker));
+  if (!param<bool>(pnh, "tracking", true)) tracker = "off";
+  options.tracking = tracker == "internal";
   const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
   if (eyes != "stereo" && eyes != "mono")
     throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));
@@ -87,8 +91,6 @@ int run() {
 
   render::GlContext context(render::GlContextOptions{.width = 2 * width, .height = height});
   ArConsole console(setup.world, setup.mappings, options);
-  FrameAssembler assembler(FrameAssemblerOptions{.arms = arms});
-  ProblemLog problems;  // the main thread's
 
   // Out.
   std::vector<::ros::Publisher> servo_cp;
@@ -126,7 +128,7 @@ int run() {
         [&, a, pose_topic](const PoseStampedMsg::ConstPtr& msg) {
           const Checked<Pose> pose = fromPose(msg->pose);
           const std::lock_guard lock(master_state.mutex);
-          if (!pose) return warnOnce(master_state.problems, pose_topic, pose.problem);
+          if (!pose) return warnOnce(master_state.problems, kNode, pose_topic, pose.problem);
           teleop::MasterSample sample;
           sample.stamp = toNs(msg->header.stamp);
           sample.T_display_master = *pose.value;
@@ -135,7 +137,7 @@ int run() {
           std::optional<teleop::MappingStatus> why;
           const std::optional<teleop::SlaveTarget> target = console.master(a, sample, &why);
           if (why && teleop::isRejected(*why))
-            return warnOnce(master_state.problems, pose_topic,
+            return warnOnce(master_state.problems, kNode, pose_topic,
                             std::string(teleop::mappingStatusName(*why)));
           if (!target) return;
           servo_cp[a].publish(
@@ -148,7 +150,7 @@ int run() {
         [&, a, gripper_topic](const JointStateMsg::ConstPtr& msg) {
           const Checked<double> g = fromSingleJointState(*msg);
           const std::lock_guard lock(master_state.mutex);
-          if (!g) return warnOnce(master_state.problems, gripper_topic, g.problem);
+          if (!g) return warnOnce(master_state.problems, kNode, gripper_topic, g.problem);
           master_state.gripper[a] = *g.value;
         },
         ::ros::VoidConstPtr(), hints));
@@ -158,7 +160,8 @@ int run() {
       [&](const JoyMsg::ConstPtr& msg) {
         const Checked<bool> pressed = fromPedal(*msg);
         const std::lock_guard lock(master_state.mutex);
-        if (!pressed) return warnOnce(master_state.problems, "/console/clutch", pressed.problem);
+        if (!pressed)
+          return warnOnce(master_state.problems, kNode, "/console/clutch", pressed.problem);
         master_state.clutch = *pressed.value;
       },
       ::ros::VoidConstPtr(), hints));
@@ -166,52 +169,34 @@ int run() {
   master_spinner.start();
 
   // The delayed robot side: on the main thread's queue.
-  std::vector<::ros::Subscriber> robot_subs;
-  const auto image_sub = [&](const std::string& eye) {
-    const std::string topic = joinTopic(feedback_ns, rig + "/" + eye + "/image_raw");
-    const bool left = eye == "left";
-    return nh.subscribe<ImageMsg>(
-        topic, 4,
-        [&, topic, left](const ImageMsg::ConstPtr& msg) {
-          Checked<cv::Mat> image = fromImage(*msg, width, height);
-          if (!image) return warnOnce(problems, topic, image.problem);
-          if (left)
-            assembler.addLeft(toNs(msg->header.stamp), std::move(*image.value));
-          else
-            assembler.addRight(toNs(msg->header.stamp), std::move(*image.value));
-        },
-        ::ros::VoidConstPtr(), hints);
-  };
-  robot_subs.push_back(image_sub("left"));
-  robot_subs.push_back(image_sub("right"));
-  for (std::size_t a = 0; a < arms; ++a) {
-    const std::string js = joinTopic(feedback_ns, arm_names[a] + "/measured_js");
-    const std::string jaw = joinTopic(feedback_ns, arm_names[a] + "/jaw/measured_js");
-    robot_subs.push_back(nh.subscribe<JointStateMsg>(
-        js, 50,
-        [&, a, js](const JointStateMsg::ConstPtr& msg) {
-          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
-          if (!q) return warnOnce(problems, js, q.problem);
-          assembler.addJoints(a, toNs(msg->header.stamp), *q.value);
-        },
-        ::ros::VoidConstPtr(), hints));
-    robot_subs.push_back(nh.subscribe<JointStateMsg>(
-        jaw, 50,
-        [&, a, jaw](const JointStateMsg::ConstPtr& msg) {
-          const Checked<double> j = fromSingleJointState(*msg);
-          if (!j) return warnOnce(problems, jaw, j.problem);
-          assembler.addJaw(a, toNs(msg->header.stamp), *j.value);
-        },
-        ::ros::VoidConstPtr(), hints));
+  RobotSideInputs inputs(nh, feedback_ns, rig, arm_names, width, height, "sarpd_console");
+
+  // A tracker of its own (sarpd_tracker, maybe on another machine): its hand-eyes, on the main
+  // thread's queue too.
+  std::vector<::ros::Subscriber> tracker_subs;
+  ProblemLog tracker_problems;
+  if (tracker == "external") {
+    for (std::size_t a = 0; a < arms; ++a) {
+      const std::string topic = "sarpd/tracker/" + arm_names[a] + "/T_cam_base";
+      tracker_subs.push_back(nh.subscribe<PoseStampedMsg>(
+          topic, 4,
+          [&, a, topic](const PoseStampedMsg::ConstPtr& msg) {
+            const Checked<Pose> T = fromPose(msg->pose);
+            if (!T) return warnOnce(tracker_problems, "sarpd_console", topic, T.problem);
+            console.setHandEye(a, *T.value, "sarpd_tracker");
+          },
+          ::ros::VoidConstPtr(), hints));
+    }
   }
 
-  ROS_INFO("sarpd_console: %zu arms, %d x %d stereo from '%s', commands to '%s', tracking %s", arms,
+  ROS_INFO("sarpd_console: %zu arms, %d x %d stereo from '%s', commands to '%s', tracker %s", arms,
            width, height, joinTopic(feedback_ns, rig).c_str(), command_ns.c_str(),
-           options.tracking ? "on" : "off");
+           tracker.c_str());
   LinkMonitor link(teleop::secondsToNs(link_timeout_s));
   double fps = 0.0;
   std::optional<teleop::TimeNs> last_shown;
   std::optional<teleop::TimeNs> shown_stamp;
+  std::uint64_t shown_frames = 0;
   const teleop::TimeNs redisplay_period = 200'000'000;
   const auto publish = [&](const ArConsole::Shown& shown, teleop::TimeNs stamp) {
     image_ar_left.publish(toImage(shown.left, stamp, rig + "_left"));
@@ -221,10 +206,9 @@ int run() {
   };
   while (::ros::ok()) {
     ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.002));
-    FrameAssembler::Taken taken = assembler.take();
-    if (!taken.problem.empty()) warnOnce(problems, "frames", taken.problem);
+    const std::optional<AssembledFrame> frame = inputs.take();
     const teleop::TimeNs now = steadyNs();
-    if (taken.frame) {
+    if (frame) {
       if (const auto event = link.arrived(now)) {
         if (link.lastArrival() && event->gap > 0) {
           const bool restart = teleop::nsToSeconds(event->gap) >= resync_after_s;
@@ -243,8 +227,9 @@ int run() {
         fps = fps == 0.0 ? rate : 0.9 * fps + 0.1 * rate;
       }
       last_shown = now;
-      shown_stamp = taken.frame->stamp;
-      publish(console.display(*taken.frame, fps, ""), taken.frame->stamp);
+      shown_stamp = frame->stamp;
+      ++shown_frames;
+      publish(console.display(*frame, fps, ""), frame->stamp);
       continue;
     }
     if (const auto event = link.check(now)) {
@@ -263,25 +248,17 @@ int run() {
     }
   }
   master_spinner.stop();
-  std::uint64_t dropped = problems.total();
+  std::uint64_t dropped = inputs.problems().total() + tracker_problems.total();
   {
     const std::lock_guard lock(master_state.mutex);
     dropped += master_state.problems.total();
   }
-  ROS_INFO("sarpd_console: %lu malformed messages dropped, %lu frames skipped",
-           static_cast<unsigned long>(dropped),
-           static_cast<unsigned long>(assembler.framesDropped()));
+  sayAfterShutdown(fmt::format("sarpd_console: {} frames shown, {} skipped (newer ones came), {} "
+                               "malformed messages dropped",
+                               shown_frames, inputs.framesSkipped(), dropped));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "sarpd_console");
-  try {
-    return run();
-  } catch (const sarpd::Error& e) {
-    ROS_FATAL("sarpd_console: %s", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_console", run); }

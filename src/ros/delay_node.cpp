@@ -10,6 +10,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/ros/delay_relay.hpp>
+#include <sarpd/ros/node_main.hpp>
 #include <sarpd/ros/params.hpp>
 
 namespace {
@@ -37,20 +38,11 @@ int run() {
   spinner.start();
   ::ros::waitForShutdown();
   for (const RelayRouteStats& s : relay.stats())
-    ROS_INFO("sarpd_delay: %s -> %s: %lu received, %lu lost, %lu published", s.in.c_str(),
-             s.out.c_str(), static_cast<unsigned long>(s.link.sent),
-             static_cast<unsigned long>(s.link.lost), static_cast<unsigned long>(s.published));
+    sayAfterShutdown(fmt::format("sarpd_delay: {} -> {}: {} received, {} lost, {} published",
+                                 s.in, s.out, s.link.sent, s.link.lost, s.published));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "sarpd_delay");
-  try {
-    return run();
-  } catch (const sarpd::Error& e) {
-    ROS_FATAL("sarpd_delay: %s", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_delay", run); }

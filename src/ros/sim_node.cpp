@@ -25,6 +25,7 @@
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/ros/conversions.hpp>
 #include <sarpd/ros/messages.hpp>
+#include <sarpd/ros/node_main.hpp>
 #include <sarpd/ros/params.hpp>
 #include <sarpd/ros/problem_log.hpp>
 #include <sarpd/sim/command_source.hpp>
@@ -209,6 +210,8 @@ int run() {
   ::ros::AsyncSpinner spinner(1);
   spinner.start();
   std::uint64_t frames = 0;
+  double capture_s = 0.0;  // drawing the frame (SimulatedRobot::capture)
+  double publish_s = 0.0;  // converting and publishing its messages
   try {
     while (::ros::ok()) {
       const teleop::TimeNs now = clock.now();
@@ -225,7 +228,10 @@ int run() {
             std::chrono::nanoseconds(std::min<teleop::TimeNs>(*due - now, 2'000'000)));
         continue;
       }
+      const auto capture_start = std::chrono::steady_clock::now();
       const sim::RobotFrame frame = robot.capture(now);
+      const auto publish_start = std::chrono::steady_clock::now();
+      capture_s += std::chrono::duration<double>(publish_start - capture_start).count();
       const teleop::TimeNs stamp = start_stamp + frame.stamp;
       for (std::size_t a = 0; a < arms; ++a) {
         arm_topics[a].measured_js.publish(toJointState(frame.q[a], stamp));
@@ -244,6 +250,8 @@ int run() {
       right_camera.publish(toCameraInfoMsg(right_info, stamp, rig + "_right"));
       left_image.publish(toImage(frame.left, stamp, rig + "_left"));
       right_image.publish(toImage(frame.right, stamp, rig + "_right"));
+      publish_s +=
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - publish_start).count();
       ++frames;
     }
   } catch (...) {
@@ -253,18 +261,13 @@ int run() {
   }
   stop = true;
   master_thread.join();
-  ROS_INFO("sarpd_sim: %lu frames published", static_cast<unsigned long>(frames));
+  const double n = std::max<double>(1.0, static_cast<double>(frames));
+  sayAfterShutdown(fmt::format("sarpd_sim: {} frames published; per frame {:.1f} ms drawing, "
+                               "{:.1f} ms publishing",
+                               frames, 1e3 * capture_s / n, 1e3 * publish_s / n));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  ::ros::init(argc, argv, "sarpd_sim");
-  try {
-    return run();
-  } catch (const sarpd::Error& e) {
-    ROS_FATAL("sarpd_sim: %s", e.what());
-    return 2;
-  }
-}
+int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_sim", run); }

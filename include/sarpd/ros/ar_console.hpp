@@ -46,6 +46,10 @@ struct ArConsoleOptions {
   void validate() const;
 };
 
+/// The tracker's options on the wall clock, for the console's worker and sarpd_tracker alike:
+/// searches for lost tools get at most a quarter of its time (docs/tracking.md).
+[[nodiscard]] tracking::HandEyeTrackerOptions realTimeTrackerOptions(const ArConsoleOptions& o);
+
 class ArConsole {
  public:
   /// `world`: the arms (names, kinematics, CALIBRATED hand-eyes) and the rig; `mappings`: one
@@ -69,6 +73,9 @@ class ArConsole {
                                             std::optional<teleop::MappingStatus>* status = nullptr);
   /// The robot side came back: restart every arm from its next measured joints.
   void resync();
+  /// A hand-eye for `arm` from a tracker elsewhere (sarpd_tracker): drawn with from now on when
+  /// the console does not track itself, `source` on the HUD.
+  void setHandEye(std::size_t arm, const Pose& T_cam_base, const std::string& source);
   /// Whether arm `arm` follows its master (has started from measured joints).
   [[nodiscard]] bool started(std::size_t arm) const;
 
@@ -95,11 +102,13 @@ class ArConsole {
     teleop::TeleopMappingOptions mapping_options;
     std::optional<teleop::TeleopMapping> mapping;  ///< once started
     teleop::Predictor predictor;
+    std::optional<Pose> T_cam_base_external;  ///< setHandEye()'s
+    std::string external_source;
   };
 
   sim::WorldSetup world_;
   ArConsoleOptions options_;
-  mutable std::mutex mutex_;  // guards arms_' mappings and predictors
+  mutable std::mutex mutex_;  // guards arms_' mappings, predictors and external hand-eyes
   std::vector<Arm> arms_;
   render::StereoArRenderer display_;
   std::unique_ptr<sim::TrackerRunner> tracker_;  ///< null when tracking is off

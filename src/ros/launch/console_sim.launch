@@ -4,7 +4,8 @@
   <arg name="delay" default="1.0" doc="round trip d (s), for the HUD"/>
   <arg name="seed" default="1" doc="must be sim_robot.launch's: the same calibrated world"/>
   <arg name="rig" default="endoscope"/>
-  <arg name="tracking" default="true"/>
+  <arg name="tracker" default="internal"
+       doc="internal: the console tracks; external: sarpd_tracker's hand-eyes; off: the calibration"/>
   <arg name="prediction" default="true"/>
   <arg name="image_width" default="0"/>
   <arg name="image_height" default="0"/>
@@ -16,7 +17,7 @@
     <param name="image_height" value="$(arg image_height)"/>
     <param name="delay_s" value="$(arg delay)"/>
     <param name="rig" value="$(arg rig)"/>
-    <param name="tracking" value="$(arg tracking)"/>
+    <param name="tracker" value="$(arg tracker)"/>
     <param name="prediction" value="$(arg prediction)"/>
     <param name="feedback_ns" value="/sarpd/delayed"/>
     <param name="command_ns" value="/sarpd/command"/>

@@ -13,7 +13,7 @@
   <arg name="right_camera_info" doc="camera_calibration's right.yaml"/>
   <arg name="handeye_psm1" doc="sarpd calibrate handeye's YAML for PSM1"/>
   <arg name="handeye_psm2" doc="... for PSM2"/>
-  <arg name="tracking" default="true"/>
+  <arg name="tracker" default="internal" doc="internal, external (sarpd_tracker), off"/>
   <arg name="relayed" value="$(eval float(arg('delay')) > 0.0)"/>
 
   <group if="$(arg relayed)">
@@ -41,7 +41,7 @@
     <rosparam param="handeye_files" subst_value="true">[$(arg handeye_psm1), $(arg handeye_psm2)]</rosparam>
     <param name="delay_s" value="$(arg delay)"/>
     <param name="rig" value="$(arg rig)"/>
-    <param name="tracking" value="$(arg tracking)"/>
+    <param name="tracker" value="$(arg tracker)"/>
     <param name="feedback_ns" value="/sarpd/delayed" if="$(arg relayed)"/>
     <param name="command_ns" value="/sarpd/command" if="$(arg relayed)"/>
   </node>

@@ -5,7 +5,7 @@
   <arg name="delay" default="1.0"/>
   <arg name="seed" default="1"/>
   <arg name="rig" default="endoscope"/>
-  <arg name="tracking" default="true"/>
+  <arg name="tracker" default="internal" doc="internal, external (sarpd_tracker), off"/>
   <arg name="image_width" default="0"/>
   <arg name="image_height" default="0"/>
   <arg name="record" default="false"/>
@@ -22,7 +22,13 @@
     <arg name="delay" value="$(arg delay)"/>
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rig" value="$(arg rig)"/>
-    <arg name="tracking" value="$(arg tracking)"/>
+    <arg name="tracker" value="$(arg tracker)"/>
+    <arg name="image_width" value="$(arg image_width)"/>
+    <arg name="image_height" value="$(arg image_height)"/>
+  </include>
+  <include if="$(eval arg('tracker') == 'external')" file="$(find sarpd)/launch/tracker_sim.launch">
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="rig" value="$(arg rig)"/>
     <arg name="image_width" value="$(arg image_width)"/>
     <arg name="image_height" value="$(arg image_height)"/>
   </include>

@@ -1,0 +1,44 @@
+#pragma once
+
+// What every sarpd node's main() does: ros::init, the node's body, and the project's error rule
+// (DESIGN §3): a configuration error (sarpd::Error) is one fatal log line and exit code 2.
+
+#include <cstdio>
+#include <functional>
+#include <string>
+
+#include <fmt/format.h>
+#include <ros/ros.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/ros/problem_log.hpp>
+
+namespace sarpd::ros1 {
+
+inline int runNode(int argc, char** argv, const char* name, const std::function<int()>& body) {
+  ::ros::init(argc, argv, name);
+  try {
+    return body();
+  } catch (const Error& e) {
+    ROS_FATAL("%s: %s", name, e.what());
+    return 2;
+  }
+}
+
+/// A line for the node's output once ROS has shut down (rosconsole no longer prints then): the
+/// node's summary of its run.
+inline void sayAfterShutdown(const std::string& line) {
+  std::fputs((line + "\n").c_str(), stdout);
+  std::fflush(stdout);
+}
+
+/// A per-message problem (DESIGN §3): logged the first time this kind comes on this topic,
+/// counted always; the caller drops the message.
+inline void warnOnce(ProblemLog& log, const char* node, const std::string& topic,
+                     const std::string& problem) {
+  if (log.first(topic + ": " + problem))
+    ROS_WARN("%s: %s: %s: dropped (said once; more like it are counted)", node, topic.c_str(),
+             problem.c_str());
+}
+
+}  // namespace sarpd::ros1
