@@ -24,6 +24,10 @@ void ArConsoleOptions::validate() const {
   if (!std::isfinite(delay_s) || delay_s < 0.0)
     throw Error::inOptions("ArConsoleOptions", "delay_s",
                            fmt::format("must be finite and >= 0, got {}", delay_s));
+  if (!std::isfinite(tracking_rate_hz) || tracking_rate_hz < 0.0)
+    throw Error::inOptions("ArConsoleOptions", "tracking_rate_hz",
+                           fmt::format("must be finite and >= 0 (0: every frame), got {}",
+                                       tracking_rate_hz));
 }
 
 tracking::HandEyeTrackerOptions realTimeTrackerOptions(const ArConsoleOptions& o) {
@@ -127,7 +131,13 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
     measured(a, frame.q[a], frame.jaw[a]);
   Shown shown;
   if (tracker_) {
-    if (track) {
+    // A frame's stamp, not the wall clock: the rate of the robot's time, whatever the link does.
+    const bool due = !last_tracked_stamp_ || options_.tracking_rate_hz == 0.0 ||
+                     frame.stamp < *last_tracked_stamp_ ||
+                     frame.stamp - *last_tracked_stamp_ >=
+                         teleop::secondsToNs(1.0 / options_.tracking_rate_hz) - 1'000'000;
+    if (track && due) {
+      last_tracked_stamp_ = frame.stamp;
       sim::TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
       for (std::size_t a = 0; a < arms_.size(); ++a)
         job.tools.push_back({arms_[a].psm.fk(frame.q[a], frame.jaw[a])});

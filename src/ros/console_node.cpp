@@ -68,6 +68,7 @@ int run() {
                             tracker));
   if (!param<bool>(pnh, "tracking", true)) tracker = "off";
   options.tracking = tracker == "internal";
+  options.tracking_rate_hz = param<double>(pnh, "tracking_rate_hz", 10.0);
   const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
   if (eyes != "stereo" && eyes != "mono")
     throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));

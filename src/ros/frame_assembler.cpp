@@ -102,7 +102,8 @@ FrameAssembler::Found FrameAssembler::nearest(const std::deque<Sample<T>>& sampl
   if (after != samples.begin() &&
       distance(std::prev(after)->stamp, stamp) < distance(after->stamp, stamp))
     best = std::prev(after);
-  if (distance(best->stamp, stamp) > joint_tolerance_) return Found::kTooFar;
+  if (distance(best->stamp, stamp) > joint_tolerance_)
+    return after == samples.begin() ? Found::kNoneBefore : Found::kTooFar;
   out = best->value;
   return Found::kYes;
 }
@@ -119,6 +120,7 @@ FrameAssembler::Taken FrameAssembler::take() {
     AssembledFrame frame{l->stamp, l->image, r->image, {}, {}};
     bool waiting = false;
     bool too_far = false;
+    bool before_joints = false;
     for (std::size_t a = 0; a < options_.arms; ++a) {
       kinematics::PsmJoints q{};
       double jaw = 0.0;
@@ -126,24 +128,29 @@ FrameAssembler::Taken FrameAssembler::take() {
       const Found fj = nearest(jaws_[a], l->stamp, jaw);
       waiting = waiting || fq == Found::kNotYet || fj == Found::kNotYet;
       too_far = too_far || fq == Found::kTooFar || fj == Found::kTooFar;
+      before_joints = before_joints || fq == Found::kNoneBefore || fj == Found::kNoneBefore;
       frame.q.push_back(q);
       frame.jaw.push_back(jaw);
     }
+    if (waiting && !too_far && !before_joints) continue;
+    // This pair is done with, and every older one: a frame is shown, or dropped once.
+    const TimeNs stamp = l->stamp;
+    const std::size_t before = left_.size();
+    std::erase_if(left_, [stamp](const Image& i) { return i.stamp <= stamp; });
+    std::erase_if(right_, [&](const Image& i) { return i.stamp <= stamp + stereo_tolerance_; });
     if (too_far) {
+      dropped_ += before - left_.size();
       taken.problem = fmt::format(
           "a stereo frame has no joints within {} s of its stamp: frame dropped (is the robot "
           "side publishing measured_js and jaw/measured_js for every arm?)",
           options_.joint_tolerance_s);
-      continue;
+      return taken;
     }
-    if (waiting) continue;
-    // Everything up to this pair is done with: older ones will never be shown.
-    const TimeNs stamp = l->stamp;
-    const auto older = [stamp](const Image& i) { return i.stamp <= stamp; };
-    const std::size_t before = left_.size();
-    std::erase_if(left_, older);
+    if (before_joints) {
+      dropped_ += before - left_.size();
+      return taken;
+    }
     dropped_ += before - left_.size() - 1;
-    std::erase_if(right_, [&](const Image& i) { return i.stamp <= stamp + stereo_tolerance_; });
     taken.frame = std::move(frame);
     return taken;
   }

@@ -53,7 +53,7 @@ TEST(FrameAssembler, TakesTheNearestJointsOnceALaterSampleHasCome) {
   EXPECT_DOUBLE_EQ(taken.frame->jaw[0], 0.5);
 }
 
-TEST(FrameAssembler, DropsAPairWhoseJointsAreTooFarAndSaysWhy) {
+TEST(FrameAssembler, DropsAPairWhoseJointsAreTooFarAndSaysWhyOnce) {
   FrameAssembler assembler(FrameAssemblerOptions{.arms = 1, .joint_tolerance_s = 0.02});
   assembler.addLeft(100 * kMs, image(1));
   assembler.addRight(100 * kMs, image(2));
@@ -63,6 +63,25 @@ TEST(FrameAssembler, DropsAPairWhoseJointsAreTooFarAndSaysWhy) {
   const auto taken = assembler.take();
   EXPECT_FALSE(taken.frame);
   EXPECT_NE(taken.problem.find("no joints within"), std::string::npos);
+  EXPECT_EQ(assembler.framesDropped(), 1U);
+  EXPECT_TRUE(assembler.take().problem.empty());  // the pair is gone: not reported again
+}
+
+TEST(FrameAssembler, DropsFramesFromBeforeTheFirstJointsSilently) {
+  // A console subscribing mid-stream: its first images were taken before its first joints.
+  FrameAssembler assembler(FrameAssemblerOptions{.arms = 1, .joint_tolerance_s = 0.02});
+  assembler.addLeft(100 * kMs, image(1));
+  assembler.addRight(100 * kMs, image(1));
+  assembler.addJoints(0, 133 * kMs, joints(1.33));
+  assembler.addJaw(0, 133 * kMs, 0.0);
+  const auto first = assembler.take();
+  EXPECT_FALSE(first.frame);
+  EXPECT_TRUE(first.problem.empty());
+  assembler.addLeft(133 * kMs, image(2));
+  assembler.addRight(133 * kMs, image(2));
+  const auto second = assembler.take();
+  ASSERT_TRUE(second.frame);
+  EXPECT_EQ(second.frame->stamp, 133 * kMs);
 }
 
 TEST(FrameAssembler, ShowsTheNewestCompleteFrameAndDropsOlderOnes) {

@@ -42,6 +42,10 @@ struct ArConsoleOptions {
   tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
   bool tracking_acquisition = true;
   bool tracking_window_solve = true;
+  /// The most frames a second handed to the tracker (0: every frame). The hand-eye error it
+  /// corrects changes slowly, and on a small machine the cores it leaves free are the display's
+  /// and the robot side's (docs/ros.md).
+  double tracking_rate_hz = 0.0;
   /// Throws sarpd::Error::inOptions("ArConsoleOptions", field, ...).
   void validate() const;
 };
@@ -113,6 +117,7 @@ class ArConsole {
   render::StereoArRenderer display_;
   std::unique_ptr<sim::TrackerRunner> tracker_;  ///< null when tracking is off
   std::optional<AssembledFrame> last_frame_;
+  std::optional<TimeNs> last_tracked_stamp_;  ///< the last frame handed to the tracker
 };
 
 }  // namespace sarpd::ros1

@@ -10,7 +10,8 @@
 // the samples nearest to the left image's stamp, within joint_tolerance; the nearest is known once
 // a sample at or after that stamp has come (samples arrive in stamp order: dVRK publishes its
 // joints far more often than its video, the simulator with the same stamp as the images). A pair
-// whose joints are too far off is dropped, and said so (take()'s problem).
+// whose joints are too far off is dropped, and said so (take()'s problem); one taken before the
+// arm's first joints (the console started mid-stream) is dropped silently.
 //
 // ROS-free (plain values), so that its rules are tested without a master.
 
@@ -80,7 +81,9 @@ class FrameAssembler {
     TimeNs stamp;
     T value;
   };
-  enum class Found { kYes, kNotYet, kTooFar };
+  /// kNoneBefore: the arm's first sample is after the stamp and too far: its joints started
+  /// after this frame was taken (a node subscribing mid-stream), not a fault.
+  enum class Found { kYes, kNotYet, kTooFar, kNoneBefore };
   template <typename T>
   [[nodiscard]] Found nearest(const std::deque<Sample<T>>& samples, TimeNs stamp, T& out) const;
   template <typename T>

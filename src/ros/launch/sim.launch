@@ -1,6 +1,8 @@
 <!-- The whole simulated stack on one machine (docs/ros.md): roslaunch sarpd sim.launch
      The AR display is on /sarpd/left/image_ar and /sarpd/right/image_ar. record:=true writes the
-     session (every topic but the AR images) to a bag. -->
+     session to a bag: what the robot side and the masters published, undelayed, and what the
+     console made of it (hand-eyes, status), not the AR images nor the relays' copies; replay.launch
+     plays it back through the relays to a console, with any delay. -->
 <launch>
   <arg name="delay" default="1.0"/>
   <arg name="seed" default="1"/>
@@ -33,5 +35,5 @@
     <arg name="image_height" value="$(arg image_height)"/>
   </include>
   <node if="$(arg record)" pkg="rosbag" type="record" name="sarpd_record"
-        args="-O $(arg bag) -x '/sarpd/(left|right)/image_ar' -a"/>
+        args="-O $(arg bag) -a -x '/sarpd/(left|right)/image_ar|/sarpd/delayed/.*|/sarpd/command/.*'"/>
 </launch>
