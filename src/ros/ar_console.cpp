@@ -25,9 +25,9 @@ void ArConsoleOptions::validate() const {
     throw Error::inOptions("ArConsoleOptions", "delay_s",
                            fmt::format("must be finite and >= 0, got {}", delay_s));
   if (!std::isfinite(tracking_rate_hz) || tracking_rate_hz < 0.0)
-    throw Error::inOptions("ArConsoleOptions", "tracking_rate_hz",
-                           fmt::format("must be finite and >= 0 (0: every frame), got {}",
-                                       tracking_rate_hz));
+    throw Error::inOptions(
+        "ArConsoleOptions", "tracking_rate_hz",
+        fmt::format("must be finite and >= 0 (0: every frame), got {}", tracking_rate_hz));
 }
 
 tracking::HandEyeTrackerOptions realTimeTrackerOptions(const ArConsoleOptions& o) {

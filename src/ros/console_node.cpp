@@ -20,6 +20,7 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/render/display_window.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/ros/ar_console.hpp>
 #include <sarpd/ros/conversions.hpp>
@@ -64,8 +65,8 @@ int run() {
   // calibration). ~tracking: false is ~tracker: off.
   std::string tracker = param<std::string>(pnh, "tracker", "internal");
   if (tracker != "internal" && tracker != "external" && tracker != "off")
-    throw Error(fmt::format("parameter ~tracker: '{}', expected internal, external or off",
-                            tracker));
+    throw Error(
+        fmt::format("parameter ~tracker: '{}', expected internal, external or off", tracker));
   if (!param<bool>(pnh, "tracking", true)) tracker = "off";
   options.tracking = tracker == "internal";
   options.tracking_rate_hz = param<double>(pnh, "tracking_rate_hz", 10.0);
@@ -90,8 +91,30 @@ int run() {
   const int width = setup.world.rig.left.width;
   const int height = setup.world.rig.left.height;
 
-  render::GlContext context(render::GlContextOptions{.width = 2 * width, .height = height});
+  // ~windows: the two eyes in two windows, as the surgeon console's two displays (the renderer's
+  // context is then a hidden window, which the displays share: display_window.hpp).
+  const bool windows = param<bool>(pnh, "windows", false);
+  const int window_width = param<int>(pnh, "window_width", width);
+  const int window_height = param<int>(pnh, "window_height", height);
+  render::GlContext context(render::GlContextOptions{
+      .kind = windows ? render::GlContextKind::kWindow : render::GlContextKind::kHeadless,
+      .width = 2 * width,
+      .height = height,
+      .title = "sarpd console",
+      .visible = false});
   ArConsole console(setup.world, setup.mappings, options);
+  std::vector<std::unique_ptr<render::DisplayWindow>> displays;
+  if (windows) {
+    for (const render::OutputLayout eye :
+         {render::OutputLayout::kLeftOnly, render::OutputLayout::kRightOnly})
+      displays.push_back(std::make_unique<render::DisplayWindow>(
+          context, render::DisplayWindowOptions{.width = window_width,
+                                                .height = window_height,
+                                                .title = eye == render::OutputLayout::kLeftOnly
+                                                             ? "sarpd: left eye"
+                                                             : "sarpd: right eye",
+                                                .layout = eye}));
+  }
 
   // Out.
   std::vector<::ros::Publisher> servo_cp;
@@ -191,8 +214,7 @@ int run() {
   }
 
   ROS_INFO("sarpd_console: %zu arms, %d x %d stereo from '%s', commands to '%s', tracker %s", arms,
-           width, height, joinTopic(feedback_ns, rig).c_str(), command_ns.c_str(),
-           tracker.c_str());
+           width, height, joinTopic(feedback_ns, rig).c_str(), command_ns.c_str(), tracker.c_str());
   LinkMonitor link(teleop::secondsToNs(link_timeout_s));
   double fps = 0.0;
   std::optional<teleop::TimeNs> last_shown;
@@ -200,12 +222,24 @@ int run() {
   std::uint64_t shown_frames = 0;
   const teleop::TimeNs redisplay_period = 200'000'000;
   const auto publish = [&](const ArConsole::Shown& shown, teleop::TimeNs stamp) {
+    for (auto& display : displays)
+      display->show(console.renderer());
     image_ar_left.publish(toImage(shown.left, stamp, rig + "_left"));
     image_ar_right.publish(toImage(shown.right, stamp, rig + "_right"));
     for (std::size_t a = 0; a < arms && a < shown.T_cam_base.size(); ++a)
       handeye[a].publish(toPoseStamped(shown.T_cam_base[a], stamp, rig + "_left"));
   };
   while (::ros::ok()) {
+    if (windows) {
+      context.pollEvents();
+      bool closed = false;
+      for (auto& display : displays)
+        closed = closed || display->context().shouldClose();
+      if (closed) {
+        ROS_INFO("sarpd_console: a display window was closed: shutting down");
+        break;
+      }
+    }
     ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.002));
     const std::optional<AssembledFrame> frame = inputs.take();
     const teleop::TimeNs now = steadyNs();
@@ -254,12 +288,15 @@ int run() {
     const std::lock_guard lock(master_state.mutex);
     dropped += master_state.problems.total();
   }
-  sayAfterShutdown(fmt::format("sarpd_console: {} frames shown, {} skipped (newer ones came), {} "
-                               "malformed messages dropped",
-                               shown_frames, inputs.framesSkipped(), dropped));
+  sayAfterShutdown(
+      fmt::format("sarpd_console: {} frames shown, {} skipped (newer ones came), {} "
+                  "malformed messages dropped",
+                  shown_frames, inputs.framesSkipped(), dropped));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_console", run); }
+int main(int argc, char** argv) {
+  return sarpd::ros1::runNode(argc, argv, "sarpd_console", run);
+}

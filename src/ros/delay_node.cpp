@@ -38,11 +38,16 @@ int run() {
   spinner.start();
   ::ros::waitForShutdown();
   for (const RelayRouteStats& s : relay.stats())
-    sayAfterShutdown(fmt::format("sarpd_delay: {} -> {}: {} received, {} lost, {} published",
-                                 s.in, s.out, s.link.sent, s.link.lost, s.published));
+    sayAfterShutdown(
+        fmt::format("sarpd_delay: {} -> {}: {} received, {} lost, {} published, "
+                    "{:.2f} ms late on average, {:.2f} ms at most",
+                    s.in, s.out, s.link.sent, s.link.lost, s.published, 1e3 * s.mean_late_s,
+                    1e3 * s.max_late_s));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_delay", run); }
+int main(int argc, char** argv) {
+  return sarpd::ros1::runNode(argc, argv, "sarpd_delay", run);
+}

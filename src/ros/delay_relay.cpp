@@ -103,6 +103,9 @@ void DelayRelay::run() {
               nh_, route->topics.out, static_cast<std::uint32_t>(options_.queue_size), false);
         route->publisher.publish(envelope.payload);
         ++route->published;
+        const double late = teleop::nsToSeconds(steadyNowNs() - envelope.deliver_at);
+        route->total_late_s += late;
+        route->max_late_s = std::max(route->max_late_s, late);
       }
     }
   }
@@ -112,7 +115,10 @@ std::vector<RelayRouteStats> DelayRelay::stats() const {
   std::vector<RelayRouteStats> out;
   const std::lock_guard lock(mutex_);
   for (const auto& route : routes_)
-    out.push_back({route->topics.in, route->topics.out, route->channel.stats(), route->published});
+    out.push_back(
+        {route->topics.in, route->topics.out, route->channel.stats(), route->published,
+         route->published ? route->total_late_s / static_cast<double>(route->published) : 0.0,
+         route->max_late_s});
   return out;
 }
 

@@ -262,12 +262,15 @@ int run() {
   stop = true;
   master_thread.join();
   const double n = std::max<double>(1.0, static_cast<double>(frames));
-  sayAfterShutdown(fmt::format("sarpd_sim: {} frames published; per frame {:.1f} ms drawing, "
-                               "{:.1f} ms publishing",
-                               frames, 1e3 * capture_s / n, 1e3 * publish_s / n));
+  sayAfterShutdown(
+      fmt::format("sarpd_sim: {} frames published; per frame {:.1f} ms drawing, "
+                  "{:.1f} ms publishing",
+                  frames, 1e3 * capture_s / n, 1e3 * publish_s / n));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_sim", run); }
+int main(int argc, char** argv) {
+  return sarpd::ros1::runNode(argc, argv, "sarpd_sim", run);
+}

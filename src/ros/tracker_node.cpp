@@ -7,10 +7,10 @@
 // /sarpd/tracker/status. A console with ~tracker: external draws with them.
 
 #include <chrono>
-
-#include <fmt/format.h>
 #include <ros/callback_queue.h>
 #include <ros/ros.h>
+
+#include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/ros/ar_console.hpp>
@@ -76,13 +76,16 @@ int run() {
     line.data = rosString(text);
     status.publish(line);
   }
-  sayAfterShutdown(fmt::format("sarpd_tracker: {} frames tracked ({:.1f} ms each), {} skipped, {} "
-                               "malformed messages dropped",
-                               tracked, tracked ? 1e3 * track_s / static_cast<double>(tracked) : 0.0,
-                               inputs.framesSkipped(), inputs.problems().total()));
+  sayAfterShutdown(
+      fmt::format("sarpd_tracker: {} frames tracked ({:.1f} ms each), {} skipped, {} "
+                  "malformed messages dropped",
+                  tracked, tracked ? 1e3 * track_s / static_cast<double>(tracked) : 0.0,
+                  inputs.framesSkipped(), inputs.problems().total()));
   return 0;
 }
 
 }  // namespace
 
-int main(int argc, char** argv) { return sarpd::ros1::runNode(argc, argv, "sarpd_tracker", run); }
+int main(int argc, char** argv) {
+  return sarpd::ros1::runNode(argc, argv, "sarpd_tracker", run);
+}

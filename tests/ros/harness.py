@@ -6,6 +6,7 @@ Run by CTest as: /usr/bin/python3 tests/ros/test_<name>.py <build>/ros
 """
 
 import os
+import shutil
 import signal
 import socket
 import struct
@@ -93,17 +94,21 @@ class Stack:
         with open(self.log_path(name), errors="replace") as f:
             return f.read()
 
-    def close(self):
+    def close(self, keep_files=False):
         for name in [n for n in self.procs if n != "roscore"]:
             self.stop(name)
         if "roscore" in self.procs:
             self.stop("roscore")
+        if keep_files:
+            print(f"(the run's logs and files are in {self.dir})")
+        else:
+            shutil.rmtree(self.dir, ignore_errors=True)
 
     def __enter__(self):
         return self
 
-    def __exit__(self, *exc):
-        self.close()
+    def __exit__(self, exc_type, *exc):
+        self.close(keep_files=exc_type is not None and exc_type is not SystemExit)
 
 
 class Recorder:

@@ -41,7 +41,7 @@ def main():
         log = stack.log("replay")
         harness.check("first frame from the robot side" in log, "the console got its frames",
                       failures)
-    harness.finish(failures, stack, ["replay", "record"])
+        harness.finish(failures, stack, ["replay", "record"])
 
 
 if __name__ == "__main__":

@@ -151,7 +151,7 @@ def main():
             harness.check(n == 1, f"'{needle}' logged once (found {n} times)", failures)
         harness.check(ar_left.wait_for(15, 5, since=after) and stack.alive("console"),
                       "the console keeps publishing after the malformed messages", failures)
-    harness.finish(failures, stack, ["console", "sarpd_sim", "relays"])
+        harness.finish(failures, stack, ["console", "sarpd_sim", "relays"])
 
 
 if __name__ == "__main__":

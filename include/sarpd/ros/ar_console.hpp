@@ -67,6 +67,8 @@ class ArConsole {
   [[nodiscard]] std::size_t arms() const { return arms_.size(); }
   [[nodiscard]] const std::string& armName(std::size_t arm) const;
   [[nodiscard]] const camera::StereoRig& rig() const { return world_.rig; }
+  /// The renderer, whose last frame a render::DisplayWindow can show.
+  [[nodiscard]] const render::StereoArRenderer& renderer() const { return display_; }
 
   /// The measured joints of `arm` (from the delayed frames): the first after construction or
   /// resync() starts the arm's mapping and predictor there.

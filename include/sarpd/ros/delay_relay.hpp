@@ -42,6 +42,10 @@ struct RelayRouteStats {
   std::string out;
   teleop::DelayChannelStats link;
   std::uint64_t published = 0;
+  /// How much later than due (arrival + delay + jitter) each message was published, on the
+  /// steady clock: the relay's own error, before the network's.
+  double mean_late_s = 0.0;
+  double max_late_s = 0.0;
 };
 
 class DelayRelay {
@@ -61,6 +65,8 @@ class DelayRelay {
     ::ros::Subscriber subscriber;
     ::ros::Publisher publisher;  ///< advertised on the first message
     std::uint64_t published = 0;
+    double total_late_s = 0.0;
+    double max_late_s = 0.0;
     explicit Route(RelayRoute r, const teleop::DelayChannelOptions& link)
         : topics(std::move(r)), channel(link) {}
   };

@@ -5,10 +5,10 @@
 
 #include <cstdio>
 #include <functional>
+#include <ros/ros.h>
 #include <string>
 
 #include <fmt/format.h>
-#include <ros/ros.h>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/ros/problem_log.hpp>

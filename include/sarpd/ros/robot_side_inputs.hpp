@@ -6,10 +6,9 @@
 // into a FrameAssembler. The callbacks run on whichever thread spins the node handle's queue; so
 // must take().
 
+#include <ros/ros.h>
 #include <string>
 #include <vector>
-
-#include <ros/ros.h>
 
 #include <sarpd/ros/frame_assembler.hpp>
 #include <sarpd/ros/problem_log.hpp>

@@ -14,6 +14,7 @@
   <arg name="handeye_psm1" doc="sarpd calibrate handeye's YAML for PSM1"/>
   <arg name="handeye_psm2" doc="... for PSM2"/>
   <arg name="tracker" default="internal" doc="internal, external (sarpd_tracker), off"/>
+  <arg name="windows" default="false" doc="true: the two eyes in two windows (needs a display)"/>
   <arg name="relayed" value="$(eval float(arg('delay')) > 0.0)"/>
 
   <group if="$(arg relayed)">
@@ -42,6 +43,7 @@
     <param name="delay_s" value="$(arg delay)"/>
     <param name="rig" value="$(arg rig)"/>
     <param name="tracker" value="$(arg tracker)"/>
+    <param name="windows" value="$(arg windows)"/>
     <param name="feedback_ns" value="/sarpd/delayed" if="$(arg relayed)"/>
     <param name="command_ns" value="/sarpd/command" if="$(arg relayed)"/>
   </node>

@@ -8,6 +8,7 @@
   <arg name="seed" default="1"/>
   <arg name="rig" default="endoscope"/>
   <arg name="tracker" default="internal" doc="internal, external (sarpd_tracker), off"/>
+  <arg name="windows" default="false" doc="true: the two eyes in two windows (needs a display)"/>
   <arg name="image_width" default="0"/>
   <arg name="image_height" default="0"/>
   <arg name="record" default="false"/>
@@ -25,6 +26,7 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="rig" value="$(arg rig)"/>
     <arg name="tracker" value="$(arg tracker)"/>
+    <arg name="windows" value="$(arg windows)"/>
     <arg name="image_width" value="$(arg image_width)"/>
     <arg name="image_height" value="$(arg image_height)"/>
   </include>
