@@ -70,11 +70,7 @@ int run() {
   if (!param<bool>(pnh, "tracking", true)) tracker = "off";
   options.tracking = tracker == "internal";
   options.tracking_rate_hz = param<double>(pnh, "tracking_rate_hz", 10.0);
-  const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
-  if (eyes != "stereo" && eyes != "mono")
-    throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));
-  options.tracking_eyes =
-      eyes == "mono" ? tracking::TrackingEyes::kMono : tracking::TrackingEyes::kStereo;
+  options.tracking_eyes = trackingEyes(pnh);
   const std::string feedback_ns = param<std::string>(pnh, "feedback_ns", "");
   const std::string command_ns = param<std::string>(pnh, "command_ns", "");
   const std::string rig = param<std::string>(pnh, "rig", "endoscope");

@@ -14,17 +14,7 @@ namespace sarpd::ros1 {
 namespace {
 
 ConsoleWorld simulatedWorld(const ::ros::NodeHandle& pnh, const std::string& scenario) {
-  sim::ScenarioOptions o;
-  o.name = scenario;
-  o.seed = unsignedParam(pnh, "seed", o.seed);
-  o.handeye_error_mm = param<double>(pnh, "handeye_error_mm", o.handeye_error_mm);
-  o.handeye_error_deg = param<double>(pnh, "handeye_error_deg", o.handeye_error_deg);
-  o.wrist_offset_deg = param<double>(pnh, "wrist_offset_deg", o.wrist_offset_deg);
-  o.calibration = param<std::string>(
-      pnh, "calibration", std::string(SARPD_DATA_DIR) + "/davinci-tooltrack/out_camera_data.xml");
-  o.image_width = param<int>(pnh, "image_width", 0);
-  o.image_height = param<int>(pnh, "image_height", 0);
-  sim::Scenario s = sim::makeScenario(o);
+  sim::Scenario s = sim::makeScenario(scenarioOptions(pnh, scenario));
   if (!s.peg_transfer)
     throw Error(fmt::format("parameter ~scenario: '{}' has no masters to follow", scenario));
   ConsoleWorld out;
@@ -110,6 +100,27 @@ ConsoleWorld dvrkWorld(const ::ros::NodeHandle& pnh) {
 }
 
 }  // namespace
+
+sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh, const std::string& scenario) {
+  sim::ScenarioOptions o;
+  o.name = scenario;
+  o.seed = unsignedParam(pnh, "seed", o.seed);
+  o.handeye_error_mm = param<double>(pnh, "handeye_error_mm", o.handeye_error_mm);
+  o.handeye_error_deg = param<double>(pnh, "handeye_error_deg", o.handeye_error_deg);
+  o.wrist_offset_deg = param<double>(pnh, "wrist_offset_deg", o.wrist_offset_deg);
+  o.calibration = param<std::string>(
+      pnh, "calibration", std::string(SARPD_DATA_DIR) + "/davinci-tooltrack/out_camera_data.xml");
+  o.image_width = param<int>(pnh, "image_width", 0);
+  o.image_height = param<int>(pnh, "image_height", 0);
+  return o;
+}
+
+tracking::TrackingEyes trackingEyes(const ::ros::NodeHandle& pnh) {
+  const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
+  if (eyes != "stereo" && eyes != "mono")
+    throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));
+  return eyes == "mono" ? tracking::TrackingEyes::kMono : tracking::TrackingEyes::kStereo;
+}
 
 ConsoleWorld consoleWorld(const ::ros::NodeHandle& pnh) {
   const std::string scenario = param<std::string>(pnh, "scenario", "");

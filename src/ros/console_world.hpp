@@ -12,8 +12,10 @@
 #include <string>
 #include <vector>
 
+#include <sarpd/sim/scenario.hpp>
 #include <sarpd/sim/world_setup.hpp>
 #include <sarpd/teleop/teleop_mapping.hpp>
+#include <sarpd/tracking/hand_eye_tracker.hpp>
 
 namespace sarpd::ros1 {
 
@@ -24,5 +26,14 @@ struct ConsoleWorld {
 
 /// Throws sarpd::Error naming the parameter or file at fault.
 [[nodiscard]] ConsoleWorld consoleWorld(const ::ros::NodeHandle& pnh);
+
+/// The simulated world's parameters, shared by sarpd_sim and a simulated console or tracker (the
+/// same values give the same world): ~scenario, ~seed, ~handeye_error_mm, ~handeye_error_deg,
+/// ~wrist_offset_deg, ~calibration, ~image_width, ~image_height.
+[[nodiscard]] sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh,
+                                                   const std::string& scenario);
+
+/// ~tracking_eyes: stereo (default) or mono.
+[[nodiscard]] tracking::TrackingEyes trackingEyes(const ::ros::NodeHandle& pnh);
 
 }  // namespace sarpd::ros1

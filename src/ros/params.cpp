@@ -17,7 +17,25 @@ std::vector<std::string> stringList(const ::ros::NodeHandle& nh, const std::stri
                                     const std::vector<std::string>& fallback) {
   if (!nh.hasParam(name)) return fallback;
   std::string one;
-  if (nh.getParam(name, one)) return {one};
+  if (nh.getParam(name, one)) {
+    // `_name:=[a, b]` on a command line reaches roscpp as one string: read it as the list.
+    if (one.size() >= 2 && one.front() == '[' && one.back() == ']') {
+      std::vector<std::string> list;
+      std::string item;
+      for (const char c : one.substr(1, one.size() - 2) + ",") {
+        if (c != ',') {
+          item += c;
+          continue;
+        }
+        const auto first = item.find_first_not_of(" \t");
+        const auto last = item.find_last_not_of(" \t");
+        if (first != std::string::npos) list.push_back(item.substr(first, last - first + 1));
+        item.clear();
+      }
+      return list;
+    }
+    return {one};
+  }
   std::vector<std::string> list;
   if (!nh.getParam(name, list))
     throw Error(

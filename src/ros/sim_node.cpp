@@ -32,6 +32,8 @@
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
 
+#include "console_world.hpp"
+
 namespace {
 
 using namespace sarpd;
@@ -55,24 +57,11 @@ struct Inbox {
   ProblemLog problems;
 };
 
-sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh) {
-  sim::ScenarioOptions o;
-  o.name = param<std::string>(pnh, "scenario", o.name);
-  o.seed = unsignedParam(pnh, "seed", o.seed);
-  o.handeye_error_mm = param<double>(pnh, "handeye_error_mm", o.handeye_error_mm);
-  o.handeye_error_deg = param<double>(pnh, "handeye_error_deg", o.handeye_error_deg);
-  o.wrist_offset_deg = param<double>(pnh, "wrist_offset_deg", o.wrist_offset_deg);
-  o.calibration = param<std::string>(
-      pnh, "calibration", std::string(SARPD_DATA_DIR) + "/davinci-tooltrack/out_camera_data.xml");
-  o.image_width = param<int>(pnh, "image_width", 0);
-  o.image_height = param<int>(pnh, "image_height", 0);
-  return o;
-}
-
 int run() {
   ::ros::NodeHandle nh;
   ::ros::NodeHandle pnh("~");
-  const sim::ScenarioOptions scenario_options = scenarioOptions(pnh);
+  const sim::ScenarioOptions scenario_options =
+      scenarioOptions(pnh, param<std::string>(pnh, "scenario", "peg-transfer"));
   if (scenario_options.name != "peg-transfer")
     throw Error(
         fmt::format("parameter ~scenario: '{}' has no surgeon at the masters; sarpd_sim "

@@ -32,11 +32,7 @@ int run() {
   ::ros::NodeHandle pnh("~");
   const ConsoleWorld setup = consoleWorld(pnh);
   ArConsoleOptions options;
-  const std::string eyes = param<std::string>(pnh, "tracking_eyes", "stereo");
-  if (eyes != "stereo" && eyes != "mono")
-    throw Error(fmt::format("parameter ~tracking_eyes: '{}', expected stereo or mono", eyes));
-  options.tracking_eyes =
-      eyes == "mono" ? tracking::TrackingEyes::kMono : tracking::TrackingEyes::kStereo;
+  options.tracking_eyes = trackingEyes(pnh);
   const std::string feedback_ns = param<std::string>(pnh, "feedback_ns", "");
   const std::string rig = param<std::string>(pnh, "rig", "endoscope");
   const std::vector<std::string> arm_names = setup.world.armNames();
@@ -49,7 +45,8 @@ int run() {
   for (const std::string& arm : arm_names)
     handeye.push_back(nh.advertise<PoseStampedMsg>("sarpd/tracker/" + arm + "/T_cam_base", 4));
   ::ros::Publisher status = nh.advertise<StringMsg>("sarpd/tracker/status", 4);
-  ROS_INFO("sarpd_tracker: %zu arms, %s, frames from '%s'", arm_names.size(), eyes.c_str(),
+  ROS_INFO("sarpd_tracker: %zu arms, %s, frames from '%s'", arm_names.size(),
+           options.tracking_eyes == tracking::TrackingEyes::kMono ? "mono" : "stereo",
            joinTopic(feedback_ns, rig).c_str());
 
   std::uint64_t tracked = 0;

@@ -1,7 +1,8 @@
 #pragma once
 
 // What every sarpd node's main() does: ros::init, the node's body, and the project's error rule
-// (DESIGN §3): a configuration error (sarpd::Error) is one fatal log line and exit code 2.
+// (DESIGN §3): a configuration error (sarpd::Error) is one line on stderr ("[FATAL] node: what")
+// and exit code 2.
 
 #include <cstdio>
 #include <functional>
@@ -20,7 +21,9 @@ inline int runNode(int argc, char** argv, const char* name, const std::function<
   try {
     return body();
   } catch (const Error& e) {
-    ROS_FATAL("%s: %s", name, e.what());
+    // Straight to stderr: rosconsole may not flush before the process ends.
+    std::fputs(fmt::format("[FATAL] {}: {}\n", name, e.what()).c_str(), stderr);
+    std::fflush(stderr);
     return 2;
   }
 }

@@ -27,7 +27,8 @@ template <typename T>
 /// An unsigned integer parameter (ROS has int only): negative values are refused.
 [[nodiscard]] std::uint64_t unsignedParam(const ::ros::NodeHandle& nh, const std::string& name,
                                           std::uint64_t fallback);
-/// A list of strings; a single string is a list of one.
+/// A list of strings; a single string is a list of one, and a string "[a, b]" (what a command
+/// line's `_name:=[a, b]` gives) the list of its comma-separated items.
 [[nodiscard]] std::vector<std::string> stringList(const ::ros::NodeHandle& nh,
                                                   const std::string& name,
                                                   const std::vector<std::string>& fallback);
