@@ -53,3 +53,12 @@ target_include_directories(sarpd-bench-acquisition PRIVATE "${PROJECT_SOURCE_DIR
 set_target_properties(sarpd-bench-acquisition PROPERTIES RUNTIME_OUTPUT_DIRECTORY
                                                          "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-acquisition)
+
+#   build/release/sarpd-bench-sim          the simulator's camera frame and its image effects
+add_executable(sarpd-bench-sim sim_frame_bench.cpp)
+target_link_libraries(sarpd-bench-sim PRIVATE sarpd::sim_pipeline sarpd::sim sarpd::render
+                                              sarpd::camera opencv_core benchmark::benchmark
+                                              benchmark::benchmark_main)
+target_compile_definitions(sarpd-bench-sim PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
+set_target_properties(sarpd-bench-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-sim)

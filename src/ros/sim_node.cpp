@@ -92,6 +92,7 @@ int run() {
   robot_options.frame_rate_hz = frame_rate_hz;
   robot_options.half_delay = teleop::secondsToNs(one_way_s);
   robot_options.seed = scenario_options.seed;
+  robot_options.silhouettes = false;  // truth is never published
   robot_options.validate();
 
   const int width = world.rig.left.width;

@@ -264,7 +264,9 @@ struct EndoscopeRenderer::Impl {
     return image;
   }
 
-  SimFrame render(const SceneState& scene) {
+  SimFrame render(const SceneState& scene, EndoscopeOutputs outputs) {
+    const bool want_images = outputs != EndoscopeOutputs::kSilhouettes;
+    const bool want_silhouettes = outputs != EndoscopeOutputs::kImages;
     SimFrame frame;
     frame.frame_index = scene.frame_index;
     // Which tools are drawn this frame, checked once for both eyes.
@@ -300,6 +302,10 @@ struct EndoscopeRenderer::Impl {
       const int w = eye.maps.canvas.width;
       const int h = eye.maps.canvas.height;
       eye.fbo.bind();
+      // Without silhouettes the id target is left out: llvmpipe then neither clears nor writes it.
+      const GLenum buffers[] = {GL_COLOR_ATTACHMENT0,
+                                want_silhouettes ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
+      glDrawBuffers(2, buffers);
       glViewport(0, 0, w, h);
       const GLfloat clear_colour[] = {0.0F, 0.0F, 0.0F, 1.0F};
       const GLfloat clear_id[] = {0.0F, 0.0F, 0.0F, 0.0F};
@@ -319,25 +325,10 @@ struct EndoscopeRenderer::Impl {
       const Eigen::Vector4f axis_eye = view * Eigen::Vector4f(0.0F, 0.0F, 1.0F, 0.0F);
       program.set("u_light_axis_eye", Eigen::Vector3f(axis_eye.head<3>().normalized()));
 
-      if (board_ok) {
-        Pose T_board_tissue = Pose::Identity();
-        T_board_tissue.translation() = geometry::Vec3(0.0, 0.0, -look.tissue_depth_m);
-        draw(*tissue, view, scene.T_cam_board * T_board_tissue,
-             {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
-        if (board)
-          draw(*board, view, scene.T_cam_board,
-               {look.board_colour, look.scene_specular, look.scene_shininess, false}, 0.0F);
-      }
-      const Material peg_material{look.peg_colour, look.scene_specular, look.scene_shininess,
-                                  false};
-      if (peg)
-        for (const Pose& T : scene.T_cam_peg)
-          if (finitePose(T)) draw(*peg, view, T, peg_material, 0.0F);
-      const Material ring_material{look.ring_colour, look.scene_specular, look.scene_shininess,
-                                   false};
-      if (ring)
-        for (const Pose& T : scene.T_cam_ring)
-          if (finitePose(T)) draw(*ring, view, T, ring_material, 0.0F);
+      // Nearest first (a flap, the tools, what lies on the board, the board, the tissue), so
+      // that the depth test rejects hidden fragments before they are shaded: llvmpipe's
+      // shading is most of a frame. The image is the same in any order (GL_LESS keeps the
+      // nearest), but for exact depth ties.
       // A flap of tissue: the tissue's texture and sheen, and id 0, so that a tool loses the
       // pixels it covers from its true silhouette.
       if (occluder)
@@ -356,24 +347,47 @@ struct EndoscopeRenderer::Impl {
           draw(part.mesh, view, s.T_cam_base * s.fk.link(part.link), part.shaft ? shaft : metal,
                id);
       }
+      const Material ring_material{look.ring_colour, look.scene_specular, look.scene_shininess,
+                                   false};
+      if (ring)
+        for (const Pose& T : scene.T_cam_ring)
+          if (finitePose(T)) draw(*ring, view, T, ring_material, 0.0F);
+      const Material peg_material{look.peg_colour, look.scene_specular, look.scene_shininess,
+                                  false};
+      if (peg)
+        for (const Pose& T : scene.T_cam_peg)
+          if (finitePose(T)) draw(*peg, view, T, peg_material, 0.0F);
+      if (board_ok) {
+        Pose T_board_tissue = Pose::Identity();
+        T_board_tissue.translation() = geometry::Vec3(0.0, 0.0, -look.tissue_depth_m);
+        if (board)
+          draw(*board, view, scene.T_cam_board,
+               {look.board_colour, look.scene_specular, look.scene_shininess, false}, 0.0F);
+        draw(*tissue, view, scene.T_cam_board * T_board_tissue,
+             {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
+      }
       render::checkGl("EndoscopeRenderer draw");
 
       glBindFramebuffer(GL_READ_FRAMEBUFFER, eye.fbo.id());
-      cv::Mat colour = readAttachment(GL_COLOR_ATTACHMENT0, w, h, GL_BGR, CV_8UC3);
-      cv::Mat ids_pinhole = readAttachment(GL_COLOR_ATTACHMENT1, w, h, GL_RED, CV_8UC1);
-      render::checkGl("EndoscopeRenderer readback");
-
-      cv::Mat image = finishImage(std::move(colour), eye, scene.frame_index, e);
-      // Nearest: an id is a label, never to be interpolated.
-      const cv::Mat ids = camera::applyDistortionMaps(ids_pinhole, eye.maps, cv::INTER_NEAREST);
-      std::vector<cv::Mat> masks(tools.size());
-      for (std::size_t t = 0; t < tools.size(); ++t) {
-        if (frame.tool_status[t] == ToolRenderStatus::kDrawn) {
-          cv::compare(ids, cv::Scalar(static_cast<double>(t + 1)), masks[t], cv::CMP_EQ);
-        } else {
-          masks[t] = cv::Mat::zeros(ids.size(), CV_8UC1);
+      cv::Mat image;
+      if (want_images)
+        image = finishImage(readAttachment(GL_COLOR_ATTACHMENT0, w, h, GL_BGR, CV_8UC3), eye,
+                            scene.frame_index, e);
+      std::vector<cv::Mat> masks;
+      if (want_silhouettes) {
+        const cv::Mat ids_pinhole = readAttachment(GL_COLOR_ATTACHMENT1, w, h, GL_RED, CV_8UC1);
+        // Nearest: an id is a label, never to be interpolated.
+        const cv::Mat ids = camera::applyDistortionMaps(ids_pinhole, eye.maps, cv::INTER_NEAREST);
+        masks.resize(tools.size());
+        for (std::size_t t = 0; t < tools.size(); ++t) {
+          if (frame.tool_status[t] == ToolRenderStatus::kDrawn) {
+            cv::compare(ids, cv::Scalar(static_cast<double>(t + 1)), masks[t], cv::CMP_EQ);
+          } else {
+            masks[t] = cv::Mat::zeros(ids.size(), CV_8UC1);
+          }
         }
       }
+      render::checkGl("EndoscopeRenderer readback");
       if (e == 0) {
         frame.left = std::move(image);
         frame.tool_masks_left = std::move(masks);
@@ -407,8 +421,8 @@ EndoscopeRenderer::~EndoscopeRenderer() = default;
 EndoscopeRenderer::EndoscopeRenderer(EndoscopeRenderer&&) noexcept = default;
 EndoscopeRenderer& EndoscopeRenderer::operator=(EndoscopeRenderer&&) noexcept = default;
 
-SimFrame EndoscopeRenderer::render(const SceneState& scene) {
-  return impl_->render(scene);
+SimFrame EndoscopeRenderer::render(const SceneState& scene, EndoscopeOutputs outputs) {
+  return impl_->render(scene, outputs);
 }
 
 std::size_t EndoscopeRenderer::toolCount() const {

@@ -320,6 +320,45 @@ TEST_F(EndoscopeRendererTest, SameSeedAndFrameGiveTheSameImages) {
   EXPECT_EQ(cv::norm(a.tissueTexture(), makeTissueTexture(look), cv::NORM_INF), 0.0);
 }
 
+TEST_F(EndoscopeRendererTest, OutputsLeftOutStayEmptyAndTheRestIsUnchanged) {
+  EndoscopeLookOptions look;
+  look.tissue_texture_px = 256;
+  EndoscopeRenderer renderer(rig_, {render::buildToolMeshes(psm_.tool().geometry)}, meshes_, look);
+  SceneState scene = scene_;
+  ToolSceneState tool;
+  tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
+  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
+                                                           Vec3(0.4, -0.5, -0.75));
+  scene.tools = {tool};
+  scene.frame_index = 7;
+  const SimFrame both = renderer.render(scene);
+  ASSERT_GT(cv::countNonZero(both.tool_masks_left[0]), 100);
+  ASSERT_GT(cv::countNonZero(both.tool_masks_right[0]), 100);
+  // Alternating on one renderer: what one call leaves out must not leak into the next (the id
+  // target is switched off and on again between them).
+  for (int round = 0; round < 2; ++round) {
+    const SimFrame images = renderer.render(scene, EndoscopeOutputs::kImages);
+    EXPECT_TRUE(images.tool_masks_left.empty());
+    EXPECT_TRUE(images.tool_masks_right.empty());
+    ASSERT_FALSE(images.left.empty());
+    ASSERT_FALSE(images.right.empty());
+    EXPECT_EQ(cv::norm(images.left, both.left, cv::NORM_INF), 0.0) << "round " << round;
+    EXPECT_EQ(cv::norm(images.right, both.right, cv::NORM_INF), 0.0) << "round " << round;
+    EXPECT_EQ(images.tool_status, both.tool_status);
+
+    const SimFrame masks = renderer.render(scene, EndoscopeOutputs::kSilhouettes);
+    EXPECT_TRUE(masks.left.empty());
+    EXPECT_TRUE(masks.right.empty());
+    ASSERT_EQ(masks.tool_masks_left.size(), 1U);
+    ASSERT_EQ(masks.tool_masks_right.size(), 1U);
+    EXPECT_EQ(cv::norm(masks.tool_masks_left[0], both.tool_masks_left[0], cv::NORM_INF), 0.0);
+    EXPECT_EQ(cv::norm(masks.tool_masks_right[0], both.tool_masks_right[0], cv::NORM_INF), 0.0);
+  }
+  const SimFrame again = renderer.render(scene);
+  EXPECT_EQ(cv::norm(again.tool_masks_left[0], both.tool_masks_left[0], cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(again.left, both.left, cv::NORM_INF), 0.0);
+}
+
 TEST_F(EndoscopeRendererTest, EffectsFollowTheOptions) {
   EndoscopeLookOptions clean = cleanLook();
   EndoscopeRenderer plain(rig_, {}, meshes_, clean);

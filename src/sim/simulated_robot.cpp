@@ -132,7 +132,9 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   }
   world_.frame_index = next_frame_;
 
-  SimFrame image = camera_.render(world_);
+  SimFrame image =
+      camera_.render(world_, options_.silhouettes ? EndoscopeOutputs::kImagesAndSilhouettes
+                                                  : EndoscopeOutputs::kImages);
   RobotFrame out;
   out.index = next_frame_;
   out.stamp = t;

@@ -83,6 +83,16 @@ enum class ToolRenderStatus {
   kInvalidPose,  ///< a non-finite pose (T_cam_base or a link): skipped, empty mask
 };
 
+/// What EndoscopeRenderer::render reads back and finishes. Each output costs a readback and a
+/// remap per eye (the images also blur, vignetting and noise), so a caller that needs only one of
+/// them says so: sarpd_sim publishes images and never the silhouettes; the prediction IoU's
+/// camera needs the silhouettes and never the image.
+enum class EndoscopeOutputs {
+  kImagesAndSilhouettes,
+  kImages,       ///< SimFrame::tool_masks_left and tool_masks_right stay empty
+  kSilhouettes,  ///< SimFrame::left and right stay empty
+};
+
 struct SimFrame {
   std::uint64_t frame_index = 0;
   cv::Mat left;                               ///< CV_8UC3 BGR, the left camera's distorted image
@@ -112,8 +122,10 @@ class EndoscopeRenderer {
 
   /// Renders both eyes. A scene with fewer tool states than tools leaves the missing tools out
   /// (kNotVisible); extra tool states are ignored. Never throws for per-frame content (NaN poses
-  /// are skipped and reported in tool_status).
-  [[nodiscard]] SimFrame render(const SceneState& scene);
+  /// are skipped and reported in tool_status). What is left out of `outputs` stays empty; what
+  /// is in it is the same whatever else is.
+  [[nodiscard]] SimFrame render(const SceneState& scene,
+                                EndoscopeOutputs outputs = EndoscopeOutputs::kImagesAndSilhouettes);
 
   [[nodiscard]] std::size_t toolCount() const;
   [[nodiscard]] bool stereo() const;

@@ -25,8 +25,10 @@ struct FrameTruth {
   /// measured ones by ArmSetup::wrist_offset_rad; a dataset stores both.
   std::vector<kinematics::PsmJoints> q;
   std::vector<double> jaw;
-  std::vector<cv::Mat> tool_masks_left;  ///< CV_8UC1 0/255, each tool's visible silhouette, left
-  std::vector<Vec3> p_tip_cam;           ///< true tool tips in the left camera, m
+  /// CV_8UC1 0/255, each tool's visible silhouette, left; empty from a SimulatedRobot told not to
+  /// draw them (SimulatedRobotOptions::silhouettes).
+  std::vector<cv::Mat> tool_masks_left;
+  std::vector<Vec3> p_tip_cam;  ///< true tool tips in the left camera, m
   /// Per arm: a flap of tissue hides the tool in this frame (occlusion.hpp); empty when the
   /// robot side knows of none.
   std::vector<bool> occluded;

@@ -27,6 +27,10 @@ struct SimulatedRobotOptions {
   /// Tools hidden behind a flap of tissue for a while (robot time; occlusion.hpp).
   std::vector<OcclusionWindow> occlusions;
   OccluderShape occluder;
+  /// Draw each tool's true silhouette into FrameTruth::tool_masks_left. Only the metrics read
+  /// them; sarpd_sim, which publishes no truth, turns them off (a readback, a remap and a compare
+  /// per tool and eye fewer each frame; bench/sim_frame_bench.cpp).
+  bool silhouettes = true;
 
   /// Throws sarpd::Error::inOptions("SimulatedRobotOptions", field, ...).
   void validate() const;
