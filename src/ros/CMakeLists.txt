@@ -24,7 +24,7 @@ target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 set(SARPD_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/sarpd")
 # Targets ros_<node> (sarpd_sim is the simulator's library), programs sarpd_<node>.
-foreach(node console delay sim tracker)
+foreach(node console delay sim tracker record_dataset)
   add_executable(ros_${node} ${node}_node.cpp)
   target_link_libraries(ros_${node} PRIVATE sarpd::ros fmt::fmt)
   target_compile_definitions(ros_${node} PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")

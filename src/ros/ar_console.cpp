@@ -7,6 +7,7 @@
 #include <sarpd/render/hud.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/ros/ar_console.hpp>
+#include <sarpd/sim/tool_overlay.hpp>
 #include <sarpd/teleop/opacity.hpp>
 
 namespace sarpd::ros1 {
@@ -158,44 +159,20 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
       external_source.push_back(a.external_source);
     }
   }
-  const teleop::OpacityOptions opacity_options;
   std::vector<render::ToolFrameInput> inputs(arms_.size());
   render::HudInfo hud{.delay_s = options_.delay_s, .fps = fps, .tools = {}};
   for (std::size_t a = 0; a < arms_.size(); ++a) {
     const Arm& arm = arms_[a];
-    const teleop::Prediction& p = predictions[a];
-    // eq. 7-8: the prediction against the FK of the joints that came with this image.
-    const Pose T_base_tip_shown = arm.psm.tipPose(frame.q[a]);
-    const double alpha = teleop::opacity(p.T_base_tip.translation(), T_base_tip_shown.translation(),
-                                         opacity_options);
-    Pose T_cam_base = arm.T_cam_base_calibrated;
-    std::string tracking_line = "off (calibrated hand-eye)";
-    if (!shown.tracked && external[a]) {
-      T_cam_base = *external[a];
-      tracking_line = external_source[a];
-    }
-    if (shown.tracked) {
-      if (shown.tracked->error.empty()) {
-        const tracking::ToolTrackResult& r = shown.tracked->results[a];
-        T_cam_base = r.T_cam_base;
-        tracking_line =
-            fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
-      } else {
-        tracking_line = "failed (calibrated hand-eye)";
-      }
-    }
+    const sim::OverlayHandEye handeye =
+        sim::overlayHandEye(arm.T_cam_base_calibrated, shown.tracked ? &*shown.tracked : nullptr, a,
+                            external[a], external_source[a]);
     const bool visible = options_.prediction && started[a];
-    shown.T_cam_base.push_back(T_cam_base);
-    inputs[a].fk = arm.psm.fk(p.q, p.jaw);
-    inputs[a].T_cam_base = T_cam_base;
-    inputs[a].alpha = static_cast<float>(alpha);
-    inputs[a].outline = true;
-    inputs[a].colour_rgb =
-        a % 2 == 0 ? Eigen::Vector3f(0.55F, 0.8F, 1.0F) : Eigen::Vector3f(1.0F, 0.85F, 0.45F);
-    inputs[a].visible = visible;
+    shown.T_cam_base.push_back(handeye.T_cam_base);
+    inputs[a] =
+        sim::toolOverlay(arm.psm, predictions[a], frame.q[a], handeye.T_cam_base, a, visible).input;
     hud.tools.push_back({.name = arm.name,
-                         .tracking = started[a] ? tracking_line : "waiting for its joints",
-                         .alpha = visible ? static_cast<float>(alpha) : 0.0F});
+                         .tracking = started[a] ? handeye.source : "waiting for its joints",
+                         .alpha = visible ? inputs[a].alpha : 0.0F});
   }
   std::vector<std::string> lines = render::hudLines(hud);
   if (!status_line.empty()) lines.push_back(status_line);

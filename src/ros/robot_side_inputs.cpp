@@ -8,7 +8,7 @@ namespace sarpd::ros1 {
 
 RobotSideInputs::RobotSideInputs(::ros::NodeHandle& nh, const std::string& feedback_ns,
                                  const std::string& rig, const std::vector<std::string>& arms,
-                                 int width, int height, const char* node)
+                                 int width, int height, const char* node, std::uint32_t image_queue)
     : node_(node),
       width_(width),
       height_(height),
@@ -18,7 +18,7 @@ RobotSideInputs::RobotSideInputs(::ros::NodeHandle& nh, const std::string& feedb
     const std::string topic =
         joinTopic(feedback_ns, rig + (left ? "/left" : "/right") + "/image_raw");
     subscribers_.push_back(nh.subscribe<ImageMsg>(
-        topic, 4,
+        topic, image_queue,
         [this, topic, left](const ImageMsg::ConstPtr& msg) {
           Checked<cv::Mat> image = fromImage(*msg, width_, height_);
           if (!image) return warnOnce(problems_, node_, topic, image.problem);

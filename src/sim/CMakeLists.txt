@@ -60,13 +60,14 @@ sarpd_add_module(sim_pipeline
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp
           tracking_evaluation.cpp tracker_runner.cpp frame_sequence.cpp zero_delay_drive.cpp
+          tool_overlay.cpp
   PUBLIC_DEPS sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop sarpd::tracking opencv_core
   PRIVATE_DEPS sarpd::camera sarpd::kinematics sarpd::json_fields sarpd::calibration opencv_imgproc opencv_imgcodecs
                nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_pipeline_test
     SOURCES lockstep_pipeline_test.cpp dataset_test.cpp realtime_pipeline_test.cpp
-            handeye_capture_test.cpp
+            handeye_capture_test.cpp tool_overlay_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::calibration sarpd::camera
          nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
   target_compile_definitions(sim_pipeline_test PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")

@@ -12,6 +12,7 @@
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/console_side.hpp>
 #include <sarpd/sim/silhouette.hpp>
+#include <sarpd/sim/tool_overlay.hpp>
 #include <sarpd/sim/tracking_evaluation.hpp>
 #include <sarpd/teleop/opacity.hpp>
 
@@ -124,20 +125,27 @@ ConsoleCommand ConsoleSide::sample(TimeNs t) {
 
 void ConsoleSide::score(const RobotFrame& frame) {
   const std::size_t arms = predictors_.size();
-  if (frame.truth.tool_masks_left.size() != arms || frame.truth.p_tip_cam.size() != arms ||
-      frame.truth.scene.tools.size() != arms)
-    throw Error(
-        fmt::format("console: frame {} has no ground truth for {} arms", frame.index, arms));
   // Predictions displayed d/2 before this frame was taken: their commands have executed in it.
   // The 1 us slack absorbs the rounding of frame times to whole nanoseconds.
   const auto last = pending_.upper_bound(frame.stamp + 1000);
+  const FrameTruth& truth = frame.truth;
+  if (truth.tool_masks_left.empty() && truth.p_tip_cam.empty() && truth.scene.tools.empty()) {
+    // A real robot's frame (a dataset without ground truth): nothing to score against.
+    pending_.erase(pending_.begin(), last);
+    return;
+  }
+  if (truth.tool_masks_left.size() != arms || truth.p_tip_cam.size() != arms ||
+      truth.scene.tools.size() != arms)
+    throw Error(fmt::format("console: frame {} has ground truth for {}, {} and {} arms, not {}",
+                            frame.index, truth.tool_masks_left.size(), truth.p_tip_cam.size(),
+                            truth.scene.tools.size(), arms));
   for (auto it = pending_.begin(); it != last; ++it) {
     SceneState predicted = frame.truth.scene;  // the rings as they are now: occlusions agree
     for (std::size_t a = 0; a < arms; ++a) {
       predicted.tools[a].fk = it->second.fk[a];
       predicted.tools[a].T_cam_base = it->second.T_cam_base[a];
     }
-    const SimFrame masks = mask_camera_.render(predicted);
+    const SimFrame masks = mask_camera_.render(predicted, EndoscopeOutputs::kSilhouettes);
     FrameMetrics& fm = frames_[it->second.frame];
     for (std::size_t a = 0; a < arms; ++a) {
       fm.tools[a].prediction_iou =
@@ -155,7 +163,6 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   if (frame.q.size() != arms || frame.jaw.size() != arms)
     throw Error(fmt::format("console: frame {} has joints for {} arms, expected {}", frame.index,
                             frame.q.size(), arms));
-  const teleop::OpacityOptions opacity_options;
   FrameMetrics fm;
   fm.t = t;
   fm.frame = static_cast<int>(frame.index);
@@ -185,51 +192,37 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
   for (std::size_t a = 0; a < arms; ++a) {
     const ArmSetup& arm = world_.arms[a];
-    const teleop::Prediction& p = predictors_[a].current();
     const Pose T_base_tip_shown = psms_[a].tipPose(frame.q[a]);
-    // eq. 7-8: the prediction against the FK of the joints that came with this image.
-    const double alpha = teleop::opacity(p.T_base_tip.translation(), T_base_tip_shown.translation(),
-                                         opacity_options);
     // Kinematics only: where the calibrated hand-eye and the measured joints put the tip,
     // against where it is (the true hand-eye and the true joints, wrist offsets included).
-    fm.tools[a].kinematics_only_tip_error =
-        (arm.T_cam_base_calibrated * T_base_tip_shown.translation() - frame.truth.p_tip_cam[a])
-            .norm();
-    Pose T_cam_base = arm.T_cam_base_calibrated;
-    std::string tracking_line = "off (calibrated hand-eye)";
+    if (a < frame.truth.p_tip_cam.size())
+      fm.tools[a].kinematics_only_tip_error =
+          (arm.T_cam_base_calibrated * T_base_tip_shown.translation() - frame.truth.p_tip_cam[a])
+              .norm();
+    const OverlayHandEye handeye =
+        overlayHandEye(arm.T_cam_base_calibrated, tracked ? &*tracked : nullptr, a);
     if (tracked) {
       const tracking::ToolTrackResult& r = tracked->results[a];
-      if (tracked->error.empty()) {
-        T_cam_base = r.T_cam_base;
-        tracking_line =
-            fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
-      } else {
-        tracking_line = "failed (calibrated hand-eye)";
-      }
       // The corrected kinematics of this frame's joints against its truth.
       if (frame.truth.q.size() == arms && frame.truth.jaw.size() == arms) {
         const TrackingTruth truth{psms_[a].fk(frame.truth.q[a], frame.truth.jaw[a]),
                                   arm.T_cam_base_true};
-        evaluateTracking(world_.rig.left, fk_measured[a], T_cam_base, arm.T_cam_base_calibrated,
-                         truth, keypoints_[a], fm.tools[a]);
+        evaluateTracking(world_.rig.left, fk_measured[a], handeye.T_cam_base,
+                         arm.T_cam_base_calibrated, truth, keypoints_[a], fm.tools[a]);
       }
       fm.tools[a].tracking_confidence = r.confidence;
       fm.tools[a].tracking_status = std::string(tracking::toString(r.status));
     }
     if (a < frame.truth.occluded.size()) fm.tools[a].occluded = frame.truth.occluded[a];
-    wait.T_cam_base.push_back(T_cam_base);
-    inputs[a].fk = psms_[a].fk(p.q, p.jaw);
-    inputs[a].T_cam_base = T_cam_base;
-    inputs[a].alpha = static_cast<float>(alpha);
-    inputs[a].outline = true;
-    inputs[a].colour_rgb =
-        a % 2 == 0 ? Eigen::Vector3f(0.55F, 0.8F, 1.0F) : Eigen::Vector3f(1.0F, 0.85F, 0.45F);
-    inputs[a].visible = options_.prediction;
+    const ToolOverlay overlay = toolOverlay(psms_[a], predictors_[a].current(), frame.q[a],
+                                            handeye.T_cam_base, a, options_.prediction);
+    inputs[a] = overlay.input;
+    wait.T_cam_base.push_back(handeye.T_cam_base);
     wait.fk.push_back(inputs[a].fk);
-    if (options_.prediction) fm.tools[a].opacity = alpha;
+    if (options_.prediction) fm.tools[a].opacity = overlay.opacity;
     hud.tools.push_back({.name = arm.name,
-                         .tracking = tracking_line,
-                         .alpha = options_.prediction ? static_cast<float>(alpha) : 0.0F});
+                         .tracking = handeye.source,
+                         .alpha = options_.prediction ? inputs[a].alpha : 0.0F});
   }
   const auto render_start = std::chrono::steady_clock::now();
   display_.setImages(frame.left, frame.right);

@@ -163,7 +163,8 @@ Dataset readDataset(const fs::path& dir) {
   d.dir = dir;
   d.scenario = string(member(index, "scenario", top), top / "scenario");
   const auto& names = scenarioNames();
-  if (std::find(names.begin(), names.end(), d.scenario) == names.end())
+  if (d.scenario != kRecordedScenario &&
+      std::find(names.begin(), names.end(), d.scenario) == names.end())
     throw Error::inFile(index_name, "scenario", fmt::format("unknown scenario '{}'", d.scenario));
   d.seed = unsignedInteger(member(index, "seed", top), top / "seed");
   d.frame_rate_hz = finiteNumber(member(index, "frame_rate_hz", top), top / "frame_rate_hz");
@@ -209,36 +210,57 @@ Dataset readDataset(const fs::path& dir) {
     d.world.scene_meshes = sceneMeshesForLayout(layout);
   }
 
-  // Ground truth: the true hand-eyes and the static scene.
-  const fs::path truth_file =
-      fileInside(dir, member(index, "ground_truth", top), top / "ground_truth");
-  const json truth = readJson(truth_file);
+  // Ground truth: the true hand-eyes and the static scene. A recording of a real robot (a ROS
+  // bag converted, docs/ros.md) has none: index.json then names no ground_truth file, and the
+  // accuracy metrics are not computed on replay.
+  d.ground_truth = index.contains("ground_truth");
+  json truth;
+  fs::path truth_file;
+  std::size_t ring_count = 0;
+  if (d.ground_truth) {
+    truth_file = fileInside(dir, member(index, "ground_truth", top), top / "ground_truth");
+    truth = readJson(truth_file);
+    const Place gt{truth_file.string(), ""};
+    const json& true_handeyes =
+        array(member(truth, "T_cam_base_true", gt), gt / "T_cam_base_true", arms);
+    for (std::size_t a = 0; a < arms; ++a)
+      d.world.arms[a].T_cam_base_true = pose(true_handeyes[a], (gt / "T_cam_base_true")[a]);
+    const json& scene = member(truth, "scene", gt);
+    d.world.scene.T_cam_board =
+        pose(member(scene, "T_cam_board", gt / "scene"), gt / "scene.T_cam_board");
+    const json& pegs = anyArray(member(scene, "T_cam_peg", gt / "scene"), gt / "scene.T_cam_peg");
+    for (std::size_t p = 0; p < pegs.size(); ++p)
+      d.world.scene.T_cam_peg.push_back(pose(pegs[p], (gt / "scene.T_cam_peg")[p]));
+    const json& rings =
+        anyArray(member(scene, "T_cam_ring", gt / "scene"), gt / "scene.T_cam_ring");
+    for (std::size_t r = 0; r < rings.size(); ++r)
+      d.world.scene.T_cam_ring.push_back(pose(rings[r], (gt / "scene.T_cam_ring")[r]));
+    ring_count = d.world.scene.T_cam_ring.size();
+  } else {
+    if (d.scenario != kRecordedScenario)
+      throw Error::inFile(index_name, "ground_truth",
+                          fmt::format("missing: only a \"{}\" dataset may have no ground truth, "
+                                      "this one is \"{}\"",
+                                      kRecordedScenario, d.scenario));
+    // Not known. Nothing reads it: no frame has a truth to compare with.
+    for (ArmSetup& arm : d.world.arms)
+      arm.T_cam_base_true = arm.T_cam_base_calibrated;
+  }
   const Place gt{truth_file.string(), ""};
-  const json& true_handeyes =
-      array(member(truth, "T_cam_base_true", gt), gt / "T_cam_base_true", arms);
-  for (std::size_t a = 0; a < arms; ++a)
-    d.world.arms[a].T_cam_base_true = pose(true_handeyes[a], (gt / "T_cam_base_true")[a]);
-  const json& scene = member(truth, "scene", gt);
-  d.world.scene.T_cam_board =
-      pose(member(scene, "T_cam_board", gt / "scene"), gt / "scene.T_cam_board");
-  const json& pegs = anyArray(member(scene, "T_cam_peg", gt / "scene"), gt / "scene.T_cam_peg");
-  for (std::size_t p = 0; p < pegs.size(); ++p)
-    d.world.scene.T_cam_peg.push_back(pose(pegs[p], (gt / "scene.T_cam_peg")[p]));
-  const json& rings = anyArray(member(scene, "T_cam_ring", gt / "scene"), gt / "scene.T_cam_ring");
-  for (std::size_t r = 0; r < rings.size(); ++r)
-    d.world.scene.T_cam_ring.push_back(pose(rings[r], (gt / "scene.T_cam_ring")[r]));
-  const std::size_t ring_count = d.world.scene.T_cam_ring.size();
 
   // The frames: robot.json and ground_truth.json side by side.
   const fs::path robot_file = fileInside(dir, member(index, "robot", top), top / "robot");
   const json robot = readJson(robot_file);
   const Place rb{robot_file.string(), ""};
   d.rest = robotFrame(dir, member(robot, "rest", rb), rb / "rest", arms);
-  truthFrame(dir, member(truth, "rest", gt), gt / "rest", arms, ring_count, d.rest);
+  if (d.ground_truth)
+    truthFrame(dir, member(truth, "rest", gt), gt / "rest", arms, ring_count, d.rest);
   const json& frames = anyArray(member(robot, "frames", rb), rb / "frames");
-  const json& truth_frames = anyArray(member(truth, "frames", gt), gt / "frames");
   if (frames.empty()) throw Error::inFile(robot_file.string(), "frames", "no frame");
-  if (truth_frames.size() != frames.size())
+  const json no_frames = json::array();
+  const json& truth_frames =
+      d.ground_truth ? anyArray(member(truth, "frames", gt), gt / "frames") : no_frames;
+  if (d.ground_truth && truth_frames.size() != frames.size())
     throw Error::inFile(
         truth_file.string(), "frames",
         fmt::format("{} frames, robot.json has {}", truth_frames.size(), frames.size()));
@@ -250,7 +272,7 @@ Dataset readDataset(const fs::path& dir) {
         fmt::format("{}, but robot.json has {} frames", frame_count, frames.size()));
   for (std::size_t i = 0; i < frames.size(); ++i) {
     DatasetFrame f = robotFrame(dir, frames[i], (rb / "frames")[i], arms);
-    truthFrame(dir, truth_frames[i], (gt / "frames")[i], arms, ring_count, f);
+    if (d.ground_truth) truthFrame(dir, truth_frames[i], (gt / "frames")[i], arms, ring_count, f);
     if (!d.frames.empty() && f.stamp <= d.frames.back().stamp)
       throw Error::inFile(robot_file.string(), fmt::format("frames[{}].stamp_ns", i),
                           "stamps must increase");
@@ -298,6 +320,7 @@ RobotFrame loadFrame(const Dataset& dataset, const DatasetFrame& frame) {
                         cv::Size(dataset.world.rig.right.width, dataset.world.rig.right.height));
   out.q = frame.q;
   out.jaw = frame.jaw;
+  if (!dataset.ground_truth) return out;  // FrameTruth stays empty: nothing is scored
   // Ground truth: the silhouettes (bit a of the mask = arm a), the tips and the scene.
   const cv::Mat bits = readImage(frame.tool_masks, cv::IMREAD_UNCHANGED, size);
   if (bits.type() != CV_8UC1)

@@ -131,6 +131,84 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   EXPECT_NE(metricsJson(b.summary, b.run).dump(2), metricsJson(c.summary, c.run).dump(2));
 }
 
+// A real robot's recording (a converted ROS bag, docs/ros.md) has no ground truth: the recording
+// above written again without it replays to the same display and opacities, with no accuracy
+// metric.
+TEST_F(RecordedDataset, WithoutGroundTruthReplaysWithoutAccuracyMetrics) {
+  const Dataset full = readDataset(*dir_ / "peg");
+  const fs::path out = *dir_ / "recorded";
+  DatasetInfo info;
+  info.scenario = kRecordedScenario;
+  info.seed = full.seed;
+  info.frame_rate_hz = full.frame_rate_hz;
+  info.control_rate_hz = full.control_rate_hz;
+  info.ground_truth = false;
+  {
+    WorldSetup world = full.world;
+    world.scenario = kRecordedScenario;
+    world.scene_meshes = {};
+    world.scene = {};
+    DatasetWriter writer(out, info, world);
+    RobotFrame rest = loadFrame(full, full.rest);
+    rest.truth = {};
+    writer.addRestFrame(rest);
+    for (const DatasetFrame& f : full.frames) {
+      RobotFrame frame = loadFrame(full, f);
+      frame.truth = {};
+      writer.addFrame(frame);
+    }
+    for (const ConsoleCommand& c : full.commands)
+      writer.addCommand(c);
+    (void)writer.finish(full.duration);
+  }
+  EXPECT_FALSE(fs::exists(out / "ground_truth.json"));
+  EXPECT_FALSE(fs::exists(out / "truth"));
+  const Dataset ds = readDataset(out);
+  EXPECT_FALSE(ds.ground_truth);
+  EXPECT_EQ(ds.scenario, kRecordedScenario);
+  ASSERT_EQ(ds.frames.size(), full.frames.size());
+  EXPECT_TRUE(ds.frames[0].q_true.empty());
+  EXPECT_TRUE(ds.frames[0].tool_masks.empty());
+  // Unknown, so the calibrated one (nothing reads it).
+  EXPECT_TRUE(ds.world.arms[0].T_cam_base_true.isApprox(ds.world.arms[0].T_cam_base_calibrated));
+  const RobotFrame f = loadFrame(ds, ds.frames[3]);
+  EXPECT_TRUE(f.truth.tool_masks_left.empty());
+  EXPECT_TRUE(f.truth.p_tip_cam.empty());
+  EXPECT_EQ(cv::norm(f.left, loadFrame(full, full.frames[3]).left, cv::NORM_INF), 0.0);
+
+  PipelineOptions replay;
+  replay.tracking = false;
+  replay.duration_s = 1.6;
+  replay.delay_s = 1.0;
+  replay.warmup_s = 0.0;
+  replay.dataset = *dir_ / "peg";
+  const PipelineResult with_truth = runLockstep(replay);
+  replay.dataset = out;
+  const PipelineResult without = runLockstep(replay);
+  ASSERT_EQ(without.frames.size(), with_truth.frames.size());
+  EXPECT_FALSE(without.summary.prediction_iou.all.has_value());
+  EXPECT_FALSE(without.summary.kinematics_only_tip_error.all.has_value());
+  ASSERT_TRUE(without.summary.opacity.all.has_value());
+  EXPECT_EQ(without.summary.opacity.all->mean, with_truth.summary.opacity.all->mean);
+  EXPECT_EQ(without.run.scenario, kRecordedScenario);
+
+  // Only a "recorded" dataset may leave the truth out, on reading and on writing.
+  const fs::path wrong = copy(*dir_ / "peg_without_truth");
+  nlohmann::json index = nlohmann::json::parse(testing::readText(wrong / "index.json"));
+  index.erase("ground_truth");
+  testing::writeText(wrong / "index.json", index.dump(2));
+  const std::string message = testing::errorOf([&] { (void)readDataset(wrong); });
+  EXPECT_NE(message.find("index.json: ground_truth"), std::string::npos) << message;
+  EXPECT_NE(message.find("\"peg-transfer\""), std::string::npos) << message;
+  DatasetInfo peg_info = info;
+  peg_info.scenario = "peg-transfer";
+  const std::string writer_message =
+      testing::errorOf([&] { DatasetWriter writer(*dir_ / "never", peg_info, full.world); });
+  EXPECT_NE(writer_message.find("only a \"recorded\" dataset"), std::string::npos)
+      << writer_message;
+  EXPECT_FALSE(fs::exists(*dir_ / "never.partial"));
+}
+
 TEST_F(RecordedDataset, DamagedDatasetsNameTheFile) {
   const fs::path root = testing::testDirectory();
   using testing::expectFileError;

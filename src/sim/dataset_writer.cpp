@@ -90,6 +90,10 @@ DatasetWriter::DatasetWriter(fs::path out, DatasetInfo info, const WorldSetup& w
       world_(world),
       options_(std::move(options)) {
   options_.validate();
+  if (!info_.ground_truth && info_.scenario != kRecordedScenario)
+    throw Error(fmt::format(
+        "DatasetWriter: only a \"{}\" dataset may have no ground truth, this one is \"{}\"",
+        kRecordedScenario, info_.scenario));
   if (world_.arms.empty() || world_.arms.size() > 8)
     throw Error(fmt::format("DatasetWriter: {} arms; a dataset has 1 to 8", world_.arms.size()));
   std::error_code ec;
@@ -98,7 +102,7 @@ DatasetWriter::DatasetWriter(fs::path out, DatasetInfo info, const WorldSetup& w
                         "already exists and is not an empty folder; choose another --out");
   fs::remove_all(partial_, ec);  // a partial folder is an earlier run that did not finish
   fs::create_directories(partial_ / "frames", ec);
-  if (!ec) fs::create_directories(partial_ / "truth", ec);
+  if (!ec && info_.ground_truth) fs::create_directories(partial_ / "truth", ec);
   if (ec)
     throw Error::inFile(partial_.string(), "",
                         fmt::format("cannot create the folder: {}", ec.message()));
@@ -118,7 +122,8 @@ void DatasetWriter::addCommand(const ConsoleCommand& command) {
 DatasetFrame DatasetWriter::writeFrame(const RobotFrame& frame, const std::string& name) {
   const std::size_t arms = world_.arms.size();
   if (frame.q.size() != arms || frame.jaw.size() != arms ||
-      frame.truth.tool_masks_left.size() != arms || frame.truth.scene.tools.size() != arms)
+      (info_.ground_truth &&
+       (frame.truth.tool_masks_left.size() != arms || frame.truth.scene.tools.size() != arms)))
     throw Error(fmt::format("DatasetWriter: frame {} does not have {} arms", frame.index, arms));
   DatasetFrame f;
   f.stamp = frame.stamp;
@@ -128,13 +133,14 @@ DatasetFrame DatasetWriter::writeFrame(const RobotFrame& frame, const std::strin
   const std::string ext = options_.image_format == "jpg" ? ".jpg" : ".png";
   f.left = partial_ / "frames" / (name + "_left" + ext);
   f.right = partial_ / "frames" / (name + "_right" + ext);
-  f.tool_masks = partial_ / "truth" / (name + "_tools.png");
   const std::vector<int> params =
       options_.image_format == "jpg"
           ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, options_.jpeg_quality}
           : std::vector<int>{cv::IMWRITE_PNG_COMPRESSION, options_.png_compression};
   writeImage(f.left, frame.left, params);
   writeImage(f.right, frame.right, params);
+  image_bytes_ += sizeOf(f.left) + sizeOf(f.right);
+  if (!info_.ground_truth) return f;
   // One grey PNG for all silhouettes: bit a set where arm a is visible (lossless, small).
   cv::Mat bits(frame.left.size(), CV_8UC1, cv::Scalar(0));
   for (std::size_t a = 0; a < arms; ++a) {
@@ -142,8 +148,9 @@ DatasetFrame DatasetWriter::writeFrame(const RobotFrame& frame, const std::strin
     cv::bitwise_and(frame.truth.tool_masks_left[a], cv::Scalar(1 << a), bit);
     cv::bitwise_or(bits, bit, bits);
   }
+  f.tool_masks = partial_ / "truth" / (name + "_tools.png");
   writeImage(f.tool_masks, bits, {cv::IMWRITE_PNG_COMPRESSION, 3});
-  image_bytes_ += sizeOf(f.left) + sizeOf(f.right) + sizeOf(f.tool_masks);
+  image_bytes_ += sizeOf(f.tool_masks);
   f.q_true = frame.truth.q;
   f.jaw_true = frame.truth.jaw;
   f.T_cam_ring = frame.truth.scene.T_cam_ring;
@@ -223,7 +230,7 @@ fs::path DatasetWriter::finish(TimeNs duration) {
   index["rig"] = "rig.xml";
   index["robot"] = "robot.json";
   index["commands"] = "commands.json";
-  index["ground_truth"] = "ground_truth.json";
+  if (info_.ground_truth) index["ground_truth"] = "ground_truth.json";
   index["frame_count"] = frames_.size();
   index["command_count"] = commands_.size();
   index["tools"] = json::array();
@@ -237,7 +244,8 @@ fs::path DatasetWriter::finish(TimeNs duration) {
 
   // The index last: a folder without it is not a dataset. Then the folder takes its name.
   writeTextFileAtomically(partial_ / "robot.json", robot.dump() + "\n");
-  writeTextFileAtomically(partial_ / "ground_truth.json", truth.dump() + "\n");
+  if (info_.ground_truth)
+    writeTextFileAtomically(partial_ / "ground_truth.json", truth.dump() + "\n");
   writeTextFileAtomically(partial_ / "commands.json", commands.dump() + "\n");
   writeTextFileAtomically(partial_ / "index.json", index.dump(2) + "\n");
   std::error_code ec;

@@ -1,7 +1,10 @@
 """A session recorded with rosbag and played back (issue 8): sim.launch record:=true for a few
 seconds, then replay.launch on the bag: the console draws the recorded robot side, delayed, and
-follows the recorded masters."""
+follows the recorded masters. Then bag_to_dataset.launch converts the bag into a dataset, and
+`sarpd replay` runs the console side on it: video and metrics, no accuracy metric (a bag has no
+ground truth)."""
 
+import json
 import os
 import subprocess
 import sys
@@ -41,7 +44,56 @@ def main():
         log = stack.log("replay")
         harness.check("first frame from the robot side" in log, "the console got its frames",
                       failures)
-        harness.finish(failures, stack, ["replay", "record"])
+        stack.stop("replay")
+
+        # The bag into a dataset (the recorded session's delay: sim.launch's default 1 s round
+        # trip), and the console side replayed on it.
+        dataset = os.path.join(stack.dir, "dataset")
+        convert = stack.launch("convert", "bag_to_dataset.launch", f"bag:={bag}",
+                               f"out:={dataset}", "recorded_delay:=0.5", *SIZE)
+        try:
+            convert.wait(120)
+        except subprocess.TimeoutExpired:
+            harness.check(False, "the conversion ends with the bag (120 s)", failures)
+        log = stack.log("convert")
+        print("\n".join(line for line in log.splitlines() if "sarpd_record_dataset:" in line))
+        index_file = os.path.join(dataset, "index.json")
+        harness.check(os.path.isfile(index_file), "the bag became a dataset", failures)
+        if os.path.isfile(index_file):
+            with open(index_file) as f:
+                index = json.load(f)
+            print(f"measured: {index['frame_count']} frames, {index['command_count']} commands, "
+                  f"{index['duration_ns'] / 1e9:.2f} s")
+            harness.check(index["scenario"] == "recorded" and "ground_truth" not in index,
+                          "a recorded dataset without ground truth", failures)
+            # 8 s of a 15-30 Hz robot side; 100 Hz commands.
+            harness.check(index["frame_count"] >= 60, f"{index['frame_count']} frames >= 60",
+                          failures)
+            harness.check(index["command_count"] >= 300,
+                          f"{index['command_count']} commands >= 300", failures)
+            sarpd = os.path.join(os.path.dirname(stack.package_root), "sarpd")
+            out = os.path.join(stack.dir, "replay-out")
+            r = subprocess.run([sarpd, "replay", dataset, "--out", out, "--delay", "1.0",
+                                "--no-tracking"], capture_output=True, text=True, timeout=600)
+            print(r.stdout[-1500:], r.stderr[-1500:])
+            harness.check(r.returncode == 0, "sarpd replay runs on the converted bag", failures)
+            metrics_file = os.path.join(out, "metrics.json")
+            if r.returncode == 0 and os.path.isfile(metrics_file):
+                with open(metrics_file) as f:
+                    metrics = json.load(f)
+                text = json.dumps(metrics)
+                print("metrics.json:", text[:600])
+                harness.check(os.path.isfile(os.path.join(out, "demo.mp4")), "a video",
+                              failures)
+                harness.check(metrics.get("scenario") == "recorded", "the run says it is a "
+                              "recording", failures)
+                prediction = metrics["prediction"]
+                harness.check(prediction["iou_count"] == 0 and prediction["iou_mean"] is None,
+                              "no prediction IoU without ground truth", failures)
+                harness.check(prediction["opacity_count"] > 0,
+                              f"the overlay's opacity in {prediction['opacity_count']} frames",
+                              failures)
+        harness.finish(failures, stack, ["convert", "replay", "record"])
 
 
 if __name__ == "__main__":

@@ -17,9 +17,12 @@ namespace sarpd::ros1 {
 
 class RobotSideInputs {
  public:
-  /// `node`: the node's name for its log lines; width x height: the rig's image size.
+  /// `node`: the node's name for its log lines; width x height: the rig's image size;
+  /// `image_queue`: images each eye's subscriber keeps waiting (a display wants the newest only,
+  /// a recorder every one).
   RobotSideInputs(::ros::NodeHandle& nh, const std::string& feedback_ns, const std::string& rig,
-                  const std::vector<std::string>& arms, int width, int height, const char* node);
+                  const std::vector<std::string>& arms, int width, int height, const char* node,
+                  std::uint32_t image_queue = 4);
   RobotSideInputs(const RobotSideInputs&) = delete;
   RobotSideInputs& operator=(const RobotSideInputs&) = delete;
 

@@ -62,7 +62,9 @@ class ConsoleSide {
   ConsoleCommand sample(TimeNs t);
 
   /// Scores the predictions whose commands the robot had executed when it took `frame` (shown
-  /// at or before frame.stamp - d/2) against the frame's ground truth.
+  /// at or before frame.stamp - d/2) against the frame's ground truth. A frame without any (a
+  /// real robot's: FrameTruth all empty) scores nothing and forgets those predictions; one with
+  /// truth for another number of arms is a sarpd::Error.
   void score(const RobotFrame& frame);
 
   /// Displays a delayed frame at console time t: the metrics of the displayed frame (its

@@ -8,6 +8,7 @@
 //   robot.json          per camera frame: stamp, image files, measured joints and jaws
 //   commands.json       per master sample: the slave targets sent, the master samples (if any)
 //   ground_truth.json   true hand-eyes, per frame true joints and jaws, ring poses, mask files
+//                       (absent from a "recorded" dataset: a real robot's, e.g. a converted bag)
 //   frames/             stereo images, frames/<index>_left.png ... (or .jpg)
 //   truth/              visible tool silhouettes, one PNG per frame, bit i = tool i
 //
@@ -32,6 +33,9 @@ namespace sarpd::sim {
 
 inline constexpr const char* kDatasetFormat = "sarpd-dataset";
 inline constexpr int kDatasetVersion = 1;
+/// The scenario of a dataset recorded on a real robot (or converted from a ROS bag, docs/ros.md):
+/// no scene meshes and no ground truth; replay computes no accuracy metric on it.
+inline constexpr const char* kRecordedScenario = "recorded";
 
 /// One recorded camera frame; file paths are absolute (resolved inside the dataset folder).
 struct DatasetFrame {
@@ -55,6 +59,10 @@ struct Dataset {
   double handeye_error_mm = 0.0;
   double handeye_error_deg = 0.0;
   std::string image_format = "png";
+  /// false for a kRecordedScenario dataset without ground_truth.json: the frames' truth fields
+  /// are empty, each arm's T_cam_base_true is its calibrated one, and loadFrame leaves
+  /// RobotFrame::truth empty.
+  bool ground_truth = true;
   WorldSetup world;  ///< arms with both hand-eyes, the rig, the scenario's scene
   DatasetFrame rest;
   std::vector<DatasetFrame> frames;  ///< by stamp
@@ -87,6 +95,9 @@ struct DatasetInfo {
   double control_rate_hz = 100.0;
   double handeye_error_mm = 0.0;
   double handeye_error_deg = 0.0;
+  /// false: no ground_truth.json and no truth/ folder (scenario must be kRecordedScenario); the
+  /// frames' FrameTruth is not read.
+  bool ground_truth = true;
 };
 
 /// Writes a dataset into "<out>.partial/" and renames it to `out` in finish(), so that a folder

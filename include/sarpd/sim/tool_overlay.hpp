@@ -1,0 +1,52 @@
+#pragma once
+
+// How one arm's predicted tool is drawn over a delayed frame: the one rule shared by the
+// simulator's console (ConsoleSide: `sarpd demo`, `sarpd replay`) and sarpd_console (ArConsole),
+// so that the two show the same thing for the same inputs.
+//   - the hand-eye: the tracker's newest when it has one, the calibration when the tracker failed
+//     or is off (or another node's, sarpd_tracker's, when the console does not track itself);
+//   - the opacity of eq. 7-8: the prediction's tip against the FK of the joints that came with the
+//     image being shown;
+//   - the look: outlined, one colour per arm (blue for the first, amber for the second, ...).
+
+#include <cstddef>
+#include <optional>
+#include <string>
+
+#include <sarpd/geometry/types.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/render/render_options.hpp>
+#include <sarpd/sim/tracker_runner.hpp>
+#include <sarpd/teleop/predictor.hpp>
+
+namespace sarpd::sim {
+
+using geometry::Pose;
+
+/// The hand-eye an arm is drawn with, and the HUD's words for where it came from.
+struct OverlayHandEye {
+  Pose T_cam_base = Pose::Identity();
+  std::string source;  ///< "tracking 87%", "off (calibrated hand-eye)", ...
+};
+
+/// `tracked`: the console's own tracker's newest (nullptr: it does not track); `external`: a
+/// hand-eye from elsewhere, used when there is no tracker result, named `external_source`.
+[[nodiscard]] OverlayHandEye overlayHandEye(const Pose& T_cam_base_calibrated,
+                                            const TrackerSnapshot* tracked, std::size_t arm,
+                                            const std::optional<Pose>& external = std::nullopt,
+                                            const std::string& external_source = "");
+
+struct ToolOverlay {
+  render::ToolFrameInput input;
+  double opacity = 0.0;  ///< eq. 7-8, as computed (input.alpha is its float)
+};
+
+/// Arm `arm`'s predicted tool drawn with `T_cam_base`: its FK at the prediction, the opacity of
+/// eq. 7-8 (prediction against the FK of `q_shown`, the joints that came with the image), the
+/// outline and the arm's colour.
+[[nodiscard]] ToolOverlay toolOverlay(const kinematics::Psm& psm,
+                                      const teleop::Prediction& prediction,
+                                      const kinematics::PsmJoints& q_shown, const Pose& T_cam_base,
+                                      std::size_t arm, bool visible);
+
+}  // namespace sarpd::sim
