@@ -112,6 +112,17 @@ class EndoscopeRendererTest : public ::testing::Test {
         meshes_(sceneMeshesForLayout(layout_)),
         scene_(sceneStateForLayout(layout_)) {}
 
+  /// The full scene with one LND tool, its wrist 9 cm in front of the left camera, in view.
+  [[nodiscard]] SceneState sceneWithOneTool() const {
+    SceneState scene = scene_;
+    ToolSceneState tool;
+    tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
+    tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
+                                                             Vec3(0.4, -0.5, -0.75));
+    scene.tools = {tool};
+    return scene;
+  }
+
   render::GlContext context_;
   camera::StereoRig rig_;
   kinematics::Psm psm_;
@@ -159,12 +170,8 @@ TEST_F(EndoscopeRendererTest, JawTipMarkerLandsWhereOpenCvProjectsIt) {
 TEST_F(EndoscopeRendererTest, FullToolReachesItsJawTips) {
   EndoscopeRenderer renderer(rig_, {render::buildToolMeshes(psm_.tool().geometry)}, meshes_,
                              cleanLook());
-  SceneState scene = scene_;
-  ToolSceneState tool;
-  tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
-                                                           Vec3(0.4, -0.5, -0.75));
-  scene.tools = {tool};
+  const SceneState scene = sceneWithOneTool();
+  const ToolSceneState& tool = scene.tools[0];
   const SimFrame frame = renderer.render(scene);
   for (const Vec3& p_base : {tool.fk.p_jaw_1_tip_base, tool.fk.p_jaw_2_tip_base}) {
     const Vec3 p_cam = tool.T_cam_base * p_base;
@@ -282,12 +289,7 @@ TEST_F(EndoscopeRendererTest, SameSeedAndFrameGiveTheSameImages) {
   look.tissue_texture_px = 512;
   EndoscopeRenderer a(rig_, tools, meshes_, look);
   EndoscopeRenderer b(rig_, tools, meshes_, look);
-  SceneState scene = scene_;
-  ToolSceneState tool;
-  tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
-                                                           Vec3(0.4, -0.5, -0.75));
-  scene.tools = {tool};
+  SceneState scene = sceneWithOneTool();
   scene.frame_index = 3;
   const SimFrame fa = a.render(scene);
   const SimFrame fa2 = a.render(scene);
@@ -324,12 +326,7 @@ TEST_F(EndoscopeRendererTest, OutputsLeftOutStayEmptyAndTheRestIsUnchanged) {
   EndoscopeLookOptions look;
   look.tissue_texture_px = 256;
   EndoscopeRenderer renderer(rig_, {render::buildToolMeshes(psm_.tool().geometry)}, meshes_, look);
-  SceneState scene = scene_;
-  ToolSceneState tool;
-  tool.fk = psm_.fk(std::vector<double>{0.1, -0.1, 0.12, 0.3, 0.4, -0.3}, 0.6);
-  tool.T_cam_base = kinematics::cameraFromBasePlacingWrist(tool.fk, Vec3(0.005, 0.002, 0.09),
-                                                           Vec3(0.4, -0.5, -0.75));
-  scene.tools = {tool};
+  SceneState scene = sceneWithOneTool();
   scene.frame_index = 7;
   const SimFrame both = renderer.render(scene);
   ASSERT_GT(cv::countNonZero(both.tool_masks_left[0]), 100);
