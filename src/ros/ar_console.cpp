@@ -8,7 +8,6 @@
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/ros/ar_console.hpp>
 #include <sarpd/sim/tool_overlay.hpp>
-#include <sarpd/teleop/opacity.hpp>
 
 namespace sarpd::ros1 {
 
@@ -168,8 +167,9 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
                             external[a], external_source[a]);
     const bool visible = options_.prediction && started[a];
     shown.T_cam_base.push_back(handeye.T_cam_base);
-    inputs[a] =
-        sim::toolOverlay(arm.psm, predictions[a], frame.q[a], handeye.T_cam_base, a, visible).input;
+    inputs[a] = sim::toolOverlay(arm.psm, predictions[a], arm.psm.tipPose(frame.q[a]),
+                                 handeye.T_cam_base, a, visible)
+                    .input;
     hud.tools.push_back({.name = arm.name,
                          .tracking = started[a] ? handeye.source : "waiting for its joints",
                          .alpha = visible ? inputs[a].alpha : 0.0F});

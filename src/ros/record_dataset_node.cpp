@@ -104,14 +104,10 @@ int run() {
   const double frame_rate_hz = param<double>(pnh, "frame_rate_hz", 30.0);
   const double control_rate_hz = param<double>(pnh, "control_rate_hz", 100.0);
 
+  // What the console knew: the arms, their calibrated hand-eyes, the rig (a dataset without
+  // ground truth keeps nothing else of the world).
   ConsoleWorld setup = consoleWorld(pnh);
   sim::WorldSetup& world = setup.world;
-  // What the console knew; the simulated world's scene and truth are not the recording's.
-  world.scenario = sim::kRecordedScenario;
-  world.scene = {};
-  world.scene_meshes = {};
-  for (sim::ArmSetup& arm : world.arms)
-    arm.T_cam_base_true = arm.T_cam_base_calibrated;
   const std::vector<std::string> arm_names = world.armNames();
   const std::size_t arms = arm_names.size();
   const sim::DatasetInfo info{.scenario = sim::kRecordedScenario,

@@ -14,7 +14,6 @@
 #include <sarpd/sim/silhouette.hpp>
 #include <sarpd/sim/tool_overlay.hpp>
 #include <sarpd/sim/tracking_evaluation.hpp>
-#include <sarpd/teleop/opacity.hpp>
 
 namespace sarpd::sim {
 
@@ -214,7 +213,7 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
       fm.tools[a].tracking_status = std::string(tracking::toString(r.status));
     }
     if (a < frame.truth.occluded.size()) fm.tools[a].occluded = frame.truth.occluded[a];
-    const ToolOverlay overlay = toolOverlay(psms_[a], predictors_[a].current(), frame.q[a],
+    const ToolOverlay overlay = toolOverlay(psms_[a], predictors_[a].current(), T_base_tip_shown,
                                             handeye.T_cam_base, a, options_.prediction);
     inputs[a] = overlay.input;
     wait.T_cam_base.push_back(handeye.T_cam_base);

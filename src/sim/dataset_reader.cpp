@@ -214,13 +214,14 @@ Dataset readDataset(const fs::path& dir) {
   // bag converted, docs/ros.md) has none: index.json then names no ground_truth file, and the
   // accuracy metrics are not computed on replay.
   d.ground_truth = index.contains("ground_truth");
+  const fs::path truth_file =
+      d.ground_truth ? fileInside(dir, member(index, "ground_truth", top), top / "ground_truth")
+                     : fs::path();
+  const Place gt{truth_file.string(), ""};
   json truth;
-  fs::path truth_file;
   std::size_t ring_count = 0;
   if (d.ground_truth) {
-    truth_file = fileInside(dir, member(index, "ground_truth", top), top / "ground_truth");
     truth = readJson(truth_file);
-    const Place gt{truth_file.string(), ""};
     const json& true_handeyes =
         array(member(truth, "T_cam_base_true", gt), gt / "T_cam_base_true", arms);
     for (std::size_t a = 0; a < arms; ++a)
@@ -246,7 +247,6 @@ Dataset readDataset(const fs::path& dir) {
     for (ArmSetup& arm : d.world.arms)
       arm.T_cam_base_true = arm.T_cam_base_calibrated;
   }
-  const Place gt{truth_file.string(), ""};
 
   // The frames: robot.json and ground_truth.json side by side.
   const fs::path robot_file = fileInside(dir, member(index, "robot", top), top / "robot");

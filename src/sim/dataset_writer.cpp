@@ -180,21 +180,23 @@ fs::path DatasetWriter::finish(TimeNs duration) {
   for (const DatasetFrame& f : frames_)
     robot["frames"].push_back(robotEntry(f, partial_));
 
-  json truth;
-  truth["T_cam_base_true"] = json::array();
-  for (const ArmSetup& arm : world_.arms)
-    truth["T_cam_base_true"].push_back(fromPose(arm.T_cam_base_true));
-  truth["scene"]["T_cam_board"] = fromPose(world_.scene.T_cam_board);
-  truth["scene"]["T_cam_peg"] = json::array();
-  for (const Pose& T : world_.scene.T_cam_peg)
-    truth["scene"]["T_cam_peg"].push_back(fromPose(T));
-  truth["scene"]["T_cam_ring"] = json::array();
-  for (const Pose& T : world_.scene.T_cam_ring)
-    truth["scene"]["T_cam_ring"].push_back(fromPose(T));
-  truth["rest"] = truthEntry(*rest_, partial_);
-  truth["frames"] = json::array();
-  for (const DatasetFrame& f : frames_)
-    truth["frames"].push_back(truthEntry(f, partial_));
+  json truth;  // ground_truth.json, when the dataset has one
+  if (info_.ground_truth) {
+    truth["T_cam_base_true"] = json::array();
+    for (const ArmSetup& arm : world_.arms)
+      truth["T_cam_base_true"].push_back(fromPose(arm.T_cam_base_true));
+    truth["scene"]["T_cam_board"] = fromPose(world_.scene.T_cam_board);
+    truth["scene"]["T_cam_peg"] = json::array();
+    for (const Pose& T : world_.scene.T_cam_peg)
+      truth["scene"]["T_cam_peg"].push_back(fromPose(T));
+    truth["scene"]["T_cam_ring"] = json::array();
+    for (const Pose& T : world_.scene.T_cam_ring)
+      truth["scene"]["T_cam_ring"].push_back(fromPose(T));
+    truth["rest"] = truthEntry(*rest_, partial_);
+    truth["frames"] = json::array();
+    for (const DatasetFrame& f : frames_)
+      truth["frames"].push_back(truthEntry(f, partial_));
+  }
 
   json commands;
   commands["commands"] = json::array();

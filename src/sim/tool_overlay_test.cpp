@@ -45,12 +45,13 @@ TEST(ToolOverlay, OpacityOfEq7And8AndTheArmsColours) {
   const kinematics::Psm psm(kinematics::builtinArm("PSM-Classic"),
                             kinematics::builtinTool("LND400006"));
   const kinematics::PsmJoints q_shown{0.1, -0.1, 0.12, 0.3, 0.4, -0.3};
+  const Pose T_base_tip_shown = psm.tipPose(q_shown);
   teleop::Prediction p;
   p.q = q_shown;
   p.q[2] += 0.02;  // 20 mm further in: past the 5.3 mm threshold
   p.jaw = 0.3;
   p.T_base_tip = psm.tipPose(p.q);
-  const ToolOverlay a = toolOverlay(psm, p, q_shown, shifted(0.0), 0, true);
+  const ToolOverlay a = toolOverlay(psm, p, T_base_tip_shown, shifted(0.0), 0, true);
   EXPECT_DOUBLE_EQ(a.opacity,
                    teleop::opacity(p.T_base_tip.translation(), psm.tipPose(q_shown).translation()));
   EXPECT_GT(a.opacity, 0.0);
@@ -62,11 +63,11 @@ TEST(ToolOverlay, OpacityOfEq7And8AndTheArmsColours) {
   // The prediction where the image is: no overlay to see.
   p.q = q_shown;
   p.T_base_tip = psm.tipPose(q_shown);
-  EXPECT_LT(toolOverlay(psm, p, q_shown, shifted(0.0), 0, true).opacity, a.opacity);
-  const ToolOverlay b = toolOverlay(psm, p, q_shown, shifted(0.0), 1, false);
+  EXPECT_LT(toolOverlay(psm, p, T_base_tip_shown, shifted(0.0), 0, true).opacity, a.opacity);
+  const ToolOverlay b = toolOverlay(psm, p, T_base_tip_shown, shifted(0.0), 1, false);
   EXPECT_FALSE(b.input.visible);
   EXPECT_NE(a.input.colour_rgb, b.input.colour_rgb);
-  EXPECT_EQ(toolOverlay(psm, p, q_shown, shifted(0.0), 2, true).input.colour_rgb,
+  EXPECT_EQ(toolOverlay(psm, p, T_base_tip_shown, shifted(0.0), 2, true).input.colour_rgb,
             a.input.colour_rgb);
 }
 

@@ -42,11 +42,11 @@ struct ToolOverlay {
 };
 
 /// Arm `arm`'s predicted tool drawn with `T_cam_base`: its FK at the prediction, the opacity of
-/// eq. 7-8 (prediction against the FK of `q_shown`, the joints that came with the image), the
-/// outline and the arm's colour.
+/// eq. 7-8 (prediction against `T_base_tip_shown`, the FK of the joints that came with the image,
+/// which the caller has), the outline and the arm's colour.
 [[nodiscard]] ToolOverlay toolOverlay(const kinematics::Psm& psm,
                                       const teleop::Prediction& prediction,
-                                      const kinematics::PsmJoints& q_shown, const Pose& T_cam_base,
+                                      const Pose& T_base_tip_shown, const Pose& T_cam_base,
                                       std::size_t arm, bool visible);
 
 }  // namespace sarpd::sim
