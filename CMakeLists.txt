@@ -36,6 +36,7 @@ endif()
 set(SARPD_DATA_DIR "${PROJECT_SOURCE_DIR}/data")
 
 add_subdirectory(src/common)
+add_subdirectory(src/study)
 add_subdirectory(src/geometry)
 add_subdirectory(src/camera)
 add_subdirectory(src/kinematics)

@@ -11,6 +11,7 @@ packages=(
   libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev
   libceres-dev  # the hand-eye calibration's solve (eq. 10)
+  libboost-math-dev  # the user study's paired t-tests: Student's t of Boost.Math (docs/study.md)
   # rendering: OpenGL 3.3 through libepoxy, EGL headless (Mesa llvmpipe here), GLFW windows,
   # Assimp for STL/OBJ/DAE meshes; Xvfb for window tests without a display
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev

@@ -30,6 +30,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addReplayCommands(app);
   sarpd::apps::addTrackCommands(app);
   sarpd::apps::addCalibrateCommands(app);
+  sarpd::apps::addStudyCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

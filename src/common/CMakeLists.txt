@@ -18,3 +18,11 @@ sarpd_add_module(json_fields
   SOURCES json_fields.cpp
   PUBLIC_DEPS sarpd::common Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS fmt::fmt)
+
+# Plots into memory through PLplot (the demo's report, the study's box plots), under one lock.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
+sarpd_add_module(plplot_page
+  SOURCES plplot_page.cpp
+  PUBLIC_DEPS sarpd::common opencv_core
+  PRIVATE_DEPS PkgConfig::PLPLOT opencv_imgproc fmt::fmt)

@@ -41,8 +41,8 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot)
 sarpd_add_module(sim_report
   SOURCES silhouette.cpp metrics.cpp report.cpp video_writer.cpp
   PUBLIC_DEPS sarpd::teleop sarpd::common opencv_core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS PkgConfig::PLPLOT opencv_imgproc opencv_imgcodecs opencv_videoio fmt::fmt
-               spdlog::spdlog)
+  PRIVATE_DEPS sarpd::plplot_page PkgConfig::PLPLOT opencv_imgproc opencv_imgcodecs opencv_videoio
+               fmt::fmt spdlog::spdlog)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_report_test
     SOURCES silhouette_test.cpp metrics_test.cpp report_test.cpp video_writer_test.cpp

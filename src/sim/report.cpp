@@ -1,10 +1,10 @@
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <fstream>
-#include <mutex>
 #include <optional>
 #include <plplot.h>
 #include <string>
@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/plplot_page.hpp>
 #include <sarpd/sim/report.hpp>
 #include <sarpd/teleop/clock.hpp>
 
@@ -110,16 +111,16 @@ struct LinePlot {
 };
 
 // cmap0: 0 background (white), 1 axes and text (black), then one colour per curve kind.
-constexpr std::uint8_t kPalette[][3] = {{255, 255, 255}, {0, 0, 0},       {214, 39, 40},
-                                        {31, 119, 180},  {44, 160, 44},   {127, 127, 127},
-                                        {255, 127, 14},  {148, 103, 189}, {225, 225, 225}};
+constexpr std::array<std::array<std::uint8_t, 3>, 9> kPalette{{{255, 255, 255},
+                                                               {0, 0, 0},
+                                                               {214, 39, 40},
+                                                               {31, 119, 180},
+                                                               {44, 160, 44},
+                                                               {127, 127, 127},
+                                                               {255, 127, 14},
+                                                               {148, 103, 189},
+                                                               {225, 225, 225}}};
 constexpr PLINT kRed = 2, kBlue = 3, kGreen = 4, kGrey = 5, kLightGrey = 8;
-
-// PLplot's streams are process-wide state; one plot at a time.
-std::mutex& plplotMutex() {
-  static std::mutex m;
-  return m;
-}
 
 std::pair<double, double> dataRange(const LinePlot& plot, bool x_axis) {
   double lo = INFINITY, hi = -INFINITY;
@@ -186,20 +187,13 @@ void drawLegend(const LinePlot& plot) {
 }
 
 // The plot as a BGR image of width x height.
+void drawLinePlot(const LinePlot& plot);
+
 cv::Mat renderPlot(const LinePlot& plot, int width, int height) {
-  const std::lock_guard lock(plplotMutex());
-  // memcairo draws over the buffer's content: start from a white page.
-  cv::Mat rgb(height, width, CV_8UC3, cv::Scalar(255, 255, 255));
-  PLINT previous = 0;
-  plgstrm(&previous);
-  PLINT stream = 0;
-  plmkstrm(&stream);  // a fresh stream: no settings leak in from (or out to) other PLplot users
-  plsdev("memcairo");
-  plsmem(width, height, rgb.data);
-  for (PLINT i = 0; i < static_cast<PLINT>(std::size(kPalette)); ++i)
-    plscol0(i, kPalette[i][0], kPalette[i][1], kPalette[i][2]);
-  plinit();
-  pladv(0);
+  return drawPlplotPage(width, height, kPalette, [&] { drawLinePlot(plot); });
+}
+
+void drawLinePlot(const LinePlot& plot) {
   plvpor(0.09, 0.97, 0.12, 0.9);
   const auto [x0, x1] = dataRange(plot, true);
   const auto [y0, y1] = plot.y_range ? *plot.y_range : dataRange(plot, false);
@@ -222,11 +216,6 @@ cv::Mat renderPlot(const LinePlot& plot, int width, int height) {
     plcol0(1);
     plmtex("t", -3.0, 0.5, 0.5, "not measured in this run");
   }
-  plend1();
-  plsstrm(previous);
-  cv::Mat bgr;
-  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-  return bgr;
 }
 
 std::string encodePng(const cv::Mat& image, const fs::path& file) {
