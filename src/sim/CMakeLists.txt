@@ -2,8 +2,8 @@
 # master console, and the recorded da Vinci motion as a slave trajectory.
 sarpd_add_module(sim
   SOURCES minimum_jerk.cpp peg_transfer_setup.cpp peg_transfer_operator.cpp davinci_recording.cpp
-          davinci_replay.cpp
-  PUBLIC_DEPS sarpd::teleop sarpd::kinematics sarpd::geometry sarpd::common
+          davinci_replay.cpp peg_transfer_task.cpp
+  PUBLIC_DEPS sarpd::teleop sarpd::kinematics sarpd::geometry sarpd::study sarpd::common
   PRIVATE_DEPS sarpd::file_storage opencv_core fmt::fmt)
 
 # The simulated endoscope's images (issue 5): scene state, camera effects, the GL renderer with its
@@ -25,6 +25,7 @@ target_include_directories(sarpd_sim PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/genera
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_test
     SOURCES minimum_jerk_test.cpp peg_transfer_operator_test.cpp davinci_recording_test.cpp
+            peg_transfer_task_test.cpp
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test

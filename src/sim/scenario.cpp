@@ -43,6 +43,7 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
   s.world.rig = rig;
   s.world.scene_meshes = sceneMeshesForLayout(setup.layout);
   s.world.scene = sceneStateForLayout(setup.layout);
+  s.world.peg_transfer = setup.layout;
   s.events = op.events();
   s.length = op.duration();
   for (std::size_t a = 0; a < kPegArmCount; ++a) {

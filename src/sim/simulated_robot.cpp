@@ -45,6 +45,7 @@ void SimulatedRobotOptions::validate() const {
   for (const OcclusionWindow& w : occlusions)
     w.validate();
   occluder.validate();
+  task.validate();
 }
 
 SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferEvent> events,
@@ -68,6 +69,41 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
     occluded_arm_.push_back(occludedArmIndex(w, arm_names));
   std::stable_sort(events_.begin(), events_.end(),
                    [](const auto& x, const auto& y) { return x.stamp < y.stamp; });
+  if (options_.interactive_task) {
+    if (!world.peg_transfer)
+      throw Error::inOptions(
+          "SimulatedRobotOptions", "interactive_task",
+          fmt::format("needs a world with a peg-transfer layout (scenario \"peg-transfer\"), got "
+                      "scenario \"{}\"",
+                      world.scenario));
+    const PegTransferLayout& layout = *world.peg_transfer;
+    if (layout.ring_start_cam.size() != world_.T_cam_ring.size() ||
+        layout.pegs_cam.size() != world_.T_cam_peg.size())
+      throw Error(
+          fmt::format("SimulatedRobot: the peg-transfer layout has {} rings and {} pegs, "
+                      "the scene {} and {}",
+                      layout.ring_start_cam.size(), layout.pegs_cam.size(),
+                      world_.T_cam_ring.size(), world_.T_cam_peg.size()));
+    task_.emplace(layout, options_.task, slaves_.size());
+    world_.T_cam_ring = task_->ringPoses();
+    world_.T_cam_peg = task_->pegPoses();
+  }
+}
+
+std::vector<TaskEvent> SimulatedRobot::takeTaskEvents() {
+  return task_ ? task_->takeEvents() : std::vector<TaskEvent>{};
+}
+
+std::vector<TaskNotice> SimulatedRobot::takeTaskNotices() {
+  return task_ ? task_->takeNotices() : std::vector<TaskNotice>{};
+}
+
+void SimulatedRobot::resetTask() {
+  if (!task_) return;
+  PegTransferLayout layout = task_->layout();  // emplace destroys the old task first
+  task_.emplace(std::move(layout), options_.task, slaves_.size());
+  world_.T_cam_ring = task_->ringPoses();
+  world_.T_cam_peg = task_->pegPoses();
 }
 
 void SimulatedRobot::command(const std::vector<teleop::SlaveTarget>& targets, TimeNs /*t*/) {
@@ -115,20 +151,32 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
     world_.T_cam_occluder.push_back(
         occluderPoseHiding(world_.tools[a].fk, T_cam_base_true_[a], options_.occluder));
   }
-  // Grasps and releases happen on the robot d/2 after the operator's time of the event.
-  while (next_event_ < events_.size() && events_[next_event_].stamp + options_.half_delay <= t) {
-    const PegTransferEvent& e = events_[next_event_++];
-    const std::size_t a = index(e.arm);
-    if (e.ring >= world_.T_cam_ring.size() || a >= arms) continue;
-    if (e.kind == PegTransferEvent::Kind::kGrasp) {
-      ring_holder_[e.ring] = a;
-      T_tip_ring_[e.ring] = T_cam_tip_true[a].inverse() * world_.T_cam_ring[e.ring];
-    } else if (ring_holder_[e.ring] == a) {
-      ring_holder_[e.ring].reset();
+  if (task_) {
+    // The task sees what the camera sees: the true joints (with the wrist offsets) through the
+    // true hand-eye.
+    std::vector<ToolContact> contacts;
+    for (std::size_t a = 0; a < arms; ++a)
+      contacts.push_back(
+          toolContact(world_.tools[a].fk, T_cam_base_true_[a], psms_[a].tool().geometry));
+    task_->step(t, contacts);
+    world_.T_cam_ring = task_->ringPoses();
+    world_.T_cam_peg = task_->pegPoses();
+  } else {
+    // Grasps and releases happen on the robot d/2 after the operator's time of the event.
+    while (next_event_ < events_.size() && events_[next_event_].stamp + options_.half_delay <= t) {
+      const PegTransferEvent& e = events_[next_event_++];
+      const std::size_t a = index(e.arm);
+      if (e.ring >= world_.T_cam_ring.size() || a >= arms) continue;
+      if (e.kind == PegTransferEvent::Kind::kGrasp) {
+        ring_holder_[e.ring] = a;
+        T_tip_ring_[e.ring] = T_cam_tip_true[a].inverse() * world_.T_cam_ring[e.ring];
+      } else if (ring_holder_[e.ring] == a) {
+        ring_holder_[e.ring].reset();
+      }
     }
-  }
-  for (std::size_t r = 0; r < world_.T_cam_ring.size(); ++r) {
-    if (ring_holder_[r]) world_.T_cam_ring[r] = T_cam_tip_true[*ring_holder_[r]] * T_tip_ring_[r];
+    for (std::size_t r = 0; r < world_.T_cam_ring.size(); ++r) {
+      if (ring_holder_[r]) world_.T_cam_ring[r] = T_cam_tip_true[*ring_holder_[r]] * T_tip_ring_[r];
+    }
   }
   world_.frame_index = next_frame_;
 

@@ -3,7 +3,9 @@
 // The simulator's robot side (DESIGN §6): one SimulatedPsm per arm servoing to the targets as
 // they arrive, and the stereo endoscope drawing the TRUE scene at each frame (slave FK, the TRUE
 // hand-eye, the rings: a ring follows the jaws between the operator's grasp and release, which
-// happen on the robot d/2 after the operator's time of the event).
+// happen on the robot d/2 after the operator's time of the event). With interactive_task the
+// rings and pegs respond to the tools instead (PegTransferTask: grasp, hand-off, place, the
+// task's errors), for a person driving the simulator live.
 //
 // THREADING: needs a current GL context on the calling thread (the EndoscopeRenderer's).
 
@@ -13,6 +15,7 @@
 #include <sarpd/sim/endoscope_renderer.hpp>
 #include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
+#include <sarpd/sim/peg_transfer_task.hpp>
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/world_setup.hpp>
 #include <sarpd/teleop/simulated_psm.hpp>
@@ -31,6 +34,11 @@ struct SimulatedRobotOptions {
   /// them; sarpd_sim, which publishes no truth, turns them off (a readback, a remap and a compare
   /// per tool and eye fewer each frame; bench/sim_frame_bench.cpp).
   bool silhouettes = true;
+  /// The rings and pegs follow the tools through a PegTransferTask stepped at each capture with
+  /// the TRUE tool states; the scripted grasp/release events are ignored. Needs a world with a
+  /// peg-transfer layout (WorldSetup::peg_transfer). Off: the events move the rings, as always.
+  bool interactive_task = false;
+  PegTransferTaskOptions task{};  ///< the task's thresholds (interactive_task)
 
   /// Throws sarpd::Error::inOptions("SimulatedRobotOptions", field, ...).
   void validate() const;
@@ -47,6 +55,15 @@ class SimulatedRobot final : public RobotSide {
   [[nodiscard]] std::optional<TimeNs> nextFrameTime() const override;
   [[nodiscard]] RobotFrame capture(TimeNs t) override;
 
+  /// The interactive task (its rings, pegs, completion), or nullptr without interactive_task.
+  [[nodiscard]] const PegTransferTask* task() const { return task_ ? &*task_ : nullptr; }
+  /// The task's errors and other happenings since the last call (empty without a task).
+  [[nodiscard]] std::vector<TaskEvent> takeTaskEvents();
+  [[nodiscard]] std::vector<TaskNotice> takeTaskNotices();
+  /// Starts the interactive task afresh: rings on their start pegs, pegs upright, no errors
+  /// (a new trial). Does nothing without a task.
+  void resetTask();
+
  private:
   SimulatedRobotOptions options_;
   std::vector<kinematics::Psm> psms_;
@@ -62,6 +79,7 @@ class SimulatedRobot final : public RobotSide {
   std::vector<std::size_t> occluded_arm_;             ///< per options_.occlusions entry
   std::uint64_t next_frame_ = 0;
   TimeNs last_t_ = 0;
+  std::optional<PegTransferTask> task_;  ///< interactive_task only
 };
 
 /// Frame k's time: the nearest nanosecond to k / rate, so that a delay of a whole number of

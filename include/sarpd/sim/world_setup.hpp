@@ -7,6 +7,7 @@
 // camera and to score the metrics.
 
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -42,6 +43,10 @@ struct WorldSetup {
   SceneMeshes scene_meshes;
   /// The static scene at the start: board, pegs, rings where they begin; no tools.
   SceneState scene;
+  /// The peg-transfer layout the scene was built from (scenario "peg-transfer"; none for the
+  /// others and for datasets): the interactive task (SimulatedRobotOptions::interactive_task)
+  /// needs its sizes and target pegs, which the scene's poses do not carry.
+  std::optional<PegTransferLayout> peg_transfer;
 
   /// Each arm's kinematics, in order.
   [[nodiscard]] std::vector<kinematics::Psm> psms() const;
