@@ -16,6 +16,8 @@ packages=(
   # Assimp for STL/OBJ/DAE meshes; Xvfb for window tests without a display
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev
   libassimp-dev xvfb xauth
+  # `sarpd view` (issue 9): Dear ImGui for its panel; xdotool sends X key events in its test
+  libimgui-dev xdotool
   # the demo's report: PLplot for PNG plots (pngcairo device)
   libplplot-dev plplot-driver-cairo
   # tests and benchmarks

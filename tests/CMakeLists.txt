@@ -12,3 +12,10 @@ endforeach()
 add_test(NAME lint.clang_format COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_format.sh"
                                         "${PROJECT_SOURCE_DIR}")
 set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
+
+# The viewer in a real window under Xvfb, driven by X key events from xdotool (issue 9). Both
+# come from scripts/install-deps.sh; the test fails, never skips, where they are missing.
+add_test(NAME viewer.view_under_xvfb
+         COMMAND xvfb-run -a -s "-screen 0 1920x1080x24" python3
+                 "${CMAKE_CURRENT_SOURCE_DIR}/viewer/view_under_xvfb.py" "$<TARGET_FILE:sarpd>")
+set_tests_properties(viewer.view_under_xvfb PROPERTIES LABELS integration TIMEOUT 300)

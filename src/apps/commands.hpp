@@ -31,6 +31,7 @@ void addSimCommands(CLI::App& app);
 void addTrackCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
 void addStudyCommands(CLI::App& app);
+void addViewCommands(CLI::App& app);
 
 /// The tracker's switches of `sarpd demo` and `sarpd replay`: --no-tracking, --no-acquisition,
 /// --no-window-solve and --tracking-eyes (mono|stereo).

@@ -31,6 +31,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addTrackCommands(app);
   sarpd::apps::addCalibrateCommands(app);
   sarpd::apps::addStudyCommands(app);
+  sarpd::apps::addViewCommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -265,6 +265,10 @@ void GlContext::pollEvents() {
 bool GlContext::shouldClose() const {
   return impl_->window != nullptr && glfwWindowShouldClose(impl_->window) == GLFW_TRUE;
 }
+void* GlContext::nativeWindow() const {
+  return impl_->window;
+}
+
 std::vector<int> GlContext::takeKeyPresses() {
   return std::exchange(impl_->keys, {});
 }

@@ -64,6 +64,20 @@ void ConsoleSideOptions::validate() const {
   if (!std::isfinite(delay_s) || delay_s < 0.0)
     throw Error::inOptions("ConsoleSideOptions", "delay_s",
                            fmt::format("must be finite and >= 0, got {}", delay_s));
+  opacity.validate();
+}
+
+void ConsoleSide::setDelay(double delay_s) {
+  ConsoleSideOptions changed = options_;
+  changed.delay_s = delay_s;
+  changed.validate();
+  options_ = changed;
+  half_delay_ = teleop::secondsToNs(0.5 * delay_s);
+}
+
+void ConsoleSide::setOpacity(const teleop::OpacityOptions& opacity) {
+  opacity.validate();
+  options_.opacity = opacity;
 }
 
 ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource> commands,
@@ -177,7 +191,7 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   // newest hand-eye it has.
   std::optional<TrackerSnapshot> tracked;
   std::vector<kinematics::PsmFk> fk_measured;
-  if (tracker_) {
+  if (tracking()) {
     TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
     for (std::size_t a = 0; a < arms; ++a) {
       fk_measured.push_back(psms_[a].fk(frame.q[a], frame.jaw[a]));
@@ -213,8 +227,9 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
       fm.tools[a].tracking_status = std::string(tracking::toString(r.status));
     }
     if (a < frame.truth.occluded.size()) fm.tools[a].occluded = frame.truth.occluded[a];
-    const ToolOverlay overlay = toolOverlay(psms_[a], predictors_[a].current(), T_base_tip_shown,
-                                            handeye.T_cam_base, a, options_.prediction);
+    const ToolOverlay overlay =
+        toolOverlay(psms_[a], predictors_[a].current(), T_base_tip_shown, handeye.T_cam_base, a,
+                    options_.prediction, options_.opacity);
     inputs[a] = overlay.input;
     wait.T_cam_base.push_back(handeye.T_cam_base);
     wait.fk.push_back(inputs[a].fk);
@@ -232,9 +247,12 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
   fm.render_time = render_s;
   if (render_s > 0.0) fm.render_fps = 1.0 / render_s;
-  cv::Mat video = composeVideoFrame(display_.readLayout(render::OutputLayout::kSideBySide),
-                                    frame.left, frame.right);
-  if (options_.prediction) pending_.emplace(t + half_delay_, std::move(wait));
+  cv::Mat video;
+  if (options_.compose_video)
+    video = composeVideoFrame(display_.readLayout(render::OutputLayout::kSideBySide), frame.left,
+                              frame.right);
+  if (options_.prediction && options_.score_predictions)
+    pending_.emplace(t + half_delay_, std::move(wait));
   frames_.push_back(std::move(fm));
   return {frames_.back(), std::move(video)};
 }

@@ -31,7 +31,10 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
                        .tracking_eyes = options.tracking_eyes,
                        .tracking_acquisition = options.tracking_acquisition,
                        .tracking_window_solve = options.tracking_window_solve,
-                       .asynchronous_tracking = false});
+                       .asynchronous_tracking = false,
+                       .opacity = {},
+                       .score_predictions = true,
+                       .compose_video = true});
 
   // The link, one channel per direction (eq. 3).
   teleop::DelayChannelOptions link;

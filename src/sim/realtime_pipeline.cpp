@@ -129,7 +129,10 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
                                  .tracking_eyes = options.tracking_eyes,
                                  .tracking_acquisition = options.tracking_acquisition,
                                  .tracking_window_solve = options.tracking_window_solve,
-                                 .asynchronous_tracking = true});
+                                 .asynchronous_tracking = true,
+                                 .opacity = {},
+                                 .score_predictions = true,
+                                 .compose_video = true});
           return std::pair{std::move(context), std::move(console)};
         },
         [&](auto& stage) {

@@ -25,10 +25,10 @@ OverlayHandEye overlayHandEye(const Pose& T_cam_base_calibrated, const TrackerSn
 
 ToolOverlay toolOverlay(const kinematics::Psm& psm, const teleop::Prediction& prediction,
                         const Pose& T_base_tip_shown, const Pose& T_cam_base, std::size_t arm,
-                        bool visible) {
+                        bool visible, const teleop::OpacityOptions& opacity) {
   // eq. 7-8: the prediction against the FK of the joints that came with this image.
-  const double alpha = teleop::opacity(prediction.T_base_tip.translation(),
-                                       T_base_tip_shown.translation(), teleop::OpacityOptions{});
+  const double alpha =
+      teleop::opacity(prediction.T_base_tip.translation(), T_base_tip_shown.translation(), opacity);
   ToolOverlay out;
   out.opacity = alpha;
   render::ToolFrameInput& in = out.input;

@@ -76,6 +76,9 @@ class GlContext {
   void swapBuffers();
   void pollEvents();
   [[nodiscard]] bool shouldClose() const;
+  /// The GLFWwindow* of a window context, nullptr for a headless one: for code that needs GLFW
+  /// itself (a GUI's backend, the mouse and gamepads). This class keeps owning it.
+  [[nodiscard]] void* nativeWindow() const;
   /// Keys pressed since the last call (GLFW key codes), e.g. GLFW_KEY_ESCAPE = 256.
   [[nodiscard]] std::vector<int> takeKeyPresses();
 

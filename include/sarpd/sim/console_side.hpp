@@ -26,6 +26,7 @@
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/tracker_runner.hpp>
 #include <sarpd/sim/world_setup.hpp>
+#include <sarpd/teleop/opacity.hpp>
 #include <sarpd/teleop/predictor.hpp>
 
 namespace sarpd::sim {
@@ -43,6 +44,14 @@ struct ConsoleSideOptions {
   /// On a worker thread with the newest frame (real time) or at once on the display's thread
   /// (lock-step: deterministic).
   bool asynchronous_tracking = false;
+  /// The predicted tools' opacity (eq. 7-8).
+  teleop::OpacityOptions opacity;
+  /// Keep each displayed prediction until score() compares it with the truth (the metrics).
+  /// false: nothing is kept, score() finds nothing (a live viewer that runs for hours).
+  bool score_predictions = true;
+  /// display() composes the video image (a readback of the AR view). false: Displayed::video
+  /// stays empty; the AR view is still in renderer() (a window presents it from there).
+  bool compose_video = true;
 
   void validate() const;
 };
@@ -80,6 +89,25 @@ class ConsoleSide {
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
   [[nodiscard]] std::vector<std::string> toolNames() const;
 
+  /// The compositor the displayed frames are drawn with (e.g. to present them in a window).
+  [[nodiscard]] render::StereoArRenderer& renderer() { return display_; }
+  /// Arm a's prediction after the last sample().
+  [[nodiscard]] const teleop::Prediction& prediction(std::size_t a) const {
+    return predictors_.at(a).current();
+  }
+
+  // Live changes (the viewer's panel); each takes effect from the next sample() or display().
+  /// The round trip d: the HUD's figure and when a shown prediction executes (score()).
+  void setDelay(double delay_s);
+  void setPrediction(bool on) { options_.prediction = on; }
+  /// Off: the overlay uses the calibrated hand-eye and the tracker gets no frames; on again, it
+  /// resumes from its last state. No effect when the console was built without tracking.
+  void setTracking(bool on) { tracking_on_ = on; }
+  [[nodiscard]] bool tracking() const { return tracker_ && tracking_on_; }
+  /// Throws sarpd::Error naming the OpacityOptions field.
+  void setOpacity(const teleop::OpacityOptions& opacity);
+  [[nodiscard]] const ConsoleSideOptions& options() const { return options_; }
+
  private:
   struct Pending {
     std::size_t frame = 0;  ///< index into frames_
@@ -97,6 +125,7 @@ class ConsoleSide {
   EndoscopeRenderer mask_camera_;
   std::vector<std::vector<kinematics::ToolKeypoint>> keypoints_;  ///< the tracker's, per arm
   std::unique_ptr<TrackerRunner> tracker_;                        ///< null when tracking is off
+  bool tracking_on_ = true;                                       ///< setTracking()
   std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
   std::vector<FrameMetrics> frames_;
   std::optional<TimeNs> last_display_;

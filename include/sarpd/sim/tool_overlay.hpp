@@ -17,6 +17,7 @@
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/render_options.hpp>
 #include <sarpd/sim/tracker_runner.hpp>
+#include <sarpd/teleop/opacity.hpp>
 #include <sarpd/teleop/predictor.hpp>
 
 namespace sarpd::sim {
@@ -47,6 +48,7 @@ struct ToolOverlay {
 [[nodiscard]] ToolOverlay toolOverlay(const kinematics::Psm& psm,
                                       const teleop::Prediction& prediction,
                                       const Pose& T_base_tip_shown, const Pose& T_cam_base,
-                                      std::size_t arm, bool visible);
+                                      std::size_t arm, bool visible,
+                                      const teleop::OpacityOptions& opacity = {});
 
 }  // namespace sarpd::sim
