@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <sarpd/common/error.hpp>
@@ -11,6 +12,7 @@
 #include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/sim/peg_transfer_task.hpp>
 #include <sarpd/sim/scene_state.hpp>
+#include <sarpd/testing/errors.hpp>
 
 namespace sarpd::sim {
 namespace {
@@ -490,12 +492,7 @@ TEST(PegTransferTask, ToolContactFollowsTheFkFrames) {
 
 TEST(PegTransferTask, BadOptionsNameTheFieldAndStepsAreChecked) {
   const auto expectField = [](const auto& make, const std::string& text) {
-    try {
-      make();
-      ADD_FAILURE() << "no error, expected " << text;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
-    }
+    EXPECT_THAT(sarpd::testing::errorOf(make), ::testing::HasSubstr(text));
   };
   PegTransferTaskOptions o;
   o.jaw_open_threshold = o.jaw_close_threshold;
