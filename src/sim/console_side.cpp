@@ -203,9 +203,11 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   std::vector<render::ToolFrameInput> inputs(arms);
   render::HudInfo hud{.delay_s = options_.delay_s, .fps = hud_fps_, .tools = {}};
   Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
+  std::vector<Pose> tips_shown;
+  tips_shown.reserve(arms);  // references into it are held within each iteration only
   for (std::size_t a = 0; a < arms; ++a) {
     const ArmSetup& arm = world_.arms[a];
-    const Pose T_base_tip_shown = psms_[a].tipPose(frame.q[a]);
+    const Pose& T_base_tip_shown = tips_shown.emplace_back(psms_[a].tipPose(frame.q[a]));
     // Kinematics only: where the calibrated hand-eye and the measured joints put the tip,
     // against where it is (the true hand-eye and the true joints, wrist offsets included).
     if (a < frame.truth.p_tip_cam.size())
@@ -254,7 +256,7 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
   if (options_.prediction && options_.score_predictions)
     pending_.emplace(t + half_delay_, std::move(wait));
   frames_.push_back(std::move(fm));
-  return {frames_.back(), std::move(video)};
+  return {frames_.back(), std::move(video), std::move(tips_shown)};
 }
 
 }  // namespace sarpd::sim

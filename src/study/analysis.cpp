@@ -12,6 +12,8 @@
 #include <sarpd/study/analysis.hpp>
 #include <sarpd/study/box_plot.hpp>
 
+#include "line_error.hpp"
+
 namespace sarpd::study {
 
 namespace {
@@ -26,10 +28,6 @@ std::string joined(const std::vector<std::string>& items) {
     out += s;
   }
   return out;
-}
-
-Error lineError(const AnalysisOptions& options, int line, std::string_view problem) {
-  return Error::inFile(fmt::format("{}:{}", options.file_name, line), "", problem);
 }
 
 MeanSd meanSd(const std::vector<double>& values) {
@@ -142,14 +140,14 @@ StudyAnalysis analyzeTrials(const std::vector<Trial>& trials, const AnalysisOpti
   for (const Trial& t : trials) {
     if (std::find(options.conditions.begin(), options.conditions.end(), t.condition) ==
         options.conditions.end())
-      throw lineError(options, t.line,
+      throw lineError(options.file_name, t.line, "",
                       fmt::format("unknown condition \"{}\" (known: {})", t.condition,
                                   joined(options.conditions)));
     if (first_line.emplace(t.participant, t.line).second) a.participants.push_back(t.participant);
     if (t.practice) continue;
     const auto [it, inserted] = recorded.emplace(std::pair{t.participant, t.condition}, &t);
     if (!inserted)
-      throw lineError(options, t.line,
+      throw lineError(options.file_name, t.line, "",
                       fmt::format("participant {} has two recorded trials in condition {} (lines "
                                   "{} and {}); mark one practice (practice = 1) or remove it",
                                   t.participant, t.condition, it->second->line, t.line));
@@ -163,7 +161,7 @@ StudyAnalysis analyzeTrials(const std::vector<Trial>& trials, const AnalysisOpti
     for (const std::string& c : options.conditions)
       if (present.contains(c) && !recorded.contains({p, c}))
         throw lineError(
-            options, first_line.at(p),
+            options.file_name, first_line.at(p), "",
             fmt::format("unpaired participant {}: no recorded trial in condition {}", p, c));
   if (a.participants.size() < 2)
     throw Error::inFile(options.file_name, "",

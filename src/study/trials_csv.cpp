@@ -13,6 +13,8 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/study/trials_csv.hpp>
 
+#include "line_error.hpp"
+
 namespace sarpd::study {
 
 namespace {
@@ -35,11 +37,6 @@ std::vector<std::string> canonicalColumns() {
     columns.emplace_back(name(kind));
   columns.emplace_back(kStarted);
   return columns;
-}
-
-// "<file>:<line>: <field>: <problem>": the line is part of the place, as compilers write it.
-Error lineError(std::string_view file, int line, std::string_view field, std::string_view problem) {
-  return Error::inFile(fmt::format("{}:{}", file, line), field, problem);
 }
 
 std::string_view trimmed(std::string_view s) {

@@ -60,7 +60,6 @@ ViewerSession::ViewerSession(const ViewerOptions& options)
 ViewerSession::ViewerSession(const ViewerOptions& options, sim::Scenario scenario)
     : options_(options),
       world_(std::move(scenario.world)),
-      psms_(world_.psms()),
       delay_s_(options.delay_s),
       master_(options.master, masterHomes(scenario.peg_transfer->setup())),
       recorder_(options.trials_csv) {
@@ -161,11 +160,11 @@ ViewerStep ViewerSession::step(TimeNs t, const DeviceInput& input) {
   std::vector<sim::RobotFrame> arrived = to_console_.pop(t, half_delay);
   if (!arrived.empty()) {
     const sim::RobotFrame& frame = arrived.back();
-    (void)console_->display(frame, t);
+    const sim::ConsoleSide::Displayed shown = console_->display(frame, t);
     out.displayed = true;
     out.frame = frame.index;
-    for (std::size_t a = 0; a < frame.q.size(); ++a) {
-      out.p_tip_base_shown.push_back(psms_[a].tipPose(frame.q[a]).translation());
+    for (std::size_t a = 0; a < shown.T_base_tip_shown.size(); ++a) {
+      out.p_tip_base_shown.push_back(shown.T_base_tip_shown[a].translation());
       out.p_tip_base_predicted.push_back(console_->prediction(a).T_base_tip.translation());
     }
   }

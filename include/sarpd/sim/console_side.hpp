@@ -82,6 +82,9 @@ class ConsoleSide {
   struct Displayed {
     FrameMetrics& metrics;  ///< valid until the next display()
     cv::Mat video;
+    /// Per arm, base frame: the tip by the joints that came with the frame (what the image
+    /// shows, as the console knows it), which eq. 7-8's opacity compared the prediction with.
+    std::vector<Pose> T_base_tip_shown;
   };
   Displayed display(const RobotFrame& frame, TimeNs t);
 

@@ -99,7 +99,6 @@ class ViewerSession {
 
   ViewerOptions options_;
   sim::WorldSetup world_;
-  std::vector<kinematics::Psm> psms_;
   double delay_s_ = 0.0;
   VirtualMaster master_;
   std::unique_ptr<sim::ConsoleSide> console_;
