@@ -18,7 +18,6 @@ sarpd_set_warnings(sarpd-bench-teleop)
 add_executable(sarpd-bench-camera camera_bench.cpp)
 target_link_libraries(sarpd-bench-camera PRIVATE sarpd::camera benchmark::benchmark
                                                  benchmark::benchmark_main)
-target_compile_definitions(sarpd-bench-camera PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 set_target_properties(sarpd-bench-camera PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-camera)
 
@@ -59,6 +58,5 @@ add_executable(sarpd-bench-sim sim_frame_bench.cpp)
 target_link_libraries(sarpd-bench-sim PRIVATE sarpd::sim_pipeline sarpd::sim sarpd::render
                                               sarpd::camera opencv_core benchmark::benchmark
                                               benchmark::benchmark_main)
-target_compile_definitions(sarpd-bench-sim PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 set_target_properties(sarpd-bench-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-sim)

@@ -10,6 +10,7 @@
 #include <sarpd/camera/camera_model.hpp>
 #include <sarpd/camera/distortion_maps.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 
 namespace {
 
@@ -17,8 +18,7 @@ using namespace sarpd;
 
 camera::CameraModel daVinciLeft() {
   return camera::readOpenCvStereoCalibration(
-             std::filesystem::path(SARPD_DATA_DIR) / "davinci-tooltrack" / "out_camera_data.xml",
-             1e-3)
+             sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml", 1e-3)
       .left;
 }
 

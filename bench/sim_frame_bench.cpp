@@ -10,6 +10,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/camera/distortion_maps.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/image_effects.hpp>
 #include <sarpd/sim/scenario.hpp>
@@ -33,8 +34,7 @@ double processCpuSeconds() {
 
 sim::Scenario scenario(int width, int height) {
   sim::ScenarioOptions o;
-  o.calibration =
-      std::filesystem::path(SARPD_DATA_DIR) / "davinci-tooltrack" / "out_camera_data.xml";
+  o.calibration = sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml";
   o.image_width = width;
   o.image_height = height;
   return sim::makeScenario(o);

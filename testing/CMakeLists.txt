@@ -3,7 +3,6 @@ add_library(sarpd_testing STATIC src/jacobian_check.cpp)
 add_library(sarpd::testing ALIAS sarpd_testing)
 target_include_directories(sarpd_testing PUBLIC include)
 target_link_libraries(sarpd_testing PUBLIC Eigen3::Eigen GTest::gtest)
-target_compile_definitions(sarpd_testing PUBLIC SARPD_TEST_DATA_DIR="${SARPD_DATA_DIR}")
 sarpd_set_warnings(sarpd_testing)
 
 sarpd_add_test(testing_test SOURCES src/jacobian_check_test.cpp DEPS sarpd::testing)

@@ -9,6 +9,5 @@ target_include_directories(sarpd PRIVATE "${CMAKE_CURRENT_BINARY_DIR}" "${CMAKE_
 target_link_libraries(sarpd PRIVATE sarpd::viewer_app sarpd::study sarpd::calibration sarpd::json_fields sarpd::sim_pipeline sarpd::tracking sarpd::sim_report sarpd::render sarpd::kinematics sarpd::camera sarpd::geometry sarpd::common
                                     CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 # Where the shipped data (the recorded da Vinci calibration) is, for defaults of the commands.
-target_compile_definitions(sarpd PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 set_target_properties(sarpd PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd)

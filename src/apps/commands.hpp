@@ -9,15 +9,14 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core.hpp>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/sim/pipeline.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
 namespace sarpd::apps {
 
-/// The recorded da Vinci stereo calibration shipped in data/ (T in mm): the default rig of the
-/// commands that need one.
-inline constexpr const char* kDefaultCalibrationFile =
-    SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+// sarpd::davinciCalibrationFile() (common/data_dir.hpp), the recorded da Vinci stereo calibration
+// shipped in data/ (T in mm), is the default rig of the commands that need one.
 
 /// "WIDTHxHEIGHT" (e.g. 1920x1080) -> size; sarpd::Error naming `option` otherwise.
 [[nodiscard]] cv::Size parseSize(const std::string& text, const std::string& option);

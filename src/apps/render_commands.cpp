@@ -34,7 +34,7 @@ struct BenchRenderArgs {
   std::string size = "1920x1080";
   int frames = 200;
   int warmup = 10;
-  std::string calibration = kDefaultCalibrationFile;
+  std::string calibration = davinciCalibrationFile();
   double canvas_scale = 1.0;
   std::string distortion = "vertex-warp";
   bool json = false;

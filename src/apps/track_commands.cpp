@@ -239,7 +239,7 @@ void benchTrack(const BenchTrackArgs& args) {
   const tracking::TrackingEyes eyes = parseEyes(args.eyes, "--eyes");
   const cv::Size size = parseSize(args.size, "--size");
   sim::ScenarioOptions scenario;
-  scenario.calibration = kDefaultCalibrationFile;
+  scenario.calibration = davinciCalibrationFile();
   scenario.image_width = size.width;
   scenario.image_height = size.height;
   const sim::FrameSequence sequence =

@@ -18,7 +18,7 @@ struct ViewArgs {
   viewer::ViewerAppOptions app;
   std::string layout = "side-by-side";
   std::string image_size = "360x288";
-  std::string calibration = kDefaultCalibrationFile;
+  std::string calibration = davinciCalibrationFile();
   bool no_prediction = false;
   bool no_tracking = false;
   bool no_panel = false;

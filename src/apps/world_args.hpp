@@ -23,7 +23,7 @@ struct WorldArgs {
   double handeye_error_deg = 4.0;
   double wrist_offset_deg = 0.5;
   std::string image_size;  ///< empty: the calibration's
-  std::string calibration = kDefaultCalibrationFile;
+  std::string calibration = davinciCalibrationFile();
   /// --handeye: hand-eye YAMLs (sarpd calibrate handeye) the console uses instead.
   std::vector<std::string> handeye_files;
 

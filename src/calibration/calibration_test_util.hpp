@@ -11,6 +11,7 @@
 #include <sarpd/calibration/capture_planner.hpp>
 #include <sarpd/calibration/hand_eye_calibration.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/geometry/se3.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
@@ -30,8 +31,7 @@ struct SyntheticCapture {
 };
 
 inline camera::StereoRig daVinciRig() {
-  return camera::readOpenCvStereoCalibration(
-      SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml", 1e-3);
+  return camera::readOpenCvStereoCalibration(sarpd::davinciCalibrationFile(), 1e-3);
 }
 
 /// noise_px: the RMS of each corner's 2D displacement (each axis noise_px / sqrt 2).

@@ -9,6 +9,7 @@
 #include <sarpd/calibration/capture_set.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/inside_folder.hpp>
 #include <sarpd/common/json_fields.hpp>
 
 namespace sarpd::calibration {
@@ -41,11 +42,8 @@ void writeJsonFile(const fs::path& path, const json& j) {
 }
 
 /// A relative path inside the set's folder (no absolute path, no "..").
-fs::path insidePath(const json& j, const Place& at) {
-  const fs::path p = fs::path(string(j, at)).lexically_normal();
-  if (p.empty() || p.is_absolute() || *p.begin() == "..")
-    fail(at, fmt::format("'{}' must be a path inside the capture folder", p.string()));
-  return p;
+fs::path insidePath(const fs::path& dir, const json& j, const Place& at) {
+  return relativePathInside(dir, string(j, at), at.file, at.field);
 }
 
 std::vector<double> csvNumbers(const std::string& line) {
@@ -89,7 +87,7 @@ CaptureSet readCaptureSet(const fs::path& dir) {
 
   CaptureSet set;
   set.dir = dir;
-  set.rig_file = insidePath(member(index, "rig", at), at / "rig");
+  set.rig_file = insidePath(dir, member(index, "rig", at), at / "rig");
   const json& arm = member(index, "arm", at);
   set.arm_name = string(member(arm, "name", at / "arm"), at / "arm" / "name");
   set.arm_model = string(member(arm, "arm_model", at / "arm"), at / "arm" / "arm_model");
@@ -118,13 +116,13 @@ CaptureSet readCaptureSet(const fs::path& dir) {
   for (std::size_t i = 0; i < images.size(); ++i) {
     const Place image_at = at / "images";
     CaptureImages c;
-    c.left = insidePath(member(images[i], "left", image_at[i]), image_at[i] / "left");
+    c.left = insidePath(dir, member(images[i], "left", image_at[i]), image_at[i] / "left");
     if (images[i].contains("right"))
-      c.right = insidePath(images[i]["right"], image_at[i] / "right");
+      c.right = insidePath(dir, images[i]["right"], image_at[i] / "right");
     set.images.push_back(std::move(c));
   }
 
-  const fs::path joints_name = insidePath(member(index, "joints", at), at / "joints");
+  const fs::path joints_name = insidePath(dir, member(index, "joints", at), at / "joints");
   const fs::path joints_path = dir / joints_name;
   std::ifstream in(joints_path);
   if (!in) throw Error::inFile(joints_path.string(), "", "cannot be opened");

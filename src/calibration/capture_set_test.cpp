@@ -75,6 +75,19 @@ TEST(CaptureSet, MalformedEntriesAreErrorsNamingTheField) {
             std::string::npos);
 }
 
+TEST(CaptureSet, AnImageLinkLeadingOutOfTheFolderIsRefused) {
+  const auto root = sarpd::testing::testDirectory();
+  const auto dir = root / "set";
+  std::filesystem::create_directories(dir);
+  writeCaptureSet(sampleSet(dir, 2));
+  // images/ is a link to a folder outside the set: its images are not the set's to read.
+  std::filesystem::create_directories(root / "elsewhere");
+  std::filesystem::create_directory_symlink(root / "elsewhere", dir / "images");
+  const std::string e = sarpd::testing::errorOf([&] { (void)readCaptureSet(dir); });
+  EXPECT_NE(e.find("images[0].left: 'images/l0.png' leads outside the folder"), std::string::npos)
+      << e;
+}
+
 TEST(CaptureSet, TruthRoundTrips) {
   const auto dir = sarpd::testing::testDirectory();
   EXPECT_FALSE(readCaptureTruth(dir).has_value());

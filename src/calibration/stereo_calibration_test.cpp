@@ -6,6 +6,7 @@
 
 #include <sarpd/calibration/stereo_calibration.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/testing/errors.hpp>
 
@@ -13,8 +14,8 @@ namespace sarpd::calibration {
 namespace {
 
 const camera::StereoRig& daVinciRig() {
-  static const camera::StereoRig rig = camera::readOpenCvStereoCalibration(
-      SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml", 1e-3);
+  static const camera::StereoRig rig =
+      camera::readOpenCvStereoCalibration(sarpd::davinciCalibrationFile(), 1e-3);
   return rig;
 }
 

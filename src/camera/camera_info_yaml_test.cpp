@@ -5,6 +5,7 @@
 
 #include <sarpd/camera/camera_info_yaml.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/rotation.hpp>
 #include <sarpd/geometry/so3.hpp>
@@ -21,7 +22,7 @@ using sarpd::testing::replaced;
 using sarpd::testing::testDirectory;
 using sarpd::testing::writeText;
 
-const std::filesystem::path kData = SARPD_TEST_DATA_DIR;
+const std::filesystem::path kData = sarpd::shippedDataDir();
 const std::filesystem::path kLeftFixture = kData / "camera" / "davinci_left.yaml";
 const std::filesystem::path kRightFixture = kData / "camera" / "davinci_right.yaml";
 const std::filesystem::path kDaVinciXml = kData / "davinci-tooltrack" / "out_camera_data.xml";

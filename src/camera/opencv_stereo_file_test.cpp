@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/rotation.hpp>
 #include <sarpd/geometry/so3.hpp>
@@ -24,7 +25,7 @@ using sarpd::testing::testDirectory;
 using sarpd::testing::writeText;
 
 const std::filesystem::path kDaVinciXml =
-    std::filesystem::path(SARPD_TEST_DATA_DIR) / "davinci-tooltrack" / "out_camera_data.xml";
+    sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml";
 constexpr double kMillimetre = 1e-3;
 
 void expectSameRig(const StereoRig& a, const StereoRig& b) {

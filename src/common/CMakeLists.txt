@@ -1,10 +1,13 @@
 sarpd_add_module(common
-  SOURCES error.cpp
+  SOURCES error.cpp inside_folder.cpp data_dir.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
+# The source tree's data/ folder, in this one file only (common/data_dir.hpp says why).
+set_source_files_properties(data_dir.cpp PROPERTIES
+                            COMPILE_DEFINITIONS "SARPD_DATA_DIR=\"${SARPD_DATA_DIR}\"")
 
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(common_test SOURCES error_test.cpp DEPS sarpd::common)
+  sarpd_add_test(common_test SOURCES error_test.cpp inside_folder_test.cpp DEPS sarpd::common)
 endif()
 
 # OpenCV FileStorage opening, apart from sarpd::common so that only its users link OpenCV.

@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/dvrk_json.hpp>
@@ -17,7 +18,7 @@ namespace fs = std::filesystem;
 constexpr double kPi = std::numbers::pi;
 
 fs::path fixture(const std::string& relative) {
-  return fs::path(SARPD_TEST_DATA_DIR) / "dvrk" / relative;
+  return sarpd::shippedDataDir() / "dvrk" / relative;
 }
 
 // Limits may differ by the rounding of degree values in the older format.

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <opencv2/core.hpp>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/rotation.hpp>
 #include <sarpd/kinematics/builtin.hpp>
@@ -20,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path trackData(const std::string& name) {
-  return fs::path(SARPD_TEST_DATA_DIR) / "davinci-tooltrack" / name;
+  return sarpd::shippedDataDir() / "davinci-tooltrack" / name;
 }
 
 TEST(ToolTrackConfig, ReadsTheRecordedFileLikeTheBuiltins) {

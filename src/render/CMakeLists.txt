@@ -49,8 +49,6 @@ if(SARPD_BUILD_TESTS)
             display_window_test.cpp
     DEPS sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY fmt::fmt opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
-  target_compile_definitions(render_gl_test PRIVATE
-                             SARPD_RENDER_GOLDEN_DIR="${SARPD_DATA_DIR}/render/golden")
   # The window test needs an X display: run it once more under Xvfb (installed by
   # scripts/install-deps.sh), where it cannot skip.
   find_program(SARPD_XVFB_RUN xvfb-run)

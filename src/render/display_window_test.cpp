@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/psm.hpp>
@@ -26,8 +27,8 @@ bool haveDisplay() {
 
 TEST(DisplayWindow, EachEyeInItsOwnWindow) {
   if (!haveDisplay()) GTEST_SKIP() << "no DISPLAY: run under xvfb-run -a";
-  const camera::StereoRig rig = camera::readOpenCvStereoCalibration(
-      std::string(SARPD_TEST_DATA_DIR) + "/davinci-tooltrack/out_camera_data.xml", 1e-3);
+  const camera::StereoRig rig =
+      camera::readOpenCvStereoCalibration(sarpd::davinciCalibrationFile(), 1e-3);
   // The renderer's context: a hidden window (displays can share only with a window).
   GlContext main({.kind = GlContextKind::kWindow, .width = 64, .height = 64, .visible = false});
   StereoArRenderer renderer(rig);

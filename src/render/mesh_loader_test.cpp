@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/mesh_loader.hpp>
 
@@ -15,7 +16,7 @@ using test::expectBounds;
 using test::expectGoodSolid;
 
 std::filesystem::path fixture(const std::string& name) {
-  return std::filesystem::path(SARPD_TEST_DATA_DIR) / "meshes" / name;
+  return sarpd::shippedDataDir() / "meshes" / name;
 }
 
 // The message of the sarpd::Error that loading `file` throws, or "" when it throws none.

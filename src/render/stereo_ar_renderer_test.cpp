@@ -17,6 +17,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/psm.hpp>
@@ -35,8 +36,8 @@ using geometry::Pose;
 using geometry::Vec3;
 namespace fs = std::filesystem;
 
-const fs::path kData = SARPD_TEST_DATA_DIR;
-const fs::path kGolden = SARPD_RENDER_GOLDEN_DIR;
+const fs::path kData = sarpd::shippedDataDir();
+const fs::path kGolden = sarpd::shippedDataDir() / "render" / "golden";
 
 camera::StereoRig davinciRig() {
   return camera::readOpenCvStereoCalibration(kData / "davinci-tooltrack" / "out_camera_data.xml",

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/render/tool_mesh.hpp>
@@ -159,7 +160,7 @@ TEST(ToolMesh, EveryBuiltinToolHasOneGoodMeshPerPartOnItsLink) {
 TEST(ToolMesh, MeshRefIsLoadedScaledAndPlaced) {
   kinematics::ToolGeometry g = kinematics::builtinTool("LND400006").geometry;
   kinematics::MeshRef ref;
-  ref.path = std::filesystem::path(SARPD_TEST_DATA_DIR) / "meshes" / "box_10x20x30_mm_ascii.stl";
+  ref.path = sarpd::shippedDataDir() / "meshes" / "box_10x20x30_mm_ascii.stl";
   ref.scale = 0.001;
   ref.T_link_mesh.linear() =
       Eigen::AngleAxisd(kPi / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();

@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 
 #include "mesh_test_util.hpp"
@@ -26,9 +27,8 @@ using camera::Vec2;
 using camera::Vec3;
 
 camera::CameraModel davinciLeft() {
-  return camera::readOpenCvStereoCalibration(std::filesystem::path(SARPD_TEST_DATA_DIR) /
-                                                 "davinci-tooltrack" / "out_camera_data.xml",
-                                             1e-3)
+  return camera::readOpenCvStereoCalibration(
+             sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml", 1e-3)
       .left;
 }
 

@@ -18,7 +18,6 @@ sarpd_add_module(ros
   PUBLIC_DEPS sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render sarpd::teleop sarpd::camera
               sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
   PRIVATE_DEPS fmt::fmt)
-target_compile_definitions(sarpd_ros PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 # GCC 12 reports a false -Wrestrict in std::string at -O3 (GCC bug 105329) in roscpp's headers.
 target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
@@ -27,7 +26,6 @@ set(SARPD_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/sarpd")
 foreach(node console delay sim tracker record_dataset)
   add_executable(ros_${node} ${node}_node.cpp)
   target_link_libraries(ros_${node} PRIVATE sarpd::ros fmt::fmt)
-  target_compile_definitions(ros_${node} PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
   set_target_properties(ros_${node} PROPERTIES OUTPUT_NAME sarpd_${node}
                                                RUNTIME_OUTPUT_DIRECTORY "${SARPD_ROS_PACKAGE_DIR}/bin")
   sarpd_set_warnings(ros_${node})

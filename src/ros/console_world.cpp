@@ -5,6 +5,7 @@
 #include <sarpd/calibration/hand_eye_file.hpp>
 #include <sarpd/camera/camera_info_yaml.hpp>
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/ros/params.hpp>
 #include <sarpd/sim/scenario.hpp>
@@ -108,8 +109,7 @@ sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh, const std::st
   o.handeye_error_mm = param<double>(pnh, "handeye_error_mm", o.handeye_error_mm);
   o.handeye_error_deg = param<double>(pnh, "handeye_error_deg", o.handeye_error_deg);
   o.wrist_offset_deg = param<double>(pnh, "wrist_offset_deg", o.wrist_offset_deg);
-  o.calibration = param<std::string>(
-      pnh, "calibration", std::string(SARPD_DATA_DIR) + "/davinci-tooltrack/out_camera_data.xml");
+  o.calibration = param<std::string>(pnh, "calibration", sarpd::davinciCalibrationFile());
   o.image_width = param<int>(pnh, "image_width", 0);
   o.image_height = param<int>(pnh, "image_height", 0);
   return o;

@@ -56,6 +56,10 @@ void FrameAssembler::addImage(std::deque<Image>& images, TimeNs stamp, cv::Mat i
 }
 
 void FrameAssembler::addLeft(TimeNs stamp, cv::Mat image) {
+  if (done_until_ && stamp <= *done_until_) {
+    ++dropped_;
+    return;
+  }
   addImage(left_, stamp, std::move(image), options_.max_images);
 }
 
@@ -135,6 +139,7 @@ FrameAssembler::Taken FrameAssembler::take() {
     if (waiting && !too_far && !before_joints) continue;
     // This pair is done with, and every older one: a frame is shown, or dropped once.
     const TimeNs stamp = l->stamp;
+    done_until_ = stamp;
     const std::size_t before = left_.size();
     std::erase_if(left_, [stamp](const Image& i) { return i.stamp <= stamp; });
     std::erase_if(right_, [&](const Image& i) { return i.stamp <= stamp + stereo_tolerance_; });
@@ -158,6 +163,7 @@ FrameAssembler::Taken FrameAssembler::take() {
 }
 
 void FrameAssembler::clear() {
+  done_until_.reset();
   left_.clear();
   right_.clear();
   for (auto& j : joints_)

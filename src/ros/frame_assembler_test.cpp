@@ -105,6 +105,30 @@ TEST(FrameAssembler, ShowsTheNewestCompleteFrameAndDropsOlderOnes) {
   ASSERT_TRUE(assembler.take().frame);
 }
 
+TEST(FrameAssembler, NeverGoesBackInTimeALateImageIsDroppedAndCounted) {
+  FrameAssembler assembler(FrameAssemblerOptions{.arms = 1});
+  const auto add = [&](TimeNs t, int value) {
+    assembler.addLeft(t, image(value));
+    assembler.addRight(t, image(value));
+    assembler.addJoints(0, t, joints(0.1));
+    assembler.addJaw(0, t, 0.0);
+  };
+  add(200 * kMs, 2);
+  ASSERT_TRUE(assembler.take().frame);
+  add(100 * kMs, 1);  // reordered by the link: older than the frame shown
+  add(200 * kMs, 3);  // the same stamp again: shown already
+  EXPECT_FALSE(assembler.take().frame);
+  EXPECT_EQ(assembler.framesDropped(), 2U);
+  add(233 * kMs, 4);
+  const auto taken = assembler.take();
+  ASSERT_TRUE(taken.frame);
+  EXPECT_EQ(taken.frame->stamp, 233 * kMs);
+  // After clear() (the robot side restarted) old stamps are welcome again.
+  assembler.clear();
+  add(100 * kMs, 5);
+  ASSERT_TRUE(assembler.take().frame);
+}
+
 TEST(FrameAssembler, PairsOnlyImagesWithinTheStereoTolerance) {
   FrameAssembler assembler(FrameAssemblerOptions{.arms = 1, .stereo_tolerance_s = 0.005});
   assembler.addLeft(100 * kMs, image(1));

@@ -9,6 +9,7 @@
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
 #include <sarpd/common/error.hpp>
+#include <sarpd/common/inside_folder.hpp>
 #include <sarpd/common/json_fields.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/dataset.hpp>
@@ -34,26 +35,10 @@ json readJson(const fs::path& file) {
   }
 }
 
-/// A file the index names: relative, inside the dataset folder, present.
+/// A file the index names: relative, inside the dataset folder (relativePathInside), present.
 fs::path fileInside(const fs::path& dir, const json& j, const Place& at) {
-  const std::string name = string(j, at);
-  const fs::path relative(name);
-  if (name.empty() || relative.is_absolute() || relative.has_root_name())
-    throw Error::inFile(at.file, at.field,
-                        fmt::format("'{}' must be a path relative to the dataset folder", name));
-  for (const fs::path& part : relative)
-    if (part == "..")
-      throw Error::inFile(at.file, at.field,
-                          fmt::format("'{}' names a file outside the dataset folder", name));
-  const fs::path file = dir / relative;
-  // A link inside the folder may still lead outside it.
-  std::error_code ec_file, ec_dir, ec;
-  const fs::path real = fs::weakly_canonical(file, ec_file);
-  const fs::path real_dir = fs::weakly_canonical(dir, ec_dir);
-  const auto [d, f] = std::mismatch(real_dir.begin(), real_dir.end(), real.begin(), real.end());
-  if (ec_file || ec_dir || d != real_dir.end())
-    throw Error::inFile(at.file, at.field,
-                        fmt::format("'{}' names a file outside the dataset folder", name));
+  const fs::path file = dir / relativePathInside(dir, string(j, at), at.file, at.field);
+  std::error_code ec;
   if (!fs::is_regular_file(file, ec))
     throw Error::inFile(file.string(), "",
                         fmt::format("missing (named by {} in {})", at.field,

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/dataset_recorder.hpp>
@@ -19,7 +20,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kCalibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+const std::string kCalibration = sarpd::davinciCalibrationFile();
 
 RecordOptions shortRecording() {
   RecordOptions o;
@@ -231,7 +232,7 @@ TEST_F(RecordedDataset, DamagedDatasetsNameTheFile) {
   writeText(outside / "index.json",
             replaced(readText(outside / "index.json"), "\"robot.json\"", "\"../peg/robot.json\""));
   expectFileError([&] { (void)readDataset(outside); }, outside / "index.json", "robot",
-                  "outside the dataset folder");
+                  "names a file outside the folder");
 
   const fs::path missing = copy(root / "missing_frame");
   fs::remove(missing / "frames" / "000010_left.png");

@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <opencv2/core.hpp>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/davinci_recording.hpp>
@@ -19,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path data(const char* name) {
-  return fs::path(SARPD_TEST_DATA_DIR) / "davinci-tooltrack" / name;
+  return sarpd::shippedDataDir() / "davinci-tooltrack" / name;
 }
 const fs::path kPsm1 = data("sim-PSM1-2016Feb05T175836.xml");
 const fs::path kPsm2 = data("sim-PSM2-2016Feb05T175836.xml");

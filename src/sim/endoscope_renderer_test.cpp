@@ -16,6 +16,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/ik.hpp>
@@ -34,7 +35,7 @@ using geometry::Vec2;
 
 camera::StereoRig davinciRig() {
   return camera::readOpenCvStereoCalibration(
-      fs::path(SARPD_TEST_DATA_DIR) / "davinci-tooltrack" / "out_camera_data.xml", 1e-3);
+      sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml", 1e-3);
 }
 
 /// The reference projection: OpenCV's own, independent of sarpd's camera module.

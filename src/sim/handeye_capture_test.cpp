@@ -7,6 +7,7 @@
 #include <sarpd/calibration/capture_set.hpp>
 #include <sarpd/calibration/hand_eye_calibration.hpp>
 #include <sarpd/calibration/opencv_hand_eye.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/geometry/so3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/handeye_capture.hpp>
@@ -19,7 +20,7 @@ namespace {
 TEST(HandEyeCaptures, CalibrateToIssueSevensAccuracy) {
   const auto dir = sarpd::testing::testDirectory() / "captures";
   HandEyeCaptureOptions options;
-  options.world.calibration = SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  options.world.calibration = sarpd::davinciCalibrationFile();
   options.world.seed = 3;
   options.arm = "PSM2";
   (void)recordHandEyeCaptures(options, dir);
@@ -91,7 +92,7 @@ TEST(HandEyeCaptures, CalibrateToIssueSevensAccuracy) {
 TEST(HandEyeCaptures, BadOptionsAndAnExistingFolderAreErrors) {
   const auto dir = sarpd::testing::testDirectory();
   HandEyeCaptureOptions options;
-  options.world.calibration = SARPD_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  options.world.calibration = sarpd::davinciCalibrationFile();
   EXPECT_NE(sarpd::testing::errorOf([&] {
               (void)recordHandEyeCaptures(options, dir);
             }).find("exists already"),

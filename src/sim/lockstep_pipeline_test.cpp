@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
 #include <sarpd/sim/scenario.hpp>
@@ -24,7 +25,7 @@ PipelineOptions shortRun() {
   // The exact checks draw with the calibrated (= true) hand-eye; the tracker's estimate would be
   // a fraction of a millimetre off. TrackingCorrectsTheWrongCalibration has it on.
   o.tracking = false;
-  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.calibration = sarpd::davinciCalibrationFile();
   return o;
 }
 
@@ -36,7 +37,7 @@ TEST(LockstepPipeline, TrackingCorrectsTheWrongCalibration) {
   PipelineOptions o;
   o.delay_s = 1.0;
   o.duration_s = 6.0;
-  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.calibration = sarpd::davinciCalibrationFile();
   const PipelineResult tracked = runLockstep(o);
   ASSERT_TRUE(tracked.run.tracking_enabled);
   ASSERT_TRUE(tracked.summary.prediction_iou.all.has_value());
@@ -66,7 +67,7 @@ TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
   PipelineOptions o;
   o.delay_s = 1.0;
   o.duration_s = 6.5;
-  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.calibration = sarpd::davinciCalibrationFile();
   o.occlusions.push_back(parseOcclusion("PSM1:2.5:2"));
   const PipelineResult r = runLockstep(o);
   ASSERT_EQ(r.summary.occlusions.size(), 1U);
@@ -192,7 +193,7 @@ TEST(LockstepPipeline, WristOffsetsMoveTheTrueToolsSlightly) {
     ScenarioOptions so;
     so.seed = seed;
     so.wrist_offset_deg = 2.0;
-    so.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+    so.calibration = sarpd::davinciCalibrationFile();
     const Scenario s = makeScenario(so);
     return std::pair{s.world.arms[0].wrist_offset_rad, s.world.arms[1].wrist_offset_rad};
   };

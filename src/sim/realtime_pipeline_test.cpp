@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/sim/realtime_pipeline.hpp>
 
 namespace sarpd::sim {
@@ -15,7 +16,7 @@ TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
   o.delay_s = 0.5;
   o.duration_s = 2.5;
   o.warmup_s = 0.0;
-  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.calibration = sarpd::davinciCalibrationFile();
   int video_frames = 0;
   const PipelineResult r = runRealtime(o, [&](const cv::Mat& frame, double progress) {
     ++video_frames;

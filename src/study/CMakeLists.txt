@@ -20,6 +20,4 @@ if(SARPD_BUILD_TESTS)
     SOURCES error_kind_test.cpp trials_csv_test.cpp statistics_test.cpp box_plot_test.cpp
             analysis_test.cpp
     DEPS sarpd::study opencv_core opencv_imgcodecs nlohmann_json::nlohmann_json)
-  target_compile_definitions(study_test
-    PRIVATE SARPD_STUDY_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data/study")
 endif()

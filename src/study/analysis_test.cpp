@@ -9,6 +9,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/study/analysis.hpp>
 #include <sarpd/study/trials_csv.hpp>
 #include <sarpd/testing/errors.hpp>
@@ -20,7 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 using sarpd::testing::errorOf;
 
-const fs::path kSample = fs::path(SARPD_STUDY_TEST_DATA_DIR) / "sample_trials.csv";
+const fs::path kSample =
+    (sarpd::shippedDataDir().parent_path() / "tests" / "data" / "study") / "sample_trials.csv";
 
 // The sample's recorded trials per condition, participants in file order (P01..P08, "Doe, Jane",
 // P10), read off tests/data/study/sample_trials.csv by Python's csv module: weighted errors by

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/study/trials_csv.hpp>
@@ -18,7 +19,7 @@ ViewerOptions smallSession(double delay_s) {
   ViewerOptions o;
   o.delay_s = delay_s;
   o.tracking = false;  // the tracker's worker is not what these tests are about
-  o.calibration = SARPD_TEST_DATA_DIR "/davinci-tooltrack/out_camera_data.xml";
+  o.calibration = sarpd::davinciCalibrationFile();
   o.image_width = 180;
   o.image_height = 144;
   return o;

@@ -46,7 +46,7 @@ expect_stderr_contains "000007_left.png: missing"
 expect_one_line_stderr
 damaged; sed -i 's/"robot.json"/"..\/ds\/robot.json"/' "$WORK/dmg/index.json"
 expect_exit 2 "$SARPD" replay "$WORK/dmg" --out "$WORK/bad"
-expect_stderr_contains "outside the dataset folder"
+expect_stderr_contains "names a file outside the folder"
 expect_one_line_stderr
 damaged; sed -i 's/"version": 1/"version": 2/' "$WORK/dmg/index.json"
 expect_exit 2 "$SARPD" replay "$WORK/dmg" --out "$WORK/bad"

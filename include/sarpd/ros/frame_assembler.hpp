@@ -53,6 +53,8 @@ class FrameAssembler {
  public:
   explicit FrameAssembler(FrameAssemblerOptions options);
 
+  /// A left image at or before the stamp of a pair already done with (shown or dropped) comes
+  /// too late to be shown (the display never goes back in time): it is dropped and counted.
   void addLeft(TimeNs stamp, cv::Mat image);
   void addRight(TimeNs stamp, cv::Mat image);
   void addJoints(std::size_t arm, TimeNs stamp, const kinematics::PsmJoints& q);
@@ -98,6 +100,7 @@ class FrameAssembler {
   std::vector<std::deque<Sample<kinematics::PsmJoints>>> joints_;
   std::vector<std::deque<Sample<double>>> jaws_;
   std::uint64_t dropped_ = 0;
+  std::optional<TimeNs> done_until_;  ///< the newest left stamp done with, since clear()
 };
 
 }  // namespace sarpd::ros1
