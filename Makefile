@@ -1,15 +1,30 @@
 # The two entry points of the README. Each does all set-up on a fresh Debian 12 machine.
-#   make test   install dependencies, configure (CI preset: warnings are errors), build, run every test
+#   make test   install dependencies; build with AddressSanitizer + UBSan (warnings are errors) and
+#               run every test, the fuzz corpora included (docs/hardening.md)
+#   make test-tsan, make test-fuzz: the ThreadSanitizer and libFuzzer builds (not yet in CI)
 #   make demo   install dependencies, build a release binary, run `sarpd demo` on the simulator
-.PHONY: deps test demo build bench format clean
+.PHONY: deps test test-asan test-tsan test-fuzz demo build bench format clean
 
 deps:
 	./scripts/install-deps.sh
 
 test: deps
-	cmake --preset ci
-	cmake --build --preset ci
-	ctest --preset ci
+	$(MAKE) test-asan
+
+test-asan:
+	cmake --preset asan
+	cmake --build --preset asan
+	ctest --preset asan
+
+test-tsan:
+	cmake --preset tsan
+	cmake --build --preset tsan
+	ctest --preset tsan
+
+test-fuzz:
+	cmake --preset fuzz
+	cmake --build --preset fuzz
+	./scripts/fuzz.sh --seconds 20 --jobs 2
 
 build: deps
 	cmake --preset release

@@ -7,6 +7,10 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git clang-format
+  # hardening (issue 10, docs/hardening.md): ccache lets CI's clean clones reuse the last build's
+  # objects; clang with libFuzzer (libclang-rt-14-dev) builds the fuzz targets; llvm-symbolizer
+  # (llvm) gives the sanitizers' reports their file and line
+  ccache clang libclang-rt-14-dev llvm
   # core libraries (see README, "Dependencies")
   libeigen3-dev libopencv-dev libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libspdlog-dev libfmt-dev

@@ -8,6 +8,7 @@ sarpd_add_module(calibration
   PUBLIC_DEPS sarpd::camera sarpd::kinematics sarpd::geometry sarpd::common Eigen3::Eigen
               opencv_core
   PRIVATE_DEPS sarpd::json_fields Ceres::ceres opencv_calib3d opencv_imgproc yaml-cpp fmt::fmt)
+sarpd_gcc_sanitizer_false_positives(checkerboard.cpp)  # std::regex: cmake/Sanitizers.cmake
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(calibration_test
@@ -17,5 +18,4 @@ if(SARPD_BUILD_TESTS)
          opencv_core opencv_imgproc
          opencv_calib3d)
   target_include_directories(calibration_test PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
-  target_compile_definitions(calibration_test PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
 endif()

@@ -11,6 +11,8 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/gl_check.hpp>
 
+#include "driver_pin.hpp"
+
 namespace sarpd::render {
 
 void GlContextOptions::validate() const {
@@ -68,6 +70,7 @@ struct GlContext::Impl {
       tried += name + ": eglInitialize failed; ";
       return false;
     }
+    detail::pinDriversForLeakReports();  // ASan builds only: driver_pin.hpp
     const EGLint config_attribs[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE,
                                      EGL_OPENGL_BIT, EGL_NONE};
     EGLConfig config = nullptr;

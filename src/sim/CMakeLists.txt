@@ -67,9 +67,12 @@ sarpd_add_module(sim_pipeline
                nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_pipeline_test
-    SOURCES lockstep_pipeline_test.cpp dataset_test.cpp realtime_pipeline_test.cpp
-            handeye_capture_test.cpp tool_overlay_test.cpp
+    SOURCES lockstep_pipeline_test.cpp dataset_test.cpp handeye_capture_test.cpp
+            tool_overlay_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::calibration sarpd::camera
          nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
-  target_compile_definitions(sim_pipeline_test PRIVATE SARPD_DATA_DIR="${SARPD_DATA_DIR}")
+  # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
+  # what it runs (docs/hardening.md).
+  sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp
+    DEPS sarpd::sim_pipeline sarpd::sim_report opencv_core)
 endif()

@@ -14,4 +14,5 @@ if(SARPD_BUILD_TESTS)
             tool_acquisition_test.cpp
             geometric_context_test.cpp pnp_initializer_test.cpp hand_eye_tracker_test.cpp
     DEPS sarpd::tracking sarpd::testing opencv_imgproc)
+  sarpd_gcc_sanitizer_false_positives(pnp_initializer_test.cpp)  # cmake/Sanitizers.cmake
 endif()

@@ -18,6 +18,7 @@ sarpd_add_module(viewer_app
   PUBLIC_DEPS sarpd::viewer sarpd::render
   PRIVATE_DEPS PkgConfig::IMGUI PkgConfig::EPOXY glfw opencv_imgcodecs opencv_core
                nlohmann_json::nlohmann_json fmt::fmt)
+sarpd_gcc_sanitizer_false_positives(viewer_app.cpp)  # std::regex: cmake/Sanitizers.cmake
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(viewer_test
