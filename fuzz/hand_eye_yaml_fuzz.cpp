@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include <sarpd/calibration/hand_eye_file.hpp>
+#include <sarpd/geometry/so3.hpp>
 
 #include "support/fuzz_support.hpp"
 
@@ -12,10 +13,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   fz::expectOnlySarpdErrors([&] {
     const sarpd::calibration::HandEyeFile h = sarpd::calibration::readHandEyeYaml(file);
     fz::check(h.T_cam_base.matrix().allFinite(), "T_cam_base is finite");
-    const Eigen::Matrix3d R = h.T_cam_base.linear();
-    fz::check((R.transpose() * R - Eigen::Matrix3d::Identity()).norm() < 1e-6,
-              "T_cam_base's rotation is orthonormal");
-    fz::check(std::abs(R.determinant() - 1.0) < 1e-6, "T_cam_base's rotation has det +1");
+    // The reader's own test is isRotation(R, 1e-6); a looser one here cannot disagree with it
+    // on rounding.
+    fz::check(sarpd::geometry::isRotation(h.T_cam_base.linear(), 1e-5),
+              "T_cam_base's rotation is a rotation");
   });
   return 0;
 }

@@ -1,4 +1,7 @@
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <iterator>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -38,6 +41,17 @@ cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
     throw Error::inFile(file, "", "cannot open file (no such file)");
   }
   if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
+  // XML and YAML are text: a NUL byte means the file is something else. OpenCV 4.6's XML parser
+  // dereferences a null pointer on some such files (found by fuzz/tooltrack_files), so they are
+  // refused before it sees them.
+  {
+    std::ifstream in(path, std::ios::binary);
+    std::istreambuf_iterator<char> it(in), end;
+    for (std::uintmax_t offset = 0; it != end; ++it, ++offset)
+      if (*it == '\0')
+        throw Error::inFile(file, "",
+                            fmt::format("not a text file (a NUL byte at offset {})", offset));
+  }
   cv::FileStorage fs;
   try {
     if (!fs.open(file, cv::FileStorage::READ)) {
@@ -46,6 +60,12 @@ cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
   } catch (const cv::Exception& e) {
     throw Error::inFile(
         file, "", fmt::format("malformed OpenCV FileStorage file: {}", describeCvError(e, file)));
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    // OpenCV's parsers also throw the standard library's exceptions (std::length_error on a
+    // huge string length: fuzz/opencv_calibration).
+    throw Error::inFile(file, "", fmt::format("malformed OpenCV FileStorage file: {}", e.what()));
   }
   return fs;
 }
