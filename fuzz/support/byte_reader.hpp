@@ -2,12 +2,12 @@
 // Values drawn from a fuzz input, front to back; past its end every value is zero (or empty).
 // For the targets that build messages or call sequences instead of parsing text. Our own (not
 // LLVM's FuzzedDataProvider) so that the corpus replay also builds with GCC.
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
 #include <string>
 #include <type_traits>
-#include <vector>
 
 namespace sarpd::fuzz {
 
@@ -39,15 +39,6 @@ class ByteReader {
     std::string s(reinterpret_cast<const char*>(data_ + std::min(at_, size_)), n);
     at_ += n;
     return s;
-  }
-
-  /// Up to max_size values of T (each any bit pattern: NaN, infinities, denormals).
-  template <typename T>
-  [[nodiscard]] std::vector<T> vector(std::size_t max_size) {
-    std::vector<T> v(below(static_cast<std::uint32_t>(max_size + 1)));
-    for (T& x : v)
-      x = take<T>();
-    return v;
   }
 
  private:

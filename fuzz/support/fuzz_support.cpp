@@ -45,6 +45,12 @@ bool plainName(std::string_view name) {
   return true;
 }
 
+void writeBytes(const fs::path& file, std::string_view bytes) {
+  std::ofstream out(file, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+  if (!out) failBug("cannot write " + file.string());
+}
+
 }  // namespace
 
 void failBug(const std::string& what) {
@@ -60,9 +66,7 @@ const fs::path& scratchDir() {
 
 fs::path writeScratchFile(std::string_view name, std::string_view bytes) {
   const fs::path file = scratchDir() / name;
-  std::ofstream out(file, std::ios::binary | std::ios::trunc);
-  out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-  if (!out) failBug("cannot write " + file.string());
+  writeBytes(file, bytes);
   return file;
 }
 
@@ -110,11 +114,8 @@ std::vector<std::pair<std::string, std::string>> splitFiles(std::string_view inp
 }
 
 void writeFiles(const fs::path& dir, std::string_view input) {
-  for (const auto& [name, bytes] : splitFiles(input)) {
-    std::ofstream out(dir / name, std::ios::binary | std::ios::trunc);
-    out.write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
-    if (!out) failBug("cannot write " + (dir / name).string());
-  }
+  for (const auto& [name, bytes] : splitFiles(input))
+    writeBytes(dir / name, bytes);
 }
 
 fs::path dataDir(std::string_view name) {
