@@ -40,6 +40,7 @@ TEST(DelayChannelOptions, DefaultsArePaperValues) {
   EXPECT_FALSE(o.allow_reordering);
   EXPECT_EQ(o.duplicate_probability, 0.0);
   EXPECT_EQ(o.seed, 1u);
+  EXPECT_TRUE(o.windows.empty());
   EXPECT_NO_THROW(o.validate());
   const DelayChannel<int> channel;
   EXPECT_EQ(channel.delayNs(), 500'000'000);
@@ -98,6 +99,96 @@ TEST(DelayChannelOptions, BoundaryValuesAreAccepted) {
   EXPECT_NO_THROW(o.validate());
   const DelayChannel<int> channel(o);
   EXPECT_EQ(channel.delayNs(), 1'000'000'000'000'000);
+}
+
+/// Two valid windows, [1, 2) and [3, 4), for the window-field cases to spoil.
+DelayChannelOptions twoWindows() {
+  DelayChannelOptions o;
+  o.windows = {LinkWindow{.start_s = 1.0, .end_s = 2.0, .jitter_s = 0.1},
+               LinkWindow{.start_s = 3.0, .end_s = 4.0, .outage = true}};
+  return o;
+}
+
+TEST(DelayChannelOptions, EachBadWindowFieldIsRejectedByName) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  struct WindowCase {
+    std::string field;  // the expected "windows[i].<field>"
+    std::function<void(DelayChannelOptions&)> spoil;
+    std::string also = {};  // more text the message must contain, if any
+  };
+  std::vector<WindowCase> cases;
+  for (const std::size_t i : {std::size_t{0}, std::size_t{1}}) {
+    const std::string w = "windows[" + std::to_string(i) + "].";
+    for (const double bad : {-1e-9, -0.5, nan, inf, -inf, 2e6}) {
+      cases.push_back(
+          {w + "start_s", [i, bad](DelayChannelOptions& o) { o.windows[i].start_s = bad; }});
+      cases.push_back(
+          {w + "jitter_s", [i, bad](DelayChannelOptions& o) { o.windows[i].jitter_s = bad; }});
+    }
+    for (const double bad : {-1.0, nan, inf, -inf, 2e6}) {
+      cases.push_back(
+          {w + "end_s", [i, bad](DelayChannelOptions& o) { o.windows[i].end_s = bad; }});
+    }
+    // Empty and inverted windows.
+    cases.push_back({w + "end_s",
+                     [i](DelayChannelOptions& o) { o.windows[i].end_s = o.windows[i].start_s; },
+                     "start_s"});
+    cases.push_back(
+        {w + "end_s",
+         [i](DelayChannelOptions& o) { o.windows[i].end_s = o.windows[i].start_s - 0.5; },
+         "start_s"});
+    for (const double bad : {-0.01, 1.0000001, 2.0, nan, inf, -inf}) {
+      cases.push_back({w + "loss_probability",
+                       [i, bad](DelayChannelOptions& o) { o.windows[i].loss_probability = bad; }});
+    }
+  }
+  // Overlapping: windows[1] starts inside windows[0].
+  cases.push_back({"windows[1].start_s", [](DelayChannelOptions& o) { o.windows[1].start_s = 1.5; },
+                   "windows[0].end_s"});
+  // Not sorted: windows[1] is wholly before windows[0].
+  cases.push_back({"windows[1].start_s",
+                   [](DelayChannelOptions& o) {
+                     o.windows[1].start_s = 0.2;
+                     o.windows[1].end_s = 0.5;
+                   },
+                   "sorted"});
+  // The index is the offending window's, further down the list too.
+  cases.push_back({"windows[2].start_s",
+                   [](DelayChannelOptions& o) {
+                     o.windows.push_back(LinkWindow{.start_s = 3.999, .end_s = 5.0});
+                   },
+                   "windows[1].end_s"});
+  for (const WindowCase& c : cases) {
+    DelayChannelOptions o = twoWindows();
+    ASSERT_NO_THROW(o.validate());
+    c.spoil(o);
+    const std::string expected = "DelayChannelOptions." + c.field + ":";
+    try {
+      o.validate();
+      ADD_FAILURE() << "validate() accepted a bad " << c.field;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(c.also), std::string::npos) << e.what();
+    }
+    try {
+      const DelayChannel<int> channel(o);
+      ADD_FAILURE() << "the constructor accepted a bad " << c.field;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST(DelayChannelOptions, BoundaryWindowsAreAccepted) {
+  DelayChannelOptions o;
+  constexpr double kMax = DelayChannelOptions::kMaxSeconds;
+  o.windows = {LinkWindow{.start_s = 0.0, .end_s = 1.0, .loss_probability = 1.0},
+               // Adjacent: starts exactly where the previous one ends.
+               LinkWindow{.start_s = 1.0, .end_s = 2.0, .outage = true, .jitter_s = kMax},
+               LinkWindow{.start_s = kMax - 1.0, .end_s = kMax, .allow_reordering = true}};
+  EXPECT_NO_THROW(o.validate());
+  EXPECT_NO_THROW(const DelayChannel<int> channel(o));
 }
 
 TEST(DelayChannelOptions, DuplicatesNeedACopyablePayload) {
@@ -273,6 +364,7 @@ TEST(DelayChannel, ALostMessageStillCountsForStampOrder) {
 TEST(DelayChannel, StatusNamesAreReadable) {
   EXPECT_EQ(toString(SendStatus::kQueued), "queued");
   EXPECT_EQ(toString(SendStatus::kLost), "lost");
+  EXPECT_EQ(toString(SendStatus::kLostOutage), "lost: link outage");
   EXPECT_NE(toString(SendStatus::kRejectedStampNotMonotonic).find("stamp"), std::string::npos);
 }
 
@@ -604,6 +696,336 @@ TEST(DelayChannelProperties, LossDoesNotChangeTheSurvivorsJitter) {
   ASSERT_GT(lossy.stats.lost, 0u);
   for (const Envelope<int>& e : lossy.delivered) {
     ASSERT_EQ(e.deliver_at, deliver_at[e.sequence]) << "message " << e.sequence;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Windows: outages, jitter, loss and reordering for the messages sent in a stretch of time
+
+struct WindowRun {
+  std::vector<SendStatus> status;        // indexed by sequence number (nothing is rejected)
+  std::vector<TimeNs> sent_at;           // indexed by sequence number
+  std::vector<Envelope<int>> delivered;  // in delivery order
+  DelayChannelStats stats;
+};
+
+/// Sends message i at channel time i * step for i < messages, then drains the channel.
+WindowRun sendEveryStep(const DelayChannelOptions& options, TimeNs step, int messages) {
+  DelayChannel<int> channel(options);
+  WindowRun run;
+  for (int i = 0; i < messages; ++i) {
+    const TimeNs now = static_cast<TimeNs>(i) * step;
+    run.status.push_back(channel.send(i, now, now));
+    run.sent_at.push_back(now);
+  }
+  run.delivered = channel.receive(std::numeric_limits<TimeNs>::max());
+  EXPECT_EQ(channel.inFlight(), 0u);
+  run.stats = channel.stats();
+  return run;
+}
+
+bool sentIn(TimeNs sent_at, double start_s, double end_s) {
+  return sent_at >= referenceNs(start_s) && sent_at < referenceNs(end_s);
+}
+
+/// The counters agree with the statuses and the envelopes, and the drained channel balances.
+::testing::AssertionResult checkCounts(const WindowRun& run) {
+  std::uint64_t lost = 0, outage = 0, duplicates = 0;
+  for (const SendStatus s : run.status) {
+    lost += s == SendStatus::kLost ? 1 : 0;
+    outage += s == SendStatus::kLostOutage ? 1 : 0;
+  }
+  for (const Envelope<int>& e : run.delivered) {
+    if (run.status[e.sequence] != SendStatus::kQueued) {
+      return ::testing::AssertionFailure() << "lost message " << e.sequence << " delivered";
+    }
+    duplicates += e.duplicate ? 1 : 0;
+  }
+  const DelayChannelStats& st = run.stats;
+  if (st.sent != run.status.size() || st.lost != lost + outage || st.outage_lost != outage ||
+      st.duplicated != duplicates || st.delivered != run.delivered.size()) {
+    return ::testing::AssertionFailure() << "stats disagree with what was seen";
+  }
+  if (st.sent != st.lost + st.delivered - st.duplicated) {
+    return ::testing::AssertionFailure() << "sent != lost + delivered - duplicated";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST(DelayChannelWindows, AnOutageLosesExactlyTheMessagesSentInIt) {
+  DelayChannelOptions o{.delay_s = 0.01};
+  o.windows = {LinkWindow{.start_s = 0.2, .end_s = 0.3, .outage = true}};
+  const WindowRun run = sendEveryStep(o, kMs, 1000);
+  for (std::size_t n = 0; n < run.status.size(); ++n) {
+    const bool down = n >= 200 && n < 300;
+    EXPECT_EQ(run.status[n], down ? SendStatus::kLostOutage : SendStatus::kQueued) << n;
+  }
+  ASSERT_EQ(run.delivered.size(), 900u);
+  for (std::size_t i = 0; i < run.delivered.size(); ++i) {
+    const Envelope<int>& e = run.delivered[i];
+    // The sequence numbers skip the outage: the receiver sees the gap.
+    EXPECT_EQ(e.sequence, i < 200 ? i : i + 100);
+    EXPECT_EQ(e.deliver_at, e.sent_at + referenceNs(0.01));  // the base delay, no jitter
+  }
+  EXPECT_TRUE(checkCounts(run));
+  EXPECT_EQ(run.stats.lost, 100u);
+  EXPECT_EQ(run.stats.outage_lost, 100u);
+
+  // The window is [start, end) to the nanosecond.
+  DelayChannel<int> channel(o);
+  EXPECT_EQ(channel.send(1, 0, 199'999'999), SendStatus::kQueued);
+  EXPECT_EQ(channel.send(2, 0, 200'000'000), SendStatus::kLostOutage);
+  EXPECT_EQ(channel.send(3, 0, 299'999'999), SendStatus::kLostOutage);
+  EXPECT_EQ(channel.send(4, 0, 300'000'000), SendStatus::kQueued);
+  const auto out = channel.receive(std::numeric_limits<TimeNs>::max());
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(out[0].sequence, 0u);
+  EXPECT_EQ(out[1].sequence, 3u);
+}
+
+TEST(DelayChannelWindows, AnOutageOnTopOfLossAndDuplicatesKeepsTheBalance) {
+  DelayChannelOptions o{.delay_s = 0.01, .loss_probability = 0.2, .duplicate_probability = 0.3};
+  o.windows = {LinkWindow{.start_s = 0.2, .end_s = 0.3, .outage = true, .loss_probability = 0.0}};
+  const WindowRun run = sendEveryStep(o, kMs, 1000);
+  std::uint64_t lost_outside = 0;
+  for (std::size_t n = 0; n < run.status.size(); ++n) {
+    if (n >= 200 && n < 300) {
+      EXPECT_EQ(run.status[n], SendStatus::kLostOutage) << n;
+    } else {
+      EXPECT_NE(run.status[n], SendStatus::kLostOutage) << n;
+      lost_outside += run.status[n] == SendStatus::kLost ? 1 : 0;
+    }
+  }
+  EXPECT_GT(lost_outside, 0u);
+  EXPECT_GT(run.stats.duplicated, 0u);
+  EXPECT_TRUE(checkCounts(run));
+  EXPECT_EQ(run.stats.outage_lost, 100u);
+  EXPECT_EQ(run.stats.lost, 100u + lost_outside);
+}
+
+// Base reordering on, so that outside the window nothing waits: there the delay is exact.
+TEST(DelayChannelWindows, AJitterWindowBoundsTheDelayByItsOwnJitter) {
+  DelayChannelOptions o{.delay_s = 0.1, .allow_reordering = true, .duplicate_probability = 0.3};
+  o.windows = {LinkWindow{.start_s = 1.0, .end_s = 2.0, .jitter_s = 0.05}};
+  const WindowRun run = sendEveryStep(o, kMs, 3000);
+  ASSERT_TRUE(checkCounts(run));
+  const TimeNs delay = referenceNs(0.1);
+  const TimeNs jitter = referenceNs(0.05);
+  TimeNs longest = 0;
+  std::uint64_t duplicates_inside = 0;
+  std::int64_t last_inside = -1;
+  for (const Envelope<int>& e : run.delivered) {
+    const TimeNs latency = e.deliver_at - e.sent_at;
+    if (!sentIn(e.sent_at, 1.0, 2.0)) {
+      ASSERT_EQ(latency, delay) << "message " << e.sequence;
+      continue;
+    }
+    ASSERT_GE(latency, delay) << "message " << e.sequence;
+    ASSERT_LE(latency, delay + jitter) << "message " << e.sequence;
+    longest = std::max(longest, latency);
+    duplicates_inside += e.duplicate ? 1 : 0;
+    if (!e.duplicate) {
+      // The window does not allow reordering: its messages come out in send order.
+      ASSERT_GT(static_cast<std::int64_t>(e.sequence), last_inside);
+      last_inside = static_cast<std::int64_t>(e.sequence);
+    }
+  }
+  EXPECT_GE(longest, delay + jitter * 9 / 10);  // the window's jitter is used, not the base's 0
+  EXPECT_GT(duplicates_inside, 0u);
+}
+
+// With the base in order, a message sent just after a window of larger jitter waits behind the
+// window's last deliveries, and no longer than that.
+TEST(DelayChannelWindows, AfterAJitterWindowInOrderMessagesWaitOnlyBehindIt) {
+  DelayChannelOptions o{.delay_s = 0.1};
+  o.windows = {LinkWindow{.start_s = 1.0, .end_s = 2.0, .jitter_s = 0.05}};
+  const WindowRun run = sendEveryStep(o, kMs, 3000);
+  ASSERT_TRUE(checkCounts(run));
+  ASSERT_EQ(run.delivered.size(), 3000u);
+  const TimeNs delay = referenceNs(0.1);
+  const TimeNs jitter = referenceNs(0.05);
+  bool waited = false;
+  for (std::size_t i = 0; i < run.delivered.size(); ++i) {
+    const Envelope<int>& e = run.delivered[i];
+    ASSERT_EQ(e.sequence, i);  // in order throughout
+    const TimeNs latency = e.deliver_at - e.sent_at;
+    ASSERT_GE(latency, delay);
+    if (e.sent_at < referenceNs(1.0) || e.sent_at >= referenceNs(2.05)) {
+      ASSERT_EQ(latency, delay) << "message " << e.sequence;
+    } else if (sentIn(e.sent_at, 1.0, 2.0)) {
+      ASSERT_LE(latency, delay + jitter) << "message " << e.sequence;
+    } else {
+      // Behind the window's messages, all sent before 2 s.
+      ASSERT_LE(e.deliver_at, referenceNs(2.0) + delay + jitter) << "message " << e.sequence;
+      waited = waited || latency > delay;
+    }
+  }
+  EXPECT_TRUE(waited);
+}
+
+TEST(DelayChannelWindows, ALossWindowLosesAtItsRateAndOnlyInside) {
+  // Reordering on, so that each survivor's delivery is its own jitter word, comparable below.
+  DelayChannelOptions o{.delay_s = 0.1, .jitter_s = 0.02, .allow_reordering = true, .seed = 17};
+  o.windows = {LinkWindow{.start_s = 1.0,
+                          .end_s = 11.0,
+                          .jitter_s = 0.02,
+                          .loss_probability = 0.1,
+                          .allow_reordering = true}};
+  const WindowRun run = sendEveryStep(o, kMs, 12'000);
+  ASSERT_TRUE(checkCounts(run));
+  EXPECT_EQ(run.stats.outage_lost, 0u);
+  std::uint64_t inside = 0, lost_inside = 0;
+  for (std::size_t n = 0; n < run.status.size(); ++n) {
+    if (sentIn(run.sent_at[n], 1.0, 11.0)) {
+      ++inside;
+      lost_inside += run.status[n] == SendStatus::kLost ? 1 : 0;
+    } else {
+      EXPECT_EQ(run.status[n], SendStatus::kQueued) << n;
+    }
+  }
+  ASSERT_EQ(inside, 10'000u);
+  EXPECT_GE(lost_inside, 800u);
+  EXPECT_LE(lost_inside, 1200u);
+  EXPECT_EQ(run.stats.lost, lost_inside);
+
+  // The window compares the same loss and jitter words with its own values: inside it, the same
+  // messages are lost as with a 10 % base loss, and every survivor keeps its delivery time.
+  DelayChannelOptions reference = o;
+  reference.windows.clear();
+  reference.loss_probability = 0.1;
+  const WindowRun plain = sendEveryStep(reference, kMs, 12'000);
+  std::vector<TimeNs> deliver_at(plain.status.size(), -1);
+  for (const Envelope<int>& e : plain.delivered)
+    deliver_at[e.sequence] = e.deliver_at;
+  for (std::size_t n = 0; n < run.status.size(); ++n) {
+    if (sentIn(run.sent_at[n], 1.0, 11.0)) {
+      ASSERT_EQ(run.status[n], plain.status[n]) << n;
+    }
+  }
+  for (const Envelope<int>& e : run.delivered) {
+    if (deliver_at[e.sequence] >= 0) {
+      ASSERT_EQ(e.deliver_at, deliver_at[e.sequence]) << e.sequence;
+    }
+  }
+}
+
+TEST(DelayChannelWindows, ReorderingHappensInsideAWindowAndNeverAcrossItsEnd) {
+  DelayChannelOptions o{.delay_s = 0.1, .jitter_s = 0.01, .duplicate_probability = 0.2, .seed = 5};
+  o.windows = {LinkWindow{.start_s = 1.0, .end_s = 2.0, .jitter_s = 0.2, .allow_reordering = true}};
+  const WindowRun run = sendEveryStep(o, kMs, 3000);
+  ASSERT_TRUE(checkCounts(run));
+  const TimeNs delay = referenceNs(0.1);
+  // Every envelope, by sequence then original before duplicate: the latest delivery of anything
+  // sent before each message, for the in-order rule.
+  std::vector<Envelope<int>> by_send(run.delivered);
+  std::sort(by_send.begin(), by_send.end(), [](const Envelope<int>& a, const Envelope<int>& b) {
+    return std::tie(a.sequence, a.duplicate) < std::tie(b.sequence, b.duplicate);
+  });
+  std::uint64_t inversions_inside = 0;
+  TimeNs latest_before = std::numeric_limits<TimeNs>::min();  // over envelopes sent earlier
+  TimeNs latest_of_window = std::numeric_limits<TimeNs>::min();
+  for (std::size_t i = 0; i < by_send.size(); ++i) {
+    const Envelope<int>& e = by_send[i];
+    const TimeNs latency = e.deliver_at - e.sent_at;
+    ASSERT_GE(latency, delay);
+    if (sentIn(e.sent_at, 1.0, 2.0)) {
+      ASSERT_LE(latency, delay + referenceNs(0.2)) << "message " << e.sequence;
+      if (!e.duplicate && e.deliver_at < latest_before) ++inversions_inside;
+      latest_of_window = std::max(latest_of_window, e.deliver_at);
+    } else {
+      // In order, before and after the window: never before anything sent earlier, so nothing
+      // sent after the window's end overtakes one of its messages.
+      ASSERT_GE(e.deliver_at, latest_before) << "message " << e.sequence;
+      if (e.sent_at >= referenceNs(2.0)) {
+        ASSERT_GE(e.deliver_at, latest_of_window);
+      }
+    }
+    latest_before = std::max(latest_before, e.deliver_at);
+  }
+  EXPECT_GT(inversions_inside, 100u);
+}
+
+TEST(DelayChannelWindows, SameSeedSameScheduleOtherSeedOtherSchedule) {
+  // runLockStep's clock starts at 1 s and steps 1 ms, 1500 steps: the windows fall inside.
+  const auto options = [](std::uint64_t seed) {
+    DelayChannelOptions o{.delay_s = 0.05,
+                          .jitter_s = 0.01,
+                          .loss_probability = 0.05,
+                          .duplicate_probability = 0.1,
+                          .seed = seed};
+    o.windows = {LinkWindow{.start_s = 1.1, .end_s = 1.2, .outage = true},
+                 LinkWindow{.start_s = 1.3,
+                            .end_s = 1.6,
+                            .jitter_s = 0.15,
+                            .loss_probability = 0.2,
+                            .allow_reordering = true},
+                 LinkWindow{.start_s = 1.8, .end_s = 2.0, .loss_probability = 0.5}};
+    return o;
+  };
+  const LockStepRun a = runLockStep(options(42), 1500, 5);
+  const LockStepRun b = runLockStep(options(42), 1500, 5);
+  const LockStepRun other = runLockStep(options(43), 1500, 5);
+  ASSERT_EQ(a.sent.size(), b.sent.size());
+  std::uint64_t outage = 0;
+  for (std::size_t n = 0; n < a.sent.size(); ++n) {
+    ASSERT_EQ(a.sent[n].status, b.sent[n].status);
+    outage += a.sent[n].status == SendStatus::kLostOutage ? 1 : 0;
+  }
+  EXPECT_GT(outage, 0u);
+  EXPECT_EQ(a.stats.outage_lost, outage);
+  EXPECT_EQ(a.stats.sent, a.stats.lost + a.stats.delivered - a.stats.duplicated);
+  EXPECT_EQ(schedule(a), schedule(b));
+  EXPECT_NE(schedule(a), schedule(other));
+}
+
+/// FNV-1a over every send status and every envelope's (sequence, deliver_at, duplicate) of a run
+/// with jitter, loss and duplicates: 5000 steps of 1 ms from 1 s, 0-2 sends per step.
+std::uint64_t scheduleHash(const DelayChannelOptions& o) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto add = [&h](std::uint64_t word) {
+    for (int i = 0; i < 8; ++i) {
+      h ^= (word >> (8 * i)) & 0xffU;
+      h *= 1099511628211ULL;
+    }
+  };
+  const auto addAll = [&add](const std::vector<Envelope<int>>& envelopes) {
+    for (const Envelope<int>& e : envelopes) {
+      add(e.sequence);
+      add(static_cast<std::uint64_t>(e.deliver_at));
+      add(e.duplicate ? 1 : 0);
+    }
+  };
+  DelayChannel<int> channel(o);
+  for (int step = 0; step < 5000; ++step) {
+    const TimeNs now = 1'000'000'000 + static_cast<TimeNs>(step) * kMs;
+    for (int k = 0; k < step % 3; ++k)
+      add(static_cast<std::uint64_t>(channel.send(k, now, now)));
+    addAll(channel.receive(now));
+  }
+  addAll(channel.receive(std::numeric_limits<TimeNs>::max()));
+  return h;
+}
+
+// Bit for bit what the channel did before windows existed: the hashes were computed with that
+// code. A window that repeats the base conditions, or one the run never reaches, changes nothing.
+TEST(DelayChannelWindows, WithoutEffectiveWindowsTheScheduleIsAsBefore) {
+  for (const bool reordering : {false, true}) {
+    DelayChannelOptions o{.delay_s = 0.3,
+                          .jitter_s = 0.2,
+                          .loss_probability = 0.2,
+                          .allow_reordering = reordering,
+                          .duplicate_probability = 0.25,
+                          .seed = 77};
+    const std::uint64_t before = reordering ? 0x637b5d44c5d78bccULL : 0x8e8e7178fee75d83ULL;
+    EXPECT_EQ(scheduleHash(o), before) << "reordering " << reordering;
+    o.windows = {LinkWindow{.start_s = 0.0,
+                            .end_s = 1000.0,
+                            .jitter_s = 0.2,
+                            .loss_probability = 0.2,
+                            .allow_reordering = reordering}};
+    EXPECT_EQ(scheduleHash(o), before) << "reordering " << reordering;
+    o.windows = {LinkWindow{.start_s = 100.0, .end_s = 200.0, .outage = true}};
+    EXPECT_EQ(scheduleHash(o), before) << "reordering " << reordering;
   }
 }
 
