@@ -20,17 +20,25 @@ void HudOptions::validate() const {
   }
 }
 
-std::vector<std::string> hudLines(const HudInfo& info) {
-  std::vector<std::string> lines;
-  lines.push_back(fmt::format("delay {:.0f} ms", info.delay_s * 1e3));
-  lines.push_back(fmt::format("fps {:.1f}", info.fps));
+std::vector<HudLine> hudLines(const HudInfo& info) {
+  std::vector<HudLine> lines;
+  lines.push_back({fmt::format("delay {:.0f} ms", info.delay_s * 1e3)});
+  lines.push_back({fmt::format("fps {:.1f}", info.fps)});
   for (const auto& tool : info.tools) {
-    lines.push_back(fmt::format("{}: {}, alpha {:.2f}", tool.name, tool.tracking, tool.alpha));
+    if (tool.uncertain.empty()) {
+      lines.push_back({fmt::format("{}: {}, alpha {:.2f}", tool.name, tool.tracking, tool.alpha)});
+    } else {
+      lines.push_back({fmt::format("{}: UNCERTAIN ({}), {}, alpha {:.2f}", tool.name,
+                                   tool.uncertain, tool.tracking, tool.alpha),
+                       true});
+    }
   }
+  for (const auto& alert : info.alerts)
+    lines.push_back({alert, true});
   return lines;
 }
 
-cv::Mat renderHud(const std::vector<std::string>& lines, const HudOptions& options) {
+cv::Mat renderHud(const std::vector<HudLine>& lines, const HudOptions& options) {
   options.validate();
   if (lines.empty()) return {};
   constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
@@ -39,7 +47,7 @@ cv::Mat renderHud(const std::vector<std::string>& lines, const HudOptions& optio
   for (const auto& line : lines) {
     int baseline = 0;
     const cv::Size size =
-        cv::getTextSize(line, kFont, options.font_scale, options.thickness, &baseline);
+        cv::getTextSize(line.text, kFont, options.font_scale, options.thickness, &baseline);
     width = std::max(width, size.width);
     line_height = std::max(line_height, size.height + baseline);
   }
@@ -47,24 +55,38 @@ cv::Mat renderHud(const std::vector<std::string>& lines, const HudOptions& optio
   const int pad = options.padding_px;
   const int rows = static_cast<int>(lines.size());
   const cv::Size image_size(width + 2 * pad, rows * line_height + (rows - 1) * gap + 2 * pad);
-  // Draw white text on black as coverage, then build premultiplied BGRA from it.
+  // Draw the text on black as coverage, with the line's colour in a second image, then build
+  // premultiplied BGRA from them.
   cv::Mat coverage(image_size, CV_8UC1, cv::Scalar(0));
+  cv::Mat colour(image_size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Scalar kAlertBgr(70, 70, 255);
   for (int i = 0; i < rows; ++i) {
-    const int baseline_y = pad + i * (line_height + gap) + line_height * 3 / 4;
-    cv::putText(coverage, lines[static_cast<std::size_t>(i)], cv::Point(pad, baseline_y), kFont,
-                options.font_scale, cv::Scalar(255), options.thickness, cv::LINE_AA);
+    const HudLine& line = lines[static_cast<std::size_t>(i)];
+    const int top = pad + i * (line_height + gap);
+    const int baseline_y = top + line_height * 3 / 4;
+    cv::putText(coverage, line.text, cv::Point(pad, baseline_y), kFont, options.font_scale,
+                cv::Scalar(255), options.thickness, cv::LINE_AA);
+    if (line.alert) {
+      const int band_top = std::max(0, top - gap / 2);
+      const int band_bottom = std::min(image_size.height, top + line_height + gap / 2);
+      colour.rowRange(band_top, band_bottom).setTo(kAlertBgr);
+    }
   }
   const double background = 255.0 * options.background_alpha;
   cv::Mat bgra(image_size, CV_8UC4);
   for (int y = 0; y < image_size.height; ++y) {
     const auto* c = coverage.ptr<std::uint8_t>(y);
+    const auto* rgb = colour.ptr<cv::Vec3b>(y);
     auto* out = bgra.ptr<cv::Vec4b>(y);
     for (int x = 0; x < image_size.width; ++x) {
-      // Text (white, opaque) over the box (black, background_alpha), premultiplied.
+      // Text (its colour, opaque) over the box (black, background_alpha), premultiplied.
       const double t = c[x] / 255.0;
       const double a = t * 255.0 + (1.0 - t) * background;
-      const auto v = static_cast<std::uint8_t>(std::lround(t * 255.0));
-      out[x] = cv::Vec4b(v, v, v, static_cast<std::uint8_t>(std::lround(a)));
+      cv::Vec4b p;
+      for (int k = 0; k < 3; ++k)
+        p[k] = static_cast<std::uint8_t>(std::lround(t * rgb[x][k]));
+      p[3] = static_cast<std::uint8_t>(std::lround(a));
+      out[x] = p;
     }
   }
   return bgra;

@@ -296,7 +296,7 @@ TEST_P(RendererTest, LayoutsCombineTheEyes) {
 TEST_P(RendererTest, HudIsBlendedIntoTheCorner) {
   const cv::Mat black(rig_.left.height, rig_.left.width, CV_8UC3, cv::Scalar::all(0));
   renderer_.setImages(black, black);
-  const cv::Mat hud = renderHud({"delay 250 ms", "fps 60.0"});
+  const cv::Mat hud = renderHud({{"delay 250 ms"}, {"fps 60.0"}});
   renderer_.setHud(hud);
   renderer_.render({});
   const cv::Mat out = renderer_.readEye(Eye::kLeft);

@@ -174,8 +174,8 @@ ArConsole::Shown ArConsole::draw(const AssembledFrame& frame, double fps,
                          .tracking = started[a] ? handeye.source : "waiting for its joints",
                          .alpha = visible ? inputs[a].alpha : 0.0F});
   }
-  std::vector<std::string> lines = render::hudLines(hud);
-  if (!status_line.empty()) lines.push_back(status_line);
+  std::vector<render::HudLine> lines = render::hudLines(hud);
+  if (!status_line.empty()) lines.push_back({status_line});
   display_.setImages(frame.left, frame.right);
   display_.setHud(render::renderHud(lines));
   (void)display_.render(inputs);

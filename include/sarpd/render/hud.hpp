@@ -2,7 +2,9 @@
 
 // The head-up display: a few lines of text (delay, fps, per-tool tracking status and opacity)
 // drawn on the CPU with OpenCV's Hershey fonts into a small BGRA image, which the renderer blends
-// into a corner of each eye. No font files are needed.
+// into a corner of each eye. No font files are needed. Alerts (a stale video, a rejected input, an
+// uncertain overlay: issue 10) are drawn in red below the status lines, so a surgeon never takes
+// an overlay for live when it is not.
 
 #include <string>
 #include <vector>
@@ -17,12 +19,21 @@ struct HudToolLine {
   std::string name;  ///< e.g. "PSM1"
   std::string tracking = "ok";
   float alpha = 0.0F;
+  /// Non-empty: the overlay cannot be trusted now, and why ("video stale", "lost", ...); the
+  /// line becomes an alert.
+  std::string uncertain{};
 };
 
 struct HudInfo {
   double delay_s = 0.0;
   double fps = 0.0;
   std::vector<HudToolLine> tools;
+  std::vector<std::string> alerts{};  ///< drawn in red after the tools, e.g. "VIDEO STALE 1.2 s"
+};
+
+struct HudLine {
+  std::string text;
+  bool alert = false;  ///< red instead of white
 };
 
 struct HudOptions {
@@ -33,12 +44,12 @@ struct HudOptions {
   void validate() const;
 };
 
-/// "delay 250 ms", "fps 60.0", "PSM1: ok, alpha 0.50", ...
-[[nodiscard]] std::vector<std::string> hudLines(const HudInfo& info);
+/// "delay 250 ms", "fps 60.0", "PSM1: ok, alpha 0.50", ..., then the alerts;
+/// "PSM1: UNCERTAIN (lost), lost 20%, alpha 0.50" for an uncertain tool (an alert).
+[[nodiscard]] std::vector<HudLine> hudLines(const HudInfo& info);
 
-/// The lines as a CV_8UC4 image, PREMULTIPLIED BGRA (white text on a dark translucent box),
-/// rows top-down. Empty lines give an empty image.
-[[nodiscard]] cv::Mat renderHud(const std::vector<std::string>& lines,
-                                const HudOptions& options = {});
+/// The lines as a CV_8UC4 image, PREMULTIPLIED BGRA (white text, alerts red, on a dark
+/// translucent box), rows top-down. No lines give an empty image.
+[[nodiscard]] cv::Mat renderHud(const std::vector<HudLine>& lines, const HudOptions& options = {});
 
 }  // namespace sarpd::render
