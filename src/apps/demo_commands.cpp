@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/pipeline.hpp>
@@ -28,6 +29,7 @@ struct DemoArgs {
   TrackingArgs tracking;
   bool realtime = false;
   std::vector<std::string> occlusions;  ///< ARM:START:DURATION
+  std::string faults = "none";          ///< a fault schedule's name
 };
 
 void runDemo(const DemoArgs& args) {
@@ -42,6 +44,11 @@ void runDemo(const DemoArgs& args) {
   args.tracking.applyTo(options);
   for (const std::string& o : args.occlusions)
     options.occlusions.push_back(sim::parseOcclusion(o));
+  try {
+    options.faults = sim::scheduleByName(args.faults);
+  } catch (const Error& e) {
+    throw Error(fmt::format("--faults: {}", e.what()));
+  }
   options.validate();  // before anything is written
   runPipelineAndWrite(options, args.realtime, args.out, "sarpd demo");
 }
@@ -62,6 +69,12 @@ void addDemoCommands(CLI::App& app) {
   sub->add_option("--occlude", args->occlusions,
                   "hide an arm's tool behind a flap of tissue: ARM:START:DURATION in seconds of "
                   "robot time, e.g. PSM1:4:2 (repeatable)");
+  sub->add_option("--faults", args->faults,
+                  fmt::format("inject a fault schedule ({}; default none): storm is a bad link, "
+                              "3 s outages each way, frozen, black and dropped frames, NaN "
+                              "joints and commands, an occluded tool (docs/faults.md); needs "
+                              "--duration of at least 27 s + d/2 + 1.5 s",
+                              fmt::join(sim::faultScheduleNames(), ", ")));
   sub->add_flag("--realtime", args->realtime,
                 "real time: robot and console on their own threads on the wall clock");
   sub->callback([args] { runDemo(*args); });

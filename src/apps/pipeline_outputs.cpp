@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/sim/fault_metrics.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/realtime_pipeline.hpp>
@@ -63,7 +64,9 @@ void runPipelineAndWrite(const sim::PipelineOptions& options, bool realtime, con
   const fs::path video_file = video.close();
   if (!video.fallbackMessage().empty())
     std::fputs(fmt::format("{}: {}\n", command, video.fallbackMessage()).c_str(), stderr);
-  sim::writeMetricsJson(out / "metrics.json", sim::metricsJson(result.summary, result.run));
+  nlohmann::json metrics = sim::metricsJson(result.summary, result.run);
+  if (result.faults) metrics["faults"] = sim::faultsJson(*result.faults);
+  sim::writeMetricsJson(out / "metrics.json", metrics);
   sim::writeMetricsJson(out / "timing.json",
                         sim::timingJson(result.summary, result.run, result.timing));
   const sim::ReportFiles report = sim::writeReport(out, result.summary, result.frames, result.run);
@@ -81,6 +84,16 @@ void runPipelineAndWrite(const sim::PipelineOptions& options, bool realtime, con
       mean(result.summary.prediction_tip_error, 1e3).c_str(),
       mean(result.summary.kinematics_only_tip_error, 1e3).c_str(),
       mean(result.summary.display_fps, 1.0).c_str(), mean(result.summary.render_fps, 1.0).c_str());
+  if (result.faults) {
+    const sim::FaultSummary& f = *result.faults;
+    const std::string recovery =
+        f.recovery_s_max ? fmt::format("{:.3f}", *f.recovery_s_max) : std::string("n/a");
+    std::printf(
+        "  faults '%s': recovery max %s s (%zu of %zu recovered), %zu inputs rejected, "
+        "%zu NaN values in the commands sent, %zu displays repeated, %zu stale\n",
+        f.schedule.c_str(), recovery.c_str(), f.faults.size() - f.unrecovered, f.faults.size(),
+        f.rejected.total(), f.nan_in_commands, f.repeated_frames, f.stale_frames);
+  }
   std::printf("  wrote %s, %s, %s, %s\n", video_file.string().c_str(),
               (out / "metrics.json").string().c_str(), (out / "timing.json").string().c_str(),
               report.report.string().c_str());

@@ -61,16 +61,22 @@ sarpd_add_module(sim_pipeline
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp
           tracking_evaluation.cpp tracker_runner.cpp frame_sequence.cpp zero_delay_drive.cpp
-          tool_overlay.cpp
+          tool_overlay.cpp fault_schedule.cpp frame_check.cpp fault_metrics.cpp
+          pipeline_drivers.cpp
   PUBLIC_DEPS sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop sarpd::tracking opencv_core
   PRIVATE_DEPS sarpd::camera sarpd::kinematics sarpd::json_fields sarpd::calibration opencv_imgproc opencv_imgcodecs
                nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_pipeline_test
     SOURCES lockstep_pipeline_test.cpp dataset_test.cpp handeye_capture_test.cpp
-            tool_overlay_test.cpp
+            tool_overlay_test.cpp fault_pipeline_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::calibration sarpd::camera
          nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+  # The fault schedule's pieces (issue 10), without GL.
+  sarpd_add_test(sim_faults_test
+    SOURCES fault_schedule_test.cpp frame_check_test.cpp fault_metrics_test.cpp
+            display_pacer_test.cpp
+    DEPS sarpd::sim_pipeline opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
   # what it runs (docs/hardening.md).
   sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp

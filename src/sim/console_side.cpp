@@ -58,6 +58,15 @@ ConsoleSideOptions validated(ConsoleSideOptions options) {
   return options;
 }
 
+bool finiteTarget(const teleop::SlaveTarget& target) {
+  return std::isfinite(target.jaw) && target.T_base_tip.matrix().allFinite();
+}
+
+/// How long ago an alert's cause last happened is under the hold time.
+bool recent(const std::optional<TimeNs>& when, TimeNs now, double hold_s) {
+  return when && teleop::nsToSeconds(now - *when) < hold_s;
+}
+
 }  // namespace
 
 void ConsoleSideOptions::validate() const {
@@ -65,6 +74,15 @@ void ConsoleSideOptions::validate() const {
     throw Error::inOptions("ConsoleSideOptions", "delay_s",
                            fmt::format("must be finite and >= 0, got {}", delay_s));
   opacity.validate();
+  frame_check.validate();
+  const auto positive = [](double v, const char* field) {
+    if (!std::isfinite(v) || v <= 0.0)
+      throw Error::inOptions("ConsoleSideOptions", field,
+                             fmt::format("must be finite and > 0, got {}", v));
+  };
+  positive(stale_after_s, "stale_after_s");
+  positive(follow_tolerance_m, "follow_tolerance_m");
+  positive(alert_hold_s, "alert_hold_s");
 }
 
 void ConsoleSide::setDelay(double delay_s) {
@@ -96,7 +114,11 @@ ConsoleSide::ConsoleSide(const WorldSetup& world, std::unique_ptr<CommandSource>
                              world_.arms[a].jaw0);
     display_.addTool(render::buildToolMeshes(psms_[a].tool().geometry));
     keypoints_.push_back(tracking::trackerKeypoints(psms_[a].tool().geometry));
+    // Until a good command comes, "hold" is the pose the arm starts in.
+    const teleop::Prediction& start = predictors_.back().current();
+    last_good_targets_.push_back({.stamp = 0, .T_base_tip = start.T_base_tip, .jaw = start.jaw});
   }
+  off_prediction_m_.assign(world_.arms.size(), 0.0);
   if (options_.tracking) {
     std::vector<tracking::TrackerTool> tools = trackerTools(world_, psms_);
     tracking::HandEyeTrackerOptions tracker_options;
@@ -131,9 +153,62 @@ ConsoleCommand ConsoleSide::sample(TimeNs t) {
   if (command.targets.size() != predictors_.size())
     throw Error(fmt::format("console: the command source gave {} targets for {} arms",
                             command.targets.size(), predictors_.size()));
-  for (std::size_t a = 0; a < predictors_.size(); ++a)
-    predictors_[a].update(command.targets[a]);
+  bool refused = false;
+  std::vector<Vec3> tips;
+  tips.reserve(predictors_.size());
+  for (std::size_t a = 0; a < predictors_.size(); ++a) {
+    teleop::SlaveTarget& target = command.targets[a];
+    if (finiteTarget(target)) {
+      last_good_targets_[a] = target;
+    } else {
+      // The stamp stays the new one: the robot takes it as this sample's command, to hold.
+      const TimeNs stamp = target.stamp;
+      target = last_good_targets_[a];
+      target.stamp = stamp;
+      refused = true;
+    }
+    tips.push_back(predictors_[a].update(target).T_base_tip.translation());
+  }
+  if (refused) {
+    ++rejections_.master_commands;
+    last_master_rejection_ = t;
+  }
+  predicted_tips_.emplace_back(t, std::move(tips));
+  // A frame compares with the prediction of d/2 before it; keep that and a few seconds more in
+  // case frames stop coming (receive() trims the rest).
+  const TimeNs keep = 2 * half_delay_ + teleop::secondsToNs(5.0);
+  while (predicted_tips_.size() > 1 && predicted_tips_.front().first < t - keep)
+    predicted_tips_.pop_front();
   return command;
+}
+
+FrameRejection ConsoleSide::receive(const RobotFrame& frame, TimeNs t) {
+  const std::size_t arms = predictors_.size();
+  const FrameRejection verdict =
+      checkFrame(frame, shown_ ? &*shown_ : nullptr, arms,
+                 cv::Size(world_.rig.left.width, world_.rig.left.height), options_.frame_check);
+  if (verdict != FrameRejection::kNone) {
+    ++rejections_.frames[static_cast<std::size_t>(verdict)];
+    last_frame_rejection_ = std::pair{t, verdict};
+    return verdict;
+  }
+  // The joints were measured after the commands sent d/2 before the frame had executed: the
+  // prediction of that master sample said where the tip would be. The 1 us slack absorbs the
+  // rounding of frame times to whole nanoseconds.
+  const TimeNs predicted_at = frame.stamp - half_delay_ + 1000;
+  auto after = std::upper_bound(
+      predicted_tips_.begin(), predicted_tips_.end(), predicted_at,
+      [](TimeNs value, const std::pair<TimeNs, std::vector<Vec3>>& e) { return value < e.first; });
+  off_prediction_m_.assign(arms, 0.0);
+  if (after != predicted_tips_.begin()) {
+    const std::vector<Vec3>& predicted = std::prev(after)->second;
+    for (std::size_t a = 0; a < arms; ++a)
+      off_prediction_m_[a] = (psms_[a].tipPose(frame.q[a]).translation() - predicted[a]).norm();
+    predicted_tips_.erase(predicted_tips_.begin(), std::prev(after));
+  }
+  shown_ = frame;
+  shown_displayed_ = false;
+  return FrameRejection::kNone;
 }
 
 void ConsoleSide::score(const RobotFrame& frame) {
@@ -171,15 +246,20 @@ void ConsoleSide::score(const RobotFrame& frame) {
   pending_.erase(pending_.begin(), last);
 }
 
-ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
+ConsoleSide::Displayed ConsoleSide::display(TimeNs t) {
+  if (!shown_) throw Error("console: display() before any good frame arrived");
+  const RobotFrame& frame = *shown_;
+  const bool fresh = !shown_displayed_;
+  shown_displayed_ = true;
   const std::size_t arms = predictors_.size();
-  if (frame.q.size() != arms || frame.jaw.size() != arms)
-    throw Error(fmt::format("console: frame {} has joints for {} arms, expected {}", frame.index,
-                            frame.q.size(), arms));
   FrameMetrics fm;
   fm.t = t;
   fm.frame = static_cast<int>(frame.index);
   fm.tools.resize(arms);
+  fm.repeated = !fresh;
+  // How late the video is beyond the link's d/2.
+  const double late_s = teleop::nsToSeconds(t - frame.stamp - half_delay_);
+  fm.stale = late_s > options_.stale_after_s;
   // The display rate on the pipeline's clock (simulated in lock-step, wall in real time).
   if (last_display_ && t > *last_display_)
     fm.display_fps = 1e9 / static_cast<double>(t - *last_display_);
@@ -197,11 +277,17 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
       fk_measured.push_back(psms_[a].fk(frame.q[a], frame.jaw[a]));
       job.tools.push_back({fk_measured.back()});
     }
-    tracker_->submit(std::move(job));
+    if (fresh) tracker_->submit(std::move(job));  // a frame shown again has nothing new
     tracked = tracker_->latest();
   }
   std::vector<render::ToolFrameInput> inputs(arms);
-  render::HudInfo hud{.delay_s = options_.delay_s, .fps = hud_fps_, .tools = {}};
+  render::HudInfo hud{.delay_s = options_.delay_s, .fps = hud_fps_, .tools = {}, .alerts = {}};
+  if (fm.stale) hud.alerts.push_back(fmt::format("VIDEO STALE: {:.1f} s late", late_s));
+  if (last_frame_rejection_ && recent(last_frame_rejection_->first, t, options_.alert_hold_s))
+    hud.alerts.push_back(
+        fmt::format("FRAME REJECTED: {}", toString(last_frame_rejection_->second)));
+  if (recent(last_master_rejection_, t, options_.alert_hold_s))
+    hud.alerts.emplace_back("MASTER INPUT REJECTED: last command held");
   Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
   std::vector<Pose> tips_shown;
   tips_shown.reserve(arms);  // references into it are held within each iteration only
@@ -236,9 +322,21 @@ ConsoleSide::Displayed ConsoleSide::display(const RobotFrame& frame, TimeNs t) {
     wait.T_cam_base.push_back(handeye.T_cam_base);
     wait.fk.push_back(inputs[a].fk);
     if (options_.prediction) fm.tools[a].opacity = overlay.opacity;
+    std::string uncertain;
+    if (fm.stale) {
+      uncertain = "video stale";
+    } else if (tracked && !tracked->error.empty()) {
+      uncertain = "tracker failed";
+    } else if (tracked && tracked->results[a].status != tracking::TrackStatus::kTracking) {
+      uncertain = std::string(tracking::toString(tracked->results[a].status));
+    } else if (off_prediction_m_[a] > options_.follow_tolerance_m) {
+      uncertain = fmt::format("robot {:.0f} mm off prediction", off_prediction_m_[a] * 1e3);
+    }
+    fm.tools[a].uncertain = !uncertain.empty();
     hud.tools.push_back({.name = arm.name,
                          .tracking = handeye.source,
-                         .alpha = options_.prediction ? inputs[a].alpha : 0.0F});
+                         .alpha = options_.prediction ? inputs[a].alpha : 0.0F,
+                         .uncertain = std::move(uncertain)});
   }
   const auto render_start = std::chrono::steady_clock::now();
   display_.setImages(frame.left, frame.right);

@@ -1,14 +1,19 @@
 #include <algorithm>
 #include <chrono>
 #include <limits>
+#include <optional>
 #include <utility>
 #include <vector>
 
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/display_pacer.hpp>
+#include <sarpd/sim/fault_schedule.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
+
+#include "pipeline_drivers.hpp"
 
 namespace sarpd::sim {
 
@@ -24,24 +29,20 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   render::GlContext context(
       {.width = 2 * parts.world.rig.left.width, .height = parts.world.rig.left.height});
   const std::unique_ptr<RobotSide> robot = parts.make_robot();
-  ConsoleSide console(parts.world, parts.make_commands(),
-                      {.delay_s = options.delay_s,
-                       .prediction = options.prediction,
-                       .tracking = options.tracking,
-                       .tracking_eyes = options.tracking_eyes,
-                       .tracking_acquisition = options.tracking_acquisition,
-                       .tracking_window_solve = options.tracking_window_solve,
-                       .asynchronous_tracking = false,
-                       .opacity = {},
-                       .score_predictions = true,
-                       .compose_video = true});
+  ConsoleSide console(parts.world, parts.make_commands(), consoleOptions(options, false));
 
-  // The link, one channel per direction (eq. 3).
-  teleop::DelayChannelOptions link;
-  link.delay_s = 0.5 * options.delay_s;
-  link.seed = parts.run.seed;
-  teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot(link);
-  teleop::DelayChannel<RobotFrame> to_console(link);
+  // The link, one channel per direction (eq. 3), with the schedule's windows; the ground truth
+  // the metrics score with travels beside it on a faultless channel (a lost or faulted frame must
+  // not change what the predictions are compared with).
+  teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot(
+      linkOptions(parts, options, LinkDirection::kToRobot));
+  teleop::DelayChannel<RobotFrame> to_console(
+      linkOptions(parts, options, LinkDirection::kToConsole));
+  teleop::DelayChannel<RobotFrame> truth_to_console(
+      linkOptions(parts, options, LinkDirection::kTruth));
+  RobotFaults robot_faults(parts.faults);
+  DisplayPacer pacer(teleop::secondsToNs(1.0 / parts.frame_rate_hz));
+  std::size_t nan_in_commands = 0;
 
   const TimeNs control_period = teleop::secondsToNs(1.0 / parts.control_rate_hz);
   const TimeNs never = std::numeric_limits<TimeNs>::max();
@@ -49,41 +50,57 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   teleop::SimulatedClock clock;
 
   while (true) {
-    // The next event: a master sample, a camera frame or a delivery on either link.
+    // The next event: a master sample, a camera frame, a delivery on either link or a display
+    // that is due without a new frame.
     const TimeNs next_master = static_cast<TimeNs>(master_index) * control_period;
     const TimeNs next_frame = robot->nextFrameTime().value_or(never);
     TimeNs t = std::min(next_master, next_frame);
     if (const auto d = to_robot.nextDeliveryTime()) t = std::min(t, *d);
     if (const auto d = to_console.nextDeliveryTime()) t = std::min(t, *d);
+    if (const auto d = truth_to_console.nextDeliveryTime()) t = std::min(t, *d);
+    if (console.hasFrame()) {
+      if (const auto d = pacer.due(console.hasNewFrame())) t = std::min(t, *d);
+    }
     if (t > parts.end) break;
     clock.set(t);
 
     // 1. Console: the master sample through the mapping and the predictor, sent to the robot.
     if (t == next_master) {
-      to_robot.send(console.sample(t).targets, t, clock);
+      std::vector<teleop::SlaveTarget> targets = console.sample(t).targets;
+      nan_in_commands += nonFiniteValues(targets);
+      (void)to_robot.send(std::move(targets), t, clock);
       ++master_index;
     }
     // 2. Robot: commands that arrive now, then its dynamics up to now.
     for (const auto& envelope : to_robot.receive(clock))
       robot->command(envelope.payload, t);
     robot->advance(t);
-    // 3. Robot: the camera frame of this instant, with the joints measured with it.
+    // 3. Robot: the camera frame of this instant, with the joints measured with it; the camera's
+    // and the encoders' faults happen here.
     if (t == next_frame) {
       RobotFrame frame = robot->capture(t);
-      to_console.send(std::move(frame), t, clock);
+      (void)truth_to_console.send(frame, t, clock);
+      if (std::optional<RobotFrame> sent = robot_faults.apply(std::move(frame)))
+        (void)to_console.send(std::move(*sent), t, clock);
     }
-    // 4. Console: delayed frames arrive: their truth scores earlier predictions, then they are
-    // displayed with the current prediction over them.
-    for (auto& envelope : to_console.receive(clock)) {
+    // 4. Console: the truth of the frames taken d/2 ago scores earlier predictions; the frames
+    // that arrive are checked, and the newest good one is displayed with the current prediction
+    // over it when the display is due (display_pacer.hpp); with none, the last one again.
+    for (const auto& envelope : truth_to_console.receive(clock))
       console.score(envelope.payload);
-      const ConsoleSide::Displayed shown = console.display(envelope.payload, t);
+    for (const auto& envelope : to_console.receive(clock))
+      (void)console.receive(envelope.payload, t);
+    const bool fresh = console.hasNewFrame();
+    if (console.hasFrame() && pacer.displayNow(t, fresh)) {
+      const ConsoleSide::Displayed shown = console.display(t);
+      pacer.displayed(t, fresh);
       if (sink)
         sink(shown.video, std::min(1.0, teleop::nsToSeconds(t) / teleop::nsToSeconds(parts.end)));
     }
   }
   // Frames the robot took before the end but the console never displayed still tell what the
   // predictions shown before the end turned into.
-  for (const auto& envelope : to_console.receive(never))
+  for (const auto& envelope : truth_to_console.receive(never))
     console.score(envelope.payload);
 
   PipelineResult result;
@@ -97,6 +114,8 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.faults = faultResult(parts, options, result.frames, console.rejections(), nan_in_commands,
+                              to_robot.stats(), to_console.stats());
   return result;
 }
 

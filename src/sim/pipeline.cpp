@@ -61,12 +61,18 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   // scenario (read-only) instead of copying the recording into each closure.
   parts.make_commands = [scenario] { return scenario->commands(); };
   const std::vector<std::string> arm_names = parts.world.armNames();
-  for (const OcclusionWindow& w : o.occlusions)
+  parts.faults = o.faults;
+  std::vector<OcclusionWindow> occlusions = o.occlusions;
+  for (OcclusionWindow& w : parts.faults.occlusions) {
+    if (w.arm.empty()) w.arm = arm_names.at(0);
+    occlusions.push_back(w);
+  }
+  for (const OcclusionWindow& w : occlusions)
     (void)occludedArmIndex(w, arm_names);  // an unknown arm is an error now, not at the first frame
   const SimulatedRobotOptions robot{.frame_rate_hz = o.frame_rate_hz,
                                     .half_delay = parts.half_delay,
                                     .seed = o.seed,
-                                    .occlusions = o.occlusions,
+                                    .occlusions = std::move(occlusions),
                                     .occluder = {}};
   parts.make_robot = [scenario, robot]() -> std::unique_ptr<RobotSide> {
     return std::make_unique<SimulatedRobot>(scenario->world, scenario->events, robot);
@@ -89,7 +95,17 @@ PipelineParts fromDataset(const PipelineOptions& o) {
   parts.make_robot = [dataset, half_delay]() -> std::unique_ptr<RobotSide> {
     return std::make_unique<DatasetRobot>(dataset, half_delay);
   };
+  parts.faults = o.faults;  // validate() refused occlusions
   return parts;
+}
+
+/// The master's faults wrap the command source.
+void addMasterFaults(PipelineParts& parts) {
+  if (parts.faults.master_nan.empty()) return;
+  parts.make_commands = [inner = std::move(parts.make_commands),
+                         windows = parts.faults.master_nan]() -> std::unique_ptr<CommandSource> {
+    return std::make_unique<FaultyCommands>(inner(), windows);
+  };
 }
 
 }  // namespace
@@ -121,11 +137,28 @@ void PipelineOptions::validate() const {
   }
   for (const OcclusionWindow& w : occlusions)
     w.validate();
+  faults.validate();
+  if (!faults.empty()) {
+    if (!dataset.empty() && !faults.occlusions.empty())
+      throw Error::inOptions(kOptions, "faults",
+                             fmt::format("the schedule '{}' hides a tool: occlusions need the "
+                                         "simulator, not a dataset",
+                                         faults.name));
+    const double needed = faults.lastEnd() + 0.5 * delay_s + 1.5;
+    if (duration_s < needed)
+      throw Error::inOptions(
+          kOptions, "duration_s",
+          fmt::format("the fault schedule '{}' ends at {} s; with d = {} s the run needs at least "
+                      "{} s to time the recovery, got {}",
+                      faults.name, faults.lastEnd(), delay_s, needed, duration_s));
+  }
 }
 
 PipelineParts makePipelineParts(const PipelineOptions& options) {
   options.validate();
-  return options.dataset.empty() ? fromScenario(options) : fromDataset(options);
+  PipelineParts parts = options.dataset.empty() ? fromScenario(options) : fromDataset(options);
+  addMasterFaults(parts);
+  return parts;
 }
 
 }  // namespace sarpd::sim

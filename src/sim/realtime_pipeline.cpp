@@ -12,9 +12,13 @@
 
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/display_pacer.hpp>
+#include <sarpd/sim/fault_schedule.hpp>
 #include <sarpd/sim/realtime_pipeline.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
+
+#include "pipeline_drivers.hpp"
 
 namespace sarpd::sim {
 
@@ -26,10 +30,15 @@ constexpr TimeNs kPollNs = 2'000'000;
 
 /// What the two threads share: the link, the clock, the first error and the stop flag.
 struct Shared {
-  explicit Shared(const teleop::DelayChannelOptions& link) : to_robot(link), to_console(link) {}
+  Shared(const PipelineParts& parts, const PipelineOptions& options)
+      : to_robot(linkOptions(parts, options, LinkDirection::kToRobot)),
+        to_console(linkOptions(parts, options, LinkDirection::kToConsole)),
+        truth_to_console(linkOptions(parts, options, LinkDirection::kTruth)) {}
 
   teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot;
   teleop::DelayChannel<RobotFrame> to_console;
+  /// The frames' ground truth for the metrics, never faulted (lockstep_pipeline.cpp).
+  teleop::DelayChannel<RobotFrame> truth_to_console;
   std::latch ready{2};  ///< both sides built (GL contexts, meshes): the clock may start
   std::latch go{1};
   std::optional<teleop::WallClock> clock;  ///< set before `go` opens, read-only afterwards
@@ -75,14 +84,13 @@ PipelineResult runRealtime(const PipelineOptions& options, const FrameSink& sink
 PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& options,
                            const FrameSink& sink) {
   const auto wall_start = std::chrono::steady_clock::now();
-  teleop::DelayChannelOptions link;
-  link.delay_s = 0.5 * options.delay_s;
-  link.seed = parts.run.seed;
-  Shared shared(link);
+  Shared shared(parts, options);
   const int gl_width = 2 * parts.world.rig.left.width;
   const int gl_height = parts.world.rig.left.height;
   const TimeNs end = parts.end;
   std::vector<FrameMetrics> frames;
+  RejectedInputs rejected;
+  std::size_t nan_in_commands = 0;
 
   // The robot: commands as they arrive, a camera frame every frame period (the latest due one
   // when it is late), sent back through the delay.
@@ -97,6 +105,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
         [&](auto& stage) {
           RobotSide& robot = *stage.second;
           const teleop::Clock& clock = *shared.clock;
+          RobotFaults faults(parts.faults);
           while (!shared.stop) {
             const TimeNs now = clock.now();
             if (now > end) break;
@@ -105,7 +114,12 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
             robot.advance(now);
             const std::optional<TimeNs> due = robot.nextFrameTime();
             if (!due) break;
-            if (*due <= now) shared.to_console.send(robot.capture(now), now, now);
+            if (*due <= now) {
+              RobotFrame frame = robot.capture(now);
+              (void)shared.truth_to_console.send(frame, now, now);
+              if (std::optional<RobotFrame> sent = faults.apply(std::move(frame)))
+                (void)shared.to_console.send(std::move(*sent), now, now);
+            }
             sleepUntil(clock, std::min(robot.nextFrameTime().value_or(kNever),
                                        shared.to_robot.nextDeliveryTime().value_or(kNever)));
           }
@@ -121,52 +135,56 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
         [&] {
           auto context = std::make_unique<render::GlContext>(
               render::GlContextOptions{.width = gl_width, .height = gl_height});
-          auto console = std::make_unique<ConsoleSide>(
-              parts.world, parts.make_commands(),
-              ConsoleSideOptions{.delay_s = options.delay_s,
-                                 .prediction = options.prediction,
-                                 .tracking = options.tracking,
-                                 .tracking_eyes = options.tracking_eyes,
-                                 .tracking_acquisition = options.tracking_acquisition,
-                                 .tracking_window_solve = options.tracking_window_solve,
-                                 .asynchronous_tracking = true,
-                                 .opacity = {},
-                                 .score_predictions = true,
-                                 .compose_video = true});
+          auto console = std::make_unique<ConsoleSide>(parts.world, parts.make_commands(),
+                                                       consoleOptions(options, true));
           return std::pair{std::move(context), std::move(console)};
         },
         [&](auto& stage) {
           ConsoleSide& console = *stage.second;
           const teleop::Clock& clock = *shared.clock;
           const TimeNs period = teleop::secondsToNs(1.0 / parts.control_rate_hz);
+          DisplayPacer pacer(teleop::secondsToNs(1.0 / parts.frame_rate_hz));
           TimeNs next_master = 0;
+          TimeNs arrived_at = 0;  ///< when the newest good frame arrived (its display latency)
           while (!shared.stop) {
             const TimeNs now = clock.now();
             if (now > end) break;
             if (now >= next_master) {
-              shared.to_robot.send(console.sample(now).targets, now, now);
+              std::vector<teleop::SlaveTarget> targets = console.sample(now).targets;
+              nan_in_commands += nonFiniteValues(targets);
+              (void)shared.to_robot.send(std::move(targets), now, now);
               next_master = (now / period + 1) * period;  // samples missed while busy are skipped
             }
-            auto arrived = shared.to_console.receive(now);
-            for (const auto& envelope : arrived)
+            for (const auto& envelope : shared.truth_to_console.receive(now))
               console.score(envelope.payload);
-            if (!arrived.empty()) {
-              // Only the newest frame is worth showing; older ones only scored.
-              const auto& newest = arrived.back();
-              const ConsoleSide::Displayed shown = console.display(newest.payload, now);
-              shown.metrics.display_latency = teleop::nsToSeconds(clock.now() - newest.deliver_at);
+            // Every frame is checked; only the newest good one is worth showing.
+            for (const auto& envelope : shared.to_console.receive(now)) {
+              if (console.receive(envelope.payload, now) == FrameRejection::kNone)
+                arrived_at = envelope.deliver_at;
+            }
+            const bool fresh = console.hasNewFrame();
+            if (console.hasFrame() && pacer.displayNow(now, fresh)) {
+              const ConsoleSide::Displayed shown = console.display(now);
+              pacer.displayed(now, fresh);
+              if (fresh)
+                shown.metrics.display_latency = teleop::nsToSeconds(clock.now() - arrived_at);
               if (sink)
                 sink(shown.video,
                      std::min(1.0, teleop::nsToSeconds(now) / teleop::nsToSeconds(end)));
             }
-            sleepUntil(clock, std::min(next_master,
-                                       shared.to_console.nextDeliveryTime().value_or(kNever)));
+            TimeNs wake =
+                std::min(next_master, shared.to_console.nextDeliveryTime().value_or(kNever));
+            wake = std::min(wake, shared.truth_to_console.nextDeliveryTime().value_or(kNever));
+            if (console.hasFrame())
+              wake = std::min(wake, pacer.due(console.hasNewFrame()).value_or(kNever));
+            sleepUntil(clock, wake);
           }
           // What the robot sent before the end still scores the predictions shown before it.
           while (!shared.robot_done && !shared.stop)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
-          for (const auto& envelope : shared.to_console.receive(kNever))
+          for (const auto& envelope : shared.truth_to_console.receive(kNever))
             console.score(envelope.payload);
+          rejected = console.rejections();
           frames = console.takeFrames();
         });
   });
@@ -189,6 +207,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count();
+  result.faults = faultResult(parts, options, result.frames, rejected, nan_in_commands,
+                              shared.to_robot.stats(), shared.to_console.stats());
   return result;
 }
 

@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <gtest/gtest.h>
@@ -34,9 +35,12 @@ TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
     ASSERT_TRUE(r.frames[i].display_fps.has_value());
     EXPECT_GT(*r.frames[i].display_fps, 0.0);
   }
-  // The wall clock is measured in real time: the latency of each displayed frame.
+  // The wall clock is measured in real time: the latency of each new frame displayed (a frame
+  // shown again when the robot was late has none).
   ASSERT_TRUE(r.summary.display_latency.all.has_value());
-  EXPECT_EQ(r.summary.display_latency.all->count, r.frames.size());
+  const auto fresh = static_cast<std::size_t>(std::count_if(
+      r.frames.begin(), r.frames.end(), [](const FrameMetrics& f) { return !f.repeated; }));
+  EXPECT_EQ(r.summary.display_latency.all->count, fresh);
   EXPECT_GE(r.summary.display_latency.all->min, 0.0);
   // The default hand-eye error shows in the kinematics-only error (8 mm / 4 deg: 5 to 25 mm).
   ASSERT_TRUE(r.summary.kinematics_only_tip_error.all.has_value());
@@ -46,6 +50,38 @@ TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
     EXPECT_GE(r.summary.prediction_iou.all->min, 0.0);
     EXPECT_LE(r.summary.prediction_iou.all->max, 1.0);
   }
+}
+
+// Faults in real time (the tsan preset runs this): the master's NaNs never reach the link, and
+// while the link towards the console is down the console keeps displaying the last frame.
+TEST(RealtimePipeline, UnderFaultsNoNaNIsSentAndTheDisplayGoesOn) {
+  PipelineOptions o;
+  o.delay_s = 0.5;
+  o.duration_s = 3.5;
+  o.warmup_s = 0.0;
+  o.tracking = false;
+  o.calibration = sarpd::davinciCalibrationFile();
+  o.faults.name = "test";
+  o.faults.master_nan.push_back({0.5, 0.8});
+  o.faults.to_console.push_back({.start_s = 0.8, .end_s = 1.6, .outage = true});
+  const PipelineResult r = runRealtime(o);
+  ASSERT_TRUE(r.faults.has_value());
+  EXPECT_EQ(r.faults->nan_in_commands, 0U);
+  EXPECT_GT(r.faults->rejected.master_commands, 0U);
+  EXPECT_GT(r.faults->to_console.outage_lost, 0U);
+  // No frame arrives at the console from 1.05 s to 1.85 s: the display went on regardless. How
+  // often depends on the machine: under ASan on 2 cores a display (with the scoring of its
+  // prediction) takes about 0.25 s while the robot renders beside it.
+  std::size_t shown_in_outage = 0;
+  for (const FrameMetrics& f : r.frames) {
+    const double t = teleop::nsToSeconds(f.t);
+    if (t > 1.2 && t < 1.8) {
+      ++shown_in_outage;
+      EXPECT_TRUE(f.repeated) << t;
+      EXPECT_TRUE(f.stale) << t;
+    }
+  }
+  EXPECT_GE(shown_in_outage, 2U);
 }
 
 }  // namespace

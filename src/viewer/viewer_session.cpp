@@ -156,13 +156,16 @@ ViewerStep ViewerSession::step(TimeNs t, const DeviceInput& input) {
   }
   if (recorder_.recording() && robot_->task()->complete()) out.trial_finished = recorder_.stop(t);
 
-  // Console: the newest frame back (older ones are not worth drawing).
-  std::vector<sim::RobotFrame> arrived = to_console_.pop(t, half_delay);
-  if (!arrived.empty()) {
-    const sim::RobotFrame& frame = arrived.back();
-    const sim::ConsoleSide::Displayed shown = console_->display(frame, t);
+  // Console: the frames back, checked; the newest good one is drawn (older ones are not worth
+  // it).
+  std::optional<std::uint64_t> newest;
+  for (const sim::RobotFrame& frame : to_console_.pop(t, half_delay)) {
+    if (console_->receive(frame, t) == sim::FrameRejection::kNone) newest = frame.index;
+  }
+  if (newest) {
+    const sim::ConsoleSide::Displayed shown = console_->display(t);
     out.displayed = true;
-    out.frame = frame.index;
+    out.frame = *newest;
     for (std::size_t a = 0; a < shown.T_base_tip_shown.size(); ++a) {
       out.p_tip_base_shown.push_back(shown.T_base_tip_shown[a].translation());
       out.p_tip_base_predicted.push_back(console_->prediction(a).T_base_tip.translation());

@@ -2,19 +2,30 @@
 
 // The console's stage of the pipeline (DESIGN §1, §4): per master sample, the commands and the
 // predictor of each arm (the slave's own servo step on the same targets); per delayed frame that
-// arrives, the stereo AR display (the predicted tools through the CALIBRATED hand-eye over the
-// delayed images, opacity of eq. 7-8, outline, HUD) and the video frame. It also scores the
-// predictions (DESIGN §7): a prediction shown at console time t is compared with the frame the
-// robot took at t + d/2, once that frame (with its ground truth) has come back.
+// arrives, the checks of frame_check.hpp; per display, the stereo AR view (the predicted tools
+// through the CALIBRATED hand-eye over the newest good frame, opacity of eq. 7-8, outline, HUD)
+// and the video frame. It also scores the predictions (DESIGN §7): a prediction shown at console
+// time t is compared with the frame the robot took at t + d/2, once that frame (with its ground
+// truth) has come back.
+//
+// Faults (issue 10): the drivers display at the frame rate whether or not a good frame arrived
+// (display_pacer.hpp), so a frame may be shown again; the HUD then says the video is stale. A
+// rejected frame or master command never reaches the overlay: the last good frame stays on
+// screen, the last good command is sent again. Each arm's overlay is marked uncertain while the
+// video is stale, its tracker is not tracking, or the newest frame's joints are off where the
+// prediction said they would be (the robot is not following: the link towards it is down).
 //
 // The lock-step and the real-time pipelines both drive this one class.
 //
 // THREADING: needs a current GL context on the calling thread (the display's and the silhouette
 // renderer's), from construction to destruction.
 
+#include <deque>
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -22,6 +33,7 @@
 #include <sarpd/render/stereo_ar_renderer.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/frame_check.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/robot_side.hpp>
 #include <sarpd/sim/tracker_runner.hpp>
@@ -52,6 +64,17 @@ struct ConsoleSideOptions {
   /// display() composes the video image (a readback of the AR view). false: Displayed::video
   /// stays empty; the AR view is still in renderer() (a window presents it from there).
   bool compose_video = true;
+  /// The checks on arriving frames (frame_check.hpp).
+  FrameCheckOptions frame_check{};
+  /// The HUD marks the video stale, and every overlay uncertain, when the frame shown is older
+  /// than d/2 + this: three frame periods at 30 Hz, above the jitter of a healthy link.
+  double stale_after_s = 0.1;
+  /// A new frame whose joints put an arm's tip further than this from where the prediction made
+  /// for that moment put it marks the arm uncertain. The simulated robot follows the prediction
+  /// to well under a millimetre; a link towards the robot that is down or late does not.
+  double follow_tolerance_m = 0.005;
+  /// An alert for a rejected frame or command stays on the HUD this long after the last one.
+  double alert_hold_s = 1.0;
 
   void validate() const;
 };
@@ -67,7 +90,9 @@ class ConsoleSide {
   void finishTracking();
 
   /// The master sample of time t through the command source; each arm's predictor steps on its
-  /// target. Returns the command (its targets go to the robot).
+  /// target. Returns the command (its targets go to the robot). A target that is not finite is
+  /// refused and replaced by the arm's last good one (stamped t): it never reaches the predictor
+  /// or the robot.
   ConsoleCommand sample(TimeNs t);
 
   /// Scores the predictions whose commands the robot had executed when it took `frame` (shown
@@ -76,9 +101,17 @@ class ConsoleSide {
   /// truth for another number of arms is a sarpd::Error.
   void score(const RobotFrame& frame);
 
-  /// Displays a delayed frame at console time t: the metrics of the displayed frame (its
-  /// prediction is scored later by score()) and the video image (CV_8UC3: the stereo AR view side
-  /// by side on top, the same moment without prediction at half size below).
+  /// A delayed frame arrives at console time t. A good one (checkFrame) is the frame the next
+  /// display() shows; the reason it was refused otherwise (counted in rejections()).
+  FrameRejection receive(const RobotFrame& frame, TimeNs t);
+  [[nodiscard]] bool hasFrame() const { return shown_.has_value(); }
+  /// A good frame has arrived that display() has not shown yet.
+  [[nodiscard]] bool hasNewFrame() const { return shown_ && !shown_displayed_; }
+
+  /// Displays the newest good frame at console time t, again if no new one has come: the
+  /// metrics of the displayed frame (its prediction is scored later by score()) and the video
+  /// image (CV_8UC3: the stereo AR view side by side on top, the same moment without prediction
+  /// at half size below). Only a new frame goes to the tracker. sarpd::Error before any frame.
   struct Displayed {
     FrameMetrics& metrics;  ///< valid until the next display()
     cv::Mat video;
@@ -86,7 +119,8 @@ class ConsoleSide {
     /// shows, as the console knows it), which eq. 7-8's opacity compared the prediction with.
     std::vector<Pose> T_base_tip_shown;
   };
-  Displayed display(const RobotFrame& frame, TimeNs t);
+  Displayed display(TimeNs t);
+  [[nodiscard]] const RejectedInputs& rejections() const { return rejections_; }
 
   [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
@@ -133,6 +167,18 @@ class ConsoleSide {
   std::vector<FrameMetrics> frames_;
   std::optional<TimeNs> last_display_;
   double hud_fps_ = 0.0;
+
+  // Faults (issue 10).
+  std::optional<RobotFrame> shown_;  ///< the newest good frame
+  bool shown_displayed_ = false;
+  std::vector<double> off_prediction_m_;  ///< per arm: shown_'s tip against the prediction
+  /// Per master sample: its time and each arm's predicted tip (base frame), the last few
+  /// seconds, to compare an arriving frame with what was predicted for its moment.
+  std::deque<std::pair<TimeNs, std::vector<Vec3>>> predicted_tips_;
+  std::vector<teleop::SlaveTarget> last_good_targets_;
+  RejectedInputs rejections_;
+  std::optional<std::pair<TimeNs, FrameRejection>> last_frame_rejection_;
+  std::optional<TimeNs> last_master_rejection_;
 };
 
 }  // namespace sarpd::sim

@@ -48,6 +48,9 @@ struct ToolFrameMetrics {
   std::optional<std::string> tracking_status;
   /// Simulator ground truth: a flap of tissue hides the tool (sim/occlusion.hpp).
   std::optional<bool> occluded;
+  /// The HUD marked this tool's overlay uncertain: the video is stale, the tracker is not
+  /// tracking, or the frame's joints put the tip off where the prediction said (console_side.hpp).
+  bool uncertain = false;
 };
 
 /// One displayed frame.
@@ -64,6 +67,11 @@ struct FrameMetrics {
   std::optional<double> render_time;      ///< uploading the images and drawing both eyes, s
   std::optional<double> passthrough_fps;  ///< passthrough display of the same frames
   std::optional<double> display_latency;  ///< a frame's arrival to its display, s
+  /// The frame was shown before: no good new one had arrived when the display's period was up
+  /// (the display keeps its rate, issue 10).
+  bool repeated = false;
+  /// The video was older than d/2 + ConsoleSideOptions::stale_after_s: the HUD marked it stale.
+  bool stale = false;
 };
 
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it

@@ -19,12 +19,15 @@
 #include <filesystem>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include <sarpd/sim/command_source.hpp>
+#include <sarpd/sim/fault_metrics.hpp>
+#include <sarpd/sim/fault_schedule.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/robot_side.hpp>
@@ -72,6 +75,9 @@ struct PipelineOptions {
   std::vector<ArmHandEye> calibrated_handeyes;
   /// Tools hidden behind a flap of tissue for a while (occlusion.hpp); the simulated robot only.
   std::vector<OcclusionWindow> occlusions;
+  /// Faults in the link, the camera, the encoders and the master (fault_schedule.hpp, `--faults`).
+  /// The run must last until 1.5 s after the last one reaches the console, to time its recovery.
+  FaultSchedule faults;
 
   /// Throws sarpd::Error::inOptions("PipelineOptions", field, ...).
   void validate() const;
@@ -82,6 +88,8 @@ struct PipelineResult {
   MetricsSummary summary;
   RunInfo run;
   TimingInfo timing;
+  /// What the faults did and how the console took them; empty without a schedule.
+  std::optional<FaultSummary> faults;
 };
 
 /// Called for each displayed frame with the composed video image and the fraction of the run done.
@@ -96,6 +104,10 @@ struct PipelineParts {
   double frame_rate_hz = 30.0;
   double control_rate_hz = 100.0;
   TimeNs half_delay = 0;
+  /// The options' schedule, its occlusion's arm resolved (the drivers apply the link, camera and
+  /// encoder faults; make_commands and make_robot already include the master's and the
+  /// occlusions).
+  FaultSchedule faults;
   std::function<std::unique_ptr<CommandSource>()> make_commands;
   /// Needs a current GL context on the calling thread (the simulator renders).
   std::function<std::unique_ptr<RobotSide>()> make_robot;

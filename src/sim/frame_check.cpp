@@ -1,0 +1,82 @@
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/frame_check.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+bool goodImage(const cv::Mat& image, cv::Size size) {
+  return !image.empty() && image.type() == CV_8UC3 && image.size() == size;
+}
+
+bool black(const cv::Mat& image, double max_mean) {
+  const cv::Scalar mean = cv::mean(image);
+  return mean[0] < max_mean && mean[1] < max_mean && mean[2] < max_mean;
+}
+
+/// Same pixels. The same buffer is the common case of a frozen capture (the driver hands out its
+/// last buffer again); a copy is compared in full.
+bool samePixels(const cv::Mat& a, const cv::Mat& b) {
+  if (a.size() != b.size() || a.type() != b.type()) return false;
+  if (a.data == b.data && a.step == b.step) return true;
+  return cv::norm(a, b, cv::NORM_INF) == 0.0;
+}
+
+}  // namespace
+
+std::string_view toString(FrameRejection r) {
+  switch (r) {
+    case FrameRejection::kNone:
+      return "accepted";
+    case FrameRejection::kBadImages:
+      return "bad images";
+    case FrameRejection::kNonFiniteJoints:
+      return "non-finite joints";
+    case FrameRejection::kBlack:
+      return "black";
+    case FrameRejection::kFrozen:
+      return "frozen";
+    case FrameRejection::kNotNewer:
+      return "not newer";
+  }
+  return "unknown";
+}
+
+std::size_t RejectedInputs::total() const {
+  std::size_t n = master_commands;
+  for (const std::size_t f : frames)
+    n += f;
+  return n;
+}
+
+void FrameCheckOptions::validate() const {
+  if (!std::isfinite(black_max_mean) || black_max_mean < 0.0 || black_max_mean > 255.0)
+    throw Error::inOptions("FrameCheckOptions", "black_max_mean",
+                           fmt::format("must be in [0, 255], got {}", black_max_mean));
+}
+
+FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good, std::size_t arms,
+                          cv::Size image_size, const FrameCheckOptions& options) {
+  // Cheapest first: the stamp, the joints, then the pixels.
+  if (last_good != nullptr && frame.stamp <= last_good->stamp) return FrameRejection::kNotNewer;
+  if (frame.q.size() != arms || frame.jaw.size() != arms) return FrameRejection::kNonFiniteJoints;
+  for (std::size_t a = 0; a < arms; ++a) {
+    for (const double v : frame.q[a])
+      if (!std::isfinite(v)) return FrameRejection::kNonFiniteJoints;
+    if (!std::isfinite(frame.jaw[a])) return FrameRejection::kNonFiniteJoints;
+  }
+  if (!goodImage(frame.left, image_size) || !goodImage(frame.right, image_size))
+    return FrameRejection::kBadImages;
+  if (black(frame.left, options.black_max_mean) || black(frame.right, options.black_max_mean))
+    return FrameRejection::kBlack;
+  if (last_good != nullptr && samePixels(frame.left, last_good->left) &&
+      samePixels(frame.right, last_good->right))
+    return FrameRejection::kFrozen;
+  return FrameRejection::kNone;
+}
+
+}  // namespace sarpd::sim

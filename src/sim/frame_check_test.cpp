@@ -1,0 +1,111 @@
+// The console's checks on arriving frames (frame_check.hpp): each rejection, in the order the
+// checks run, and that a normal frame passes.
+
+#include <limits>
+
+#include <gtest/gtest.h>
+
+#include <sarpd/sim/frame_check.hpp>
+#include <sarpd/testing/errors.hpp>
+
+namespace sarpd::sim {
+namespace {
+
+const cv::Size kSize(64, 48);
+
+RobotFrame goodFrame(TimeNs stamp, int seed) {
+  RobotFrame f;
+  f.stamp = stamp;
+  f.left = cv::Mat(kSize, CV_8UC3);
+  f.right = cv::Mat(kSize, CV_8UC3);
+  cv::randu(f.left, cv::Scalar::all(40 + seed), cv::Scalar::all(200));
+  cv::randu(f.right, cv::Scalar::all(40 + seed), cv::Scalar::all(200));
+  f.q = {kinematics::PsmJoints{0.1, 0.2, 0.15, 0.0, 0.1, -0.1},
+         kinematics::PsmJoints{-0.1, 0.2, 0.12, 0.3, 0.0, 0.2}};
+  f.jaw = {0.2, 0.3};
+  return f;
+}
+
+TEST(FrameCheck, AGoodFrameIsAccepted) {
+  const RobotFrame first = goodFrame(100, 0);
+  EXPECT_EQ(checkFrame(first, nullptr, 2, kSize), FrameRejection::kNone);
+  const RobotFrame second = goodFrame(200, 1);
+  EXPECT_EQ(checkFrame(second, &first, 2, kSize), FrameRejection::kNone);
+}
+
+TEST(FrameCheck, AStampAtOrBeforeTheLastGoodFrameIsNotNewer) {
+  const RobotFrame last = goodFrame(200, 0);
+  EXPECT_EQ(checkFrame(goodFrame(200, 1), &last, 2, kSize), FrameRejection::kNotNewer);
+  EXPECT_EQ(checkFrame(goodFrame(100, 1), &last, 2, kSize), FrameRejection::kNotNewer);
+}
+
+TEST(FrameCheck, ANonFiniteJointOrJawOrAMissingArmIsRefused) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  RobotFrame f = goodFrame(100, 0);
+  f.q[1][3] = nan;
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
+  f = goodFrame(100, 0);
+  f.jaw[0] = inf;
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
+  f = goodFrame(100, 0);
+  f.q.pop_back();
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
+}
+
+TEST(FrameCheck, ImagesOfAnotherSizeTypeOrNoneAreBad) {
+  RobotFrame f = goodFrame(100, 0);
+  f.right = cv::Mat();
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
+  f = goodFrame(100, 0);
+  f.left = cv::Mat(kSize, CV_8UC1, cv::Scalar(100));
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
+  f = goodFrame(100, 0);
+  EXPECT_EQ(checkFrame(f, nullptr, 2, cv::Size(65, 48)), FrameRejection::kBadImages);
+}
+
+TEST(FrameCheck, ABlackImageInEitherEyeIsRefusedADarkOneIsNot) {
+  RobotFrame f = goodFrame(100, 0);
+  f.left = cv::Mat::zeros(kSize, CV_8UC3);
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBlack);
+  f = goodFrame(100, 0);
+  f.right.setTo(cv::Scalar(3, 5, 7));  // a little noise on black is still black
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBlack);
+  f = goodFrame(100, 0);
+  f.left.setTo(cv::Scalar(2, 2, 12));  // one channel above the threshold: dark red, not black
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNone);
+}
+
+TEST(FrameCheck, TheSameImagesUnderANewStampAreFrozenBufferOrCopy) {
+  const RobotFrame last = goodFrame(100, 0);
+  RobotFrame same_buffer = last;
+  same_buffer.stamp = 200;
+  EXPECT_EQ(checkFrame(same_buffer, &last, 2, kSize), FrameRejection::kFrozen);
+  RobotFrame copy = last;
+  copy.stamp = 200;
+  copy.left = last.left.clone();
+  copy.right = last.right.clone();
+  EXPECT_EQ(checkFrame(copy, &last, 2, kSize), FrameRejection::kFrozen);
+  // One pixel differs: a live camera.
+  copy.left.at<cv::Vec3b>(10, 10)[1] ^= 1;
+  EXPECT_EQ(checkFrame(copy, &last, 2, kSize), FrameRejection::kNone);
+  // One eye frozen alone is not a frozen capture (the stereo pair is taken together).
+  RobotFrame one_eye = goodFrame(200, 1);
+  one_eye.left = last.left;
+  EXPECT_EQ(checkFrame(one_eye, &last, 2, kSize), FrameRejection::kNone);
+}
+
+TEST(FrameCheck, OptionsAndNames) {
+  EXPECT_NE(testing::errorOf([] {
+              FrameCheckOptions{.black_max_mean = -1.0}.validate();
+            }).find("FrameCheckOptions.black_max_mean"),
+            std::string::npos);
+  EXPECT_EQ(toString(FrameRejection::kFrozen), "frozen");
+  RejectedInputs r;
+  r.frames[static_cast<std::size_t>(FrameRejection::kBlack)] = 3;
+  r.master_commands = 2;
+  EXPECT_EQ(r.total(), 5U);
+}
+
+}  // namespace
+}  // namespace sarpd::sim
