@@ -34,9 +34,11 @@ TEST(DisplayPacer, WithoutNewFramesTheLastIsRepeatedAfterOneAndAHalfPeriodsThenE
   EXPECT_EQ(pacer.due(false), 1'250'000);
   pacer.displayed(1'250'000, false);
   EXPECT_EQ(pacer.due(false), 1'350'000);
-  EXPECT_EQ(pacer.due(true), 1'349'000);  // frames are back
+  // A frame after the gap is shown when it comes: the repeats do not hold it back.
+  EXPECT_EQ(pacer.due(true), 1'099'000);
   pacer.displayed(1'300'000, true);
   EXPECT_EQ(pacer.due(false), 1'450'000);
+  EXPECT_EQ(pacer.due(true), 1'399'000);
 }
 
 TEST(DisplayPacer, APeriodOfZeroIsAnError) {

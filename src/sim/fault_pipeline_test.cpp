@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 
 #include <gtest/gtest.h>
 
@@ -46,20 +47,20 @@ TEST(FaultPipeline, WithoutFaultsNoFrameIsShownTwiceAndNothingIsStale) {
 }
 
 TEST(FaultPipeline, FaultsAreRejectedTheDisplayKeepsItsRateAndEachRecovers) {
-  PipelineOptions o = exactRun(7.5);
+  PipelineOptions o = exactRun(8.0);
   FaultSchedule& s = o.faults;
   s.name = "test";
   s.to_robot.push_back({.start_s = 1.0, .end_s = 1.4, .outage = true});
   s.to_console.push_back({.start_s = 1.8, .end_s = 2.6, .outage = true});
-  s.to_console.push_back({.start_s = 5.0,
-                          .end_s = 5.5,
+  s.to_console.push_back({.start_s = 5.6,
+                          .end_s = 6.1,
                           .jitter_s = 0.1,
                           .loss_probability = 0.1,
                           .allow_reordering = true});
   s.camera.push_back({{3.0, 3.2}, CameraFaultKind::kBlack});
-  s.camera.push_back({{3.5, 3.7}, CameraFaultKind::kFrozen});
-  s.joint_nan.push_back({4.0, 4.2});
-  s.master_nan.push_back({4.5, 4.7});
+  s.camera.push_back({{4.6, 4.8}, CameraFaultKind::kFrozen});  // the arms move then
+  s.joint_nan.push_back({3.5, 3.7});
+  s.master_nan.push_back({5.2, 5.4});
   const PipelineResult r = runLockstep(o);
   ASSERT_TRUE(r.faults.has_value());
   const FaultSummary& f = *r.faults;
@@ -85,12 +86,17 @@ TEST(FaultPipeline, FaultsAreRejectedTheDisplayKeepsItsRateAndEachRecovers) {
   EXPECT_NEAR(static_cast<double>(f.to_robot.outage_lost), 40.0, 1.0);
   EXPECT_NEAR(static_cast<double>(f.to_console.outage_lost), 24.0, 1.0);
 
-  // The display keeps its rate: from the first frame on, between a period and 1.5 periods
-  // between two displays, outage or not.
+  // The display keeps its rate: from the first frame on, never more than 1.5 periods between
+  // two displays, outage or not, and never less than a period between two new frames shown.
   const TimeNs period = teleop::secondsToNs(1.0 / 30.0);
+  std::optional<TimeNs> last_new;
   for (std::size_t i = 1; i < r.frames.size(); ++i) {
     EXPECT_LE(r.frames[i].t - r.frames[i - 1].t, period + period / 2 + 1) << i;
-    EXPECT_GE(r.frames[i].t - r.frames[i - 1].t, period - 1000) << i;
+    if (r.frames[i].repeated) continue;
+    if (last_new) {
+      EXPECT_GE(r.frames[i].t - *last_new, period - 1000) << i;
+    }
+    last_new = r.frames[i].t;
   }
 
   // While no frame comes (the outage towards the console reaches it from 2.05 s to 2.85 s), the
@@ -106,7 +112,7 @@ TEST(FaultPipeline, FaultsAreRejectedTheDisplayKeepsItsRateAndEachRecovers) {
   const auto repeated = [](const FrameMetrics& m) { return m.repeated; };
   EXPECT_GE(count(r.frames, 3.25, 3.45, repeated), 5U);
   EXPECT_GE(count(r.frames, 3.75, 3.95, repeated), 5U);
-  EXPECT_GE(count(r.frames, 4.25, 4.45, repeated), 5U);
+  EXPECT_GE(count(r.frames, 4.9, 5.05, repeated), 4U);
   // While the link towards the robot was down, the frames that came back showed the arms where
   // the prediction had not put them: the overlay was marked uncertain.
   const auto fresh_uncertain = [](const FrameMetrics& m) {

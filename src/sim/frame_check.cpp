@@ -26,6 +26,20 @@ bool samePixels(const cv::Mat& a, const cv::Mat& b) {
   return cv::norm(a, b, cv::NORM_INF) == 0.0;
 }
 
+/// The arm moved between the two frames: same pixels then mean a frozen capture that would put
+/// the overlay off the image. With every joint where it was, the images agree with the joints
+/// whether or not the capture froze (a recorded dataset's robot at rest is one still image).
+bool jointsMoved(const RobotFrame& a, const RobotFrame& b) {
+  if (a.q.size() != b.q.size() || a.jaw.size() != b.jaw.size()) return true;
+  constexpr double kStill = 1e-9;  // rad, m: the encoders' noise is far above this
+  for (std::size_t k = 0; k < a.q.size(); ++k) {
+    for (std::size_t i = 0; i < a.q[k].size(); ++i)
+      if (std::abs(a.q[k][i] - b.q[k][i]) > kStill) return true;
+    if (std::abs(a.jaw[k] - b.jaw[k]) > kStill) return true;
+  }
+  return false;
+}
+
 }  // namespace
 
 std::string_view toString(FrameRejection r) {
@@ -74,7 +88,7 @@ FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good, 
   if (black(frame.left, options.black_max_mean) || black(frame.right, options.black_max_mean))
     return FrameRejection::kBlack;
   if (last_good != nullptr && samePixels(frame.left, last_good->left) &&
-      samePixels(frame.right, last_good->right))
+      samePixels(frame.right, last_good->right) && jointsMoved(frame, *last_good))
     return FrameRejection::kFrozen;
   return FrameRejection::kNone;
 }

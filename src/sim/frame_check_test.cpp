@@ -76,13 +76,19 @@ TEST(FrameCheck, ABlackImageInEitherEyeIsRefusedADarkOneIsNot) {
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNone);
 }
 
-TEST(FrameCheck, TheSameImagesUnderANewStampAreFrozenBufferOrCopy) {
+TEST(FrameCheck, TheSameImagesUnderANewStampWhileTheArmsMoveAreFrozenBufferOrCopy) {
   const RobotFrame last = goodFrame(100, 0);
+  RobotFrame still = last;
+  still.stamp = 200;
+  // The arms where they were: the image agrees with the joints (a dataset's robot at rest).
+  EXPECT_EQ(checkFrame(still, &last, 2, kSize), FrameRejection::kNone);
   RobotFrame same_buffer = last;
   same_buffer.stamp = 200;
+  same_buffer.q[1][2] += 1e-4;  // 0.1 mm of insertion
   EXPECT_EQ(checkFrame(same_buffer, &last, 2, kSize), FrameRejection::kFrozen);
   RobotFrame copy = last;
   copy.stamp = 200;
+  copy.jaw[0] += 0.01;
   copy.left = last.left.clone();
   copy.right = last.right.clone();
   EXPECT_EQ(checkFrame(copy, &last, 2, kSize), FrameRejection::kFrozen);

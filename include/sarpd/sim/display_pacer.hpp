@@ -3,8 +3,9 @@
 // When the console displays (issue 10: "during faults the display keeps its rate"), as a display
 // refreshing at the frame rate would:
 //   - a good new frame is displayed when it arrives, but never sooner than one frame period after
-//     the last display (a jittery link delivers frames in bunches; only the newest of a bunch is
-//     worth showing, and the surgeon's screen does not refresh faster);
+//     the last new frame was (a jittery link delivers frames in bunches; only the newest of a
+//     bunch is worth showing). A repeat does not hold a new frame back: the frame after a gap is
+//     shown when it comes, not half a period later, so the display never drifts off the camera;
 //   - when none has come 1.5 frame periods after the last new one, the last frame is shown again
 //     (with the newest prediction over it, the HUD saying it is stale), then once a period until
 //     frames come back.
@@ -27,12 +28,12 @@ class DisplayPacer {
     if (frame_period <= 0) throw Error("DisplayPacer: the frame period must be > 0");
   }
 
-  /// When the next display is due: with a new frame waiting, a period after the last display;
-  /// without, 1.5 periods after the last new frame was shown, then a period after each repeat.
-  /// Nothing before the first display (the first frame is shown when it comes).
+  /// When the next display is due: with a new frame waiting, a period after the last new frame
+  /// was shown; without, 1.5 periods after it, then a period after each repeat. Nothing before
+  /// the first display (the first frame is shown when it comes).
   [[nodiscard]] std::optional<TimeNs> due(bool new_frame_waiting) const {
     if (!started_) return std::nullopt;
-    if (new_frame_waiting) return last_ + period_ - kSlackNs;
+    if (new_frame_waiting) return last_new_ + period_ - kSlackNs;
     return last_ + (last_was_new_ ? period_ + period_ / 2 : period_);
   }
   /// Whether to display at t. The caller has a frame to show (a new one, or the last one).
@@ -45,6 +46,7 @@ class DisplayPacer {
     started_ = true;
     last_ = t;
     last_was_new_ = new_frame;
+    if (new_frame) last_new_ = t;
   }
 
  private:
@@ -53,7 +55,8 @@ class DisplayPacer {
   // A flag, not std::optional: GCC 12's sanitizer builds see an optional<TimeNs> copied out of
   // here as maybe-uninitialized (docs/hardening.md).
   bool started_ = false;
-  TimeNs last_ = 0;
+  TimeNs last_ = 0;      ///< the last display
+  TimeNs last_new_ = 0;  ///< the last display of a new frame
   bool last_was_new_ = true;
 };
 

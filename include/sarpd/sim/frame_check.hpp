@@ -7,8 +7,10 @@
 //   - images that are not the rig's size or not 8-bit BGR (a misconfigured driver);
 //   - a joint or jaw value that is not finite (an encoder or a message corrupted);
 //   - a black image (the light source or the camera head gone);
-//   - the same images as the last good frame under a new stamp (a frozen capture: a live sensor's
-//     noise makes two real frames differ in some pixel);
+//   - the same images as the last good frame under a new stamp while the arms moved (a frozen
+//     capture: a live sensor's noise makes two real frames differ in some pixel; with the arms
+//     still, the image agrees with the joints anyway, and a recorded dataset's robot at rest is
+//     one still image shown again);
 //   - a stamp at or before the last good frame's (a late, reordered or duplicated message).
 
 #include <array>
@@ -26,7 +28,7 @@ enum class FrameRejection {
   kBadImages,        ///< empty, not CV_8UC3, or not the rig's size
   kNonFiniteJoints,  ///< a joint or jaw value is NaN or infinite, or one per arm is missing
   kBlack,            ///< either image has every channel mean below black_max_mean
-  kFrozen,           ///< both images equal to the last good frame's
+  kFrozen,           ///< both images equal to the last good frame's, the joints not
   kNotNewer,         ///< stamp at or before the last good frame's
 };
 inline constexpr std::size_t kFrameRejectionCount = 6;
