@@ -21,6 +21,16 @@ function(sarpd_gcc_sanitizer_false_positives)
   endif()
 endfunction()
 
+# ThreadSanitizer cannot see TBB's synchronisation, and Debian's OpenCV runs cv::parallel_for_ on
+# TBB: in the thread build, the programs make OpenCV run its parallel bodies in the calling thread
+# (tests/sanitizers/tsan_serial_opencv.cpp). Every other build leaves OpenCV as it is.
+function(sarpd_tsan_serial_opencv target)
+  if(SARPD_SANITIZE STREQUAL "thread")
+    target_sources(${target} PRIVATE "${PROJECT_SOURCE_DIR}/tests/sanitizers/tsan_serial_opencv.cpp")
+    target_link_libraries(${target} PRIVATE opencv_core)
+  endif()
+endfunction()
+
 if(SARPD_SANITIZE STREQUAL "")
   return()
 endif()

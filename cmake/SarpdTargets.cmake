@@ -30,6 +30,7 @@ function(sarpd_add_test name)
                                         GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   sarpd_set_warnings(${name})
+  sarpd_tsan_serial_opencv(${name})
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
                        PROPERTIES LABELS unit)
 endfunction()
