@@ -18,6 +18,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
+#include <sarpd/testing/errors.hpp>
 
 namespace sarpd::teleop {
 namespace {
@@ -52,6 +53,26 @@ struct BadOption {
   std::function<void(DelayChannelOptions&)> spoil;
 };
 
+/// validate() and the constructor both refuse `o`, naming "DelayChannelOptions.<field>:" (and
+/// `also`, when given).
+void expectRejected(const DelayChannelOptions& o, const std::string& field,
+                    const std::string& also = "") {
+  const std::string expected = "DelayChannelOptions." + field + ":";
+  for (const bool construct : {false, true}) {
+    const std::string error = testing::errorOf([&] {
+      if (construct) {
+        const DelayChannel<int> channel(o);
+      } else {
+        o.validate();
+      }
+    });
+    ASSERT_FALSE(error.empty()) << (construct ? "the constructor" : "validate()")
+                                << " accepted a bad " << field;
+    EXPECT_NE(error.find(expected), std::string::npos) << error;
+    EXPECT_NE(error.find(also), std::string::npos) << error;
+  }
+}
+
 TEST(DelayChannelOptions, EachBadFieldIsRejectedByName) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -69,19 +90,7 @@ TEST(DelayChannelOptions, EachBadFieldIsRejectedByName) {
   for (const BadOption& c : cases) {
     DelayChannelOptions o;
     c.spoil(o);
-    const std::string expected = "DelayChannelOptions." + c.field + ":";
-    try {
-      o.validate();
-      ADD_FAILURE() << "validate() accepted a bad " << c.field;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-    }
-    try {
-      const DelayChannel<int> channel(o);
-      ADD_FAILURE() << "the constructor accepted a bad " << c.field;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-    }
+    expectRejected(o, c.field);
   }
 }
 
@@ -163,20 +172,7 @@ TEST(DelayChannelOptions, EachBadWindowFieldIsRejectedByName) {
     DelayChannelOptions o = twoWindows();
     ASSERT_NO_THROW(o.validate());
     c.spoil(o);
-    const std::string expected = "DelayChannelOptions." + c.field + ":";
-    try {
-      o.validate();
-      ADD_FAILURE() << "validate() accepted a bad " << c.field;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-      EXPECT_NE(std::string(e.what()).find(c.also), std::string::npos) << e.what();
-    }
-    try {
-      const DelayChannel<int> channel(o);
-      ADD_FAILURE() << "the constructor accepted a bad " << c.field;
-    } catch (const Error& e) {
-      EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
-    }
+    expectRejected(o, c.field, c.also);
   }
 }
 
