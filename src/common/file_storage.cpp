@@ -41,16 +41,19 @@ cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
     throw Error::inFile(file, "", "cannot open file (no such file)");
   }
   if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
-  // XML and YAML are text: a NUL byte means the file is something else. OpenCV 4.6's XML parser
-  // dereferences a null pointer on some such files (found by fuzz/tooltrack_files), so they are
-  // refused before it sees them.
+  // OpenCV 4.6's XML parser dereferences a null pointer on some malformed files (found by
+  // fuzz/tooltrack_files), so those are refused before it sees them:
+  //   - XML and YAML are text: a NUL byte means the file is something else;
+  //   - an XML declaration that never ends ("<?xml s=" and nothing after it).
   {
     std::ifstream in(path, std::ios::binary);
-    std::istreambuf_iterator<char> it(in), end;
-    for (std::uintmax_t offset = 0; it != end; ++it, ++offset)
-      if (*it == '\0')
-        throw Error::inFile(file, "",
-                            fmt::format("not a text file (a NUL byte at offset {})", offset));
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
+      throw Error::inFile(file, "", fmt::format("not a text file (a NUL byte at offset {})", nul));
+    const std::size_t start = text.find_first_not_of(" \t\r\n");
+    if (start != std::string::npos && text.compare(start, 5, "<?xml") == 0 &&
+        text.find("?>", start) == std::string::npos)
+      throw Error::inFile(file, "", "malformed XML: the declaration '<?xml' has no '?>'");
   }
   cv::FileStorage fs;
   try {
