@@ -30,7 +30,9 @@ json readJsonFile(const fs::path& path) {
   if (!in) throw Error::inFile(path.string(), "", "cannot be opened");
   try {
     return json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // Not only parse_error: a number too large for a double is out_of_range.406
+    // (fuzz/capture_index).
     throw Error::inFile(path.string(), "", fmt::format("not valid JSON ({})", e.what()));
   }
 }
