@@ -87,8 +87,9 @@ FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good, 
     return FrameRejection::kBadImages;
   if (black(frame.left, options.black_max_mean) || black(frame.right, options.black_max_mean))
     return FrameRejection::kBlack;
-  if (last_good != nullptr && samePixels(frame.left, last_good->left) &&
-      samePixels(frame.right, last_good->right) && jointsMoved(frame, *last_good))
+  // The joints first: comparing the pixels reads both images in full.
+  if (last_good != nullptr && jointsMoved(frame, *last_good) &&
+      samePixels(frame.left, last_good->left) && samePixels(frame.right, last_good->right))
     return FrameRejection::kFrozen;
   return FrameRejection::kNone;
 }
