@@ -15,6 +15,9 @@ sarpd_add_module(file_storage
   SOURCES file_storage.cpp
   PUBLIC_DEPS sarpd::common opencv_core
   PRIVATE_DEPS fmt::fmt)
+if(SARPD_BUILD_TESTS)
+  sarpd_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS sarpd::file_storage)
+endif()
 
 # The JSON vocabulary of sarpd's files (poses, joints, stamps; errors naming file and field).
 sarpd_add_module(json_fields

@@ -2,6 +2,8 @@
 #include <cstdint>
 #include <fstream>
 #include <iterator>
+#include <optional>
+#include <string_view>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -34,6 +36,23 @@ std::string describeCvError(const cv::Exception& e, const std::string& file) {
   return oneLine(text);
 }
 
+std::optional<std::string> crashesOpenCvParser(std::string_view text) {
+  // XML and YAML are text: a NUL byte means the file is something else.
+  if (const std::size_t nul = text.find('\0'); nul != std::string_view::npos)
+    return fmt::format("not a text file (a NUL byte at offset {})", nul);
+  // The file ends inside a tag, just after an attribute's '=' ('<?xml version=', '<K type_id=  ',
+  // whatever comes before): the XML parser reads past the end. Every prefix of a valid file was
+  // tried (file_storage_test); these were the only ones that crashed.
+  const std::size_t last = text.find_last_not_of(" \t\r\n");
+  if (last != std::string_view::npos && text[last] == '=') {
+    const std::size_t open = text.rfind('<', last);
+    const std::size_t close = text.rfind('>', last);
+    if (open != std::string_view::npos && (close == std::string_view::npos || close < open))
+      return "malformed XML: the file ends inside a tag, after an attribute's '='";
+  }
+  return std::nullopt;
+}
+
 cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
   const std::string file = path.string();
   std::error_code ec;
@@ -42,18 +61,12 @@ cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
   }
   if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
   // OpenCV 4.6's XML parser dereferences a null pointer on some malformed files (found by
-  // fuzz/tooltrack_files), so those are refused before it sees them:
-  //   - XML and YAML are text: a NUL byte means the file is something else;
-  //   - an XML declaration that never ends ("<?xml s=" and nothing after it).
+  // fuzz/tooltrack_files), so those are refused before it sees them.
   {
     std::ifstream in(path, std::ios::binary);
     const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (const std::size_t nul = text.find('\0'); nul != std::string::npos)
-      throw Error::inFile(file, "", fmt::format("not a text file (a NUL byte at offset {})", nul));
-    const std::size_t start = text.find_first_not_of(" \t\r\n");
-    if (start != std::string::npos && text.compare(start, 5, "<?xml") == 0 &&
-        text.find("?>", start) == std::string::npos)
-      throw Error::inFile(file, "", "malformed XML: the declaration '<?xml' has no '?>'");
+    if (const std::optional<std::string> why = crashesOpenCvParser(text))
+      throw Error::inFile(file, "", *why);
   }
   cv::FileStorage fs;
   try {

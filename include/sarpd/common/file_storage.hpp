@@ -5,15 +5,23 @@
 // recorded-motion files. Target: sarpd::file_storage (OpenCV core).
 
 #include <filesystem>
+#include <optional>
 #include <string>
+#include <string_view>
 
 #include <opencv2/core.hpp>
 
 namespace sarpd {
 
 /// The file open for reading. Throws sarpd::Error "<file>: cannot open file (no such file)",
-/// "<file>: empty file" or "<file>: malformed OpenCV FileStorage file: line N: <parser message>".
+/// "<file>: empty file", "<file>: <crashesOpenCvParser's reason>" or "<file>: malformed OpenCV
+/// FileStorage file: line N: <parser message>".
 [[nodiscard]] cv::FileStorage openFileStorageForReading(const std::filesystem::path& path);
+
+/// Why OpenCV 4.6's parser would crash on `text` (a file's whole content), or nothing: a NUL
+/// byte, or the end of the file inside an XML tag just after an attribute's '='. The fuzz targets
+/// found both; openFileStorageForReading refuses such files with this reason.
+[[nodiscard]] std::optional<std::string> crashesOpenCvParser(std::string_view text);
 
 /// A cv::Exception's description on one line, without OpenCV's source paths: "line 19:
 /// Mismatched closing tag" for a parse error in `file`.
