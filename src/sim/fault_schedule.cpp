@@ -118,9 +118,12 @@ FaultSchedule stormSchedule(const std::string& occluded_arm) {
   // before has settled, so that each recovery is timed alone.
   s.to_robot.push_back({.start_s = 7.0, .end_s = 10.0, .outage = true});
   s.to_console.push_back({.start_s = 12.0, .end_s = 15.0, .outage = true});
-  // The camera: frozen, black, then dropped frames.
-  s.camera.push_back({{17.0, 17.5}, CameraFaultKind::kFrozen});
-  s.camera.push_back({{18.5, 18.8}, CameraFaultKind::kBlack});
+  // The camera: black, frozen, then dropped frames. Frozen images are only a fault, and only
+  // detectable, while the arms move (a still scene's images are rightly the same), so the frozen
+  // window sits where the scripted surgeon of seed 1 moves an arm at d = 1 s (robot time
+  // 18.6-19.0 s, the second arm at 27-75 mm/s; both pause at 16.1-17.6 s, docs/faults.md).
+  s.camera.push_back({{17.0, 17.3}, CameraFaultKind::kBlack});
+  s.camera.push_back({{18.6, 19.0}, CameraFaultKind::kFrozen});
   s.camera.push_back({{20.0, 20.5}, CameraFaultKind::kDropped});
   // A burst of NaN joint values from the robot's encoders, then from the master.
   s.joint_nan.push_back({21.5, 21.8});

@@ -1,12 +1,14 @@
 // The fault schedule (fault_schedule.hpp): the storm's content and validity, the console-time
 // moments its faults settle at, what RobotFaults does to frames and FaultyCommands to commands.
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 
 #include <gtest/gtest.h>
 
 #include <sarpd/sim/fault_schedule.hpp>
+#include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/testing/errors.hpp>
 
 namespace sarpd::sim {
@@ -27,8 +29,8 @@ TEST(FaultSchedule, TheStormHasEveryFaultOfTheIssueOneAtATime) {
     EXPECT_DOUBLE_EQ((*link)[1].end_s - (*link)[1].start_s, 3.0);
   }
   ASSERT_EQ(storm.camera.size(), 3U);
-  EXPECT_EQ(storm.camera[0].kind, CameraFaultKind::kFrozen);
-  EXPECT_EQ(storm.camera[1].kind, CameraFaultKind::kBlack);
+  EXPECT_EQ(storm.camera[0].kind, CameraFaultKind::kBlack);
+  EXPECT_EQ(storm.camera[1].kind, CameraFaultKind::kFrozen);
   EXPECT_EQ(storm.camera[2].kind, CameraFaultKind::kDropped);
   EXPECT_EQ(storm.joint_nan.size(), 1U);
   EXPECT_EQ(storm.master_nan.size(), 1U);
@@ -52,6 +54,34 @@ TEST(FaultSchedule, TheStormHasEveryFaultOfTheIssueOneAtATime) {
                               events[i].kind.find("master") != std::string::npos;
     const double first_effect = events[i].start_s + (console_side ? 0.0 : 0.5);
     EXPECT_GE(first_effect, events[i - 1].settles_at_s + 1.0) << events[i].kind;
+  }
+}
+
+// A frozen camera is only a fault while something moves: a still scene's images are rightly the
+// same, and the console cannot (and need not) tell them from a frozen capture. So the storm's
+// frozen window must find the demo's surgeon (seed 1) moving: at d = 1 s the robot runs half a
+// delay behind the master, and each frame of the window must show a tool away from where it was in
+// the last good frame before the window.
+TEST(FaultSchedule, TheStormsFrozenWindowFindsTheDemosSurgeonMoving) {
+  const FaultSchedule storm = stormSchedule("PSM2");
+  const auto frozen =
+      std::find_if(storm.camera.begin(), storm.camera.end(),
+                   [](const CameraFault& f) { return f.kind == CameraFaultKind::kFrozen; });
+  ASSERT_NE(frozen, storm.camera.end());
+  PegTransferOperatorOptions options;
+  options.seed = 1;
+  const PegTransferOperator op(defaultPegTransferSetup(), options);
+  constexpr double kHalfDelayS = 0.5;
+  constexpr double kFramePeriodS = 1.0 / 30.0;
+  const auto tipAt = [&](PegArm arm, double robot_s) -> Vec3 {
+    return op.plannedTool(arm, teleop::secondsToNs(robot_s - kHalfDelayS)).T_cam_tip.translation();
+  };
+  const double last_good_s = frozen->window.start_s - kFramePeriodS;
+  for (double t = frozen->window.start_s; t < frozen->window.end_s; t += kFramePeriodS) {
+    double moved_m = 0.0;
+    for (const PegArm arm : {PegArm::kA, PegArm::kB})
+      moved_m = std::max(moved_m, (tipAt(arm, t) - tipAt(arm, last_good_s)).norm());
+    EXPECT_GT(moved_m, 1e-4) << "robot time " << t << " s";
   }
 }
 

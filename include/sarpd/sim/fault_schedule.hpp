@@ -73,7 +73,7 @@ struct FaultSchedule {
 [[nodiscard]] std::vector<std::string> faultScheduleNames();
 
 /// The storm of issue 10 (docs/faults.md): jitter up to 200 ms, 10 % loss and reordering both
-/// ways, a 3 s outage in each direction, frozen, black and dropped frames, a burst of NaN joint
+/// ways, a 3 s outage in each direction, black, frozen and dropped frames, a burst of NaN joint
 /// values from the robot and one from the master, and one tool hidden for 2 s (`occluded_arm`;
 /// empty: the world's first arm, resolved by makePipelineParts); one fault at a time with time
 /// to recover between them, the last ending at 27 s.
