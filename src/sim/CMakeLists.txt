@@ -79,6 +79,6 @@ if(SARPD_BUILD_TESTS)
     DEPS sarpd::sim_pipeline opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
   # what it runs (docs/hardening.md).
-  sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp
+  sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp tracker_runner_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report opencv_core)
 endif()
