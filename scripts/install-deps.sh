@@ -16,6 +16,7 @@ packages=(
   libspdlog-dev libfmt-dev
   libceres-dev  # the hand-eye calibration's solve (eq. 10)
   libboost-math-dev  # the user study's paired t-tests: Student's t of Boost.Math (docs/study.md)
+  libjemalloc-dev  # the programs' allocator: no growth by fragmentation (docs/hardening.md, "Soak")
   # rendering: OpenGL 3.3 through libepoxy, EGL headless (Mesa llvmpipe here), GLFW windows,
   # Assimp for STL/OBJ/DAE meshes; Xvfb for window tests without a display
   libepoxy-dev libegl-dev libegl1-mesa-dev libgl-dev libgl1-mesa-dri libegl-mesa0 libglfw3-dev

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # Soak test (issue 10, docs/hardening.md): the real-time demo for --minutes (default 10) with its
-# resident memory sampled every --every seconds (default 5). Passes when the mean RSS of the last
-# minute is within --tolerance (default 5 %) of the first minute's.
+# resident memory sampled every --every seconds (default 5). Passes when the RSS at the end of
+# the run is within --tolerance (default 5 %) of the RSS after minute 1. Each is the mean of the
+# samples in the 20 s up to that moment: minute 1 is past the start-up (the GL contexts, the
+# scene, the first frames through the delay), which the first minute's mean would mix in.
 #
 #   scripts/soak.sh [--minutes M] [--every S] [--tolerance PCT] [--sarpd BIN] [--out DIR] [-- DEMO ARGS]
 #
@@ -63,24 +65,29 @@ python3 - "$out" "$duration" "$tolerance" <<'PY'
 import csv, json, sys
 out, duration, tolerance = sys.argv[1], float(sys.argv[2]), float(sys.argv[3])
 rows = [(float(r["seconds"]), int(r["rss_kib"])) for r in csv.DictReader(open(f"{out}/rss.csv"))]
-# The demo runs `duration` seconds of real time after its set-up; the first minute counts from
-# the first sample, the last minute ends at the last sample taken while it ran.
-t0, t1 = rows[0][0], rows[-1][0]
-first = [r for t, r in rows if t - t0 <= 60.0]
-last = [r for t, r in rows if t1 - t <= 60.0]
 mean = lambda v: sum(v) / len(v)
-change = 100.0 * (mean(last) - mean(first)) / mean(first)
+end = rows[-1][0]  # the last sample taken while the demo ran
+def mark(t):
+    """Mean RSS (KiB) of the samples in the 20 s up to t."""
+    v = [r for s, r in rows if t - 20.0 < s <= t]
+    if not v:
+        sys.exit(f"soak.sh: no sample in the 20 s before {t:.0f} s: sample more often (--every)")
+    return mean(v)
+minute_marks = [round(mark(m * 60.0) / 1024.0, 1) for m in range(1, int(end // 60) + 1)]
+first, last = mark(60.0), mark(end)
+change = 100.0 * (last - first) / first
 result = {
-    "samples": len(rows), "seconds_sampled": round(t1 - t0, 1),
-    "rss_first_minute_mib": round(mean(first) / 1024.0, 1),
-    "rss_last_minute_mib": round(mean(last) / 1024.0, 1),
+    "samples": len(rows), "seconds_sampled": round(end, 1),
+    "rss_minute_1_mib": round(first / 1024.0, 1),
+    "rss_end_mib": round(last / 1024.0, 1),
+    "rss_each_minute_mib": minute_marks,
     "rss_peak_mib": round(max(r for _, r in rows) / 1024.0, 1),
     "change_percent": round(change, 2), "tolerance_percent": tolerance,
     "pass": abs(change) <= tolerance,
 }
 json.dump(result, open(f"{out}/soak.json", "w"), indent=2)
-print(f"soak: first minute {result['rss_first_minute_mib']} MiB, last minute "
-      f"{result['rss_last_minute_mib']} MiB ({change:+.2f} %), peak {result['rss_peak_mib']} MiB, "
-      f"{len(rows)} samples over {t1 - t0:.0f} s: {'pass' if result['pass'] else 'FAIL'}")
+print(f"soak: {result['rss_minute_1_mib']} MiB after minute 1, {result['rss_end_mib']} MiB at "
+      f"{end:.0f} s ({change:+.2f} %), peak {result['rss_peak_mib']} MiB; each minute: "
+      f"{', '.join(map(str, minute_marks))} MiB: {'pass' if result['pass'] else 'FAIL'}")
 sys.exit(0 if result["pass"] else 1)
 PY

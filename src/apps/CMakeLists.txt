@@ -11,3 +11,4 @@ target_link_libraries(sarpd PRIVATE sarpd::viewer_app sarpd::study sarpd::calibr
 # Where the shipped data (the recorded da Vinci calibration) is, for defaults of the commands.
 set_target_properties(sarpd PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd)
+sarpd_use_program_allocator(sarpd)

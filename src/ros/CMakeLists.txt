@@ -30,6 +30,7 @@ foreach(node console delay sim tracker record_dataset)
                                                RUNTIME_OUTPUT_DIRECTORY "${SARPD_ROS_PACKAGE_DIR}/bin")
   sarpd_set_warnings(ros_${node})
   sarpd_tsan_serial_opencv(ros_${node})
+  sarpd_use_program_allocator(ros_${node})
 endforeach()
 
 # The ROS package around them: package.xml and the launch files (copied at configure time).
