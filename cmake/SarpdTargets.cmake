@@ -1,6 +1,6 @@
 # Helpers that give every sarpd target the same shape:
 #   sarpd_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)  -> sarpd_<name>, alias sarpd::<name>
-#   sarpd_add_test(NAME SOURCES ... DEPS ...)                            -> a GoogleTest binary in CTest
+#   sarpd_add_test(NAME SOURCES ... DEPS ... [PROPERTIES ...])           -> a GoogleTest binary in CTest
 # Public headers live in include/sarpd/<module>/, sources and their *_test.cpp in src/<module>/.
 
 function(sarpd_set_warnings target)
@@ -24,7 +24,7 @@ function(sarpd_add_module name)
 endfunction()
 
 function(sarpd_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} sarpd::testing GTest::gtest GTest::gmock
                                         GTest::gtest_main)
@@ -32,5 +32,5 @@ function(sarpd_add_test name)
   sarpd_set_warnings(${name})
   sarpd_tsan_serial_opencv(${name})
   gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS unit)
+                       PROPERTIES LABELS unit ${ARG_PROPERTIES})
 endfunction()

@@ -12,3 +12,4 @@ target_link_libraries(sarpd PRIVATE sarpd::viewer_app sarpd::study sarpd::calibr
 set_target_properties(sarpd PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd)
 sarpd_use_program_allocator(sarpd)
+sarpd_tsan_serial_opencv(sarpd)

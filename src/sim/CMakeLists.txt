@@ -78,7 +78,9 @@ if(SARPD_BUILD_TESTS)
             display_pacer_test.cpp
     DEPS sarpd::sim_pipeline opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
-  # what it runs (docs/hardening.md).
+  # what it runs (docs/hardening.md). Serial: on the wall clock, a test run beside another gets
+  # too few frames under the sanitizers to check anything.
   sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp tracker_runner_test.cpp
-    DEPS sarpd::sim_pipeline sarpd::sim_report opencv_core)
+    DEPS sarpd::sim_pipeline sarpd::sim_report opencv_core
+    PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -15,7 +15,8 @@ namespace {
 TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
   PipelineOptions o;
   o.delay_s = 0.5;
-  o.duration_s = 2.5;
+  // Long enough for two displays under ThreadSanitizer, where one takes up to a second.
+  o.duration_s = 4.0;
   o.warmup_s = 0.0;
   o.calibration = sarpd::davinciCalibrationFile();
   int video_frames = 0;
@@ -57,25 +58,25 @@ TEST(RealtimePipeline, ShortRunDisplaysFramesWithSaneMetrics) {
 TEST(RealtimePipeline, UnderFaultsNoNaNIsSentAndTheDisplayGoesOn) {
   PipelineOptions o;
   o.delay_s = 0.5;
-  o.duration_s = 3.5;
+  o.duration_s = 5.0;
   o.warmup_s = 0.0;
   o.tracking = false;
   o.calibration = sarpd::davinciCalibrationFile();
   o.faults.name = "test";
   o.faults.master_nan.push_back({0.5, 0.8});
-  o.faults.to_console.push_back({.start_s = 0.8, .end_s = 1.6, .outage = true});
+  o.faults.to_console.push_back({.start_s = 0.8, .end_s = 2.8, .outage = true});
   const PipelineResult r = runRealtime(o);
   ASSERT_TRUE(r.faults.has_value());
   EXPECT_EQ(r.faults->nan_in_commands, 0U);
   EXPECT_GT(r.faults->rejected.master_commands, 0U);
   EXPECT_GT(r.faults->to_console.outage_lost, 0U);
-  // No frame arrives at the console from 1.05 s to 1.85 s: the display went on regardless. How
+  // No frame arrives at the console from 1.05 s to 3.05 s: the display went on regardless. How
   // often depends on the machine: under ASan on 2 cores a display (with the scoring of its
-  // prediction) takes about 0.25 s while the robot renders beside it.
+  // prediction) takes about 0.25 s while the robot renders beside it, under TSan up to a second.
   std::size_t shown_in_outage = 0;
   for (const FrameMetrics& f : r.frames) {
     const double t = teleop::nsToSeconds(f.t);
-    if (t > 1.2 && t < 1.8) {
+    if (t > 1.2 && t < 3.0) {
       ++shown_in_outage;
       EXPECT_TRUE(f.repeated) << t;
       EXPECT_TRUE(f.stale) << t;

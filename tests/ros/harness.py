@@ -157,6 +157,17 @@ def init_rospy(name):
     return rospy
 
 
+# How many times slower than a release build the programs under test run: the sanitizer presets
+# set SARPD_TEST_SLOWDOWN (ThreadSanitizer: 5, docs/hardening.md). Only counts that measure speed
+# (frames in a time, a rate) are divided by it; what must happen still must.
+SLOWDOWN = max(1.0, float(os.environ.get("SARPD_TEST_SLOWDOWN", "1")))
+
+
+def at_least(n):
+    """The count `n` a release build must reach, for a build SLOWDOWN times slower (at least 1)."""
+    return max(1, int(n / SLOWDOWN))
+
+
 def check(condition, message, failures):
     print(("ok   " if condition else "FAIL ") + message, flush=True)
     if not condition:

@@ -67,7 +67,8 @@ def main():
             harness.check(index["scenario"] == "recorded" and "ground_truth" not in index,
                           "a recorded dataset without ground truth", failures)
             # 8 s of a 15-30 Hz robot side; 100 Hz commands.
-            harness.check(index["frame_count"] >= 60, f"{index['frame_count']} frames >= 60",
+            harness.check(index["frame_count"] >= harness.at_least(60),
+                          f"{index['frame_count']} frames >= {harness.at_least(60)}",
                           failures)
             harness.check(index["command_count"] >= 300,
                           f"{index['command_count']} commands >= 300", failures)

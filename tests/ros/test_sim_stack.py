@@ -17,7 +17,7 @@ import time
 import harness
 
 WIDTH, HEIGHT = "360", "288"
-MIN_RATE_HZ = 4.0
+MIN_RATE_HZ = 4.0 / harness.SLOWDOWN
 DELAY_TOLERANCE_S = 0.005  # issue 8's bound, on the median (the tails are measured, not asserted)
 SIM_SIZE = ["_image_width:=" + WIDTH, "_image_height:=" + HEIGHT]
 
@@ -62,7 +62,7 @@ def main():
         # Frames flow in real time; how fast is the benchmark's to say (bench/ros_stack.sh), not
         # a test's: this machine's speed swings 2-3x from hour to hour.
         harness.check(rate >= MIN_RATE_HZ, f"/sarpd/left/image_ar at {rate:.1f} Hz >= "
-                      f"{MIN_RATE_HZ} Hz", failures)
+                      f"{MIN_RATE_HZ:.1f} Hz", failures)
 
         # 2. The relay's delay: each joint state's arrival on both sides, matched by stamp.
         sent = {s: t for t, s, _ in raw_js.snapshot()}
@@ -149,7 +149,8 @@ def main():
                        "joint 2 is not finite", "the position is not finite"]:
             n = log.count(needle)
             harness.check(n == 1, f"'{needle}' logged once (found {n} times)", failures)
-        harness.check(ar_left.wait_for(15, 5, since=after) and stack.alive("console"),
+        harness.check(ar_left.wait_for(harness.at_least(15), 5, since=after)
+                      and stack.alive("console"),
                       "the console keeps publishing after the malformed messages", failures)
         harness.finish(failures, stack, ["console", "sarpd_sim", "relays"])
 

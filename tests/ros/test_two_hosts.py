@@ -98,8 +98,10 @@ def main():
             frames, handeyes = (int(counts[-2]), int(counts[-1])) if len(counts) >= 2 else (0, 0)
             print(f"measured: on host B in 10 s, {frames} AR frames ({frames / 10:.1f} Hz) and "
                   f"{handeyes} tracker hand-eyes from host A")
-            harness.check(frames >= 20, "host B receives /sarpd/left/image_ar", failures)
-            harness.check(handeyes >= 5, "host B receives sarpd_tracker's hand-eyes", failures)
+            harness.check(frames >= harness.at_least(20), "host B receives /sarpd/left/image_ar",
+                          failures)
+            harness.check(handeyes >= harness.at_least(5), "host B receives sarpd_tracker's hand-eyes",
+                          failures)
             harness.check(stack.alive("console") and stack.alive("robot"),
                           "both sides still run", failures)
             if failures and r.stderr:
