@@ -84,6 +84,11 @@ PipelineResult runRealtime(const PipelineOptions& options, const FrameSink& sink
 PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& options,
                            const FrameSink& sink) {
   const auto wall_start = std::chrono::steady_clock::now();
+  // OpenCV creates the operators behind its matrix expressions (cv::Mat::zeros, ...) on first use,
+  // with an unlocked check of the pointer it then sets under a lock: two threads using them first
+  // at once race (ThreadSanitizer saw it as the two sides build their renderers). Used once here,
+  // before the threads start, they exist before either side needs them.
+  (void)cv::Mat(cv::Mat::zeros(1, 1, CV_8UC1));
   Shared shared(parts, options);
   const int gl_width = 2 * parts.world.rig.left.width;
   const int gl_height = parts.world.rig.left.height;

@@ -18,7 +18,9 @@ import harness
 
 WIDTH, HEIGHT = "360", "288"
 MIN_RATE_HZ = 4.0 / harness.SLOWDOWN
-DELAY_TOLERANCE_S = 0.005  # issue 8's bound, on the median (the tails are measured, not asserted)
+# issue 8's bound, on the median (the tails are measured, not asserted); a sanitizer's slowdown
+# stretches the relay's own handling, so it scales with it like the rates.
+DELAY_TOLERANCE_S = 0.005 * harness.SLOWDOWN
 SIM_SIZE = ["_image_width:=" + WIDTH, "_image_height:=" + HEIGHT]
 
 
@@ -75,7 +77,8 @@ def main():
             print(f"measured: relay one-way delay over {len(delays)} messages: median "
                   f"{median * 1e3:.2f} ms, 5th-95th percentile {p5 * 1e3:.2f}-{p95 * 1e3:.2f} ms")
             harness.check(abs(median - 0.5) <= DELAY_TOLERANCE_S,
-                          "the relay's median delay is within +-5 ms of 0.5 s", failures)
+                          f"the relay's median delay is within +-{DELAY_TOLERANCE_S * 1e3:.0f} ms "
+                          "of 0.5 s", failures)
         else:
             harness.check(False, f"only {len(delays)} joint states matched across the relay",
                           failures)
