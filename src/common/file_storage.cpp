@@ -1,5 +1,5 @@
 #include <algorithm>
-#include <cstdint>
+#include <cstddef>
 #include <fstream>
 #include <iterator>
 #include <optional>

@@ -2,6 +2,7 @@
 // moments its faults settle at, what RobotFaults does to frames and FaultyCommands to commands.
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <memory>
 
@@ -77,10 +78,11 @@ TEST(FaultSchedule, TheStormsFrozenWindowFindsTheDemosSurgeonMoving) {
     return op.plannedTool(arm, teleop::secondsToNs(robot_s - kHalfDelayS)).T_cam_tip.translation();
   };
   const double last_good_s = frozen->window.start_s - kFramePeriodS;
+  const std::array<Vec3, 2> last_good = {tipAt(PegArm::kA, last_good_s),
+                                         tipAt(PegArm::kB, last_good_s)};
   for (double t = frozen->window.start_s; t < frozen->window.end_s; t += kFramePeriodS) {
-    double moved_m = 0.0;
-    for (const PegArm arm : {PegArm::kA, PegArm::kB})
-      moved_m = std::max(moved_m, (tipAt(arm, t) - tipAt(arm, last_good_s)).norm());
+    const double moved_m = std::max((tipAt(PegArm::kA, t) - last_good[0]).norm(),
+                                    (tipAt(PegArm::kB, t) - last_good[1]).norm());
     EXPECT_GT(moved_m, 1e-4) << "robot time " << t << " s";
   }
 }
