@@ -255,6 +255,7 @@ ConsoleSide::Displayed ConsoleSide::display(TimeNs t) {
   FrameMetrics fm;
   fm.t = t;
   fm.frame = static_cast<int>(frame.index);
+  fm.frame_stamp = frame.stamp;
   fm.tools.resize(arms);
   fm.repeated = !fresh;
   // How late the video is beyond the link's d/2.

@@ -63,22 +63,31 @@ TEST(RealtimePipeline, UnderFaultsNoNaNIsSentAndTheDisplayGoesOn) {
   o.tracking = false;
   o.calibration = sarpd::davinciCalibrationFile();
   o.faults.name = "test";
-  o.faults.master_nan.push_back({0.5, 0.8});
+  // Long enough to hold a master sample however slow the console: it samples between displays,
+  // and under TSan one display takes up to a second.
+  o.faults.master_nan.push_back({0.3, 2.3});
   o.faults.to_console.push_back({.start_s = 0.8, .end_s = 2.8, .outage = true});
   const PipelineResult r = runRealtime(o);
   ASSERT_TRUE(r.faults.has_value());
   EXPECT_EQ(r.faults->nan_in_commands, 0U);
   EXPECT_GT(r.faults->rejected.master_commands, 0U);
   EXPECT_GT(r.faults->to_console.outage_lost, 0U);
-  // No frame arrives at the console from 1.05 s to 3.05 s: the display went on regardless. How
-  // often depends on the machine: under ASan on 2 cores a display (with the scoring of its
-  // prediction) takes about 0.25 s while the robot renders beside it, under TSan up to a second.
+  // No frame sent from 0.8 s to 2.8 s reaches the console; those sent before arrive by 1.05 s
+  // on a fast machine. The display went on regardless. How often depends on the machine: under
+  // ASan on 2 cores a display (with the scoring of its prediction) takes about 0.25 s while the
+  // robot renders beside it, under TSan up to a second, so a console that slow may take in a
+  // frame sent just before the outage late and show it once as new. What must hold is judged by
+  // the shown frame's own stamp: everything on screen inside the outage was taken before it (one
+  // sent after it arrives at 3.05 s or later) and is marked stale.
+  const TimeNs outage_start = teleop::secondsToNs(0.8);
   std::size_t shown_in_outage = 0;
   for (const FrameMetrics& f : r.frames) {
     const double t = teleop::nsToSeconds(f.t);
     if (t > 1.2 && t < 3.0) {
       ++shown_in_outage;
-      EXPECT_TRUE(f.repeated) << t;
+      EXPECT_LT(f.frame_stamp, outage_start)
+          << "frame " << f.frame << " taken at " << teleop::nsToSeconds(f.frame_stamp)
+          << " s, in the outage, was shown at " << t << " s";
       EXPECT_TRUE(f.stale) << t;
     }
   }

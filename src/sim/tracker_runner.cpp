@@ -28,6 +28,12 @@ void TrackerRunner::submit(TrackerFrame frame) {
     trackNow(frame);
     return;
   }
+  // The worker tracks pixels of its own. Shared, a cv::Mat's pixels would be freed by whichever
+  // thread drops the last reference, through a count kept inside OpenCV: ThreadSanitizer cannot
+  // see that count (libopencv_core is not instrumented) and reported the console freeing pixels
+  // the worker had read. And a caller could draw into a frame the worker is still reading.
+  frame.left = frame.left.clone();
+  frame.right = frame.right.clone();
   {
     const std::lock_guard lock(mutex_);
     if (pending_) ++snapshot_.frames_dropped;

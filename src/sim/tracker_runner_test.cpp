@@ -2,6 +2,7 @@
 // caller's thread, and the worker thread with its "latest value" slots, which the tsan preset
 // runs (sim_realtime_test).
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -225,6 +226,29 @@ TEST(TrackerRunner, AsynchronouslyTheNewestFrameIsTrackedAndEveryOtherCounted) {
   std::printf("%llu tracked (%.1f ms each), %llu dropped; %d polls saw %d of the tracked frames\n",
               static_cast<unsigned long long>(s.frames_tracked), 1e3 * s.mean_track_s,
               static_cast<unsigned long long>(s.frames_dropped), polls, changes);
+}
+
+// The worker tracks a copy: the caller's images are its own again as soon as submit returns, to
+// reuse or draw into, whatever the worker is doing (before, the console's pixels were shared and
+// freed by whichever thread let go last).
+TEST(TrackerRunner, AsynchronouslyTheCallersImagesAreNotSharedWithTheWorker) {
+  const TrackedTool scene;
+  TrackerRunner runner(scene.tracker(), TrackerRunner::Mode::kAsynchronous);
+  for (int k = 0; k < 4; ++k) {
+    TrackerFrame f = scene.frame(k);
+    std::array<cv::Mat, 2> mine{f.left, f.right};
+    runner.submit(std::move(f));
+    for (cv::Mat& image : mine) {
+      ASSERT_NE(image.u, nullptr);
+      EXPECT_EQ(image.u->refcount, 1) << "frame " << k;
+      image.setTo(cv::Scalar::all(0));
+    }
+  }
+  runner.drain();
+  const TrackerSnapshot s = runner.latest();
+  EXPECT_EQ(s.frames_tracked + s.frames_dropped, 4U);
+  ASSERT_TRUE(s.stamp_ns.has_value());
+  EXPECT_EQ(*s.stamp_ns, 3 * kFramePeriodNs);
 }
 
 // The console may be torn down at any point of the worker's work: before it woke, while it

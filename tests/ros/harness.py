@@ -94,6 +94,16 @@ class Stack:
         with open(self.log_path(name), errors="replace") as f:
             return f.read()
 
+    def wait_for_log(self, name, needles, timeout):
+        """Polls node `name`'s log until each of `needles` is in it or `timeout` seconds pass;
+        returns the log as it was then."""
+        deadline = time.monotonic() + timeout
+        while True:
+            log = self.log(name)
+            if all(n in log for n in needles) or time.monotonic() > deadline:
+                return log
+            time.sleep(0.1)
+
     def close(self, keep_files=False):
         for name in [n for n in self.procs if n != "roscore"]:
             self.stop(name)

@@ -145,11 +145,15 @@ def main():
             pose.pose.orientation.w = 1.0
             pubs["mtm"].publish(pose)
             time.sleep(0.1)
+        needles = ["10 x 10 pixels", "encoding 'mono8'", "3 joint positions",
+                   "joint 2 is not finite", "the position is not finite"]
+        # Each kind is logged once however often it comes: wait until all are in (a sanitizer's
+        # build takes longer to get there), then give a second repeat the time to show up.
+        stack.wait_for_log("console", needles, 1.0 * harness.SLOWDOWN)
         time.sleep(1.0)
         after = time.monotonic()
         log = stack.log("console")
-        for needle in ["10 x 10 pixels", "encoding 'mono8'", "3 joint positions",
-                       "joint 2 is not finite", "the position is not finite"]:
+        for needle in needles:
             n = log.count(needle)
             harness.check(n == 1, f"'{needle}' logged once (found {n} times)", failures)
         harness.check(ar_left.wait_for(harness.at_least(15), 5, since=after)

@@ -55,8 +55,10 @@ struct ToolFrameMetrics {
 
 /// One displayed frame.
 struct FrameMetrics {
-  TimeNs t = 0;                         ///< master-side time of the displayed frame
-  int frame = 0;                        ///< frame index
+  TimeNs t = 0;   ///< master-side time of the displayed frame
+  int frame = 0;  ///< frame index
+  /// Robot-side time the shown frame was taken: with t, how old the video on screen is.
+  TimeNs frame_stamp = 0;
   std::vector<ToolFrameMetrics> tools;  ///< one entry per tool, in RunInfo::tool_names order
   /// Display rate: 1 / (time since the previous displayed frame) on the pipeline's clock, so it
   /// is deterministic in lock-step (the simulated clock) and the real rate in real time. nullopt

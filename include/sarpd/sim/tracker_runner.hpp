@@ -47,8 +47,8 @@ class TrackerRunner {
   TrackerRunner(const TrackerRunner&) = delete;
   TrackerRunner& operator=(const TrackerRunner&) = delete;
 
-  /// Synchronous: tracks the frame now. Asynchronous: leaves it for the worker (replacing one it
-  /// has not started). The images are shared, not copied: the caller must not write to them.
+  /// Synchronous: tracks the frame now. Asynchronous: leaves a copy of the images for the worker
+  /// (replacing a frame it has not started), so the caller may reuse or write to its own.
   void submit(TrackerFrame frame);
   /// The latest results (the calibration, initialising, before the first frame is tracked).
   [[nodiscard]] TrackerSnapshot latest() const;
