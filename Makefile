@@ -1,8 +1,9 @@
 # The two entry points of the README. Each does all set-up on a fresh Debian 12 machine.
-#   make test   install dependencies; build with AddressSanitizer + UBSan (warnings are errors) and
-#               run every test, the fuzz corpora included (docs/hardening.md)
-#   make test-tsan, make test-fuzz: the ThreadSanitizer and libFuzzer builds (not in CI yet:
-#               docs/hardening.md, "Status")
+#   make test   install dependencies; then the three sanitizer builds (warnings are errors,
+#               docs/hardening.md): every test under AddressSanitizer + UBSan but three ROS launch
+#               tests, which run once, under ThreadSanitizer with the other threaded programs;
+#               each fuzz target over its corpus plus 20 s of new inputs
+#   make test-asan, make test-tsan, make test-fuzz: one of them
 #   make demo   install dependencies, build a release binary, run `sarpd demo` on the simulator
 .PHONY: deps test test-asan test-tsan test-fuzz demo build bench format clean
 
@@ -11,6 +12,8 @@ deps:
 
 test: deps
 	$(MAKE) test-asan
+	$(MAKE) test-tsan
+	$(MAKE) test-fuzz
 
 test-asan:
 	cmake --preset asan

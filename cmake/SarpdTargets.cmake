@@ -1,6 +1,7 @@
 # Helpers that give every sarpd target the same shape:
 #   sarpd_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)  -> sarpd_<name>, alias sarpd::<name>
-#   sarpd_add_test(NAME SOURCES ... DEPS ... [PROPERTIES ...])           -> a GoogleTest binary in CTest
+#   sarpd_add_test(NAME SOURCES ... DEPS ... [PROPERTIES ...])           -> a GoogleTest binary in CTest,
+#                                                                           one test per suite
 # Public headers live in include/sarpd/<module>/, sources and their *_test.cpp in src/<module>/.
 
 function(sarpd_set_warnings target)
@@ -31,6 +32,5 @@ function(sarpd_add_test name)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   sarpd_set_warnings(${name})
   sarpd_tsan_serial_opencv(${name})
-  gtest_discover_tests(${name} TEST_PREFIX "${name}." DISCOVERY_TIMEOUT 60
-                       PROPERTIES LABELS unit ${ARG_PROPERTIES})
+  sarpd_discover_test_suites(${name} PREFIX "${name}." PROPERTIES ${ARG_PROPERTIES})
 endfunction()

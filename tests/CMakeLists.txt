@@ -5,7 +5,9 @@ foreach(script IN LISTS SARPD_CLI_TESTS)
   get_filename_component(test_name "${script}" NAME_WE)
   add_test(NAME cli.${test_name}
            COMMAND bash "${script}" "$<TARGET_FILE:sarpd>" "${SARPD_DATA_DIR}")
-  set_tests_properties(cli.${test_name} PROPERTIES LABELS integration)
+  # The slowest tests (minutes under ASan): first in line, so that both cores stay busy to the
+  # end (CTest starts the highest COST first when it has no timings of its own yet).
+  set_tests_properties(cli.${test_name} PROPERTIES LABELS integration COST 1000)
 endforeach()
 
 # Lint: formatting is checked like any other test.

@@ -71,7 +71,10 @@ if(SARPD_BUILD_TESTS)
     SOURCES lockstep_pipeline_test.cpp dataset_test.cpp handeye_capture_test.cpp
             tool_overlay_test.cpp fault_pipeline_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::calibration sarpd::camera
-         nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs)
+         nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
+    # Whole pipelines, minutes under ASan: started first, beside the CLI tests, so that no long
+    # one is left at the end with the other core idle (docs/hardening.md, "CI's time").
+    PROPERTIES COST 500)
   # The fault schedule's pieces (issue 10), without GL.
   sarpd_add_test(sim_faults_test
     SOURCES fault_schedule_test.cpp frame_check_test.cpp fault_metrics_test.cpp
