@@ -28,7 +28,7 @@ function(sarpd_add_test name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} sarpd::testing GTest::gtest GTest::gmock
-                                        GTest::gtest_main)
+                                        sarpd::test_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   sarpd_set_warnings(${name})
   sarpd_tsan_serial_opencv(${name})

@@ -5,4 +5,11 @@ target_include_directories(sarpd_testing PUBLIC include)
 target_link_libraries(sarpd_testing PUBLIC Eigen3::Eigen GTest::gtest)
 sarpd_set_warnings(sarpd_testing)
 
+# Every test binary's main(): GoogleTest's, with each test started on a fresh OpenCV random
+# generator (src/test_main.cpp).
+add_library(sarpd_test_main STATIC src/test_main.cpp)
+add_library(sarpd::test_main ALIAS sarpd_test_main)
+target_link_libraries(sarpd_test_main PUBLIC GTest::gtest opencv_core)
+sarpd_set_warnings(sarpd_test_main)
+
 sarpd_add_test(testing_test SOURCES src/jacobian_check_test.cpp DEPS sarpd::testing)
