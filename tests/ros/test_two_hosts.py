@@ -57,14 +57,20 @@ def remove_namespaces():
         ip("netns", "delete", ns)
 
 
-def watch(seconds):
-    """Host B's view: AR frames and tracker hand-eyes received, printed as two numbers."""
+def watch(seconds, handeyes_wanted):
+    """Host B's view: AR frames and tracker hand-eyes received in `seconds`, printed as three
+    numbers with the seconds watched. A slow build's tracker (TSan: its first search takes many
+    seconds) is given up to SLOWDOWN times as long to send the hand-eyes wanted."""
     rospy = harness.init_rospy("sarpd_test_watcher")
     from geometry_msgs.msg import PoseStamped
     ar = harness.Recorder("/sarpd/left/image_ar", None)
     he = harness.Recorder("/sarpd/tracker/PSM1/T_cam_base", PoseStamped)
+    start = time.monotonic()
     time.sleep(seconds)
-    print(len(ar.snapshot()), len(he.snapshot()), flush=True)
+    while len(he.snapshot()) < handeyes_wanted and \
+            time.monotonic() - start < seconds * harness.SLOWDOWN:
+        time.sleep(0.5)
+    print(len(ar.snapshot()), len(he.snapshot()), f"{time.monotonic() - start:.1f}", flush=True)
     rospy.signal_shutdown("done")
 
 
@@ -92,15 +98,19 @@ def main():
             harness.check("first frame from the robot side" in stack.log("console"),
                           "the console on host B gets the robot side's frames from host A",
                           failures)
-            r = subprocess.run(console + (sys.executable, __file__, "--watch", "10"),
-                               env=stack.env, capture_output=True, text=True, timeout=120)
+            handeyes_wanted = harness.at_least(5)
+            r = subprocess.run(console + (sys.executable, __file__, "--watch", "10",
+                                          str(handeyes_wanted)),
+                               env=stack.env, capture_output=True, text=True,
+                               timeout=60 + 10 * harness.SLOWDOWN)
             counts = r.stdout.split()
-            frames, handeyes = (int(counts[-2]), int(counts[-1])) if len(counts) >= 2 else (0, 0)
-            print(f"measured: on host B in 10 s, {frames} AR frames ({frames / 10:.1f} Hz) and "
-                  f"{handeyes} tracker hand-eyes from host A")
+            frames, handeyes, watched = (int(counts[-3]), int(counts[-2]), float(counts[-1])) \
+                if len(counts) >= 3 else (0, 0, 10.0)
+            print(f"measured: on host B in {watched:.1f} s, {frames} AR frames "
+                  f"({frames / watched:.1f} Hz) and {handeyes} tracker hand-eyes from host A")
             harness.check(frames >= harness.at_least(20), "host B receives /sarpd/left/image_ar",
                           failures)
-            harness.check(handeyes >= harness.at_least(5), "host B receives sarpd_tracker's hand-eyes",
+            harness.check(handeyes >= handeyes_wanted, "host B receives sarpd_tracker's hand-eyes",
                           failures)
             harness.check(stack.alive("console") and stack.alive("robot"),
                           "both sides still run", failures)
@@ -115,7 +125,7 @@ def main():
 
 
 if __name__ == "__main__":
-    if len(sys.argv) > 2 and sys.argv[1] == "--watch":
-        watch(float(sys.argv[2]))
+    if len(sys.argv) > 3 and sys.argv[1] == "--watch":
+        watch(float(sys.argv[2]), int(sys.argv[3]))
     else:
         main()
