@@ -91,11 +91,8 @@ def main():
             stack.env["ROS_IP"] = IP_CONSOLE
             stack.launch("console", "console_sim.launch", "delay:=1.0", "tracker:=external",
                          *SIZE, prefix=console)
-            deadline = time.time() + 90
-            while time.time() < deadline and "first frame from the robot side" not in \
-                    stack.log("console"):
-                time.sleep(0.5)
-            harness.check("first frame from the robot side" in stack.log("console"),
+            first = "first frame from the robot side"
+            harness.check(first in stack.wait_for_log("console", [first], 90),
                           "the console on host B gets the robot side's frames from host A",
                           failures)
             handeyes_wanted = harness.at_least(5)
