@@ -10,6 +10,9 @@ foreach(script IN LISTS SARPD_CLI_TESTS)
   set_tests_properties(cli.${test_name} PROPERTIES LABELS integration COST 1000)
 endforeach()
 
+# The sanitizer set-up's own checks (asan build only).
+add_subdirectory(sanitizers)
+
 # Lint: formatting is checked like any other test.
 add_test(NAME lint.clang_format COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_format.sh"
                                         "${PROJECT_SOURCE_DIR}")
