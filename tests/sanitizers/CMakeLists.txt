@@ -8,6 +8,8 @@ endif()
 add_library(sarpd_test_dynamic_tls_block MODULE dynamic_tls_block.cpp)
 add_executable(sarpd_lsan_dynamic_tls lsan_dynamic_tls.cpp)
 target_link_libraries(sarpd_lsan_dynamic_tls PRIVATE ${CMAKE_DL_LIBS})
+sarpd_set_warnings(sarpd_test_dynamic_tls_block)
+sarpd_set_warnings(sarpd_lsan_dynamic_tls)
 add_test(NAME sanitizers.lsan_dynamic_tls
          COMMAND sarpd_lsan_dynamic_tls $<TARGET_FILE:sarpd_test_dynamic_tls_block>)
 set_tests_properties(sanitizers.lsan_dynamic_tls PROPERTIES LABELS unit)
