@@ -67,9 +67,7 @@ def watch(seconds, handeyes_wanted):
     he = harness.Recorder("/sarpd/tracker/PSM1/T_cam_base", PoseStamped)
     start = time.monotonic()
     time.sleep(seconds)
-    while len(he.snapshot()) < handeyes_wanted and \
-            time.monotonic() - start < seconds * harness.SLOWDOWN:
-        time.sleep(0.5)
+    he.wait_for(handeyes_wanted, seconds * (harness.SLOWDOWN - 1))
     print(len(ar.snapshot()), len(he.snapshot()), f"{time.monotonic() - start:.1f}", flush=True)
     rospy.signal_shutdown("done")
 
