@@ -50,6 +50,17 @@ std::optional<std::string> crashesOpenCvParser(std::string_view text) {
     if (open != std::string_view::npos && (close == std::string_view::npos || close < open))
       return "malformed XML: the file ends inside a tag, after an attribute's '='";
   }
+  // A carriage return that ends no line ('\r' without '\n') right after an '=' (spaces and tabs
+  // between): the XML parser takes it for the end of the line and, on the file's last line, reads
+  // a next line that is not there (fuzz/opencv_calibration, in CI's 20 s: "<?xml v=\r\"op0e").
+  // Lone carriage returns elsewhere, and CRLF line ends, parse or fail cleanly.
+  for (std::size_t eq = text.find('='); eq != std::string_view::npos; eq = text.find('=', eq + 1)) {
+    const std::size_t next = text.find_first_not_of(" \t", eq + 1);
+    if (next != std::string_view::npos && text[next] == '\r' &&
+        (next + 1 == text.size() || text[next + 1] != '\n'))
+      return fmt::format(
+          "malformed XML: a carriage return without a line feed after the '=' at offset {}", eq);
+  }
   return std::nullopt;
 }
 

@@ -80,7 +80,8 @@ TEST(FileStorage, NamesTheFileWhenItIsMissingEmptyOrMalformed) {
 
 TEST(FileStorage, RefusesWhatCrashesOpenCvsParserWithTheReason) {
   // Each of these made OpenCV 4.6 dereference a null pointer (fuzz/tooltrack_files found the
-  // first three; the fourth is a valid file cut short, found by the prefix test below).
+  // first three; the fourth is a valid file cut short, found by the prefix test below; the last
+  // two are fuzz/opencv_calibration's finding and the same in a file's body).
   const std::string ends_in_tag =
       "malformed XML: the file ends inside a tag, after an attribute's '='";
   const std::vector<std::pair<std::string, std::string>> cases = {
@@ -89,6 +90,11 @@ TEST(FileStorage, RefusesWhatCrashesOpenCvsParserWithTheReason) {
       {"<?xml s=", ends_in_tag},
       {"\x01<?xml?><o i=", ends_in_tag},
       {"<?xml version=\"1.0\"?>\n<opencv_storage>\n<K type_id=  \n\t", ends_in_tag},
+      // fuzz/opencv_calibration (a CI run's 20 s): a lone carriage return after an '='.
+      {"<?xml v=\r\r\"op0e",
+       "malformed XML: a carriage return without a line feed after the '=' at offset 7"},
+      {"<?xml version=\"1.0\"?>\n<opencv_storage>\n<a type_id= \r\"x\">1</a></opencv_storage>",
+       "malformed XML: a carriage return without a line feed after the '=' at offset 49"},
   };
   const fs::path dir = sarpd::testing::testDirectory();
   for (const auto& [text, reason] : cases) {
@@ -104,6 +110,9 @@ TEST(FileStorage, AnEqualsSignOutsideATagIsNotRefused) {
   EXPECT_EQ(crashesOpenCvParser(kValidYaml), std::nullopt);
   EXPECT_EQ(crashesOpenCvParser("%YAML:1.0\n---\nbase64: YWJjZA=="), std::nullopt);
   EXPECT_EQ(crashesOpenCvParser("<?xml version=\"1.0\"?>\n<a>x</a> y="), std::nullopt);
+  // CRLF line ends, and an '=' before a CRLF, are a file from Windows, not a crash.
+  EXPECT_EQ(crashesOpenCvParser("<?xml version=\"1.0\"?>\r\n<a b=\r\n\"x\">1</a>\r\n"),
+            std::nullopt);
 }
 
 // A file cut short anywhere (a copy that stopped, a full disk) must give an error, not a crash:
