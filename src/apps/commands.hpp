@@ -28,6 +28,8 @@ void addDemoCommands(CLI::App& app);
 void addReplayCommands(CLI::App& app);
 void addSimCommands(CLI::App& app);
 void addTrackCommands(CLI::App& app);
+/// `sarpd bench console` (after addRenderCommands, which makes `bench`).
+void addBenchConsoleCommands(CLI::App& app);
 void addCalibrateCommands(CLI::App& app);
 void addStudyCommands(CLI::App& app);
 void addViewCommands(CLI::App& app);

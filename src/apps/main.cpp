@@ -29,6 +29,7 @@ int run(int argc, char** argv) {
   sarpd::apps::addSimCommands(app);
   sarpd::apps::addReplayCommands(app);
   sarpd::apps::addTrackCommands(app);
+  sarpd::apps::addBenchConsoleCommands(app);
   sarpd::apps::addCalibrateCommands(app);
   sarpd::apps::addStudyCommands(app);
   sarpd::apps::addViewCommands(app);

@@ -131,10 +131,10 @@ void runTrack(const TrackArgs& args) {
       sim::evaluateTracking(dataset.world.rig.left, fk_measured[a], r.T_cam_base,
                             arm.T_cam_base_calibrated, truth, tools[a].keypoints, m);
       m.tracking_confidence = r.confidence;
-      m.tracking_status = std::string(tracking::toString(r.status));
+      m.tracking_status = r.status;
       jf["tools"].push_back(
           {{"name", arm.name},
-           {"status", *m.tracking_status},
+           {"status", tracking::toString(r.status)},
            {"confidence", optionalNumber(m.tracking_confidence)},
            {"tip_error_mm", optionalNumber(m.tracking_tip_error, 1e3)},
            {"kinematics_only_tip_error_mm", optionalNumber(m.kinematics_only_tip_error, 1e3)},

@@ -126,4 +126,49 @@ void writeDvrkRegistrationJson(const std::filesystem::path& path, const geometry
   if (!f) throw Error::inFile(path.string(), "", "cannot be written");
 }
 
+namespace {
+
+/// The member spelled one way or the other (dVRK changed '-' to '_' in its 2.4 files).
+const nlohmann::json& eitherMember(const nlohmann::json& object, const char* dashed,
+                                   const char* underscored, const json_fields::Place& at) {
+  if (!object.is_object()) json_fields::fail(at, "expected an object");
+  if (object.contains(dashed)) return object[dashed];
+  if (object.contains(underscored)) return object[underscored];
+  json_fields::fail(at, fmt::format("no '{}' (or '{}')", dashed, underscored));
+}
+
+}  // namespace
+
+HandEyeFile readDvrkRegistrationJson(const std::filesystem::path& path, const std::string& arm,
+                                     RegistrationAxes axes) {
+  const std::string file = path.string();
+  std::ifstream in(path);
+  if (!in) throw Error::inFile(file, "", "cannot be opened");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error::inFile(file, "", fmt::format("not JSON ({})", e.what()));
+  }
+  const json_fields::Place top{file, ""};
+  const nlohmann::json& base = eitherMember(j, "base-frame", "base_frame", top);
+  const json_fields::Place base_at{file, j.contains("base-frame") ? "base-frame" : "base_frame"};
+  const nlohmann::json& reference =
+      eitherMember(base, "reference-frame", "reference_frame", base_at);
+  (void)json_fields::string(reference, base_at / "reference-frame");
+  HandEyeFile out;
+  out.arm = arm;
+  out.T_cam_base =
+      json_fields::pose(json_fields::member(base, "transform", base_at), base_at / "transform");
+  // diag(-1, -1, 1, 1) * T from dVRK's camera axes to OpenCV's (its own inverse).
+  if (axes == RegistrationAxes::kDvrk) out.T_cam_base.matrix().topRows<2>() *= -1.0;
+  return out;
+}
+
+HandEyeFile readHandEyeFile(const std::filesystem::path& path, const std::string& arm,
+                            RegistrationAxes axes) {
+  if (path.extension() == ".json") return readDvrkRegistrationJson(path, arm, axes);
+  return readHandEyeYaml(path);
+}
+
 }  // namespace sarpd::calibration

@@ -26,6 +26,8 @@ GlContextOptions windowOptions(const GlContext& main, const DisplayWindowOptions
   out.title = options.title;
   out.visible = options.visible;
   out.vsync = options.vsync;
+  out.monitor = options.monitor;
+  out.fullscreen = options.fullscreen;
   out.share_with = &main;
   return out;
 }

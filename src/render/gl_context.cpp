@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <epoxy/egl.h>
 #include <epoxy/gl.h>
 #include <string>
@@ -7,6 +8,8 @@
 #include <sarpd/render/gl_context.hpp>
 #define GLFW_INCLUDE_NONE
 #include <GLFW/glfw3.h>
+
+#include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/gl_check.hpp>
@@ -136,6 +139,27 @@ struct GlContext::Impl {
     throw Error("GlContext: no headless OpenGL 3.3 core context (" + tried + ")");
   }
 
+  /// The monitor options.monitor names (an index or a name), nullptr for none named.
+  [[nodiscard]] GLFWmonitor* chosenMonitor() const {
+    if (options.monitor.empty()) return nullptr;
+    int count = 0;
+    GLFWmonitor** monitors = glfwGetMonitors(&count);
+    const bool index = std::all_of(options.monitor.begin(), options.monitor.end(),
+                                   [](char c) { return c >= '0' && c <= '9'; });
+    std::string known;
+    for (int i = 0; i < count; ++i) {
+      const char* name = glfwGetMonitorName(monitors[i]);
+      const std::string n = name != nullptr ? name : "";
+      if (index ? std::to_string(i) == options.monitor : n == options.monitor) return monitors[i];
+      const GLFWvidmode* mode = glfwGetVideoMode(monitors[i]);
+      known += fmt::format("{}{} '{}' {}x{}", i == 0 ? "" : ", ", i, n,
+                           mode != nullptr ? mode->width : 0, mode != nullptr ? mode->height : 0);
+    }
+    throw Error::inOptions("GlContextOptions", "monitor",
+                           fmt::format("no monitor '{}'; the monitors are: {}", options.monitor,
+                                       count == 0 ? std::string("none") : known));
+  }
+
   void createWindow() {
     if (glfwInit() != GLFW_TRUE) {
       const char* description = nullptr;
@@ -157,7 +181,22 @@ struct GlContext::Impl {
         throw Error::inOptions("GlContextOptions", "share_with",
                                "must be a window context (GLFW cannot share with EGL headless)");
     }
-    window = glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, share);
+    GLFWmonitor* monitor = chosenMonitor();
+    if (options.fullscreen) {
+      if (monitor == nullptr) monitor = glfwGetPrimaryMonitor();
+      if (monitor == nullptr) throw Error("GlContext: full screen, but GLFW finds no monitor");
+      const GLFWvidmode* mode = glfwGetVideoMode(monitor);
+      window = glfwCreateWindow(mode->width, mode->height, options.title.c_str(), monitor, share);
+    } else {
+      window =
+          glfwCreateWindow(options.width, options.height, options.title.c_str(), nullptr, share);
+      if (window != nullptr && monitor != nullptr) {
+        int x = 0;
+        int y = 0;
+        glfwGetMonitorPos(monitor, &x, &y);
+        glfwSetWindowPos(window, x + 32, y + 32);
+      }
+    }
     if (window == nullptr) {
       const char* description = nullptr;
       glfwGetError(&description);

@@ -10,14 +10,41 @@ if(NOT SARPD_ROS1_FOUND)
                       "-DSARPD_WITH_ROS=OFF to build without the ROS nodes")
 endif()
 
+# dVRK's operating state (crtk_msgs/operating_state) is in no Debian package: its header is
+# generated from the message definition by ROS's own C++ generator (python3-gencpp), so that its
+# serialisation and MD5 sum are ROS's.
+find_program(SARPD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+find_file(SARPD_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH REQUIRED)
+pkg_get_variable(SARPD_STD_MSGS_PREFIX std_msgs prefix)
+set(SARPD_ROS_MSG_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
+set(SARPD_CRTK_MSGS operating_state)
+set(SARPD_CRTK_HEADERS "")
+foreach(msg IN LISTS SARPD_CRTK_MSGS)
+  set(src "${CMAKE_CURRENT_SOURCE_DIR}/msg/crtk_msgs/${msg}.msg")
+  set(header "${SARPD_ROS_MSG_DIR}/crtk_msgs/${msg}.h")
+  add_custom_command(
+    OUTPUT "${header}"
+    COMMAND "${SARPD_SYSTEM_PYTHON}" "${SARPD_GENCPP}" "${src}" -p crtk_msgs
+            "-Icrtk_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg/crtk_msgs"
+            "-Istd_msgs:${SARPD_STD_MSGS_PREFIX}/share/std_msgs/msg"
+            -o "${SARPD_ROS_MSG_DIR}/crtk_msgs" -e /usr/share/gencpp
+    DEPENDS "${src}" VERBATIM
+    COMMENT "gencpp: crtk_msgs/${msg}")
+  list(APPEND SARPD_CRTK_HEADERS "${header}")
+endforeach()
+add_custom_target(sarpd_crtk_msgs DEPENDS ${SARPD_CRTK_HEADERS})
+
 # The adapter's library: conversions and the relay use ROS; the frame assembler, the link
-# monitor and the AR console are ROS-free (tested without a master).
+# monitor and the base frame estimate are ROS-free (tested without a master).
 sarpd_add_module(ros
-  SOURCES frame_assembler.cpp link_monitor.cpp ar_console.cpp conversions.cpp delay_relay.cpp
-          params.cpp console_world.cpp robot_side_inputs.cpp
-  PUBLIC_DEPS sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render sarpd::teleop sarpd::camera
-              sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
+  SOURCES frame_assembler.cpp link_monitor.cpp conversions.cpp delay_relay.cpp base_frame.cpp
+          params.cpp console_world.cpp robot_side_inputs.cpp master_inputs.cpp
+          arm_state_inputs.cpp
+  PUBLIC_DEPS sarpd::console sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render
+              sarpd::teleop sarpd::camera sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
   PRIVATE_DEPS fmt::fmt)
+add_dependencies(sarpd_ros sarpd_crtk_msgs)
+target_include_directories(sarpd_ros SYSTEM PUBLIC "${SARPD_ROS_MSG_DIR}")
 # GCC 12 reports a false -Wrestrict in std::string at -O3 (GCC bug 105329) in roscpp's headers.
 target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
@@ -44,9 +71,9 @@ endforeach()
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(ros_test
     SOURCES frame_assembler_test.cpp link_monitor_test.cpp conversions_test.cpp params_test.cpp
+            base_frame_test.cpp
     DEPS sarpd::ros)
   # The nodes on a roscore of their own (a free port), as a lab runs them: tests/ros/.
-  find_program(SARPD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
   file(GLOB SARPD_ROS_TESTS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/tests/ros/test_*.py")
   foreach(script IN LISTS SARPD_ROS_TESTS)
     get_filename_component(test_name "${script}" NAME_WE)

@@ -1,17 +1,18 @@
-// sarpd_console: the master side on ROS (docs/ros.md, DESIGN §1). In: each master's pose and
-// gripper (/<mtm>/measured_cp, /<mtm>/gripper/measured_js), the clutch (/console/clutch), and
-// under ~feedback_ns the delayed robot side: each arm's measured_js and jaw/measured_js and the
-// stereo images (/<rig>/left|right/image_raw). Out, under ~command_ns: each arm's servo_cp and
-// jaw/servo_jp; and the AR display on /sarpd/left/image_ar and /sarpd/right/image_ar (stamped
-// with the delayed frame's stamp), the hand-eye drawn with on /sarpd/<arm>/T_cam_base, the
-// robot side's state on /sarpd/status (latched).
+// sarpd_console: the console (console::Console) on ROS (docs/ros.md, docs/real-dvrk.md). In: each
+// master's pose and gripper and the console's pedals (master_inputs.hpp), and under ~feedback_ns
+// the delayed robot side: each arm's measured_js and jaw/measured_js, the stereo images
+// (/<rig>/left|right/image_raw), its operating_state and its base frame (arm_state_inputs.hpp).
+// Out, under ~command_ns: each arm's servo_cp (in dVRK's base frame) and jaw/servo_jp, only to an
+// arm that is ENABLED and homed; the AR display on /sarpd/left/image_ar and /sarpd/right/image_ar
+// (stamped with the delayed frame's stamp) and in two windows on chosen monitors, the hand-eye
+// drawn with on /sarpd/<arm>/T_cam_base, and the console's state on /sarpd/status (latched).
 //
 // Threads: the masters' callbacks run on a spinner of their own (a command never waits for a
-// frame being drawn); images and joints are queued on the main thread, which assembles frames,
-// tracks (on the tracker's worker) and draws. When no frame has come for ~link_timeout_s the
-// robot side is lost: said once in the log and on /sarpd/status, and the last frame is shown
-// with the loss on its HUD a few times a second; the first frame after it says how long it was
-// gone, and the arms restart from the robot's measured joints.
+// frame being drawn); images, joints and the arms' states are queued on the main thread, which
+// assembles frames, tracks (on the tracker's worker) and draws. When no frame has come for
+// ~link_timeout_s the robot side is lost: said once in the log and on /sarpd/status, and the last
+// frame is shown with the loss on its HUD a few times a second; the first frame after it says how
+// long it was gone, and after a long gap the arms restart from the robot's measured joints.
 
 #include <chrono>
 #include <ros/callback_queue.h>
@@ -20,11 +21,13 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/console/console.hpp>
 #include <sarpd/render/display_window.hpp>
 #include <sarpd/render/gl_context.hpp>
-#include <sarpd/ros/ar_console.hpp>
+#include <sarpd/ros/arm_state_inputs.hpp>
 #include <sarpd/ros/conversions.hpp>
 #include <sarpd/ros/link_monitor.hpp>
+#include <sarpd/ros/master_inputs.hpp>
 #include <sarpd/ros/messages.hpp>
 #include <sarpd/ros/node_main.hpp>
 #include <sarpd/ros/params.hpp>
@@ -38,39 +41,62 @@ namespace {
 using namespace sarpd;
 using namespace sarpd::ros1;
 
-teleop::TimeNs steadyNs() {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(
-             std::chrono::steady_clock::now().time_since_epoch())
-      .count();
-}
-
-/// The latest of each master's inputs, and the problems seen, for the masters' thread.
-struct MasterState {
-  std::mutex mutex;
-  std::vector<double> gripper;
-  bool clutch = false;
-  ProblemLog problems;
-};
-
 constexpr const char* kNode = "sarpd_console";
 
-int run() {
-  ::ros::NodeHandle nh;
-  ::ros::NodeHandle pnh("~");
-  ConsoleWorld setup = consoleWorld(pnh);
-  ArConsoleOptions options;
-  options.delay_s = param<double>(pnh, "delay_s", options.delay_s);
-  options.prediction = param<bool>(pnh, "prediction", options.prediction);
-  // ~tracker: internal (the console tracks), external (sarpd_tracker's hand-eyes), off (the
-  // calibration). ~tracking: false is ~tracker: off.
+/// ~tracker: internal (the console tracks), external (sarpd_tracker's hand-eyes), off (the
+/// calibration); ~tracking: false is ~tracker: off.
+std::string trackerMode(const ::ros::NodeHandle& pnh) {
   std::string tracker = param<std::string>(pnh, "tracker", "internal");
   if (tracker != "internal" && tracker != "external" && tracker != "off")
     throw Error(
         fmt::format("parameter ~tracker: '{}', expected internal, external or off", tracker));
   if (!param<bool>(pnh, "tracking", true)) tracker = "off";
-  options.tracking = tracker == "internal";
-  options.tracking_rate_hz = param<double>(pnh, "tracking_rate_hz", 10.0);
-  options.tracking_eyes = trackingEyes(pnh);
+  return tracker;
+}
+
+console::ConsoleOptions consoleOptions(const ::ros::NodeHandle& pnh, const std::string& tracker) {
+  console::ConsoleOptions o;
+  o.delay_s = param<double>(pnh, "delay_s", o.delay_s);
+  o.prediction = param<bool>(pnh, "prediction", o.prediction);
+  o.tracking = tracker == "internal";
+  o.tracking_rate_hz = param<double>(pnh, "tracking_rate_hz", 10.0);
+  o.tracking_eyes = trackingEyes(pnh);
+  o.asynchronous_tracking = true;
+  o.stale_after_s = param<double>(pnh, "stale_after_s", o.stale_after_s);
+  return o;
+}
+
+/// The two eyes on two windows, as the surgeon console's two displays (~windows), each on the
+/// monitor ~left_monitor / ~right_monitor names (an index or a monitor's name), full screen
+/// with ~fullscreen.
+std::vector<std::unique_ptr<render::DisplayWindow>> openDisplays(const ::ros::NodeHandle& pnh,
+                                                                 render::GlContext& context,
+                                                                 int width, int height) {
+  std::vector<std::unique_ptr<render::DisplayWindow>> displays;
+  const int window_width = param<int>(pnh, "window_width", width);
+  const int window_height = param<int>(pnh, "window_height", height);
+  const bool fullscreen = param<bool>(pnh, "fullscreen", false);
+  for (const render::OutputLayout eye :
+       {render::OutputLayout::kLeftOnly, render::OutputLayout::kRightOnly}) {
+    const bool left = eye == render::OutputLayout::kLeftOnly;
+    render::DisplayWindowOptions o{.width = window_width,
+                                   .height = window_height,
+                                   .title = left ? "sarpd: left eye" : "sarpd: right eye",
+                                   .layout = eye};
+    o.monitor = param<std::string>(pnh, left ? "left_monitor" : "right_monitor", "");
+    o.fullscreen = fullscreen;
+    displays.push_back(std::make_unique<render::DisplayWindow>(context, o));
+  }
+  return displays;
+}
+
+int run() {
+  ::ros::NodeHandle nh;
+  ::ros::NodeHandle pnh("~");
+  console::ConsoleConfig config = consoleConfig(pnh);
+  const std::string tracker = trackerMode(pnh);
+  config.options = consoleOptions(pnh, tracker);
+  config.validate();
   const std::string feedback_ns = param<std::string>(pnh, "feedback_ns", "");
   const std::string command_ns = param<std::string>(pnh, "command_ns", "");
   const std::string rig = param<std::string>(pnh, "rig", "endoscope");
@@ -81,36 +107,33 @@ int run() {
   // A gap this long is a restart of the robot side (not a stall): the arms start again from its
   // measured joints, as dVRK's teleop engages from the current poses.
   const double resync_after_s = param<double>(pnh, "resync_after_s", 2.0);
-  const std::vector<std::string> arm_names = setup.world.armNames();
+  const std::string base_frame = param<std::string>(pnh, "base_frame", "measured");
+  if (base_frame != "measured" && base_frame != "identity")
+    throw Error(
+        fmt::format("parameter ~base_frame: '{}', expected measured (from measured_cp and "
+                    "local/measured_cp) or identity",
+                    base_frame));
+  const ArmStateInputsOptions arm_state_options{
+      .require_operating_state = param<bool>(pnh, "require_operating_state", true),
+      .estimate_base_frame = base_frame == "measured"};
+  const bool require_operator = param<bool>(pnh, "require_operator_present", true);
+  const std::vector<std::string> arm_names = config.armNames();
   const std::vector<std::string> masters = masterNames(pnh, arm_names);
   const std::size_t arms = arm_names.size();
-  const int width = setup.world.rig.left.width;
-  const int height = setup.world.rig.left.height;
+  const int width = config.rig.left.width;
+  const int height = config.rig.left.height;
 
-  // ~windows: the two eyes in two windows, as the surgeon console's two displays (the renderer's
-  // context is then a hidden window, which the displays share: display_window.hpp).
+  // ~windows: the renderer's context is then a hidden window, which the displays share.
   const bool windows = param<bool>(pnh, "windows", false);
-  const int window_width = param<int>(pnh, "window_width", width);
-  const int window_height = param<int>(pnh, "window_height", height);
   render::GlContext context(render::GlContextOptions{
       .kind = windows ? render::GlContextKind::kWindow : render::GlContextKind::kHeadless,
       .width = 2 * width,
       .height = height,
       .title = "sarpd console",
       .visible = false});
-  ArConsole console(setup.world, setup.mappings, options);
+  console::Console console(config);
   std::vector<std::unique_ptr<render::DisplayWindow>> displays;
-  if (windows) {
-    for (const render::OutputLayout eye :
-         {render::OutputLayout::kLeftOnly, render::OutputLayout::kRightOnly})
-      displays.push_back(std::make_unique<render::DisplayWindow>(
-          context, render::DisplayWindowOptions{.width = window_width,
-                                                .height = window_height,
-                                                .title = eye == render::OutputLayout::kLeftOnly
-                                                             ? "sarpd: left eye"
-                                                             : "sarpd: right eye",
-                                                .layout = eye}));
-  }
+  if (windows) displays = openDisplays(pnh, context, width, height);
 
   // Out.
   std::vector<::ros::Publisher> servo_cp;
@@ -132,64 +155,35 @@ int run() {
   };
   say("waiting for the robot side");
 
-  // The masters: their own queue and thread.
+  // The delayed robot side and the arms' states: on the main thread's queue.
+  RobotSideInputs inputs(nh, feedback_ns, rig, arm_names, width, height, kNode);
+  ArmStateInputs arm_states(nh, feedback_ns, arm_names, arm_state_options, kNode);
+
+  // The masters: their own queue and thread. A command goes out in dVRK's base frame; without one
+  // yet (no measured_cp and local/measured_cp of one moment), nothing goes out.
   ::ros::CallbackQueue master_queue;
   ::ros::NodeHandle master_nh;
   master_nh.setCallbackQueue(&master_queue);
-  MasterState master_state;
-  master_state.gripper.assign(arms, 0.0);
-  std::vector<::ros::Subscriber> master_subs;
-  const auto hints = ::ros::TransportHints().tcpNoDelay();
-  for (std::size_t a = 0; a < arms; ++a) {
-    const std::string pose_topic = masters[a] + "/measured_cp";
-    const std::string gripper_topic = masters[a] + "/gripper/measured_js";
-    master_subs.push_back(master_nh.subscribe<PoseStampedMsg>(
-        pose_topic, 20,
-        [&, a, pose_topic](const PoseStampedMsg::ConstPtr& msg) {
-          const Checked<Pose> pose = fromPose(msg->pose);
-          const std::lock_guard lock(master_state.mutex);
-          if (!pose) return warnOnce(master_state.problems, kNode, pose_topic, pose.problem);
-          teleop::MasterSample sample;
-          sample.stamp = toNs(msg->header.stamp);
-          sample.T_display_master = *pose.value;
-          sample.gripper = master_state.gripper[a];
-          sample.clutch_pressed = master_state.clutch;
-          std::optional<teleop::MappingStatus> why;
-          const std::optional<teleop::SlaveTarget> target = console.master(a, sample, &why);
-          if (why && teleop::isRejected(*why))
-            return warnOnce(master_state.problems, kNode, pose_topic,
-                            std::string(teleop::mappingStatusName(*why)));
-          if (!target) return;
-          servo_cp[a].publish(
-              toPoseStamped(target->T_base_tip, target->stamp, arm_names[a] + "_base"));
-          servo_jaw[a].publish(toSingleJointState(target->jaw, target->stamp, "jaw"));
-        },
-        ::ros::VoidConstPtr(), hints));
-    master_subs.push_back(master_nh.subscribe<JointStateMsg>(
-        gripper_topic, 20,
-        [&, a, gripper_topic](const JointStateMsg::ConstPtr& msg) {
-          const Checked<double> g = fromSingleJointState(*msg);
-          const std::lock_guard lock(master_state.mutex);
-          if (!g) return warnOnce(master_state.problems, kNode, gripper_topic, g.problem);
-          master_state.gripper[a] = *g.value;
-        },
-        ::ros::VoidConstPtr(), hints));
-  }
-  master_subs.push_back(master_nh.subscribe<JoyMsg>(
-      "console/clutch", 20,
-      [&](const JoyMsg::ConstPtr& msg) {
-        const Checked<bool> pressed = fromPedal(*msg);
-        const std::lock_guard lock(master_state.mutex);
-        if (!pressed)
-          return warnOnce(master_state.problems, kNode, "/console/clutch", pressed.problem);
-        master_state.clutch = *pressed.value;
-      },
-      ::ros::VoidConstPtr(), hints));
+  std::mutex master_mutex;
+  ProblemLog master_problems;
+  MasterInputs master_inputs(
+      master_nh, masters, require_operator, kNode,
+      [&](std::size_t a, const teleop::MasterSample& sample) {
+        const console::ArmCommand c = console.master(a, sample);
+        if (!c.target) return;
+        const std::optional<Pose> T_frame_base = arm_states.T_frame_base(a);
+        if (!T_frame_base) {
+          const std::lock_guard lock(master_mutex);
+          return warnOnce(master_problems, kNode, arm_names[a] + "/servo_cp",
+                          "no base frame yet (measured_cp and local/measured_cp of one moment): "
+                          "command not sent");
+        }
+        servo_cp[a].publish(toPoseStamped(*T_frame_base * c.target->T_base_tip, c.target->stamp,
+                                          arm_names[a] + "_base"));
+        servo_jaw[a].publish(toSingleJointState(c.target->jaw, c.target->stamp, "jaw"));
+      });
   ::ros::AsyncSpinner master_spinner(1, &master_queue);
   master_spinner.start();
-
-  // The delayed robot side: on the main thread's queue.
-  RobotSideInputs inputs(nh, feedback_ns, rig, arm_names, width, height, "sarpd_console");
 
   // A tracker of its own (sarpd_tracker, maybe on another machine): its hand-eyes, on the main
   // thread's queue too.
@@ -202,28 +196,51 @@ int run() {
           topic, 4,
           [&, a, topic](const PoseStampedMsg::ConstPtr& msg) {
             const Checked<Pose> T = fromPose(msg->pose);
-            if (!T) return warnOnce(tracker_problems, "sarpd_console", topic, T.problem);
+            if (!T) return warnOnce(tracker_problems, kNode, topic, T.problem);
             console.setHandEye(a, *T.value, "sarpd_tracker");
           },
-          ::ros::VoidConstPtr(), hints));
+          ::ros::VoidConstPtr(), ::ros::TransportHints().tcpNoDelay()));
     }
   }
 
   ROS_INFO("sarpd_console: %zu arms, %d x %d stereo from '%s', commands to '%s', tracker %s", arms,
            width, height, joinTopic(feedback_ns, rig).c_str(), command_ns.c_str(), tracker.c_str());
   LinkMonitor link(teleop::secondsToNs(link_timeout_s));
-  double fps = 0.0;
   std::optional<teleop::TimeNs> last_shown;
-  std::optional<teleop::TimeNs> shown_stamp;
   std::uint64_t shown_frames = 0;
+  std::vector<console::ArmState> said_states(arms);
   const teleop::TimeNs redisplay_period = 200'000'000;
-  const auto publish = [&](const ArConsole::Shown& shown, teleop::TimeNs stamp) {
+  const auto publish = [&](const console::DisplayRecord& shown) {
     for (auto& display : displays)
       display->show(console.renderer());
-    image_ar_left.publish(toImage(shown.left, stamp, rig + "_left"));
-    image_ar_right.publish(toImage(shown.right, stamp, rig + "_right"));
-    for (std::size_t a = 0; a < arms && a < shown.T_cam_base.size(); ++a)
-      handeye[a].publish(toPoseStamped(shown.T_cam_base[a], stamp, rig + "_left"));
+    image_ar_left.publish(
+        toImage(console.readEye(render::Eye::kLeft), shown.frame_stamp, rig + "_left"));
+    image_ar_right.publish(
+        toImage(console.readEye(render::Eye::kRight), shown.frame_stamp, rig + "_right"));
+    for (std::size_t a = 0; a < arms; ++a)
+      handeye[a].publish(
+          toPoseStamped(shown.tools[a].T_cam_base, shown.frame_stamp, rig + "_left"));
+  };
+  ProblemLog event_problems;  // the main thread's
+  const auto logEvents = [&] {
+    for (const console::ConsoleEvent& e : console.takeEvents()) {
+      switch (e.kind) {
+        case console::ConsoleEventKind::kInputRefused:
+          warnOnce(event_problems, kNode, "masters", e.text);
+          break;
+        case console::ConsoleEventKind::kFrameRejected:
+          warnOnce(event_problems, kNode, "frames", e.text.substr(e.text.find(':') + 2));
+          break;
+        case console::ConsoleEventKind::kArmNotReady:
+        case console::ConsoleEventKind::kTrackerFailed:
+          ROS_WARN("sarpd_console: %s", e.text.c_str());
+          say(e.text);
+          break;
+        default:
+          ROS_INFO("sarpd_console: %s", e.text.c_str());
+          break;
+      }
+    }
   };
   while (::ros::ok()) {
     if (windows) {
@@ -237,10 +254,20 @@ int run() {
       }
     }
     ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.002));
+    const teleop::TimeNs now = toNs(::ros::Time::now());
+    for (std::size_t a = 0; a < arms; ++a) {
+      const console::ArmState s = arm_states.state(a);
+      if (s.state != said_states[a].state || s.homed != said_states[a].homed) {
+        said_states[a] = s;
+        console.setArmState(a, s, now);
+      }
+    }
     const std::optional<AssembledFrame> frame = inputs.take();
-    const teleop::TimeNs now = steadyNs();
+    const teleop::TimeNs wall = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                    std::chrono::steady_clock::now().time_since_epoch())
+                                    .count();
     if (frame) {
-      if (const auto event = link.arrived(now)) {
+      if (const auto event = link.arrived(wall)) {
         if (link.lastArrival() && event->gap > 0) {
           const bool restart = teleop::nsToSeconds(event->gap) >= resync_after_s;
           ROS_WARN("sarpd_console: the robot side is back after %.2f s without a frame%s",
@@ -253,36 +280,36 @@ int run() {
           say("robot side up");
         }
       }
-      if (last_shown && now > *last_shown) {
-        const double rate = 1e9 / static_cast<double>(now - *last_shown);
-        fps = fps == 0.0 ? rate : 0.9 * fps + 0.1 * rate;
+      if (console.receive(*frame, now) == console::FrameRejection::kNone) {
+        last_shown = wall;
+        ++shown_frames;
+        publish(console.display(now));
       }
-      last_shown = now;
-      shown_stamp = frame->stamp;
-      ++shown_frames;
-      publish(console.display(*frame, fps, ""), frame->stamp);
+      logEvents();
       continue;
     }
-    if (const auto event = link.check(now)) {
+    if (const auto event = link.check(wall)) {
       ROS_ERROR(
           "sarpd_console: the robot side is lost: no frame for %.2f s (the console keeps "
           "running and shows the last frame)",
           teleop::nsToSeconds(event->gap));
       say(fmt::format("robot side lost: no frame for {:.2f} s", teleop::nsToSeconds(event->gap)));
     }
-    if (link.state() == LinkMonitor::State::kLost && last_shown && shown_stamp &&
-        now - *last_shown >= redisplay_period) {
-      last_shown = now;
-      const double gone = teleop::nsToSeconds(now - link.lastArrival().value_or(now));
-      if (const auto shown = console.redisplay(0.0, fmt::format("ROBOT SIDE LOST {:.1f} s", gone)))
-        publish(*shown, *shown_stamp);  // the stamp of the images it shows
+    if (link.state() == LinkMonitor::State::kLost && last_shown && console.hasFrame() &&
+        wall - *last_shown >= redisplay_period) {
+      last_shown = wall;
+      const double gone = teleop::nsToSeconds(wall - link.lastArrival().value_or(wall));
+      const std::string alert = fmt::format("ROBOT SIDE LOST {:.1f} s", gone);
+      publish(console.display(now, std::span<const std::string>(&alert, 1)));
     }
+    logEvents();
   }
   master_spinner.stop();
-  std::uint64_t dropped = inputs.problems().total() + tracker_problems.total();
+  std::uint64_t dropped = inputs.problems().total() + tracker_problems.total() +
+                          master_inputs.problems() + arm_states.problems() + event_problems.total();
   {
-    const std::lock_guard lock(master_state.mutex);
-    dropped += master_state.problems.total();
+    const std::lock_guard lock(master_mutex);
+    dropped += master_problems.total();
   }
   sayAfterShutdown(
       fmt::format("sarpd_console: {} frames shown, {} skipped (newer ones came), {} "

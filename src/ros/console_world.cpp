@@ -14,23 +14,16 @@ namespace sarpd::ros1 {
 
 namespace {
 
-ConsoleWorld simulatedWorld(const ::ros::NodeHandle& pnh, const std::string& scenario) {
-  sim::Scenario s = sim::makeScenario(scenarioOptions(pnh, scenario));
+console::ConsoleConfig simulatedConfig(const ::ros::NodeHandle& pnh, const std::string& scenario) {
+  const sim::Scenario s = sim::makeScenario(scenarioOptions(pnh, scenario));
   if (!s.peg_transfer)
     throw Error(fmt::format("parameter ~scenario: '{}' has no masters to follow", scenario));
-  ConsoleWorld out;
-  out.world = std::move(s.world);
-  for (const sim::ArmSetup& arm : out.world.arms) {
-    // What the console may know of the simulated world: its calibration, not the truth.
-    const auto& setup = s.peg_transfer->setup();
-    const auto it = std::find_if(setup.arms.begin(), setup.arms.end(),
-                                 [&](const auto& a) { return a.name == arm.name; });
-    if (it == setup.arms.end())
-      throw Error(fmt::format("the scenario has no teleop mapping for {}", arm.name));
-    out.mappings.push_back(it->mapping);
-  }
-  for (sim::ArmSetup& arm : out.world.arms)
-    arm.T_cam_base_true = arm.T_cam_base_calibrated;
+  console::ConsoleConfig out;
+  out.rig = s.world.rig;
+  out.arms = s.consoleArms();
+  // On ROS the two sides start apart: each arm starts from the robot's measured joints.
+  for (console::ConsoleArm& arm : out.arms)
+    arm.start.reset();
   return out;
 }
 
@@ -60,7 +53,7 @@ std::vector<std::string> perArm(const ::ros::NodeHandle& pnh, const std::string&
   return v;
 }
 
-ConsoleWorld dvrkWorld(const ::ros::NodeHandle& pnh) {
+console::ConsoleConfig dvrkConfig(const ::ros::NodeHandle& pnh) {
   const std::vector<std::string> names = stringList(pnh, "arms", {});
   if (names.empty()) throw Error("parameter ~arms: name the PSMs, e.g. [PSM1, PSM2]");
   const std::vector<std::string> arm_models =
@@ -70,32 +63,28 @@ ConsoleWorld dvrkWorld(const ::ros::NodeHandle& pnh) {
   const std::vector<std::string> handeyes = stringList(pnh, "handeye_files", {});
   if (handeyes.size() != names.size())
     throw Error(
-        fmt::format("parameter ~handeye_files: {} files for {} arms (one hand-eye YAML "
-                    "per arm, from `sarpd calibrate handeye`)",
+        fmt::format("parameter ~handeye_files: {} files for {} arms (one hand-eye per arm: "
+                    "the YAML of `sarpd calibrate handeye` or a dvrk_camera_registration JSON)",
                     handeyes.size(), names.size()));
   const double scale = param<double>(pnh, "scale", 0.2);
-  ConsoleWorld out;
-  out.world.scenario = "dvrk";
-  out.world.rig = rigFromParams(pnh);
-  out.world.rig.validate();
+  console::ConsoleConfig out;
+  out.rig = rigFromParams(pnh);
+  out.rig.validate();
   for (std::size_t a = 0; a < names.size(); ++a) {
-    const calibration::HandEyeFile file = calibration::readHandEyeYaml(handeyes[a]);
+    const calibration::HandEyeFile file = calibration::readHandEyeFile(handeyes[a], names[a]);
     if (file.arm != names[a])
       throw Error(fmt::format("{}: the hand-eye of {}, but ~arms[{}] is {}", handeyes[a], file.arm,
                               a, names[a]));
-    sim::ArmSetup arm;
+    console::ConsoleArm arm;
     arm.name = names[a];
     arm.arm_model = arm_models[a];
     arm.tool_model = tool_models[a];
     arm.T_cam_base_calibrated = file.T_cam_base;
-    arm.T_cam_base_true = file.T_cam_base;
     (void)arm.psm();  // an unknown model is an error now, not at the first frame
-    out.world.arms.push_back(arm);
-    teleop::TeleopMappingOptions m;
-    m.scale = scale;
-    m.R_base_cam = file.T_cam_base.linear().transpose();
-    m.validate();
-    out.mappings.push_back(m);
+    arm.mapping.scale = scale;
+    arm.mapping.R_base_cam = file.T_cam_base.linear().transpose();
+    arm.mapping.validate();
+    out.arms.push_back(arm);
   }
   return out;
 }
@@ -122,9 +111,9 @@ tracking::TrackingEyes trackingEyes(const ::ros::NodeHandle& pnh) {
   return eyes == "mono" ? tracking::TrackingEyes::kMono : tracking::TrackingEyes::kStereo;
 }
 
-ConsoleWorld consoleWorld(const ::ros::NodeHandle& pnh) {
+console::ConsoleConfig consoleConfig(const ::ros::NodeHandle& pnh) {
   const std::string scenario = param<std::string>(pnh, "scenario", "");
-  return scenario.empty() ? dvrkWorld(pnh) : simulatedWorld(pnh, scenario);
+  return scenario.empty() ? dvrkConfig(pnh) : simulatedConfig(pnh, scenario);
 }
 
 }  // namespace sarpd::ros1

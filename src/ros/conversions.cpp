@@ -1,3 +1,5 @@
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstring>
 
@@ -58,12 +60,35 @@ Checked<Pose> fromPose(const PoseMsg& msg) {
   return {T, {}};
 }
 
+namespace {
+
+/// dVRK's PSM joint names: 2.3 and later, and 2.2 and earlier.
+constexpr std::array<const char*, 6> kPsmJoints = {"yaw",  "pitch",       "insertion",
+                                                   "roll", "wrist_pitch", "wrist_yaw"};
+constexpr std::array<const char*, 6> kPsmJointsOuter = {"outer_yaw",         "outer_pitch",
+                                                        "outer_insertion",   "outer_roll",
+                                                        "outer_wrist_pitch", "outer_wrist_yaw"};
+
+/// Where each joint is in msg.name under one naming; nullopt when a name is missing.
+std::optional<std::array<std::size_t, 6>> jointOrder(const JointStateMsg& msg,
+                                                     const std::array<const char*, 6>& names) {
+  std::array<std::size_t, 6> at{};
+  for (std::size_t j = 0; j < names.size(); ++j) {
+    const auto it = std::find_if(msg.name.begin(), msg.name.end(),
+                                 [&](const RosString& n) { return n == names[j]; });
+    if (it == msg.name.end()) return std::nullopt;
+    at[j] = static_cast<std::size_t>(it - msg.name.begin());
+  }
+  return at;
+}
+
+}  // namespace
+
 JointStateMsg toJointState(const kinematics::PsmJoints& q, TimeNs stamp) {
   JointStateMsg msg;
   msg.header.stamp = toRosTime(stamp);
-  // dVRK's PSM joint names.
-  msg.name = {"outer_yaw",  "outer_pitch",       "outer_insertion",
-              "outer_roll", "outer_wrist_pitch", "outer_wrist_yaw"};
+  for (const char* name : kPsmJoints)
+    msg.name.push_back(name);
   msg.position.assign(q.begin(), q.end());
   return msg;
 }
@@ -73,10 +98,26 @@ Checked<kinematics::PsmJoints> fromPsmJointState(const JointStateMsg& msg) {
   if (msg.position.size() != q.size())
     return problem<kinematics::PsmJoints>(
         fmt::format("{} joint positions, a PSM has {}", msg.position.size(), q.size()));
+  std::array<std::size_t, 6> at{0, 1, 2, 3, 4, 5};
+  if (!msg.name.empty()) {
+    const auto order = jointOrder(msg, kPsmJoints);
+    const auto outer = order ? std::nullopt : jointOrder(msg, kPsmJointsOuter);
+    if (!order && !outer) {
+      std::string names;
+      for (const RosString& n : msg.name)
+        names += (names.empty() ? "" : ", ") + toStdString(n);
+      return problem<kinematics::PsmJoints>(fmt::format(
+          "joint names [{}] are neither dVRK 2.3's (yaw, pitch, insertion, roll, wrist_pitch, "
+          "wrist_yaw) nor 2.2's (outer_yaw, ...)",
+          names));
+    }
+    at = order ? *order : *outer;
+  }
   for (std::size_t i = 0; i < q.size(); ++i) {
-    if (!std::isfinite(msg.position[i]))
+    const double v = msg.position[at[i]];
+    if (!std::isfinite(v))
       return problem<kinematics::PsmJoints>(fmt::format("joint {} is not finite", i + 1));
-    q[i] = msg.position[i];
+    q[i] = v;
   }
   return {q, {}};
 }
@@ -160,15 +201,47 @@ CameraInfoMsg toCameraInfoMsg(const camera::CameraInfo& info, TimeNs stamp,
   return msg;
 }
 
-Checked<bool> fromPedal(const JoyMsg& msg) {
-  if (msg.buttons.empty()) return problem<bool>("no buttons (expected buttons[0]: 1 pressed)");
-  return {msg.buttons[0] != 0, {}};
+Checked<Pedal> fromPedal(const JoyMsg& msg) {
+  if (msg.buttons.empty())
+    return problem<Pedal>("no buttons (expected buttons[0]: 1 pressed, 0 released, 2 clicked)");
+  switch (msg.buttons[0]) {
+    case 0:
+      return {Pedal::kReleased, {}};
+    case 1:
+      return {Pedal::kPressed, {}};
+    case 2:
+      return {Pedal::kClicked, {}};
+    default:
+      return problem<Pedal>(fmt::format(
+          "buttons[0] is {}, expected 1 (pressed), 0 (released) or 2 (clicked)", msg.buttons[0]));
+  }
 }
 
-JoyMsg toPedal(bool pressed, TimeNs stamp) {
+JoyMsg toPedal(Pedal pedal, TimeNs stamp) {
   JoyMsg msg;
   msg.header.stamp = toRosTime(stamp);
-  msg.buttons = {pressed ? 1 : 0};
+  msg.buttons = {pedal == Pedal::kPressed ? 1 : pedal == Pedal::kClicked ? 2 : 0};
+  return msg;
+}
+
+console::ArmState fromOperatingState(const OperatingStateMsg& msg) {
+  const std::string s = toStdString(msg.state);
+  console::ArmState out;
+  out.state = s == "ENABLED"    ? console::OperatingState::kEnabled
+              : s == "DISABLED" ? console::OperatingState::kDisabled
+              : s == "PAUSED"   ? console::OperatingState::kPaused
+              : s == "FAULT"    ? console::OperatingState::kFault
+                                : console::OperatingState::kUnknown;
+  out.homed = msg.is_homed;
+  return out;
+}
+
+OperatingStateMsg toOperatingState(const console::ArmState& state, TimeNs stamp) {
+  OperatingStateMsg msg;
+  msg.header.stamp = toRosTime(stamp);
+  msg.state = rosString(std::string(console::toString(state.state)));
+  msg.is_homed = state.homed;
+  msg.is_busy = false;
   return msg;
 }
 

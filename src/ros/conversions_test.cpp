@@ -47,6 +47,51 @@ TEST(Conversions, JointStatesAreCheckedForLengthAndFiniteness) {
   EXPECT_FALSE(fromSingleJointState(two));
 }
 
+TEST(Conversions, JointNamesOfDvrk22And23AreBothTakenByName) {
+  const kinematics::PsmJoints q{0.1, -0.2, 0.15, 0.3, 0.2, -0.1};
+  JointStateMsg msg = toJointState(q, 42);
+  ASSERT_EQ(msg.name.size(), 6U);
+  EXPECT_EQ(toStdString(msg.name[0]), "yaw");  // sarpd_sim publishes the current names
+  // dVRK 2.2's names, in another order: taken by name.
+  JointStateMsg old;
+  const std::vector<std::pair<const char*, double>> shuffled = {
+      {"outer_roll", q[3]},      {"outer_yaw", q[0]},   {"outer_wrist_yaw", q[5]},
+      {"outer_insertion", q[2]}, {"outer_pitch", q[1]}, {"outer_wrist_pitch", q[4]}};
+  for (const auto& [name, value] : shuffled) {
+    old.name.push_back(name);
+    old.position.push_back(value);
+  }
+  EXPECT_EQ(*fromPsmJointState(old).value, q);
+  // No names: the order given.
+  JointStateMsg plain = msg;
+  plain.name.clear();
+  EXPECT_EQ(*fromPsmJointState(plain).value, q);
+  // Names of something else: refused, and the message says which names it knows.
+  JointStateMsg other = msg;
+  other.name[2] = "elbow";
+  EXPECT_NE(fromPsmJointState(other).problem.find("elbow"), std::string::npos);
+}
+
+TEST(Conversions, TheOperatingStateIsDvrksWords) {
+  const console::ArmState enabled{.state = console::OperatingState::kEnabled, .homed = true};
+  const console::ArmState back = fromOperatingState(toOperatingState(enabled, 3));
+  EXPECT_EQ(back.state, console::OperatingState::kEnabled);
+  EXPECT_TRUE(back.ready());
+  OperatingStateMsg msg = toOperatingState(enabled, 3);
+  EXPECT_EQ(toStdString(msg.state), "ENABLED");
+  msg.is_homed = false;
+  EXPECT_FALSE(fromOperatingState(msg).ready());
+  for (const auto& [word, state] : {std::pair{"DISABLED", console::OperatingState::kDisabled},
+                                    std::pair{"PAUSED", console::OperatingState::kPaused},
+                                    std::pair{"FAULT", console::OperatingState::kFault},
+                                    std::pair{"UNDEFINED", console::OperatingState::kUnknown}}) {
+    msg.state = rosString(word);
+    msg.is_homed = true;
+    EXPECT_EQ(fromOperatingState(msg).state, state) << word;
+    EXPECT_FALSE(fromOperatingState(msg).ready()) << word;
+  }
+}
+
 TEST(Conversions, ImagesAreCheckedBeforeAByteIsRead) {
   cv::Mat bgr(3, 5, CV_8UC3);
   cv::randu(bgr, 0, 255);
@@ -74,9 +119,19 @@ TEST(Conversions, ImagesAreCheckedBeforeAByteIsRead) {
   EXPECT_NE(fromImage(narrow, 5, 3).problem.find("step"), std::string::npos);
 }
 
-TEST(Conversions, ThePedalIsButtonZero) {
-  EXPECT_TRUE(*fromPedal(toPedal(true, 1)).value);
-  EXPECT_FALSE(*fromPedal(toPedal(false, 1)).value);
+TEST(Conversions, ThePedalIsButtonZeroAndAClickIsReleasedAlready) {
+  EXPECT_EQ(*fromPedal(toPedal(Pedal::kPressed, 1)).value, Pedal::kPressed);
+  EXPECT_EQ(*fromPedal(toPedal(Pedal::kReleased, 1)).value, Pedal::kReleased);
+  // dVRK's console sends 2 for a quick tap: the pedal is up again, not stuck down.
+  JoyMsg click;
+  click.buttons = {2};
+  EXPECT_EQ(*fromPedal(click).value, Pedal::kClicked);
+  EXPECT_FALSE(isDown(Pedal::kClicked));
+  EXPECT_TRUE(isDown(Pedal::kPressed));
+  EXPECT_FALSE(isDown(Pedal::kReleased));
+  JoyMsg odd;
+  odd.buttons = {7};
+  EXPECT_NE(fromPedal(odd).problem.find("buttons[0] is 7"), std::string::npos);
   EXPECT_FALSE(fromPedal(JoyMsg{}));
 }
 

@@ -54,10 +54,20 @@ DelayRelay::DelayRelay(::ros::NodeHandle& nh, DelayRelayOptions options)
     routes_.push_back(std::make_unique<Route>(r, options_.link));
   for (auto& route : routes_) {
     Route* raw = route.get();
-    route->subscriber = nh_.subscribe<topic_tools::ShapeShifter>(
-        raw->topics.in, static_cast<std::uint32_t>(options_.queue_size),
-        [this, raw](const Message& msg) { received(*raw, msg); }, ::ros::VoidConstPtr(),
-        ::ros::TransportHints().tcpNoDelay());
+    const boost::function<void(const ::ros::MessageEvent<const topic_tools::ShapeShifter>&)>
+        callback = [this, raw](const ::ros::MessageEvent<const topic_tools::ShapeShifter>& e) {
+          // A latched input (dVRK's operating_state, published on change) stays latched: a
+          // console that starts later still hears the arm's state.
+          const auto& header = e.getConnectionHeader();
+          const auto latching = header.find("latching");
+          if (latching != header.end() && latching->second == "1") raw->latched = true;
+          received(*raw, e.getMessage());
+        };
+    ::ros::SubscribeOptions so;
+    so.initByFullCallbackType<const ::ros::MessageEvent<const topic_tools::ShapeShifter>&>(
+        raw->topics.in, static_cast<std::uint32_t>(options_.queue_size), callback);
+    so.transport_hints = ::ros::TransportHints().tcpNoDelay();
+    route->subscriber = nh_.subscribe(so);
   }
   worker_ = std::thread([this] { run(); });
 }
@@ -100,7 +110,8 @@ void DelayRelay::run() {
       for (auto& envelope : route->channel.receive(steadyNowNs())) {
         if (!route->publisher)
           route->publisher = envelope.payload->advertise(
-              nh_, route->topics.out, static_cast<std::uint32_t>(options_.queue_size), false);
+              nh_, route->topics.out, static_cast<std::uint32_t>(options_.queue_size),
+              route->latched.load());
         route->publisher.publish(envelope.payload);
         ++route->published;
         const double late = teleop::nsToSeconds(steadyNowNs() - envelope.deliver_at);

@@ -121,7 +121,10 @@ FrameAssembler::Taken FrameAssembler::take() {
           return distance(a.stamp, l->stamp) < distance(b.stamp, l->stamp);
         });
     if (r == right_.end() || distance(r->stamp, l->stamp) > stereo_tolerance_) continue;
-    AssembledFrame frame{l->stamp, l->image, r->image, {}, {}};
+    AssembledFrame frame;
+    frame.stamp = l->stamp;
+    frame.left = l->image;
+    frame.right = r->image;
     bool waiting = false;
     bool too_far = false;
     bool before_joints = false;
@@ -156,6 +159,7 @@ FrameAssembler::Taken FrameAssembler::take() {
       return taken;
     }
     dropped_ += before - left_.size() - 1;
+    frame.index = ++assembled_;
     taken.frame = std::move(frame);
     return taken;
   }

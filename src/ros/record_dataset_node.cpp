@@ -34,6 +34,7 @@
 #include <sarpd/ros/params.hpp>
 #include <sarpd/ros/problem_log.hpp>
 #include <sarpd/ros/robot_side_inputs.hpp>
+#include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/dataset.hpp>
 
 #include "console_world.hpp"
@@ -106,8 +107,7 @@ int run() {
 
   // What the console knew: the arms, their calibrated hand-eyes, the rig (a dataset without
   // ground truth keeps nothing else of the world).
-  ConsoleWorld setup = consoleWorld(pnh);
-  sim::WorldSetup& world = setup.world;
+  sim::WorldSetup world = sim::recordedWorld(consoleConfig(pnh));
   const std::vector<std::string> arm_names = world.armNames();
   const std::size_t arms = arm_names.size();
   const sim::DatasetInfo info{.scenario = sim::kRecordedScenario,

@@ -1,12 +1,16 @@
 // sarpd_sim: the simulator as a dVRK stand-in on ROS (docs/ros.md, DESIGN §5-6). The robot side
 // of the simulated world (SimulatedRobot: the PSMs servoing to what arrives on servo_cp and
 // jaw/servo_jp, the endoscope drawing the TRUE scene) and, as the dVRK console would, the scripted
-// surgeon's masters. Publishes with CRTK names:
-//   /<arm>/measured_js, /<arm>/jaw/measured_js, /<arm>/measured_cp, /<arm>/setpoint_cp  (per frame)
+// surgeon's masters. Publishes with dVRK 2.3's CRTK names:
+//   /<arm>/measured_js, /<arm>/jaw/measured_js, /<arm>/measured_cp, /<arm>/local/measured_cp,
+//   /<arm>/setpoint_cp, /<arm>/operating_state                                         (per frame)
 //   /<rig>/left|right/image_raw, /<rig>/left|right/camera_info                          (per frame)
-//   /<mtm>/measured_cp, /<mtm>/gripper/measured_js, /console/clutch             (~master_rate_hz)
-// and subscribes /<arm>/servo_cp (PoseStamped) and /<arm>/jaw/servo_jp (JointState). Every
-// message of one camera frame has the frame's stamp (ROS wall time).
+//   /<mtm>/measured_cp, /<mtm>/gripper/measured_js, /console/clutch,
+//   /console/operator_present                                                   (~master_rate_hz)
+// and subscribes /<arm>/servo_cp (PoseStamped, in the arm's base frame as dVRK reads it) and
+// /<arm>/jaw/servo_jp (JointState). Every message of one camera frame has the frame's stamp (ROS
+// wall time). ~base_frame_<arm>: [x, y, z, qx, qy, qz, qw], the arm's dVRK base frame (identity
+// by default); ~disabled_arms: arms whose operating_state says DISABLED (they ignore servo_cp).
 //
 // The script waits ~script_start_s with the masters at rest before it moves, so that a console
 // started with it engages (from the measured joints that reach it d/2 later) before the surgeon
@@ -40,9 +44,32 @@ using namespace sarpd;
 using namespace sarpd::ros1;
 
 struct ArmTopics {
-  ::ros::Publisher measured_js, jaw_measured_js, measured_cp, setpoint_cp;
+  ::ros::Publisher measured_js, jaw_measured_js, measured_cp, local_measured_cp, setpoint_cp,
+      operating_state;
   ::ros::Subscriber servo_cp, jaw_servo_jp;
 };
+
+/// ~base_frame_<arm>: the arm's dVRK base frame as [x, y, z, qx, qy, qz, qw]; the identity when
+/// not set.
+Pose baseFrameParam(const ::ros::NodeHandle& pnh, const std::string& arm) {
+  const std::string name = "base_frame_" + arm;
+  const std::vector<double> v = param<std::vector<double>>(pnh, name, {});
+  if (v.empty()) return Pose::Identity();
+  PoseMsg msg;
+  if (v.size() != 7)
+    throw Error(fmt::format("parameter ~{}: {} numbers, expected [x, y, z, qx, qy, qz, qw]", name,
+                            v.size()));
+  msg.position.x = v[0];
+  msg.position.y = v[1];
+  msg.position.z = v[2];
+  msg.orientation.x = v[3];
+  msg.orientation.y = v[4];
+  msg.orientation.z = v[5];
+  msg.orientation.w = v[6];
+  const Checked<Pose> T = fromPose(msg);
+  if (!T) throw Error(fmt::format("parameter ~{}: {}", name, T.problem));
+  return *T.value;
+}
 
 struct MasterTopics {
   ::ros::Publisher measured_cp, gripper;
@@ -76,6 +103,21 @@ int run() {
   const double script_start_s = param<double>(pnh, "script_start_s", 3.0);
   const std::string rig = param<std::string>(pnh, "rig", "endoscope");
   const std::vector<std::string> masters = masterNames(pnh, world.armNames());
+  const std::vector<std::string> disabled = stringList(pnh, "disabled_arms", {});
+  std::vector<Pose> base_frames;  // T_frame_base per arm
+  std::vector<console::ArmState> arm_states;
+  for (const sim::ArmSetup& arm : world.arms) {
+    base_frames.push_back(baseFrameParam(pnh, arm.name));
+    const bool off = std::find(disabled.begin(), disabled.end(), arm.name) != disabled.end();
+    arm_states.push_back(
+        {.state = off ? console::OperatingState::kDisabled : console::OperatingState::kEnabled,
+         .homed = true});
+  }
+  for (const std::string& name : disabled) {
+    const std::vector<std::string> names = world.armNames();
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw Error(fmt::format("parameter ~disabled_arms: no arm '{}'", name));
+  }
   if (!(master_rate_hz > 0.0 && master_rate_hz <= 1000.0))
     throw Error(
         fmt::format("parameter ~master_rate_hz: must be in (0, 1000], got {}", master_rate_hz));
@@ -124,10 +166,14 @@ int run() {
     t.measured_js = nh.advertise<JointStateMsg>(name + "/measured_js", 10);
     t.jaw_measured_js = nh.advertise<JointStateMsg>(name + "/jaw/measured_js", 10);
     t.measured_cp = nh.advertise<PoseStampedMsg>(name + "/measured_cp", 10);
+    t.local_measured_cp = nh.advertise<PoseStampedMsg>(name + "/local/measured_cp", 10);
     t.setpoint_cp = nh.advertise<PoseStampedMsg>(name + "/setpoint_cp", 10);
+    t.operating_state = nh.advertise<OperatingStateMsg>(name + "/operating_state", 10, true);
+    const Pose T_base_frame = base_frames[a].inverse();
+    const bool enabled = arm_states[a].ready();
     t.servo_cp = nh.subscribe<PoseStampedMsg>(
         name + "/servo_cp", 20,
-        [&inbox, a, name](const PoseStampedMsg::ConstPtr& msg) {
+        [&inbox, a, name, T_base_frame, enabled](const PoseStampedMsg::ConstPtr& msg) {
           const Checked<Pose> pose = fromPose(msg->pose);
           const std::lock_guard lock(inbox.mutex);
           if (!pose) {
@@ -136,8 +182,14 @@ int run() {
                        name.c_str(), pose.problem.c_str());
             return;
           }
+          if (!enabled) {
+            if (inbox.problems.first(name + "/servo_cp disabled"))
+              ROS_WARN("sarpd_sim: %s/servo_cp while the arm is DISABLED: ignored", name.c_str());
+            return;
+          }
           inbox.targets[a].stamp = toNs(msg->header.stamp);
-          inbox.targets[a].T_base_tip = *pose.value;
+          // dVRK reads servo_cp in the base frame, as it reports measured_cp.
+          inbox.targets[a].T_base_tip = T_base_frame * *pose.value;
           inbox.targets[a].jaw = inbox.jaws[a];
           inbox.fresh = true;
         },
@@ -172,6 +224,7 @@ int run() {
       topics[a].gripper = nh.advertise<JointStateMsg>(masters[a] + "/gripper/measured_js", 10);
     }
     ::ros::Publisher clutch = nh.advertise<JoyMsg>("console/clutch", 10);
+    ::ros::Publisher operator_present = nh.advertise<JoyMsg>("console/operator_present", 10);
     const teleop::TimeNs period = teleop::secondsToNs(1.0 / master_rate_hz);
     teleop::TimeNs next = 0;
     while (!stop && ::ros::ok()) {
@@ -188,7 +241,12 @@ int run() {
             toPoseStamped(c.master[a].T_display_master, stamp, masters[a] + "_base"));
         topics[a].gripper.publish(toSingleJointState(c.master[a].gripper, stamp, "gripper"));
       }
-      if (!c.master.empty()) clutch.publish(toPedal(c.master[0].clutch_pressed, stamp));
+      if (!c.master.empty()) {
+        clutch.publish(
+            toPedal(c.master[0].clutch_pressed ? Pedal::kPressed : Pedal::kReleased, stamp));
+        operator_present.publish(
+            toPedal(c.master[0].operator_present ? Pedal::kPressed : Pedal::kReleased, stamp));
+      }
       next = (now / period + 1) * period;
     }
   });
@@ -226,15 +284,20 @@ int run() {
       for (std::size_t a = 0; a < arms; ++a) {
         arm_topics[a].measured_js.publish(toJointState(frame.q[a], stamp));
         arm_topics[a].jaw_measured_js.publish(toSingleJointState(frame.jaw[a], stamp, "jaw"));
+        const Pose T_base_tip = psms[a].tipPose(frame.q[a]);
+        const std::string frame_id = world.arms[a].name + "_base";
         arm_topics[a].measured_cp.publish(
-            toPoseStamped(psms[a].tipPose(frame.q[a]), stamp, world.arms[a].name + "_base"));
+            toPoseStamped(base_frames[a] * T_base_tip, stamp, frame_id));
+        arm_topics[a].local_measured_cp.publish(toPoseStamped(T_base_tip, stamp, frame_id));
         teleop::SlaveTarget setpoint;
         {
           const std::lock_guard lock(inbox.mutex);
           setpoint = inbox.targets[a];
         }
         arm_topics[a].setpoint_cp.publish(
-            toPoseStamped(setpoint.T_base_tip, stamp, world.arms[a].name + "_base"));
+            toPoseStamped(base_frames[a] * setpoint.T_base_tip, stamp, frame_id));
+        if (frames % 30 == 0)
+          arm_topics[a].operating_state.publish(toOperatingState(arm_states[a], stamp));
       }
       left_camera.publish(toCameraInfoMsg(left_info, stamp, rig + "_left"));
       right_camera.publish(toCameraInfoMsg(right_info, stamp, rig + "_right"));

@@ -13,12 +13,12 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
-#include <sarpd/ros/ar_console.hpp>
 #include <sarpd/ros/conversions.hpp>
 #include <sarpd/ros/messages.hpp>
 #include <sarpd/ros/node_main.hpp>
 #include <sarpd/ros/params.hpp>
 #include <sarpd/ros/robot_side_inputs.hpp>
+#include <sarpd/tracking/tracker_tool.hpp>
 
 #include "console_world.hpp"
 
@@ -30,17 +30,23 @@ using namespace sarpd::ros1;
 int run() {
   ::ros::NodeHandle nh;
   ::ros::NodeHandle pnh("~");
-  const ConsoleWorld setup = consoleWorld(pnh);
-  ArConsoleOptions options;
+  const console::ConsoleConfig config = consoleConfig(pnh);
+  console::ConsoleOptions options;
   options.tracking_eyes = trackingEyes(pnh);
+  options.asynchronous_tracking = true;  // on the wall clock, as the console's own worker
   const std::string feedback_ns = param<std::string>(pnh, "feedback_ns", "");
   const std::string rig = param<std::string>(pnh, "rig", "endoscope");
-  const std::vector<std::string> arm_names = setup.world.armNames();
-  const std::vector<kinematics::Psm> psms = setup.world.psms();
-  tracking::HandEyeTracker tracker(setup.world.rig, sim::trackerTools(setup.world, psms),
-                                   realTimeTrackerOptions(options));
-  RobotSideInputs inputs(nh, feedback_ns, rig, arm_names, setup.world.rig.left.width,
-                         setup.world.rig.left.height, "sarpd_tracker");
+  const std::vector<std::string> arm_names = config.armNames();
+  std::vector<kinematics::Psm> psms;
+  std::vector<tracking::TrackerTool> tools;
+  for (const console::ConsoleArm& arm : config.arms) {
+    psms.push_back(arm.psm());
+    tools.push_back(tracking::makeTrackerTool(arm.name, psms.back().tool().geometry,
+                                              arm.T_cam_base_calibrated));
+  }
+  tracking::HandEyeTracker tracker(config.rig, std::move(tools), options.trackerOptions());
+  RobotSideInputs inputs(nh, feedback_ns, rig, arm_names, config.rig.left.width,
+                         config.rig.left.height, "sarpd_tracker");
   std::vector<::ros::Publisher> handeye;
   for (const std::string& arm : arm_names)
     handeye.push_back(nh.advertise<PoseStampedMsg>("sarpd/tracker/" + arm + "/T_cam_base", 4));

@@ -52,24 +52,27 @@ if(SARPD_BUILD_TESTS)
 endif()
 
 # The simulator pipeline behind `sarpd demo`, `sarpd sim record` and `sarpd replay` (issue 5):
-# its stages (commands, console side, robot side: simulated or a dataset), the scenarios, the
-# dataset format, and the two drivers, lock-step and real time.
+# its stages (commands, the console of src/console, the robot side: simulated or a dataset, the
+# scorer that judges what the console shows), the scenarios, the dataset format, and the two
+# drivers, lock-step and real time.
 find_package(Threads REQUIRED)
 sarpd_add_module(sim_pipeline
-  SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_side.cpp
+  SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_setup.cpp
+          run_scorer.cpp demo_video.cpp console_bench.cpp
           pipeline.cpp lockstep_pipeline.cpp realtime_pipeline.cpp
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp
-          tracking_evaluation.cpp tracker_runner.cpp frame_sequence.cpp zero_delay_drive.cpp
-          tool_overlay.cpp fault_schedule.cpp frame_check.cpp fault_metrics.cpp
+          tracking_evaluation.cpp frame_sequence.cpp zero_delay_drive.cpp
+          fault_schedule.cpp fault_metrics.cpp
           pipeline_drivers.cpp
-  PUBLIC_DEPS sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop sarpd::tracking opencv_core
+  PUBLIC_DEPS sarpd::console sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop
+              sarpd::tracking opencv_core
   PRIVATE_DEPS sarpd::camera sarpd::kinematics sarpd::json_fields sarpd::calibration opencv_imgproc opencv_imgcodecs
                nlohmann_json::nlohmann_json fmt::fmt Threads::Threads)
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(sim_pipeline_test
     SOURCES lockstep_pipeline_test.cpp dataset_test.cpp handeye_capture_test.cpp
-            tool_overlay_test.cpp fault_pipeline_test.cpp
+            fault_pipeline_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report sarpd::calibration sarpd::camera
          nlohmann_json::nlohmann_json opencv_core opencv_imgcodecs
     # Whole pipelines, minutes under ASan: started first, beside the CLI tests, so that no long
@@ -77,13 +80,12 @@ if(SARPD_BUILD_TESTS)
     PROPERTIES COST 500)
   # The fault schedule's pieces (issue 10), without GL.
   sarpd_add_test(sim_faults_test
-    SOURCES fault_schedule_test.cpp frame_check_test.cpp fault_metrics_test.cpp
-            display_pacer_test.cpp
+    SOURCES fault_schedule_test.cpp fault_metrics_test.cpp display_pacer_test.cpp
     DEPS sarpd::sim_pipeline opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
   # what it runs (docs/hardening.md). Serial: on the wall clock, a test run beside another gets
   # too few frames under the sanitizers to check anything.
-  sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp tracker_runner_test.cpp
+  sarpd_add_test(sim_realtime_test SOURCES realtime_pipeline_test.cpp
     DEPS sarpd::sim_pipeline sarpd::sim_report opencv_core
     PROPERTIES RUN_SERIAL TRUE)
 endif()

@@ -5,20 +5,13 @@
 
 namespace sarpd::sim {
 
-PegTransferCommands::PegTransferCommands(PegTransferOperator op) : op_(std::move(op)) {
-  for (std::size_t a = 0; a < kPegArmCount; ++a)
-    mappings_.emplace_back(op_.setup().arms[a].mapping, op_.initialTarget(static_cast<PegArm>(a)));
-}
+PegTransferCommands::PegTransferCommands(PegTransferOperator op) : op_(std::move(op)) {}
 
 ConsoleCommand PegTransferCommands::at(TimeNs t) {
   ConsoleCommand c;
   c.stamp = t;
-  for (std::size_t a = 0; a < mappings_.size(); ++a) {
-    const teleop::MasterSample sample = op_.sample(static_cast<PegArm>(a), t);
-    mappings_[a].update(sample);
-    c.master.push_back(sample);
-    c.targets.push_back(mappings_[a].target());
-  }
+  for (std::size_t a = 0; a < kPegArmCount; ++a)
+    c.master.push_back(op_.sample(static_cast<PegArm>(a), t));
   return c;
 }
 
@@ -48,6 +41,7 @@ ConsoleCommand RecordedCommands::at(TimeNs t) {
   while (next_ + 1 < commands_.size() && commands_[next_ + 1].stamp <= t)
     ++next_;
   ConsoleCommand c = commands_[next_];
+  c.master.clear();
   // A command stamped at t: the slave and the predictor see the console's time, as live.
   c.stamp = t;
   for (teleop::SlaveTarget& target : c.targets)

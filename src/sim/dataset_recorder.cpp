@@ -69,6 +69,7 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
 
   RecordResult result;
   ZeroDelayDrive drive;
+  drive.arms = scenario.consoleArms();
   drive.control_period = teleop::secondsToNs(1.0 / options.control_rate_hz);
   drive.end = end;
   drive.on_command = [&](const ConsoleCommand& command) {

@@ -19,7 +19,8 @@ double rounded(double v) {
 bool recovered(const FrameMetrics& fm, double iou_min) {
   if (fm.repeated || fm.stale) return false;
   return std::all_of(fm.tools.begin(), fm.tools.end(), [iou_min](const ToolFrameMetrics& tool) {
-    if (tool.tracking_status && *tool.tracking_status != "tracking") return false;
+    if (tool.tracking_status && *tool.tracking_status != tracking::TrackStatus::kTracking)
+      return false;
     return tool.prediction_iou && *tool.prediction_iou >= iou_min;
   });
 }
@@ -90,7 +91,7 @@ nlohmann::json faultsJson(const FaultSummary& summary) {
                                                   : nlohmann::json(nullptr)}});
   }
   nlohmann::json rejected = nlohmann::json::object();
-  for (std::size_t k = 1; k < kFrameRejectionCount; ++k)
+  for (std::size_t k = 1; k < console::kFrameRejectionCount; ++k)
     rejected[std::string(toString(static_cast<FrameRejection>(k)))] = summary.rejected.frames[k];
   rejected["master commands"] = summary.rejected.master_commands;
   return {

@@ -7,7 +7,8 @@
 namespace sarpd::sim {
 namespace {
 
-FrameMetrics frame(double t_s, double iou, const char* status = "tracking") {
+FrameMetrics frame(double t_s, double iou,
+                   tracking::TrackStatus status = tracking::TrackStatus::kTracking) {
   FrameMetrics fm;
   fm.t = teleop::secondsToNs(t_s);
   fm.tools.resize(2);
@@ -22,7 +23,8 @@ TEST(FaultRecovery, TheFirstGoodFreshTrackedDisplayAfterTheFaultSettles) {
   const std::vector<FaultEvent> events = {{"outage to console", 1.0, 2.0, 2.5}};
   std::vector<FrameMetrics> frames = {frame(2.4, 0.95),  // before it settles: not counted
                                       frame(2.6, 0.5),   // IoU low
-                                      frame(2.7, 0.95, "lost"), frame(2.8, 0.95), frame(2.9, 0.95)};
+                                      frame(2.7, 0.95, tracking::TrackStatus::kLost),
+                                      frame(2.8, 0.95), frame(2.9, 0.95)};
   frames[3].stale = true;  // the HUD still said stale
   const std::vector<FaultRecovery> r = timeRecoveries(events, frames);
   ASSERT_EQ(r.size(), 1U);

@@ -67,7 +67,8 @@ TEST(FaultPipeline, FaultsAreRejectedTheDisplayKeepsItsRateAndEachRecovers) {
 
   // Nothing rejected reaches the robot: the master's NaNs were replaced by the last good command.
   EXPECT_EQ(f.nan_in_commands, 0U);
-  EXPECT_NEAR(static_cast<double>(f.rejected.master_commands), 20.0, 1.0);  // 0.2 s at 100 Hz
+  // 0.2 s at 100 Hz, each of the two arms' samples refused.
+  EXPECT_NEAR(static_cast<double>(f.rejected.master_commands), 40.0, 2.0);
   const auto frames = [&](FrameRejection k) {
     return static_cast<double>(f.rejected.frames[static_cast<std::size_t>(k)]);
   };

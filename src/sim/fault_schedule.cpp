@@ -208,6 +208,10 @@ ConsoleCommand FaultyCommands::at(TimeNs t) {
   ConsoleCommand command = inner_->at(t);
   if (inAny(nan_windows_, teleop::nsToSeconds(t))) {
     const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (auto& sample : command.master) {
+      sample.T_display_master.matrix().setConstant(nan);
+      sample.gripper = nan;
+    }
     for (auto& target : command.targets) {
       target.T_base_tip.matrix().setConstant(nan);
       target.jaw = nan;

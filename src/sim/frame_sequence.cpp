@@ -23,6 +23,7 @@ FrameSequence simulateFrames(const ScenarioOptions& options, std::size_t count,
   const std::unique_ptr<CommandSource> commands = scenario.commands();
   if (count == 0) return out;
   ZeroDelayDrive drive;
+  drive.arms = scenario.consoleArms();
   drive.control_period = teleop::secondsToNs(1.0 / control_rate_hz);
   drive.end = std::numeric_limits<TimeNs>::max();
   drive.on_frame = [&](RobotFrame&& frame) {

@@ -5,11 +5,14 @@
 #include <utility>
 #include <vector>
 
+#include <sarpd/console/console.hpp>
 #include <sarpd/render/gl_context.hpp>
-#include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/console_setup.hpp>
+#include <sarpd/sim/demo_video.hpp>
 #include <sarpd/sim/display_pacer.hpp>
 #include <sarpd/sim/fault_schedule.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
+#include <sarpd/sim/run_scorer.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
 
@@ -25,11 +28,13 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
                            const FrameSink& sink) {
   const auto wall_start = std::chrono::steady_clock::now();
 
-  // One thread, one GL context for the robot's camera and the console's display.
+  // One thread, one GL context for the robot's camera, the console's display and the scorer.
   render::GlContext context(
       {.width = 2 * parts.world.rig.left.width, .height = parts.world.rig.left.height});
   const std::unique_ptr<RobotSide> robot = parts.make_robot();
-  ConsoleSide console(parts.world, parts.make_commands(), consoleOptions(options, false));
+  const std::unique_ptr<CommandSource> commands = parts.make_commands();
+  sarpd::console::Console console(consoleConfig(parts, options, false));
+  RunScorer scorer(parts.world, options.delay_s);
 
   // The link, one channel per direction (eq. 3), with the schedule's windows; the ground truth
   // the metrics score with travels beside it on a faultless channel (a lost or faulted frame must
@@ -66,9 +71,10 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
 
     // 1. Console: the master sample through the mapping and the predictor, sent to the robot.
     if (t == next_master) {
-      std::vector<teleop::SlaveTarget> targets = console.sample(t).targets;
-      nan_in_commands += nonFiniteValues(targets);
-      (void)to_robot.send(std::move(targets), t, clock);
+      ConsoleCommand command = commands->at(t);
+      sendThrough(console, command);
+      nan_in_commands += nonFiniteValues(command.targets);
+      (void)to_robot.send(std::move(command.targets), t, clock);
       ++master_index;
     }
     // 2. Robot: commands that arrive now, then its dynamics up to now.
@@ -87,25 +93,31 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
     // that arrive are checked, and the newest good one is displayed with the current prediction
     // over it when the display is due (display_pacer.hpp); with none, the last one again.
     for (const auto& envelope : truth_to_console.receive(clock))
-      console.score(envelope.payload);
-    for (const auto& envelope : to_console.receive(clock))
-      (void)console.receive(envelope.payload, t);
+      scorer.score(envelope.payload);
+    for (const auto& envelope : to_console.receive(clock)) {
+      if (console.receive(envelope.payload, t) == sarpd::console::FrameRejection::kNone)
+        scorer.accepted(envelope.payload.truth);
+    }
     const bool fresh = console.hasNewFrame();
     if (console.hasFrame() && pacer.displayNow(t, fresh)) {
-      const ConsoleSide::Displayed shown = console.display(t);
+      (void)scorer.displayed(console.display(t));
       pacer.displayed(t, fresh);
-      if (sink)
-        sink(shown.video, std::min(1.0, teleop::nsToSeconds(t) / teleop::nsToSeconds(parts.end)));
+      if (sink) {
+        const sarpd::console::DelayedFrame& shown = console.shownFrame();
+        sink(composeDemoFrame(console.readSideBySide(), shown.left, shown.right),
+             std::min(1.0, teleop::nsToSeconds(t) / teleop::nsToSeconds(parts.end)));
+      }
     }
+    (void)console.takeEvents();  // what a log would say; the metrics have it all
   }
   // Frames the robot took before the end but the console never displayed still tell what the
   // predictions shown before the end turned into.
   for (const auto& envelope : truth_to_console.receive(never))
-    console.score(envelope.payload);
+    scorer.score(envelope.payload);
 
   PipelineResult result;
   MetricsAccumulator accumulator(MetricsOptions{.warmup_s = options.warmup_s});
-  result.frames = console.takeFrames();
+  result.frames = scorer.takeFrames();
   for (const FrameMetrics& fm : result.frames)
     accumulator.add(fm);
   result.summary = accumulator.summary();

@@ -83,7 +83,7 @@ TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
   const std::size_t other = 1 - occ.tool;
   int other_lost = 0;
   for (const FrameMetrics& f : r.frames)
-    other_lost += f.tools[other].tracking_status == std::optional<std::string>("lost") ? 1 : 0;
+    other_lost += f.tools[other].tracking_status == tracking::TrackStatus::kLost ? 1 : 0;
   EXPECT_EQ(other_lost, 0);
   ASSERT_TRUE(r.summary.tracking_tip_error.per_tool[occ.tool].has_value());
   EXPECT_LT(r.summary.tracking_tip_error.per_tool[occ.tool]->mean, 1e-3);

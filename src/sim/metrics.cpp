@@ -99,7 +99,7 @@ std::optional<Statistics> computeStatistics(std::vector<double> samples) {
 
 namespace {
 
-bool hasStatus(const ToolFrameMetrics& t, std::string_view status) {
+bool hasStatus(const ToolFrameMetrics& t, tracking::TrackStatus status) {
   return t.tracking_status && *t.tracking_status == status;
 }
 
@@ -120,13 +120,14 @@ std::vector<OcclusionSummary> occlusionSummaries(const std::vector<FrameMetrics>
                          .reacquired_after_s = std::nullopt};
       std::size_t m = k;
       for (; m < frames.size() && hidden(frames[m]); ++m) {
-        if (!o.lost_after_s && hasStatus(frames[m].tools[i], "lost"))
+        if (!o.lost_after_s && hasStatus(frames[m].tools[i], tracking::TrackStatus::kLost))
           o.lost_after_s = teleop::nsToSeconds(frames[m].t - o.start);
       }
       if (m < frames.size()) {
         o.end = frames[m].t;
         for (std::size_t n = m; n < frames.size() && !hidden(frames[n]); ++n) {
-          if (i < frames[n].tools.size() && hasStatus(frames[n].tools[i], "tracking")) {
+          if (i < frames[n].tools.size() &&
+              hasStatus(frames[n].tools[i], tracking::TrackStatus::kTracking)) {
             o.reacquired_after_s = teleop::nsToSeconds(frames[n].t - *o.end);
             break;
           }
@@ -220,7 +221,7 @@ MetricsSummary MetricsAccumulator::summary() const {
     for (const ToolFrameMetrics& t : f->tools) {
       if (!t.tracking_status) continue;
       ++with_status;
-      if (*t.tracking_status == "tracking") ++tracking;
+      if (*t.tracking_status == tracking::TrackStatus::kTracking) ++tracking;
     }
   }
   if (with_status > 0)

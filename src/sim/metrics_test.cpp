@@ -132,11 +132,13 @@ TEST(MetricsAccumulator, OcclusionsLostAndReacquired) {
     f.frame = i;
     f.tools.resize(2);
     f.tools[0].occluded = false;
-    f.tools[0].tracking_status = "tracking";
+    f.tools[0].tracking_status = tracking::TrackStatus::kTracking;
     const bool hidden = (i >= 3 && i <= 6) || i >= 11;
     f.tools[1].occluded = hidden;
-    f.tools[1].tracking_status =
-        (i >= 4 && i <= 8) ? "lost" : (i == 3 || i >= 9 ? "tracking" : "initialising");
+    f.tools[1].tracking_status = (i >= 4 && i <= 8)
+                                     ? tracking::TrackStatus::kLost
+                                     : (i == 3 || i >= 9 ? tracking::TrackStatus::kTracking
+                                                         : tracking::TrackStatus::kInitialising);
     acc.add(f);
   }
   const MetricsSummary s = acc.summary();

@@ -6,6 +6,7 @@
 #include <fmt/ranges.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/dataset_robot.hpp>
 #include <sarpd/sim/pipeline.hpp>
@@ -50,6 +51,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
   parts.world = scenario->world;
+  parts.console_arms = scenario->consoleArms();
   parts.run = runInfo(o, parts.world, o.seed);
   parts.frame_rate_hz = o.frame_rate_hz;
   parts.control_rate_hz = o.control_rate_hz;
@@ -85,6 +87,7 @@ PipelineParts fromDataset(const PipelineOptions& o) {
   PipelineParts parts;
   parts.world = dataset->world;
   setCalibratedHandEyes(parts.world, o.calibrated_handeyes);
+  parts.console_arms = consoleArms(parts.world);  // replay sends the recorded targets
   parts.run = runInfo(o, parts.world, dataset->seed);
   parts.frame_rate_hz = dataset->frame_rate_hz;
   parts.control_rate_hz = dataset->control_rate_hz;

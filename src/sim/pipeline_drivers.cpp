@@ -21,8 +21,12 @@ teleop::DelayChannelOptions linkOptions(const PipelineParts& parts, const Pipeli
   return link;
 }
 
-ConsoleSideOptions consoleOptions(const PipelineOptions& options, bool asynchronous_tracking) {
-  ConsoleSideOptions c;
+console::ConsoleConfig consoleConfig(const PipelineParts& parts, const PipelineOptions& options,
+                                     bool asynchronous_tracking) {
+  console::ConsoleConfig config;
+  config.arms = parts.console_arms;
+  config.rig = parts.world.rig;
+  console::ConsoleOptions& c = config.options;
   c.delay_s = options.delay_s;
   c.prediction = options.prediction;
   c.tracking = options.tracking;
@@ -30,14 +34,13 @@ ConsoleSideOptions consoleOptions(const PipelineOptions& options, bool asynchron
   c.tracking_acquisition = options.tracking_acquisition;
   c.tracking_window_solve = options.tracking_window_solve;
   c.asynchronous_tracking = asynchronous_tracking;
-  c.score_predictions = true;
-  c.compose_video = true;
-  return c;
+  return config;
 }
 
 std::optional<FaultSummary> faultResult(const PipelineParts& parts, const PipelineOptions& options,
                                         const std::vector<FrameMetrics>& frames,
-                                        const RejectedInputs& rejected, std::size_t nan_in_commands,
+                                        const console::RejectedInputs& rejected,
+                                        std::size_t nan_in_commands,
                                         const teleop::DelayChannelStats& to_robot,
                                         const teleop::DelayChannelStats& to_console) {
   if (parts.faults.empty()) return std::nullopt;

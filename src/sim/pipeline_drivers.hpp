@@ -1,13 +1,14 @@
 #pragma once
 
 // What the lock-step and the real-time drivers build alike (internal to sim_pipeline): the
-// console's options, the link's channels and the fault summary of a run.
+// console's config, the link's channels, the demo's video frame and the fault summary of a run.
 
 #include <cstddef>
 #include <optional>
 #include <vector>
 
-#include <sarpd/sim/console_side.hpp>
+#include <sarpd/console/console.hpp>
+#include <sarpd/console/frame_check.hpp>
 #include <sarpd/sim/fault_metrics.hpp>
 #include <sarpd/sim/pipeline.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
@@ -27,14 +28,15 @@ enum class LinkDirection {
                                                       LinkDirection direction);
 
 /// The console of a run; `asynchronous_tracking` in real time.
-[[nodiscard]] ConsoleSideOptions consoleOptions(const PipelineOptions& options,
-                                                bool asynchronous_tracking);
+[[nodiscard]] console::ConsoleConfig consoleConfig(const PipelineParts& parts,
+                                                   const PipelineOptions& options,
+                                                   bool asynchronous_tracking);
 
 /// The run's fault summary, or nothing without a schedule.
 [[nodiscard]] std::optional<FaultSummary> faultResult(const PipelineParts& parts,
                                                       const PipelineOptions& options,
                                                       const std::vector<FrameMetrics>& frames,
-                                                      const RejectedInputs& rejected,
+                                                      const console::RejectedInputs& rejected,
                                                       std::size_t nan_in_commands,
                                                       const teleop::DelayChannelStats& to_robot,
                                                       const teleop::DelayChannelStats& to_console);

@@ -10,11 +10,14 @@
 #include <utility>
 #include <vector>
 
+#include <sarpd/console/console.hpp>
 #include <sarpd/render/gl_context.hpp>
-#include <sarpd/sim/console_side.hpp>
+#include <sarpd/sim/console_setup.hpp>
+#include <sarpd/sim/demo_video.hpp>
 #include <sarpd/sim/display_pacer.hpp>
 #include <sarpd/sim/fault_schedule.hpp>
 #include <sarpd/sim/realtime_pipeline.hpp>
+#include <sarpd/sim/run_scorer.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
 
@@ -94,7 +97,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   const int gl_height = parts.world.rig.left.height;
   const TimeNs end = parts.end;
   std::vector<FrameMetrics> frames;
-  RejectedInputs rejected;
+  sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
   // The robot: commands as they arrive, a camera frame every frame period (the latest due one
@@ -132,20 +135,30 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
     shared.robot_done = true;
   });
 
-  // The console: master samples at the control rate, each arriving frame scored and the newest
-  // displayed.
+  // The console: master samples at the control rate, each arriving frame checked and the newest
+  // displayed; the scorer beside it judges what it showed.
+  struct ConsoleStage {
+    std::unique_ptr<render::GlContext> context;
+    std::unique_ptr<CommandSource> commands;
+    std::unique_ptr<sarpd::console::Console> console;
+    std::unique_ptr<RunScorer> scorer;
+  };
   std::thread console_thread([&] {
     side(
         shared,
         [&] {
-          auto context = std::make_unique<render::GlContext>(
+          ConsoleStage stage;
+          stage.context = std::make_unique<render::GlContext>(
               render::GlContextOptions{.width = gl_width, .height = gl_height});
-          auto console = std::make_unique<ConsoleSide>(parts.world, parts.make_commands(),
-                                                       consoleOptions(options, true));
-          return std::pair{std::move(context), std::move(console)};
+          stage.commands = parts.make_commands();
+          stage.console =
+              std::make_unique<sarpd::console::Console>(consoleConfig(parts, options, true));
+          stage.scorer = std::make_unique<RunScorer>(parts.world, options.delay_s);
+          return stage;
         },
-        [&](auto& stage) {
-          ConsoleSide& console = *stage.second;
+        [&](ConsoleStage& stage) {
+          sarpd::console::Console& console = *stage.console;
+          RunScorer& scorer = *stage.scorer;
           const teleop::Clock& clock = *shared.clock;
           const TimeNs period = teleop::secondsToNs(1.0 / parts.control_rate_hz);
           DisplayPacer pacer(teleop::secondsToNs(1.0 / parts.frame_rate_hz));
@@ -155,28 +168,33 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
             const TimeNs now = clock.now();
             if (now > end) break;
             if (now >= next_master) {
-              std::vector<teleop::SlaveTarget> targets = console.sample(now).targets;
-              nan_in_commands += nonFiniteValues(targets);
-              (void)shared.to_robot.send(std::move(targets), now, now);
+              ConsoleCommand command = stage.commands->at(now);
+              sendThrough(console, command);
+              nan_in_commands += nonFiniteValues(command.targets);
+              (void)shared.to_robot.send(std::move(command.targets), now, now);
               next_master = (now / period + 1) * period;  // samples missed while busy are skipped
             }
             for (const auto& envelope : shared.truth_to_console.receive(now))
-              console.score(envelope.payload);
+              scorer.score(envelope.payload);
             // Every frame is checked; only the newest good one is worth showing.
             for (const auto& envelope : shared.to_console.receive(now)) {
-              if (console.receive(envelope.payload, now) == FrameRejection::kNone)
+              if (console.receive(envelope.payload, now) == sarpd::console::FrameRejection::kNone) {
+                scorer.accepted(envelope.payload.truth);
                 arrived_at = envelope.deliver_at;
+              }
             }
             const bool fresh = console.hasNewFrame();
             if (console.hasFrame() && pacer.displayNow(now, fresh)) {
-              const ConsoleSide::Displayed shown = console.display(now);
+              FrameMetrics& shown = scorer.displayed(console.display(now));
               pacer.displayed(now, fresh);
-              if (fresh)
-                shown.metrics.display_latency = teleop::nsToSeconds(clock.now() - arrived_at);
-              if (sink)
-                sink(shown.video,
+              if (fresh) shown.display_latency = teleop::nsToSeconds(clock.now() - arrived_at);
+              if (sink) {
+                const sarpd::console::DelayedFrame& frame = console.shownFrame();
+                sink(composeDemoFrame(console.readSideBySide(), frame.left, frame.right),
                      std::min(1.0, teleop::nsToSeconds(now) / teleop::nsToSeconds(end)));
+              }
             }
+            (void)console.takeEvents();  // what a log would say; the metrics have it all
             TimeNs wake =
                 std::min(next_master, shared.to_console.nextDeliveryTime().value_or(kNever));
             wake = std::min(wake, shared.truth_to_console.nextDeliveryTime().value_or(kNever));
@@ -188,9 +206,9 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           while (!shared.robot_done && !shared.stop)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
           for (const auto& envelope : shared.truth_to_console.receive(kNever))
-            console.score(envelope.payload);
+            scorer.score(envelope.payload);
           rejected = console.rejections();
-          frames = console.takeFrames();
+          frames = scorer.takeFrames();
         });
   });
 

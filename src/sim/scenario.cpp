@@ -10,6 +10,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/ik.hpp>
+#include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/davinci_recording.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
@@ -156,6 +157,17 @@ void ScenarioOptions::validate() const {
 std::unique_ptr<CommandSource> Scenario::commands() const {
   if (peg_transfer) return std::make_unique<PegTransferCommands>(*peg_transfer);
   return std::make_unique<DavinciCommands>(davinci);
+}
+
+std::vector<console::ConsoleArm> Scenario::consoleArms() const {
+  if (!peg_transfer) return sim::consoleArms(world);  // the targets are the recording's
+  std::vector<teleop::TeleopMappingOptions> mappings;
+  std::vector<teleop::SlaveTarget> starts;
+  for (std::size_t a = 0; a < kPegArmCount; ++a) {
+    mappings.push_back(peg_transfer->setup().arms[a].mapping);
+    starts.push_back(peg_transfer->initialTarget(static_cast<PegArm>(a)));
+  }
+  return sim::consoleArms(world, mappings, starts);
 }
 
 Scenario makeScenario(const ScenarioOptions& options) {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/zero_delay_drive.hpp>
 
 namespace sarpd::sim {
@@ -10,6 +11,7 @@ namespace sarpd::sim {
 void driveWithoutDelay(RobotSide& robot, CommandSource& commands, const ZeroDelayDrive& drive) {
   if (drive.control_period <= 0)
     throw Error::inOptions("ZeroDelayDrive", "control_period", "must be positive");
+  MasterSides console(drive.arms);
   std::uint64_t master_index = 0;
   while (true) {
     const TimeNs next_master = static_cast<TimeNs>(master_index) * drive.control_period;
@@ -18,7 +20,8 @@ void driveWithoutDelay(RobotSide& robot, CommandSource& commands, const ZeroDela
     const TimeNs t = std::min(next_master, *next_frame);
     if (t > drive.end) return;
     if (t == next_master) {
-      const ConsoleCommand command = commands.at(t);
+      ConsoleCommand command = commands.at(t);
+      sendThrough(console, command);
       if (drive.on_command) drive.on_command(command);
       robot.command(command.targets, t);
       ++master_index;

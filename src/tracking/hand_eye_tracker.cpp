@@ -149,18 +149,6 @@ geometry::Mat6 diagonalCovariance(double sigma_t, double sigma_r) {
 
 }  // namespace
 
-std::string_view toString(TrackStatus status) {
-  switch (status) {
-    case TrackStatus::kInitialising:
-      return "initialising";
-    case TrackStatus::kTracking:
-      return "tracking";
-    case TrackStatus::kLost:
-      return "lost";
-  }
-  return "unknown";
-}
-
 void HandEyeTrackerOptions::validate() const {
   ekf.validate();
   gradient.validate();

@@ -2,8 +2,8 @@
 # masters, the link, the simulated robot with the interactive task, the console, the trials) is
 # apart from the window (GLFW input, the ImGui panel), so that it runs and tests headless.
 sarpd_add_module(viewer
-  SOURCES virtual_master.cpp live_commands.cpp trial_recorder.cpp viewer_session.cpp
-  PUBLIC_DEPS sarpd::sim_pipeline sarpd::sim sarpd::study sarpd::teleop sarpd::geometry
+  SOURCES virtual_master.cpp trial_recorder.cpp viewer_session.cpp
+  PUBLIC_DEPS sarpd::console sarpd::sim_pipeline sarpd::sim sarpd::study sarpd::teleop sarpd::geometry
               sarpd::common
   PRIVATE_DEPS fmt::fmt)
 

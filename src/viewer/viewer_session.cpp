@@ -5,8 +5,8 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
-#include <sarpd/viewer/live_commands.hpp>
 #include <sarpd/viewer/viewer_session.hpp>
 
 namespace sarpd::viewer {
@@ -30,8 +30,8 @@ sim::Scenario pegTransfer(const ViewerOptions& o) {
   return sim::makeScenario(so);
 }
 
-std::vector<Pose> masterHomes(const sim::PegTransferSetup& setup) {
-  std::vector<Pose> homes;
+std::vector<geometry::Pose> masterHomes(const sim::PegTransferSetup& setup) {
+  std::vector<geometry::Pose> homes;
   for (const sim::PegTransferArm& arm : setup.arms)
     homes.push_back(arm.T_display_master_home);
   return homes;
@@ -59,29 +59,20 @@ ViewerSession::ViewerSession(const ViewerOptions& options)
 
 ViewerSession::ViewerSession(const ViewerOptions& options, sim::Scenario scenario)
     : options_(options),
-      world_(std::move(scenario.world)),
+      world_(scenario.world),
       delay_s_(options.delay_s),
       master_(options.master, masterHomes(scenario.peg_transfer->setup())),
       recorder_(options.trials_csv) {
-  const sim::PegTransferOperator& op = *scenario.peg_transfer;
-  std::vector<teleop::TeleopMappingOptions> mappings;
-  std::vector<teleop::SlaveTarget> initial;
-  for (std::size_t a = 0; a < sim::kPegArmCount; ++a) {
-    mappings.push_back(op.setup().arms[a].mapping);
-    initial.push_back(op.initialTarget(static_cast<sim::PegArm>(a)));
-  }
-  console_ = std::make_unique<sim::ConsoleSide>(
-      world_, std::make_unique<LiveMasterCommands>(master_, mappings, initial),
-      sim::ConsoleSideOptions{.delay_s = delay_s_,
-                              .prediction = options.prediction,
-                              .tracking = true,
-                              .tracking_eyes = tracking::TrackingEyes::kStereo,
-                              .tracking_acquisition = true,
-                              .tracking_window_solve = true,
-                              .asynchronous_tracking = true,
-                              .opacity = options.opacity,
-                              .score_predictions = false,
-                              .compose_video = false});
+  console::ConsoleConfig config;
+  config.arms = scenario.consoleArms();
+  config.rig = world_.rig;
+  config.options.delay_s = delay_s_;
+  config.options.prediction = options.prediction;
+  config.options.tracking = true;  // setTracking() turns it off and on from the panel
+  config.options.tracking_eyes = tracking::TrackingEyes::kStereo;
+  config.options.asynchronous_tracking = true;
+  config.options.opacity = options.opacity;
+  console_ = std::make_unique<console::Console>(std::move(config));
   console_->setTracking(options.tracking);
   sim::SimulatedRobotOptions robot;
   robot.frame_rate_hz = options.frame_rate_hz;
@@ -138,7 +129,12 @@ ViewerStep ViewerSession::step(TimeNs t, const DeviceInput& input) {
   const TimeNs period = teleop::secondsToNs(1.0 / options_.control_rate_hz);
   if (t - next_control_ > kMaxCatchUpNs) next_control_ = t - t % period;
   while (next_control_ <= t) {
-    to_robot_.push(console_->sample(next_control_).targets, next_control_);
+    sim::ConsoleCommand command;
+    command.stamp = next_control_;
+    for (std::size_t a = 0; a < master_.armCount(); ++a)
+      command.master.push_back(master_.sample(a, next_control_));
+    sim::sendThrough(*console_, command);
+    to_robot_.push(std::move(command.targets), next_control_);
     next_control_ += period;
   }
 
@@ -160,17 +156,18 @@ ViewerStep ViewerSession::step(TimeNs t, const DeviceInput& input) {
   // it).
   std::optional<std::uint64_t> newest;
   for (const sim::RobotFrame& frame : to_console_.pop(t, half_delay)) {
-    if (console_->receive(frame, t) == sim::FrameRejection::kNone) newest = frame.index;
+    if (console_->receive(frame, t) == console::FrameRejection::kNone) newest = frame.index;
   }
   if (newest) {
-    const sim::ConsoleSide::Displayed shown = console_->display(t);
+    const console::DisplayRecord& shown = console_->display(t);
     out.displayed = true;
     out.frame = *newest;
-    for (std::size_t a = 0; a < shown.T_base_tip_shown.size(); ++a) {
-      out.p_tip_base_shown.push_back(shown.T_base_tip_shown[a].translation());
+    for (std::size_t a = 0; a < shown.tools.size(); ++a) {
+      out.p_tip_base_shown.push_back(shown.tools[a].T_base_tip_shown.translation());
       out.p_tip_base_predicted.push_back(console_->prediction(a).T_base_tip.translation());
     }
   }
+  (void)console_->takeEvents();
   return out;
 }
 

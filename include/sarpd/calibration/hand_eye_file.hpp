@@ -42,4 +42,23 @@ void writeHandEyeYaml(const std::filesystem::path& path, const HandEyeFile& file
 void writeDvrkRegistrationJson(const std::filesystem::path& path, const geometry::Pose& T_cam_base,
                                const std::string& reference_frame, bool dvrk_axes);
 
+/// The camera axes a registration's transform is in (dvrk_camera_registration writes both files).
+enum class RegistrationAxes {
+  kOpenCv,  ///< x right, y down, z forward: the "-open-cv" file, sarpd's camera frame
+  kDvrk,    ///< x and y turned half a turn about z: the "-dVRK" file
+};
+
+/// A dvrk_camera_registration JSON as arm `arm`'s hand-eye: {"base-frame": {"reference-frame":
+/// ..., "transform": 4x4}}, or the underscored spellings of dVRK 2.4's system files
+/// ("base_frame", "reference_frame"), the transform in metres. Throws sarpd::Error naming the
+/// file and the field.
+[[nodiscard]] HandEyeFile readDvrkRegistrationJson(
+    const std::filesystem::path& path, const std::string& arm,
+    RegistrationAxes axes = RegistrationAxes::kOpenCv);
+
+/// A hand-eye of either kind, by its extension: a .json is a dVRK registration of arm `arm`
+/// (readDvrkRegistrationJson), anything else sarpd's YAML (readHandEyeYaml, which names its arm).
+[[nodiscard]] HandEyeFile readHandEyeFile(const std::filesystem::path& path, const std::string& arm,
+                                          RegistrationAxes axes = RegistrationAxes::kOpenCv);
+
 }  // namespace sarpd::calibration

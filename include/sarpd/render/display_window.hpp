@@ -26,6 +26,10 @@ struct DisplayWindowOptions {
   std::string title = "sarpd display";
   bool visible = true;
   bool vsync = false;
+  /// The monitor to show it on (GlContextOptions::monitor: an index or a name; empty: any) and
+  /// whether it fills it.
+  std::string monitor{};
+  bool fullscreen = false;
   /// What it shows: kLeftOnly, kRightOnly or kSideBySide (kAnaglyph needs the renderer's own
   /// context: StereoArRenderer::present).
   OutputLayout layout = OutputLayout::kLeftOnly;

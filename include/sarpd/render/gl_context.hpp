@@ -26,6 +26,12 @@ struct GlContextOptions {
   std::string title = "sarpd";  ///< window only
   bool visible = true;          ///< window only: false gives a hidden window
   bool vsync = false;           ///< window only: swap interval 1
+  /// Window only: the monitor to put the window on, by index ("0", "1", ... in GLFW's order,
+  /// the primary first) or by the name GLFW reports ("DP-1", ...); empty: wherever the window
+  /// system puts it. An unknown one is a sarpd::Error that lists the monitors.
+  std::string monitor{};
+  /// Window only: full screen on `monitor` (the primary when empty), at its current video mode.
+  bool fullscreen = false;
   /// Window only: a window context whose objects (textures, buffers, programs) this one shares,
   /// e.g. a second display of the same renderer (display_window.hpp). Must outlive this context.
   const GlContext* share_with = nullptr;

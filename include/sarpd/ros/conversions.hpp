@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/camera/camera_info.hpp>
+#include <sarpd/console/console_status.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/ros/messages.hpp>
 #include <sarpd/teleop/clock.hpp>
@@ -36,8 +37,12 @@ struct Checked {
 /// Finite position, finite quaternion of norm within 1e-3 of 1 (normalised).
 [[nodiscard]] Checked<Pose> fromPose(const PoseMsg& msg);
 
-/// A PSM's six joints (dVRK's measured_js: positions in joint order, metres for the insertion).
+/// A PSM's six joints (dVRK's measured_js, metres for the insertion), named as dVRK 2.3 and
+/// later name them: yaw, pitch, insertion, roll, wrist_pitch, wrist_yaw.
 [[nodiscard]] JointStateMsg toJointState(const kinematics::PsmJoints& q, TimeNs stamp);
+/// The six positions in joint order. Named joints are taken by name, with dVRK 2.3's names or
+/// dVRK 2.2's (outer_yaw, outer_pitch, outer_insertion, outer_roll, outer_wrist_pitch,
+/// outer_wrist_yaw), in any order; without names, in the order given.
 [[nodiscard]] Checked<kinematics::PsmJoints> fromPsmJointState(const JointStateMsg& msg);
 /// One position: the jaw (jaw/measured_js, jaw/servo_jp) or the MTM's gripper.
 [[nodiscard]] JointStateMsg toSingleJointState(double position, TimeNs stamp,
@@ -53,8 +58,20 @@ struct Checked {
 [[nodiscard]] CameraInfoMsg toCameraInfoMsg(const camera::CameraInfo& info, TimeNs stamp,
                                             const std::string& frame_id);
 
-/// The console's clutch pedal (dVRK's /console/clutch: buttons[0] is 1 while pressed).
-[[nodiscard]] Checked<bool> fromPedal(const JoyMsg& msg);
-[[nodiscard]] JoyMsg toPedal(bool pressed, TimeNs stamp);
+/// A pedal of dVRK's console (/console/clutch, /console/operator_present, /console/camera):
+/// buttons[0] is 1 when it is pressed, 0 when it is released, and 2 when it was clicked (a quick
+/// tap, pressed and released again).
+enum class Pedal { kReleased, kPressed, kClicked };
+[[nodiscard]] Checked<Pedal> fromPedal(const JoyMsg& msg);
+/// Whether the pedal is down after the event: a click has been released already.
+[[nodiscard]] constexpr bool isDown(Pedal pedal) {
+  return pedal == Pedal::kPressed;
+}
+[[nodiscard]] JoyMsg toPedal(Pedal pedal, TimeNs stamp);
+
+/// dVRK's operating state of an arm (crtk_msgs/operating_state): DISABLED, ENABLED, PAUSED or
+/// FAULT (anything else, e.g. cisst's UNDEFINED, is unknown) and whether it is homed.
+[[nodiscard]] console::ArmState fromOperatingState(const OperatingStateMsg& msg);
+[[nodiscard]] OperatingStateMsg toOperatingState(const console::ArmState& state, TimeNs stamp);
 
 }  // namespace sarpd::ros1

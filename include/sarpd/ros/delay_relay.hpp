@@ -9,6 +9,7 @@
 // is advertised with its input's type when the first message comes. One worker thread publishes
 // each message when it is due, on the steady clock; subscriber callbacks only queue.
 
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <memory>
@@ -63,7 +64,8 @@ class DelayRelay {
     RelayRoute topics;
     teleop::DelayChannel<Message> channel;
     ::ros::Subscriber subscriber;
-    ::ros::Publisher publisher;  ///< advertised on the first message
+    ::ros::Publisher publisher;        ///< advertised on the first message
+    std::atomic<bool> latched{false};  ///< its input is latched: so is the output
     std::uint64_t published = 0;
     double total_late_s = 0.0;
     double max_late_s = 0.0;

@@ -23,6 +23,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <sarpd/console/delayed_frame.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/teleop/clock.hpp>
 
@@ -40,14 +41,9 @@ struct FrameAssemblerOptions {
   void validate() const;
 };
 
-/// A delayed frame as the console receives it: the images and the joints measured with them.
-struct AssembledFrame {
-  TimeNs stamp = 0;  ///< the left image's
-  cv::Mat left;
-  cv::Mat right;
-  std::vector<kinematics::PsmJoints> q;  ///< one per arm
-  std::vector<double> jaw;               ///< one per arm
-};
+/// A delayed frame as the console receives it: the images and the joints measured with them,
+/// numbered in the order the assembler completed them.
+using AssembledFrame = console::DelayedFrame;
 
 class FrameAssembler {
  public:
@@ -100,6 +96,7 @@ class FrameAssembler {
   std::vector<std::deque<Sample<kinematics::PsmJoints>>> joints_;
   std::vector<std::deque<Sample<double>>> jaws_;
   std::uint64_t dropped_ = 0;
+  std::uint64_t assembled_ = 0;       ///< frames completed so far: the next one's index
   std::optional<TimeNs> done_until_;  ///< the newest left stamp done with, since clear()
 };
 

@@ -11,6 +11,7 @@
 // Their strings are std::basic_string<char, std::char_traits<char>, RosAllocator<char>>: assign a
 // std::string with rosString(), read one with std::string(s.c_str()) or toStdString().
 
+#include <crtk_msgs/operating_state.h>
 #include <geometry_msgs/PoseStamped.h>
 #include <memory>
 #include <sensor_msgs/CameraInfo.h>
@@ -48,6 +49,8 @@ using CameraInfoMsg = sensor_msgs::CameraInfo_<RosVoidAllocator>;
 using JointStateMsg = sensor_msgs::JointState_<RosVoidAllocator>;
 using JoyMsg = sensor_msgs::Joy_<RosVoidAllocator>;
 using StringMsg = std_msgs::String_<RosVoidAllocator>;
+/// dVRK's (CRTK's) operating state, generated from src/ros/msg/crtk_msgs/operating_state.msg.
+using OperatingStateMsg = crtk_msgs::operating_state_<RosVoidAllocator>;
 using RosString = std::basic_string<char, std::char_traits<char>, RosAllocator<char>>;
 
 [[nodiscard]] inline RosString rosString(const std::string& s) {

@@ -1,10 +1,12 @@
 #pragma once
 
-// The console's command stream, one ConsoleCommand per master sample: the slave targets the
-// teleop mapping (eq. 1-2) produces for each arm, and the master samples they came from when
-// there is a master. Three sources give it: the scripted peg-transfer surgeon through the mapping,
-// the recorded da Vinci targets (docs/demo.md: the recording is of the slave, so its poses are
-// the commands), and the commands stored in a dataset.
+// What the operator side gives the console, one ConsoleCommand per master sample: the masters,
+// which the console maps to slave targets (eq. 1-2, console::ArmTeleop), or, for a source without
+// masters, the slave targets themselves. Three sources give it: the scripted peg-transfer surgeon
+// at the masters, the recorded da Vinci targets (docs/demo.md: the recording is of the slave, so
+// its poses are the commands), and the commands stored in a dataset (replay does not run the
+// mapping again). Once through a console (sendThrough, console_setup.hpp), a ConsoleCommand holds
+// the targets sent as well: what a dataset records.
 
 #include <memory>
 #include <vector>
@@ -12,13 +14,13 @@
 #include <sarpd/sim/davinci_replay.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/teleop/messages.hpp>
-#include <sarpd/teleop/teleop_mapping.hpp>
 
 namespace sarpd::sim {
 
 struct ConsoleCommand {
   TimeNs stamp = 0;
-  std::vector<teleop::SlaveTarget> targets;  ///< one per arm
+  /// One per arm: the targets of a source without masters, or those the console sent.
+  std::vector<teleop::SlaveTarget> targets;
   std::vector<teleop::MasterSample> master;  ///< one per arm, or empty (no master)
 };
 
@@ -32,7 +34,7 @@ class CommandSource {
   [[nodiscard]] virtual ConsoleCommand at(TimeNs t) = 0;
 };
 
-/// The scripted surgeon's master samples through one TeleopMapping per arm.
+/// The scripted surgeon's master samples, one per arm (the console maps them).
 class PegTransferCommands final : public CommandSource {
  public:
   explicit PegTransferCommands(PegTransferOperator op);
@@ -40,7 +42,6 @@ class PegTransferCommands final : public CommandSource {
 
  private:
   PegTransferOperator op_;
-  std::vector<teleop::TeleopMapping> mappings_;
 };
 
 /// The recorded end-effector poses and jaws, resampled at t, as the targets (no master).
@@ -53,8 +54,8 @@ class DavinciCommands final : public CommandSource {
   std::vector<DavinciReplay> arms_;
 };
 
-/// Commands stored in a dataset: at(t) gives the last one stamped at or before t (the first one
-/// before that).
+/// Commands stored in a dataset: at(t) gives the targets of the last one stamped at or before t
+/// (the first one before that), without its master samples: replay sends what was sent.
 class RecordedCommands final : public CommandSource {
  public:
   /// `commands` sorted by stamp, not empty.

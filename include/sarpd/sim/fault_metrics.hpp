@@ -13,12 +13,15 @@
 
 #include <nlohmann/json.hpp>
 
+#include <sarpd/console/frame_check.hpp>
 #include <sarpd/sim/fault_schedule.hpp>
-#include <sarpd/sim/frame_check.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
 
 namespace sarpd::sim {
+
+using console::FrameRejection;
+using console::RejectedInputs;
 
 struct FaultRecovery {
   FaultEvent event;

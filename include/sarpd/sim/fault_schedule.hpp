@@ -114,8 +114,9 @@ class RobotFaults {
   cv::Mat last_right_;
 };
 
-/// The master's side: a command source whose targets are NaN in the schedule's master_nan
-/// windows (a broken input device or a corrupted message from it).
+/// The master's side: a command source whose master samples (or, for a source without masters,
+/// targets) are NaN in the schedule's master_nan windows (a broken input device or a corrupted
+/// message from it).
 class FaultyCommands final : public CommandSource {
  public:
   FaultyCommands(std::unique_ptr<CommandSource> inner, std::vector<FaultWindow> nan_windows);

@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 
 #include <sarpd/teleop/clock.hpp>
+#include <sarpd/tracking/track_status.hpp>
 
 namespace sarpd::sim {
 
@@ -43,13 +44,14 @@ struct ToolFrameMetrics {
   /// translation (m) and rotation angle (rad); nullopt when tracking is off.
   std::optional<double> handeye_error_translation;
   std::optional<double> handeye_error_rotation;
-  /// The tracker's confidence in [0, 1] and status ("initialising", "tracking", "lost").
+  /// The tracker's confidence in [0, 1] and status.
   std::optional<double> tracking_confidence;
-  std::optional<std::string> tracking_status;
+  std::optional<tracking::TrackStatus> tracking_status;
   /// Simulator ground truth: a flap of tissue hides the tool (sim/occlusion.hpp).
   std::optional<bool> occluded;
   /// The HUD marked this tool's overlay uncertain: the video is stale, the tracker is not
-  /// tracking, or the frame's joints put the tip off where the prediction said (console_side.hpp).
+  /// tracking, or the frame's joints put the tip off where the prediction said
+  /// (console::Uncertainty).
   bool uncertain = false;
 };
 
@@ -72,7 +74,7 @@ struct FrameMetrics {
   /// The frame was shown before: no good new one had arrived when the display's period was up
   /// (the display keeps its rate, issue 10).
   bool repeated = false;
-  /// The video was older than d/2 + ConsoleSideOptions::stale_after_s: the HUD marked it stale.
+  /// The video was older than d/2 + ConsoleOptions::stale_after_s: the HUD marked it stale.
   bool stale = false;
 };
 

@@ -11,9 +11,10 @@
 //   console: StereoArRenderer draws the predicted tools (calibrated hand-eye) over the delayed
 //            images with the opacity of eq. 7-8 and a HUD; the metrics score each prediction.
 //
-// Two drivers run the same stages (ConsoleSide, RobotSide): runLockstep (lockstep_pipeline.hpp)
-// on a simulated clock, deterministic for a seed, and runRealtime (realtime_pipeline.hpp) with a
-// thread per side on the wall clock.
+// Two drivers run the same stages (console::Console, RobotSide, and the RunScorer that judges
+// what the console shows against the truth): runLockstep (lockstep_pipeline.hpp) on a simulated
+// clock, deterministic for a seed, and runRealtime (realtime_pipeline.hpp) with a thread per side
+// on the wall clock.
 
 #include <cstdint>
 #include <filesystem>
@@ -25,6 +26,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <sarpd/console/console_config.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/fault_metrics.hpp>
 #include <sarpd/sim/fault_schedule.hpp>
@@ -98,7 +100,9 @@ using FrameSink = std::function<void(const cv::Mat& video_frame, double progress
 /// What a run is made of, built once from the options (reading the dataset or the scenario's
 /// files): both drivers make their stages from it.
 struct PipelineParts {
-  WorldSetup world;
+  WorldSetup world;  ///< the truth: the robot side's and the scorer's
+  /// The arms as the console knows them (calibrated hand-eyes, mappings, starts).
+  std::vector<console::ConsoleArm> console_arms;
   RunInfo run;
   TimeNs end = 0;  ///< the console runs from 0 to end inclusive
   double frame_rate_hz = 30.0;

@@ -6,7 +6,8 @@
 // with them, stamped together. The lock-step and real-time pipelines drive it the same way.
 //
 // Each frame also carries the ground truth the metrics need (true silhouettes, true tips, the
-// scene the camera saw). The console's pipeline never reads it; only the metrics do.
+// scene the camera saw). The console never reads it (it takes a console::DelayedFrame); only the
+// scorer does.
 
 #include <cstdint>
 #include <optional>
@@ -14,6 +15,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <sarpd/console/delayed_frame.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/scene_state.hpp>
@@ -37,13 +39,11 @@ struct FrameTruth {
   SceneState scene;
 };
 
-struct RobotFrame {
-  std::uint64_t index = 0;  ///< camera frame number (selects the image noise)
-  TimeNs stamp = 0;         ///< robot time the images were taken and the joints measured
-  cv::Mat left;             ///< CV_8UC3 BGR
-  cv::Mat right;
-  std::vector<kinematics::PsmJoints> q;  ///< measured joints, one per arm
-  std::vector<double> jaw;               ///< measured jaw, one per arm
+/// What the simulated robot side gives back at a camera frame: the frame as the console receives
+/// it (console::DelayedFrame: images and measured joints, stamped together) and, beside it, the
+/// truth the metrics need. The console takes the DelayedFrame part only (console::Console::
+/// receive); the truth reaches the scorer (run_scorer.hpp) on a channel of its own.
+struct RobotFrame : console::DelayedFrame {
   FrameTruth truth;
 };
 

@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include <sarpd/console/console_config.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/davinci_replay.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
@@ -63,6 +64,9 @@ struct Scenario {
 
   /// A fresh command source for one run.
   [[nodiscard]] std::unique_ptr<CommandSource> commands() const;
+  /// The arms as the run's console knows them (consoleArms: calibrated hand-eyes, the masters'
+  /// mappings, the start poses of the script or the recording).
+  [[nodiscard]] std::vector<console::ConsoleArm> consoleArms() const;
 };
 
 /// Builds the scenario; throws sarpd::Error for an unknown name or unreadable files.

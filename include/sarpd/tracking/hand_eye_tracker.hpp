@@ -41,22 +41,10 @@
 #include <sarpd/tracking/template_match.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
 #include <sarpd/tracking/tool_raster.hpp>
+#include <sarpd/tracking/track_status.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
 namespace sarpd::tracking {
-
-enum class TrackStatus {
-  kInitialising,  ///< looking for the tool with wide windows; PnP once enough is seen
-  kTracking,      ///< the EKF is updated with enough keypoints
-  kLost,          ///< no usable keypoints for lost_after_s: the last hand-eye is kept
-};
-[[nodiscard]] std::string_view toString(TrackStatus status);
-
-/// Which images the keypoints are measured in.
-enum class TrackingEyes {
-  kMono,    ///< the left image only, as the paper
-  kStereo,  ///< both: the right image's keypoints constrain the depth as well
-};
 
 struct HandEyeTrackerOptions {
   /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames

@@ -20,7 +20,7 @@
 #include <string>
 #include <vector>
 
-#include <sarpd/sim/console_side.hpp>
+#include <sarpd/console/console.hpp>
 #include <sarpd/sim/peg_transfer_task.hpp>
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
@@ -85,8 +85,8 @@ class ViewerSession {
   void resetTask();
 
   [[nodiscard]] double delayS() const { return delay_s_; }
-  [[nodiscard]] const sim::ConsoleSide& console() const { return *console_; }
-  [[nodiscard]] sim::ConsoleSide& console() { return *console_; }
+  [[nodiscard]] const console::Console& console() const { return *console_; }
+  [[nodiscard]] console::Console& console() { return *console_; }
   [[nodiscard]] VirtualMaster& master() { return master_; }
   [[nodiscard]] TrialRecorder& trials() { return recorder_; }
   [[nodiscard]] const sim::PegTransferTask& task() const;
@@ -101,7 +101,7 @@ class ViewerSession {
   sim::WorldSetup world_;
   double delay_s_ = 0.0;
   VirtualMaster master_;
-  std::unique_ptr<sim::ConsoleSide> console_;
+  std::unique_ptr<console::Console> console_;
   std::unique_ptr<sim::SimulatedRobot> robot_;
   DelayLine<std::vector<teleop::SlaveTarget>> to_robot_;
   DelayLine<sim::RobotFrame> to_console_;

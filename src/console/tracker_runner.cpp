@@ -2,9 +2,9 @@
 #include <exception>
 #include <utility>
 
-#include <sarpd/sim/tracker_runner.hpp>
+#include <sarpd/console/tracker_runner.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 TrackerRunner::TrackerRunner(tracking::HandEyeTracker tracker, Mode mode)
     : tracker_(std::move(tracker)), mode_(mode) {
@@ -100,4 +100,4 @@ void TrackerRunner::run() {
   }
 }
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

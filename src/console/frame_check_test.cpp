@@ -5,16 +5,16 @@
 
 #include <gtest/gtest.h>
 
-#include <sarpd/sim/frame_check.hpp>
+#include <sarpd/console/frame_check.hpp>
 #include <sarpd/testing/errors.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 namespace {
 
 const cv::Size kSize(64, 48);
 
-RobotFrame goodFrame(TimeNs stamp, int seed) {
-  RobotFrame f;
+DelayedFrame goodFrame(TimeNs stamp, int seed) {
+  DelayedFrame f;
   f.stamp = stamp;
   f.left = cv::Mat(kSize, CV_8UC3);
   f.right = cv::Mat(kSize, CV_8UC3);
@@ -27,14 +27,14 @@ RobotFrame goodFrame(TimeNs stamp, int seed) {
 }
 
 TEST(FrameCheck, AGoodFrameIsAccepted) {
-  const RobotFrame first = goodFrame(100, 0);
+  const DelayedFrame first = goodFrame(100, 0);
   EXPECT_EQ(checkFrame(first, nullptr, 2, kSize), FrameRejection::kNone);
-  const RobotFrame second = goodFrame(200, 1);
+  const DelayedFrame second = goodFrame(200, 1);
   EXPECT_EQ(checkFrame(second, &first, 2, kSize), FrameRejection::kNone);
 }
 
 TEST(FrameCheck, AStampAtOrBeforeTheLastGoodFrameIsNotNewer) {
-  const RobotFrame last = goodFrame(200, 0);
+  const DelayedFrame last = goodFrame(200, 0);
   EXPECT_EQ(checkFrame(goodFrame(200, 1), &last, 2, kSize), FrameRejection::kNotNewer);
   EXPECT_EQ(checkFrame(goodFrame(100, 1), &last, 2, kSize), FrameRejection::kNotNewer);
 }
@@ -42,7 +42,7 @@ TEST(FrameCheck, AStampAtOrBeforeTheLastGoodFrameIsNotNewer) {
 TEST(FrameCheck, ANonFiniteJointOrJawOrAMissingArmIsRefused) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
-  RobotFrame f = goodFrame(100, 0);
+  DelayedFrame f = goodFrame(100, 0);
   f.q[1][3] = nan;
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
   f = goodFrame(100, 0);
@@ -54,7 +54,7 @@ TEST(FrameCheck, ANonFiniteJointOrJawOrAMissingArmIsRefused) {
 }
 
 TEST(FrameCheck, ImagesOfAnotherSizeTypeOrNoneAreBad) {
-  RobotFrame f = goodFrame(100, 0);
+  DelayedFrame f = goodFrame(100, 0);
   f.right = cv::Mat();
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
   f = goodFrame(100, 0);
@@ -65,7 +65,7 @@ TEST(FrameCheck, ImagesOfAnotherSizeTypeOrNoneAreBad) {
 }
 
 TEST(FrameCheck, ABlackImageInEitherEyeIsRefusedADarkOneIsNot) {
-  RobotFrame f = goodFrame(100, 0);
+  DelayedFrame f = goodFrame(100, 0);
   f.left = cv::Mat::zeros(kSize, CV_8UC3);
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBlack);
   f = goodFrame(100, 0);
@@ -77,16 +77,16 @@ TEST(FrameCheck, ABlackImageInEitherEyeIsRefusedADarkOneIsNot) {
 }
 
 TEST(FrameCheck, TheSameImagesUnderANewStampWhileTheArmsMoveAreFrozenBufferOrCopy) {
-  const RobotFrame last = goodFrame(100, 0);
-  RobotFrame still = last;
+  const DelayedFrame last = goodFrame(100, 0);
+  DelayedFrame still = last;
   still.stamp = 200;
   // The arms where they were: the image agrees with the joints (a dataset's robot at rest).
   EXPECT_EQ(checkFrame(still, &last, 2, kSize), FrameRejection::kNone);
-  RobotFrame same_buffer = last;
+  DelayedFrame same_buffer = last;
   same_buffer.stamp = 200;
   same_buffer.q[1][2] += 1e-4;  // 0.1 mm of insertion
   EXPECT_EQ(checkFrame(same_buffer, &last, 2, kSize), FrameRejection::kFrozen);
-  RobotFrame copy = last;
+  DelayedFrame copy = last;
   copy.stamp = 200;
   copy.jaw[0] += 0.01;
   copy.left = last.left.clone();
@@ -96,7 +96,7 @@ TEST(FrameCheck, TheSameImagesUnderANewStampWhileTheArmsMoveAreFrozenBufferOrCop
   copy.left.at<cv::Vec3b>(10, 10)[1] ^= 1;
   EXPECT_EQ(checkFrame(copy, &last, 2, kSize), FrameRejection::kNone);
   // One eye frozen alone is not a frozen capture (the stereo pair is taken together).
-  RobotFrame one_eye = goodFrame(200, 1);
+  DelayedFrame one_eye = goodFrame(200, 1);
   one_eye.left = last.left;
   EXPECT_EQ(checkFrame(one_eye, &last, 2, kSize), FrameRejection::kNone);
 }
@@ -114,4 +114,4 @@ TEST(FrameCheck, OptionsAndNames) {
 }
 
 }  // namespace
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

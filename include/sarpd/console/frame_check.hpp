@@ -19,9 +19,9 @@
 
 #include <opencv2/core.hpp>
 
-#include <sarpd/sim/robot_side.hpp>
+#include <sarpd/console/delayed_frame.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 enum class FrameRejection {
   kNone,             ///< accepted
@@ -54,8 +54,8 @@ struct RejectedInputs {
 
 /// The first check `frame` fails, or kNone. `last_good`: the last accepted frame (nullptr before
 /// any); `arms`: the number of arms the console drives; `image_size`: the rig's.
-[[nodiscard]] FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good,
+[[nodiscard]] FrameRejection checkFrame(const DelayedFrame& frame, const DelayedFrame* last_good,
                                         std::size_t arms, cv::Size image_size,
                                         const FrameCheckOptions& options = {});
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

@@ -1,6 +1,6 @@
 // The console's tracker stage (tracker_runner.hpp) on a real tracker: lock-step tracking on the
 // caller's thread, and the worker thread with its "latest value" slots, which the tsan preset
-// runs (sim_realtime_test).
+// runs (console_realtime_test).
 
 #include <array>
 #include <atomic>
@@ -17,14 +17,14 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/camera/stereo_rig.hpp>
+#include <sarpd/console/tracker_runner.hpp>
 #include <sarpd/geometry/types.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/psm.hpp>
-#include <sarpd/sim/tracker_runner.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 namespace {
 
 using geometry::Pose;
@@ -290,4 +290,4 @@ TEST(TrackerRunner, DestroyedWithFramesPendingItJoinsItsWorkerAndLetsGoOfTheImag
 // input makes it throw.
 
 }  // namespace
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

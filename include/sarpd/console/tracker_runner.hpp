@@ -18,7 +18,7 @@
 
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 /// One frame for the tracker: the images and the FK of the joints that came with them.
 struct TrackerFrame {
@@ -72,4 +72,4 @@ class TrackerRunner {
   std::thread worker_;
 };
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

@@ -3,9 +3,9 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
-#include <sarpd/sim/frame_check.hpp>
+#include <sarpd/console/frame_check.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 namespace {
 
@@ -29,7 +29,7 @@ bool samePixels(const cv::Mat& a, const cv::Mat& b) {
 /// The arm moved between the two frames: same pixels then mean a frozen capture that would put
 /// the overlay off the image. With every joint where it was, the images agree with the joints
 /// whether or not the capture froze (a recorded dataset's robot at rest is one still image).
-bool jointsMoved(const RobotFrame& a, const RobotFrame& b) {
+bool jointsMoved(const DelayedFrame& a, const DelayedFrame& b) {
   if (a.q.size() != b.q.size() || a.jaw.size() != b.jaw.size()) return true;
   constexpr double kStill = 1e-9;  // rad, m: the encoders' noise is far above this
   for (std::size_t k = 0; k < a.q.size(); ++k) {
@@ -73,8 +73,8 @@ void FrameCheckOptions::validate() const {
                            fmt::format("must be in [0, 255], got {}", black_max_mean));
 }
 
-FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good, std::size_t arms,
-                          cv::Size image_size, const FrameCheckOptions& options) {
+FrameRejection checkFrame(const DelayedFrame& frame, const DelayedFrame* last_good,
+                          std::size_t arms, cv::Size image_size, const FrameCheckOptions& options) {
   // Cheapest first: the stamp, the joints, then the pixels.
   if (last_good != nullptr && frame.stamp <= last_good->stamp) return FrameRejection::kNotNewer;
   if (frame.q.size() != arms || frame.jaw.size() != arms) return FrameRejection::kNonFiniteJoints;
@@ -94,4 +94,4 @@ FrameRejection checkFrame(const RobotFrame& frame, const RobotFrame* last_good, 
   return FrameRejection::kNone;
 }
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

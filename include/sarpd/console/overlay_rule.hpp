@@ -1,10 +1,9 @@
 #pragma once
 
-// How one arm's predicted tool is drawn over a delayed frame: the one rule shared by the
-// simulator's console (ConsoleSide: `sarpd demo`, `sarpd replay`) and sarpd_console (ArConsole),
-// so that the two show the same thing for the same inputs.
+// How one arm's predicted tool is drawn over a delayed frame: the one rule of the console.
 //   - the hand-eye: the tracker's newest when it has one, the calibration when the tracker failed
-//     or is off (or another node's, sarpd_tracker's, when the console does not track itself);
+//     or is off, or a hand-eye given from elsewhere (a tracker on another machine) when the
+//     console does not track itself;
 //   - the opacity of eq. 7-8: the prediction's tip against the FK of the joints that came with the
 //     image being shown;
 //   - the look: outlined, one colour per arm (blue for the first, amber for the second, ...).
@@ -13,21 +12,23 @@
 #include <optional>
 #include <string>
 
+#include <sarpd/console/console_status.hpp>
+#include <sarpd/console/tracker_runner.hpp>
 #include <sarpd/geometry/types.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/render_options.hpp>
-#include <sarpd/sim/tracker_runner.hpp>
 #include <sarpd/teleop/opacity.hpp>
 #include <sarpd/teleop/predictor.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 using geometry::Pose;
 
-/// The hand-eye an arm is drawn with, and the HUD's words for where it came from.
+/// The hand-eye an arm is drawn with, where it came from, and the HUD's words for that.
 struct OverlayHandEye {
   Pose T_cam_base = Pose::Identity();
-  std::string source;  ///< "tracking 87%", "off (calibrated hand-eye)", ...
+  HandEyeSource source = HandEyeSource::kCalibration;
+  std::string text;  ///< "tracking 87%", "off (calibrated hand-eye)", ...
 };
 
 /// `tracked`: the console's own tracker's newest (nullptr: it does not track); `external`: a
@@ -43,12 +44,12 @@ struct ToolOverlay {
 };
 
 /// Arm `arm`'s predicted tool drawn with `T_cam_base`: its FK at the prediction, the opacity of
-/// eq. 7-8 (prediction against `T_base_tip_shown`, the FK of the joints that came with the image,
-/// which the caller has), the outline and the arm's colour.
+/// eq. 7-8 (prediction against `T_base_tip_shown`, the FK of the joints that came with the image),
+/// the outline and the arm's colour.
 [[nodiscard]] ToolOverlay toolOverlay(const kinematics::Psm& psm,
                                       const teleop::Prediction& prediction,
                                       const Pose& T_base_tip_shown, const Pose& T_cam_base,
                                       std::size_t arm, bool visible,
                                       const teleop::OpacityOptions& opacity = {});
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

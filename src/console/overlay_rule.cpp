@@ -1,25 +1,28 @@
 #include <fmt/format.h>
 
-#include <sarpd/sim/tool_overlay.hpp>
+#include <sarpd/console/overlay_rule.hpp>
 #include <sarpd/teleop/opacity.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 
 OverlayHandEye overlayHandEye(const Pose& T_cam_base_calibrated, const TrackerSnapshot* tracked,
                               std::size_t arm, const std::optional<Pose>& external,
                               const std::string& external_source) {
-  OverlayHandEye out{T_cam_base_calibrated, "off (calibrated hand-eye)"};
+  OverlayHandEye out{T_cam_base_calibrated, HandEyeSource::kCalibration,
+                     "off (calibrated hand-eye)"};
   if (tracked == nullptr) {
-    if (external) out = {*external, external_source};
+    if (external) out = {*external, HandEyeSource::kExternal, external_source};
     return out;
   }
   if (!tracked->error.empty()) {
-    out.source = "failed (calibrated hand-eye)";
+    out.source = HandEyeSource::kTrackerFailed;
+    out.text = "failed (calibrated hand-eye)";
     return out;
   }
   const tracking::ToolTrackResult& r = tracked->results.at(arm);
   out.T_cam_base = r.T_cam_base;
-  out.source = fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
+  out.source = HandEyeSource::kTracker;
+  out.text = fmt::format("{} {:.0f}%", tracking::toString(r.status), 100.0 * r.confidence);
   return out;
 }
 
@@ -42,4 +45,4 @@ ToolOverlay toolOverlay(const kinematics::Psm& psm, const teleop::Prediction& pr
   return out;
 }
 
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

@@ -1,10 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <sarpd/console/overlay_rule.hpp>
 #include <sarpd/kinematics/builtin.hpp>
-#include <sarpd/sim/tool_overlay.hpp>
 #include <sarpd/teleop/opacity.hpp>
 
-namespace sarpd::sim {
+namespace sarpd::console {
 namespace {
 
 using geometry::Vec3;
@@ -20,11 +20,13 @@ TEST(OverlayHandEye, TrackerThenExternalThenCalibration) {
   // No tracker and nothing from elsewhere: the calibration.
   OverlayHandEye h = overlayHandEye(calibrated, nullptr, 0);
   EXPECT_TRUE(h.T_cam_base.isApprox(calibrated));
-  EXPECT_EQ(h.source, "off (calibrated hand-eye)");
+  EXPECT_EQ(h.text, "off (calibrated hand-eye)");
+  EXPECT_EQ(h.source, HandEyeSource::kCalibration);
   // Another node's (sarpd_tracker's), when the console has no tracker result.
   h = overlayHandEye(calibrated, nullptr, 0, shifted(0.01), "sarpd_tracker");
   EXPECT_TRUE(h.T_cam_base.isApprox(shifted(0.01)));
-  EXPECT_EQ(h.source, "sarpd_tracker");
+  EXPECT_EQ(h.text, "sarpd_tracker");
+  EXPECT_EQ(h.source, HandEyeSource::kExternal);
   // The console's own tracker wins over the external one.
   TrackerSnapshot snapshot;
   snapshot.results.resize(2);
@@ -33,12 +35,14 @@ TEST(OverlayHandEye, TrackerThenExternalThenCalibration) {
   snapshot.results[1].T_cam_base = shifted(0.02);
   h = overlayHandEye(calibrated, &snapshot, 1, shifted(0.01), "sarpd_tracker");
   EXPECT_TRUE(h.T_cam_base.isApprox(shifted(0.02)));
-  EXPECT_EQ(h.source, "tracking 87%");
+  EXPECT_EQ(h.text, "tracking 87%");
+  EXPECT_EQ(h.source, HandEyeSource::kTracker);
   // A tracker that failed: the calibration, and the HUD says so.
   snapshot.error = "boom";
   h = overlayHandEye(calibrated, &snapshot, 1, shifted(0.01), "sarpd_tracker");
   EXPECT_TRUE(h.T_cam_base.isApprox(calibrated));
-  EXPECT_EQ(h.source, "failed (calibrated hand-eye)");
+  EXPECT_EQ(h.text, "failed (calibrated hand-eye)");
+  EXPECT_EQ(h.source, HandEyeSource::kTrackerFailed);
 }
 
 TEST(ToolOverlay, OpacityOfEq7And8AndTheArmsColours) {
@@ -72,4 +76,4 @@ TEST(ToolOverlay, OpacityOfEq7And8AndTheArmsColours) {
 }
 
 }  // namespace
-}  // namespace sarpd::sim
+}  // namespace sarpd::console

@@ -1,0 +1,28 @@
+#pragma once
+
+// A frame from the robot side as the console receives it, d/2 after it was taken: the stereo
+// images and the joints measured with them, stamped together (DESIGN §1). It carries nothing
+// else: whatever a simulator knows of the scene stays on its own side of the link.
+
+#include <cstdint>
+#include <vector>
+
+#include <opencv2/core.hpp>
+
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/teleop/clock.hpp>
+
+namespace sarpd::console {
+
+using teleop::TimeNs;
+
+struct DelayedFrame {
+  std::uint64_t index = 0;  ///< camera frame number
+  TimeNs stamp = 0;         ///< robot time the images were taken and the joints measured
+  cv::Mat left;             ///< CV_8UC3 BGR
+  cv::Mat right;
+  std::vector<kinematics::PsmJoints> q;  ///< measured joints, one per arm
+  std::vector<double> jaw;               ///< measured jaw, one per arm
+};
+
+}  // namespace sarpd::console

@@ -1,0 +1,53 @@
+#pragma once
+
+// What the console showed in one displayed frame, as plain data: per arm, the predicted tool it
+// drew and with which hand-eye, the joints of the image under it, the opacity, the tracker's
+// status and whether the overlay could be trusted. A simulator scores these against its truth
+// (sim::RunScorer); a ROS node publishes what it needs of them.
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include <sarpd/console/console_status.hpp>
+#include <sarpd/geometry/types.hpp>
+#include <sarpd/kinematics/psm_frames.hpp>
+#include <sarpd/teleop/clock.hpp>
+#include <sarpd/tracking/track_status.hpp>
+
+namespace sarpd::console {
+
+struct ToolShown {
+  OverlayState overlay = OverlayState::kShown;
+  /// The FK of the prediction drawn (at the prediction's joints and jaw).
+  kinematics::PsmFk fk_predicted;
+  geometry::Pose T_cam_base = geometry::Pose::Identity();  ///< the hand-eye it was drawn with
+  HandEyeSource source = HandEyeSource::kCalibration;
+  /// The FK of the joints that came with the image shown, and its tip: what the image shows,
+  /// as the console knows it, which eq. 7-8's opacity compares the prediction with.
+  kinematics::PsmFk fk_measured;
+  geometry::Pose T_base_tip_shown = geometry::Pose::Identity();
+  std::optional<double> opacity;  ///< eq. 7-8; nullopt when the prediction is off
+  /// The console's tracker's status and confidence; nullopt when it does not track.
+  std::optional<tracking::TrackStatus> tracking;
+  double tracking_confidence = 0.0;
+  Uncertainty uncertainty = Uncertainty::kNone;
+  /// The robot's state of the arm when the frame was shown.
+  ArmState state;
+};
+
+struct DisplayRecord {
+  teleop::TimeNs t = 0;            ///< the console's time of the display
+  std::uint64_t frame_index = 0;   ///< the frame shown
+  teleop::TimeNs frame_stamp = 0;  ///< when the robot took it
+  bool repeated = false;           ///< the frame was shown before (no good new one had come)
+  bool stale = false;              ///< older than d/2 + stale_after_s: the HUD says so
+  /// 1 / (time since the previous display) on the console's clock; nullopt for the first.
+  std::optional<double> display_fps;
+  double render_time_s = 0.0;  ///< uploading the images and drawing both eyes (wall clock)
+  /// The prediction was drawn (ConsoleOptions::prediction at the time).
+  bool prediction = true;
+  std::vector<ToolShown> tools;  ///< one per arm, in the config's order
+};
+
+}  // namespace sarpd::console

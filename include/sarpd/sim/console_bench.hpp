@@ -1,0 +1,59 @@
+#pragma once
+
+// The console's live speed (`sarpd bench console`, docs/render.md): a recorded dataset's frames
+// replayed on the wall clock at their recorded rate, as a robot side would send them, to a
+// console::Console that tracks (on its worker), predicts (the dataset's commands at the control
+// rate) and draws both eyes, then reads both back (what sarpd_console publishes). One thread
+// stands for the link: at each frame's time it puts the frame, loaded beforehand, in a slot,
+// replacing one the console has not taken (skipped). The console takes the newest, receives and
+// displays it. The same replay with a console that draws the images only (no prediction, no
+// tracking) is the pass-through it is compared with, in the same run.
+
+#include <cstddef>
+#include <string>
+
+#include <sarpd/sim/dataset.hpp>
+#include <sarpd/tracking/track_status.hpp>
+
+namespace sarpd::sim {
+
+struct ConsoleBenchOptions {
+  /// Seconds of the dataset to replay; 0: all of it.
+  double duration_s = 0.0;
+  /// Arrivals in the first warmup_s are displayed but not timed (the tracker's first search,
+  /// the driver's first frames).
+  double warmup_s = 1.0;
+  bool tracking = true;
+  tracking::TrackingEyes eyes = tracking::TrackingEyes::kStereo;
+  /// Frames a second given to the tracker, as sarpd_console's ~tracking_rate_hz (0: every one).
+  double tracking_rate_hz = 10.0;
+  /// Throws sarpd::Error::inOptions("ConsoleBenchOptions", field, ...).
+  void validate() const;
+};
+
+/// One replay's figures (wall clock).
+struct ConsoleReplayTiming {
+  std::size_t frames = 0;       ///< that arrived after the warm-up
+  std::size_t displayed = 0;    ///< of those, displayed
+  std::size_t skipped = 0;      ///< of those, replaced before the console took them
+  double display_fps = 0.0;     ///< displayed / the timed stretch's length
+  double latency_ms_p50 = 0.0;  ///< a frame's arrival to its display and readback
+  double latency_ms_p95 = 0.0;
+  double track_hz = 0.0;  ///< frames tracked a second (0 without tracking)
+};
+
+struct ConsoleBenchResult {
+  ConsoleReplayTiming console;
+  ConsoleReplayTiming passthrough;
+  int width = 0;  ///< per eye
+  int height = 0;
+  double frame_rate_hz = 0.0;  ///< the dataset's
+  double duration_s = 0.0;     ///< replayed
+};
+
+/// Replays `dataset` twice (pass-through, then the console). Makes its own GL contexts (none may
+/// be current on the calling thread). sarpd::Error for bad options or a dataset too short to time.
+[[nodiscard]] ConsoleBenchResult benchConsole(const Dataset& dataset,
+                                              const ConsoleBenchOptions& options);
+
+}  // namespace sarpd::sim

@@ -1,0 +1,67 @@
+#pragma once
+
+// The simulator's judge of a run (DESIGN §7): an observer of what the console displayed
+// (console::DisplayRecord) and of the truth of each frame, which reaches it on a channel of its
+// own, never through the console. Per display it gives the frame's metrics: the tracker's tip
+// and hand-eye errors against the true joints and hand-eye, the kinematics-only tip error, the
+// occlusion; later, once the robot has taken the frame in which the commands behind a shown
+// prediction had executed (d/2 after the display), the prediction's silhouette IoU and tip error
+// against that frame's truth. The console never links to this.
+//
+// THREADING: needs a current GL context on the calling thread (the predicted silhouettes are
+// drawn in the true scene), from construction to destruction.
+
+#include <map>
+#include <vector>
+
+#include <sarpd/console/display_record.hpp>
+#include <sarpd/kinematics/psm.hpp>
+#include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/metrics.hpp>
+#include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/world_setup.hpp>
+
+namespace sarpd::sim {
+
+class RunScorer {
+ public:
+  /// `world`: the truth of the run (true hand-eyes, the rig the camera has, the scene's meshes).
+  RunScorer(const WorldSetup& world, double delay_s);
+  ~RunScorer();
+  RunScorer(const RunScorer&) = delete;
+  RunScorer& operator=(const RunScorer&) = delete;
+
+  /// The console accepted a frame with this truth: the displays that follow show it.
+  void accepted(const FrameTruth& truth);
+  /// The console displayed `shown`: that frame's metrics (its prediction is scored later by
+  /// score()); valid until the next call.
+  FrameMetrics& displayed(const console::DisplayRecord& shown);
+  /// A frame's truth arrived: scores the predictions whose commands the robot had executed when
+  /// it took `frame` (shown at or before frame.stamp - d/2). A frame without truth (a real
+  /// robot's: FrameTruth all empty) scores nothing and forgets those predictions; one with truth
+  /// for another number of arms is a sarpd::Error.
+  void score(const RobotFrame& frame);
+  /// The round trip changed (when a prediction shown from now on executes).
+  void setDelay(double delay_s);
+
+  [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
+  [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
+
+ private:
+  struct Pending {
+    std::size_t frame = 0;  ///< index into frames_
+    std::vector<kinematics::PsmFk> fk;
+    std::vector<Pose> T_cam_base;  ///< the hand-eye each tool was drawn with
+  };
+
+  WorldSetup world_;
+  TimeNs half_delay_ = 0;
+  std::vector<kinematics::Psm> psms_;
+  std::vector<std::vector<kinematics::ToolKeypoint>> keypoints_;  ///< the tracker's, per arm
+  EndoscopeRenderer mask_camera_;
+  FrameTruth shown_truth_;
+  std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
+  std::vector<FrameMetrics> frames_;
+};
+
+}  // namespace sarpd::sim

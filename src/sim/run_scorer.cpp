@@ -1,0 +1,129 @@
+#include <fmt/format.h>
+
+#include <sarpd/common/error.hpp>
+#include <sarpd/sim/run_scorer.hpp>
+#include <sarpd/sim/silhouette.hpp>
+#include <sarpd/sim/tracking_evaluation.hpp>
+#include <sarpd/tracking/tracker_tool.hpp>
+
+namespace sarpd::sim {
+
+namespace {
+
+/// The silhouette renderer: the endoscope's geometry without its noise, blur or vignetting (the
+/// masks come from the tool ids, which those effects never touch; a small texture is faster).
+EndoscopeLookOptions maskLook() {
+  EndoscopeLookOptions look;
+  look.blur_sigma_px = 0.0;
+  look.noise_sigma = 0.0;
+  look.vignetting = 0.0;
+  look.tissue_texture_px = 16;
+  look.tissue_veins = 0;
+  return look;
+}
+
+}  // namespace
+
+RunScorer::RunScorer(const WorldSetup& world, double delay_s)
+    : world_(world),
+      half_delay_(teleop::secondsToNs(0.5 * delay_s)),
+      psms_(world.psms()),
+      // The left eye alone: the prediction IoU compares left silhouettes.
+      mask_camera_(world.rig.left, toolMeshes(psms_), world.scene_meshes, maskLook()) {
+  for (const kinematics::Psm& psm : psms_)
+    keypoints_.push_back(tracking::trackerKeypoints(psm.tool().geometry));
+}
+
+RunScorer::~RunScorer() = default;
+
+void RunScorer::setDelay(double delay_s) {
+  half_delay_ = teleop::secondsToNs(0.5 * delay_s);
+}
+
+void RunScorer::accepted(const FrameTruth& truth) {
+  shown_truth_ = truth;
+}
+
+FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
+  const std::size_t arms = psms_.size();
+  if (shown.tools.size() != arms)
+    throw Error(
+        fmt::format("RunScorer: a display of {} arms, the world has {}", shown.tools.size(), arms));
+  const FrameTruth& truth = shown_truth_;
+  FrameMetrics fm;
+  fm.t = shown.t;
+  fm.frame = static_cast<int>(shown.frame_index);
+  fm.frame_stamp = shown.frame_stamp;
+  fm.tools.resize(arms);
+  fm.repeated = shown.repeated;
+  fm.stale = shown.stale;
+  fm.display_fps = shown.display_fps;
+  fm.render_time = shown.render_time_s;
+  if (shown.render_time_s > 0.0) fm.render_fps = 1.0 / shown.render_time_s;
+  Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
+  for (std::size_t a = 0; a < arms; ++a) {
+    const ArmSetup& arm = world_.arms[a];
+    const console::ToolShown& tool = shown.tools[a];
+    ToolFrameMetrics& m = fm.tools[a];
+    // Kinematics only: where the calibrated hand-eye and the measured joints put the tip,
+    // against where it is (the true hand-eye and the true joints, wrist offsets included).
+    if (a < truth.p_tip_cam.size())
+      m.kinematics_only_tip_error =
+          (arm.T_cam_base_calibrated * tool.T_base_tip_shown.translation() - truth.p_tip_cam[a])
+              .norm();
+    if (tool.tracking) {
+      // The corrected kinematics of this frame's joints against its truth.
+      if (truth.q.size() == arms && truth.jaw.size() == arms) {
+        const TrackingTruth t{psms_[a].fk(truth.q[a], truth.jaw[a]), arm.T_cam_base_true};
+        evaluateTracking(world_.rig.left, tool.fk_measured, tool.T_cam_base,
+                         arm.T_cam_base_calibrated, t, keypoints_[a], m);
+      }
+      m.tracking_confidence = tool.tracking_confidence;
+      m.tracking_status = *tool.tracking;
+    }
+    if (a < truth.occluded.size()) m.occluded = truth.occluded[a];
+    m.opacity = tool.opacity;
+    m.uncertain = tool.uncertainty != console::Uncertainty::kNone;
+    wait.T_cam_base.push_back(tool.T_cam_base);
+    wait.fk.push_back(tool.fk_predicted);
+  }
+  if (shown.prediction) pending_.emplace(shown.t + half_delay_, std::move(wait));
+  frames_.push_back(std::move(fm));
+  return frames_.back();
+}
+
+void RunScorer::score(const RobotFrame& frame) {
+  const std::size_t arms = psms_.size();
+  // Predictions displayed d/2 before this frame was taken: their commands have executed in it.
+  // The 1 us slack absorbs the rounding of frame times to whole nanoseconds.
+  const auto last = pending_.upper_bound(frame.stamp + 1000);
+  const FrameTruth& truth = frame.truth;
+  if (truth.tool_masks_left.empty() && truth.p_tip_cam.empty() && truth.scene.tools.empty()) {
+    // A real robot's frame (a dataset without ground truth): nothing to score against.
+    pending_.erase(pending_.begin(), last);
+    return;
+  }
+  if (truth.tool_masks_left.size() != arms || truth.p_tip_cam.size() != arms ||
+      truth.scene.tools.size() != arms)
+    throw Error(fmt::format("scorer: frame {} has ground truth for {}, {} and {} arms, not {}",
+                            frame.index, truth.tool_masks_left.size(), truth.p_tip_cam.size(),
+                            truth.scene.tools.size(), arms));
+  for (auto it = pending_.begin(); it != last; ++it) {
+    SceneState predicted = truth.scene;  // the rings as they are now: occlusions agree
+    for (std::size_t a = 0; a < arms; ++a) {
+      predicted.tools[a].fk = it->second.fk[a];
+      predicted.tools[a].T_cam_base = it->second.T_cam_base[a];
+    }
+    const SimFrame masks = mask_camera_.render(predicted, EndoscopeOutputs::kSilhouettes);
+    FrameMetrics& fm = frames_[it->second.frame];
+    for (std::size_t a = 0; a < arms; ++a) {
+      fm.tools[a].prediction_iou = maskIoU(masks.tool_masks_left[a], truth.tool_masks_left[a]);
+      const Vec3 p_pred_cam =
+          it->second.T_cam_base[a] * it->second.fk[a].T_base_tip().translation();
+      fm.tools[a].prediction_tip_error = (p_pred_cam - truth.p_tip_cam[a]).norm();
+    }
+  }
+  pending_.erase(pending_.begin(), last);
+}
+
+}  // namespace sarpd::sim
