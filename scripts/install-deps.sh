@@ -34,6 +34,9 @@ packages=(
   ros-base-dev librosbag-dev
   libtopic-tools-dev libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
   ros-core python3-rospy python3-rostopic python3-roslaunch python3-rosbag iproute2
+  # dVRK's crtk_msgs (operating_state) is in no Debian package: its C++ header is generated from
+  # src/ros/msg/ by ROS's own generator
+  python3-gencpp python3-genmsg
   python3-sensor-msgs python3-geometry-msgs python3-std-msgs
 )
 
