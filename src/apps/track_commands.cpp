@@ -83,10 +83,10 @@ void runTrack(const TrackArgs& args) {
   const std::vector<kinematics::Psm> psms = dataset.world.psms();
   const std::vector<tracking::TrackerTool> tools = sim::trackerTools(dataset.world, psms);
   tracking::HandEyeTrackerOptions options;
-  options.eyes = eyes;
-  options.pnp_initialisation = args.pnp;
-  options.acquisition = !args.no_acquisition;
-  options.window_solve = !args.no_window_solve;
+  options.images.eyes = eyes;
+  options.ekf.pnp_initialisation = args.pnp;
+  options.acquisition.enabled = !args.no_acquisition;
+  options.window.enabled = !args.no_window_solve;
   tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
 
   sim::MetricsOptions metrics_options;
@@ -150,7 +150,7 @@ void runTrack(const TrackArgs& args) {
             r.acquisition_score ? nlohmann::json(*r.acquisition_score) : nlohmann::json()},
            {"acquired", r.acquired},
            {"window_solved", r.window_solved},
-           {"problem", r.problem},
+           {"problem", r.problemText()},
            {"keypoints", nlohmann::json::array()}});
       // Each keypoint's search, with where the truth puts it (pixels of its eye).
       for (const tracking::KeypointTrace& k : tracker.keypoints()) {
@@ -247,7 +247,7 @@ void benchTrack(const BenchTrackArgs& args) {
   const std::vector<kinematics::Psm> psms = sequence.world.psms();
   const std::vector<tracking::TrackerTool> tools = sim::trackerTools(sequence.world, psms);
   tracking::HandEyeTrackerOptions options;
-  options.eyes = eyes;
+  options.images.eyes = eyes;
   tracking::HandEyeTracker tracker(sequence.world.rig, tools, options);
   const std::size_t n = sequence.frames.size();
   const auto frameAt = [&](std::size_t i) -> const sim::RobotFrame& {

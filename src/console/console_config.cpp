@@ -42,12 +42,12 @@ void ConsoleOptions::validate() const {
 
 tracking::HandEyeTrackerOptions ConsoleOptions::trackerOptions() const {
   tracking::HandEyeTrackerOptions t;
-  t.eyes = tracking_eyes;
-  t.acquisition = tracking_acquisition;
-  t.window_solve = tracking_window_solve;
+  t.images.eyes = tracking_eyes;
+  t.acquisition.enabled = tracking_acquisition;
+  t.window.enabled = tracking_window_solve;
   // On a worker on the wall clock, a search's time is frames the keypoints miss: at most a
   // quarter of the tracker's time (docs/tracking.md).
-  if (asynchronous_tracking) t.acquisition_max_share = 0.25;
+  if (asynchronous_tracking) t.acquisition.max_share = 0.25;
   return t;
 }
 

@@ -66,12 +66,12 @@ TEST(ConsoleConfig, TheTrackerFollowsTheConsolesOptions) {
   o.tracking_acquisition = false;
   o.tracking_window_solve = false;
   tracking::HandEyeTrackerOptions t = o.trackerOptions();
-  EXPECT_EQ(t.eyes, tracking::TrackingEyes::kMono);
-  EXPECT_FALSE(t.acquisition);
-  EXPECT_FALSE(t.window_solve);
-  EXPECT_EQ(t.acquisition_max_share, 0.0);  // lock-step: the same run on every machine
+  EXPECT_EQ(t.images.eyes, tracking::TrackingEyes::kMono);
+  EXPECT_FALSE(t.acquisition.enabled);
+  EXPECT_FALSE(t.window.enabled);
+  EXPECT_EQ(t.acquisition.max_share, 0.0);  // lock-step: the same run on every machine
   o.asynchronous_tracking = true;
-  EXPECT_EQ(o.trackerOptions().acquisition_max_share, 0.25);
+  EXPECT_EQ(o.trackerOptions().acquisition.max_share, 0.25);
 }
 
 }  // namespace

@@ -63,8 +63,8 @@ class TrackedTool {
   /// (the search a third of a second under ASan) and nothing of the runner's.
   [[nodiscard]] HandEyeTracker tracker() const {
     tracking::HandEyeTrackerOptions options;
-    options.acquisition = false;
-    options.window_solve = false;
+    options.acquisition.enabled = false;
+    options.window.enabled = false;
     return HandEyeTracker(
         rig_, {tracking::makeTrackerTool("PSM1", psm_.tool().geometry, handEye())}, options);
   }
@@ -125,7 +125,8 @@ TEST(TrackerRunner, SynchronouslyEachFrameIsTrackedWithinSubmit) {
     const std::vector<ToolTrackResult> expected =
         reference.track(f.stamp_ns, f.left, f.right, f.tools);
     ASSERT_EQ(expected.size(), 1U);
-    ASSERT_EQ(expected[0].problem.empty(), !bad[i]) << expected[0].problem;
+    ASSERT_EQ(expected[0].problem == tracking::TrackProblem::kNone, !bad[i])
+        << expected[0].problemText();
     runner.submit(f);  // a copy that shares the images, as the console's
 
     // No drain(): in lock-step the frame is tracked by the time submit returns.
@@ -201,8 +202,9 @@ TEST(TrackerRunner, AsynchronouslyTheNewestFrameIsTrackedAndEveryOtherCounted) {
     if (s.stamp_ns.has_value() && s.results.size() == 1) {
       const std::int64_t stamp = *s.stamp_ns;
       EXPECT_EQ(stamp % kFramePeriodNs, 0) << stamp;
-      EXPECT_EQ(s.results[0].problem.empty(), hasJoints(stamp / kFramePeriodNs))
-          << stamp << ": " << s.results[0].problem;
+      EXPECT_EQ(s.results[0].problem == tracking::TrackProblem::kNone,
+                hasJoints(stamp / kFramePeriodNs))
+          << stamp << ": " << s.results[0].problemText();
       EXPECT_GE(stamp, last_seen);
       if (stamp != last_seen) ++changes;
       last_seen = stamp;
@@ -222,7 +224,7 @@ TEST(TrackerRunner, AsynchronouslyTheNewestFrameIsTrackedAndEveryOtherCounted) {
   EXPECT_EQ(*s.stamp_ns, last_stamp);
   EXPECT_TRUE(s.error.empty()) << s.error;
   ASSERT_EQ(s.results.size(), 1U);
-  EXPECT_EQ(s.results[0].problem.empty(), hasJoints(kFrames - 1));
+  EXPECT_EQ(s.results[0].problem == tracking::TrackProblem::kNone, hasJoints(kFrames - 1));
   std::printf("%llu tracked (%.1f ms each), %llu dropped; %d polls saw %d of the tracked frames\n",
               static_cast<unsigned long long>(s.frames_tracked), 1e3 * s.mean_track_s,
               static_cast<unsigned long long>(s.frames_dropped), polls, changes);

@@ -3,7 +3,8 @@ sarpd_add_module(tracking
   SOURCES hand_eye_ekf.cpp tool_raster.cpp gradient_orientations.cpp gradient_template.cpp
           template_match.cpp geometric_context.cpp pnp_initializer.cpp tracker_tool.cpp
           tool_acquisition.cpp hand_eye_window.cpp
-          hand_eye_tracker.cpp
+          hand_eye_tracker.cpp tracker_acquisition.cpp tracker_templates.cpp tracker_matching.cpp
+          tracker_context.cpp tracker_ekf_update.cpp tracker_window.cpp tracker_status.cpp
   PUBLIC_DEPS sarpd::camera sarpd::geometry sarpd::kinematics sarpd::render sarpd::common
               Eigen3::Eigen opencv_core
   PRIVATE_DEPS fmt::fmt opencv_imgproc opencv_calib3d)

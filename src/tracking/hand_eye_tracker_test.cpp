@@ -31,7 +31,7 @@ TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
   const Scene scene;
   for (const TrackingEyes eyes : {TrackingEyes::kStereo, TrackingEyes::kMono}) {
     HandEyeTrackerOptions options;
-    options.eyes = eyes;
+    options.images.eyes = eyes;
     HandEyeTracker tracker(testRig(), {scene.tool()}, options);
     const double before = scene.tipError(calibratedHandEye(), 0);
     ASSERT_GT(before, 0.006);
@@ -41,7 +41,7 @@ TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
     for (int k = 0; k < 75; ++k) {
       const std::vector<ToolTrackResult> r = scene.track(tracker, k);
       ASSERT_EQ(r.size(), 1U);
-      EXPECT_TRUE(r[0].problem.empty()) << r[0].problem;
+      EXPECT_EQ(r[0].problem, TrackProblem::kNone) << r[0].problemText();
       if (k >= 30) {  // from 1 s on, as the figures
         sum += scene.tipError(r[0].T_cam_base, k);
         ++counted;
@@ -82,7 +82,7 @@ TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
     for (const bool acquisition : {false, true}) {
       cv::theRNG().state = 7;  // the images' noise
       HandEyeTrackerOptions options;
-      options.acquisition = acquisition;
+      options.acquisition.enabled = acquisition;
       HandEyeTracker tracker(testRig(), {scene.tool()}, options);
       double sum = 0.0;
       int counted = 0;
@@ -125,7 +125,7 @@ TEST(HandEyeTracker, TheSearchesKeepToTheirShareOfTheTime) {
   const Scene scene;
   for (const double share : {0.0, 1e-6}) {
     HandEyeTrackerOptions options;
-    options.acquisition_max_share = share;
+    options.acquisition.max_share = share;
     HandEyeTracker tracker(testRig(), {scene.tool()}, options);
     int searches = 0;
     for (int k = 0; k < 30; ++k)
@@ -149,10 +149,10 @@ TEST(HandEyeTracker, TheWindowSolveCorrectsWhatTheEkfLearnedFarOff) {
   for (const bool window : {false, true}) {
     cv::theRNG().state = 3;  // the images' noise
     HandEyeTrackerOptions options;
-    options.window_solve = window;
-    options.window.frame_interval_s = 0.1;
-    options.window.min_frames = 5;
-    options.window_solve_interval_s = 0.5;
+    options.window.enabled = window;
+    options.window.solve.frame_interval_s = 0.1;
+    options.window.solve.min_frames = 5;
+    options.window.interval_s = 0.5;
     HandEyeTracker tracker(testRig(), {scene.tool()}, options);
     double sum = 0.0;
     int counted = 0;
@@ -240,7 +240,7 @@ TEST(HandEyeTracker, NoDriftOnAStaticScene) {
 TEST(HandEyeTracker, BadInputIsAProblemNotACrash) {
   const Scene scene;
   HandEyeTrackerOptions options;
-  options.eyes = TrackingEyes::kStereo;
+  options.images.eyes = TrackingEyes::kStereo;
   HandEyeTracker tracker(testRig(), {scene.tool()}, options);
   for (int k = 0; k < 40; ++k)
     (void)scene.track(tracker, k);
@@ -257,25 +257,26 @@ TEST(HandEyeTracker, BadInputIsAProblemNotACrash) {
   };
   cv::Mat small;
   cv::resize(left, small, cv::Size(640, 480));
-  EXPECT_EQ(once(small, right, {{f}}).problem,
+  EXPECT_EQ(once(small, right, {{f}}).problemText(),
             "left image is 640x480, the calibration's is 720x576");
-  EXPECT_EQ(once(cv::Mat(), right, {{f}}).problem, "left image is empty");
+  EXPECT_EQ(once(cv::Mat(), right, {{f}}).problemText(), "left image is empty");
   cv::Mat grey;
   cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(once(grey, right, {{f}}).problem, "left image is not BGR 8-bit");
+  EXPECT_EQ(once(grey, right, {{f}}).problemText(), "left image is not BGR 8-bit");
   // A bad right image: measured in the left one only.
   const ToolTrackResult r = once(left, small, {{f}});
-  EXPECT_EQ(r.problem, "right image is 640x480, the calibration's is 720x576 (left image only)");
+  EXPECT_EQ(r.problemText(),
+            "right image is 640x480, the calibration's is 720x576 (left image only)");
   EXPECT_GT(r.used, 0U);
-  EXPECT_EQ(once(left, right, {}).problem, "no joints for this frame");
-  EXPECT_EQ(once(left, right, {{std::nullopt}}).problem, "no joints for this frame");
+  EXPECT_EQ(once(left, right, {}).problemText(), "no joints for this frame");
+  EXPECT_EQ(once(left, right, {{std::nullopt}}).problemText(), "no joints for this frame");
   kinematics::PsmFk nan = f;
   nan.T_base_link[3](0, 3) = std::nan("");
-  EXPECT_EQ(once(left, right, {{nan}}).problem, "joints not finite");
+  EXPECT_EQ(once(left, right, {{nan}}).problemText(), "joints not finite");
   // Through all that the hand-eye stayed; good input tracks again.
   EXPECT_LT((tracker.results()[0].T_cam_base.translation() - good.translation()).norm(), 3e-4);
   const ToolTrackResult back = once(left, right, {{f}});
-  EXPECT_TRUE(back.problem.empty());
+  EXPECT_EQ(back.problem, TrackProblem::kNone);
   EXPECT_GT(back.used, 3U);
 }
 
@@ -286,7 +287,7 @@ TEST(HandEyeTracker, ConstructionChecks) {
   no_keypoints.keypoints.clear();
   EXPECT_THROW(HandEyeTracker(testRig(), {no_keypoints}), Error);
   HandEyeTrackerOptions options;
-  options.search_radius_max_px = 2;  // below the minimum
+  options.matching.search_radius_max_px = 2;  // below the minimum
   try {
     HandEyeTracker t(testRig(), {scene.tool()}, options);
     ADD_FAILURE() << "no error";
@@ -294,15 +295,35 @@ TEST(HandEyeTracker, ConstructionChecks) {
     EXPECT_NE(std::string(e.what()).find("search_radius_max_px"), std::string::npos) << e.what();
   }
   options = {};
-  options.lost_after_s = -1.0;
+  options.status.lost_after_s = -1.0;
   EXPECT_THROW(HandEyeTracker(testRig(), {scene.tool()}, options), Error);
   options = {};
-  options.acquisition_max_share = 1.5;
+  options.acquisition.max_share = 1.5;
   try {
     HandEyeTracker t(testRig(), {scene.tool()}, options);
     ADD_FAILURE() << "no error";
   } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("acquisition_max_share"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("acquisition.max_share"), std::string::npos) << e.what();
+  }
+  // Each error names its stage's field; a nested struct's own error follows its field.
+  options = {};
+  options.acquisition.min_pixels = 0;
+  try {
+    options.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "HandEyeTrackerOptions.acquisition.min_pixels: must be in [1, 1000000], got 0");
+  }
+  options = {};
+  options.ekf.model.gate_chi2 = -1.0;
+  try {
+    options.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_EQ(std::string(e.what()).rfind("HandEyeTrackerOptions.ekf.model: HandEyeEkfOptions.", 0),
+              0U)
+        << e.what();
   }
   // Before any frame: the calibration, initialising.
   const HandEyeTracker fresh(testRig(), {scene.tool()});

@@ -149,8 +149,8 @@ TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
     // prior; at the scoring width of 360 px a silhouette a pixel off loses more of its score
     // than at 180, where this bound was 0.9), and well enough for the tracker to take it.
     EXPECT_GT(a.best.score, 0.8 * truth.score) << "trial " << trial;
-    EXPECT_GE(a.best.normalised, tracker.acquisition_min_score) << "trial " << trial;
-    EXPECT_GE(a.best.silhouette_px, tracker.acquisition_min_pixels) << "trial " << trial;
+    EXPECT_GE(a.best.normalised, tracker.acquisition.min_score) << "trial " << trial;
+    EXPECT_GE(a.best.silhouette_px, tracker.acquisition.min_pixels) << "trial " << trial;
     worst = std::max(worst, after);
     before_sum += before;
     after_sum += after;
@@ -236,8 +236,8 @@ TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
     const auto found = [&](const ToolAcquirer& acquirer) {
       const ToolAcquisitionResult a = acquirer.acquire(cam, log_odds, calib, fk);
       const double overlap = iou(acquirer.silhouette(cam, a.T_cam_base, fk), truth_mask);
-      const bool taken = a.best.normalised >= tracker.acquisition_min_score &&
-                         a.best.silhouette_px >= tracker.acquisition_min_pixels;
+      const bool taken = a.best.normalised >= tracker.acquisition.min_score &&
+                         a.best.silhouette_px >= tracker.acquisition.min_pixels;
       std::printf("trial %d, %s: %d px in view (truth %d), score %.2f, IoU with the truth %.2f\n",
                   trial, &acquirer == &with_anchors ? "anchored" : "uniform ", a.best.silhouette_px,
                   sliver_px, a.best.normalised, overlap);
@@ -262,7 +262,7 @@ TEST(ToolAcquirer, FindsNothingWhereNoToolIs) {
   for (const cv::Mat& image : {tissue, black}) {
     const ToolAcquisitionResult a =
         acquirer.acquire(cam, instrumentLogOdds(image), test::calibratedHandEye(), scene.fk(0));
-    EXPECT_LT(a.best.normalised, tracker.acquisition_min_score);
+    EXPECT_LT(a.best.normalised, tracker.acquisition.min_score);
     EXPECT_LE(a.best.score, 0.0);
   }
 }

@@ -62,7 +62,7 @@ struct PipelineOptions {
   tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;
   /// The tracker's region-based search for tools its keypoints miss (HandEyeTrackerOptions).
   bool tracking_acquisition = true;
-  /// The tracker's solve over the last seconds' keypoints (HandEyeTrackerOptions::window_solve).
+  /// The tracker's solve over the last seconds' keypoints (HandEyeTrackerOptions::window).
   bool tracking_window_solve = true;
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;

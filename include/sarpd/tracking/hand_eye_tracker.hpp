@@ -1,20 +1,26 @@
 #pragma once
 
-// The tracker of DESIGN §4 (paper §II-A, after Ye et al. 2016), per frame and per tool:
-//  1. the tool drawn at (delayed joints, current hand-eye) through the lens model (tool_raster)
-//     and one template cut around each keypoint (gradient_template);
-//  2. each template matched in a search window around its projected keypoint (template_match),
-//     the window sized from the EKF's covariance, wide while initialising or lost;
-//  3. the geometric context keeps the detections whose layout agrees with the projection;
-//  4. the EKF on the hand-eye (hand_eye_ekf) updated with the kept keypoints, each gated by its
-//     Mahalanobis distance; PnP over a few frames (pnp_initializer) to start, and again after a
-//     re-initialisation when the correction drifts past HandEyeReinitOptions;
-//  4b. every second, the hand-eye solved again, robustly, over the kept keypoints of the last
-//     10 s (hand_eye_window): the EKF's relinearisation;
-//  5. the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's output: what the
-//     display draws with.
-// The rasters, response maps and matches of all tools (and both eyes in stereo mode) run in
-// parallel on OpenCV's thread pool (cv::parallel_for_).
+// The tracker of DESIGN §4 (paper §II-A, after Ye et al. 2016). One frame, per tool, runs these
+// stages in order (HandEyeTracker::track; each has its options struct in HandEyeTrackerOptions):
+//  1. images: the frame's problem (TrackProblem) and the images at the working size;
+//  2. acquisition: for a tool not tracked, a region-based search over the hand-eye itself
+//     (tool_acquisition), which finds tools the keypoints' windows cannot reach;
+//  3. raster and templates: per tool and eye, the tool drawn at (delayed joints, current
+//     hand-eye) through the lens model (tool_raster), one template cut around each visible
+//     keypoint (gradient_template), and points on the shaft's silhouette lines;
+//  4. matching: each template searched in a window around its projection (template_match), the
+//     window sized from the EKF's covariance, each shaft point by a 1D edge search;
+//  5. context: the detections whose layout agrees with the projection (geometric_context);
+//  6. EKF update: the hand-eye's EKF (hand_eye_ekf) updated with them per eye, each gated by
+//     its Mahalanobis distance; or PnP over a few frames to start (pnp_initializer);
+//  7. window solve: the hand-eye solved again, robustly, over the kept measurements of the last
+//     seconds (hand_eye_window): the EKF's relinearisation;
+//  8. status (initialising, tracking, lost), re-initialisation when the estimate strays from
+//     the calibration, and the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's
+//     output: what the display draws with. The status is settled before the window solve,
+//     which stores and solves only while the tool is tracked.
+// Stages 3 and 4 run in parallel on OpenCV's thread pool (cv::parallel_for_) over the tools and
+// eyes; the others in order.
 //
 // The tracker works on the delayed joints and the images that came with them (same stamp), so
 // the correction matches the picture it is drawn over (DESIGN §1).
@@ -41,122 +47,166 @@
 #include <sarpd/tracking/template_match.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
 #include <sarpd/tracking/tool_raster.hpp>
+#include <sarpd/tracking/track_problem.hpp>
 #include <sarpd/tracking/track_status.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
 namespace sarpd::tracking {
 
-struct HandEyeTrackerOptions {
-  /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames
-  /// (the depth of a small tool is weakly seen in one image, and a rotation about the shaft
-  /// through the remote centre moves the wrist by a fraction of a pixel). 0.02 mm and 0.003 deg
-  /// per root second instead of 0.2 mm and 0.046 deg took the 10 s peg transfer's hand-eye
-  /// rotation error from 1.39 to 0.41 deg and its tip error from 0.34 to 0.17 mm
-  /// (docs/tracking.md). A robot whose effective hand-eye changes with its pose (kinematic
-  /// errors) wants a faster walk.
-  HandEyeEkfOptions ekf{.sigma_translation_per_sqrt_s = 0.00002,
-                        .sigma_rotation_per_sqrt_s = 0.00005,
-                        .initial_sigma_translation_m = 0.01,
-                        .initial_sigma_rotation_rad = 0.07,
-                        .sigma_pixel = 2.0,
-                        .gate_chi2 = 9.21,
-                        .gate_chi2_line = 6.63};
-  GradientOptions gradient;
-  TemplateOptions templates;
-  MatchOptions match;
-  GeometricContextOptions context;
-  PnpOptions pnp;
-  /// A tool's keypoints span a few millimetres; over a third of a second of motion they spread
-  /// about 2 mm in the base frame (measured on the peg transfer), hence the low spread.
-  PnpInitializerOptions pnp_frames{
-      .min_points = 24, .min_frames = 5, .min_spread_m = 0.0015, .max_frames = 10};
-  /// Beyond what the calibration may be off (15 mm / 8 degrees in the issue's acceptance).
-  HandEyeReinitOptions reinit{.max_translation_m = 0.025, .max_angle_rad = 0.21};
-  geometry::HandEyeFilterOptions filter;
-  ToolRasterOptions raster;
+namespace detail {
+struct TrackFrame;  // one track() call's work, handed from stage to stage (tracker_frame.hpp)
+}  // namespace detail
+
+/// Stage 1, the images: which eyes measure, and the size they are measured at.
+struct TrackerImageOptions {
   TrackingEyes eyes = TrackingEyes::kMono;
-  /// A keypoint is measured only where it is seen: at most this far behind the drawn surface
-  /// at its pixel (m). Keypoints of the real tool may lie a little inside the parametric model;
-  /// those on the far side of the 7.5 mm clevis are well beyond this.
-  double keypoint_depth_tolerance_m = 0.0025;
-  /// Surface points measured per tool and eye beyond the named keypoints, taken on a grid over
-  /// the raster (not on the shaft); 0: the named keypoints only.
-  int surface_keypoints = 12;
-  /// Points on the shaft's two silhouette lines, every shaft_edge_step_m from its wrist end over
-  /// shaft_edge_length_m, each found by a 1D search for the strongest edge along the line's
-  /// normal and measured along it only (0 length: none). The shaft is the tool's long lever:
-  /// its image direction is what pins the hand-eye's rotation down. Not while initialising.
-  double shaft_edge_length_m = 0.05;
-  double shaft_edge_step_m = 0.005;
-  /// An edge is taken where the grey level changes by at least this much over 2 px, and the
-  /// next strongest change along the search (3 px away or more) is weaker by this factor.
-  double edge_min_step = 20.0;
-  double edge_ambiguity = 0.8;
-  /// Half-size of the square patch cut around each keypoint, pixels at the working size.
-  int patch_radius_px = 22;
-  /// Search windows: three standard deviations of the keypoint's projection under the EKF's
-  /// covariance, within these bounds (pixels at the working size); the widest while
-  /// initialising (8 mm / 4 degrees of calibration error move a keypoint about 120 px at 720x576,
-  /// 15 mm / 8 degrees twice that).
-  int search_radius_min_px = 8;
-  int search_radius_max_px = 160;
-  /// Images wider than this are matched at an integer fraction of their size (1080p at half).
+  /// Images wider than this are measured at an integer fraction of their size (1080p at half):
+  /// the working size, in which the stages below count their pixels.
   int max_working_width = 1000;
-  /// Keypoints an update needs (after the context and the gate) to count as tracked.
-  std::size_t min_keypoints = 3;
-  /// Tracking becomes lost after this long without an update that counted.
-  double lost_after_s = 0.25;
-  /// Tracking is declared after this many consecutive updates that counted (from initialising
-  /// or lost), unless PnP succeeded first.
-  int confirm_updates = 3;
-  /// Start with PnP over a few frames (false: the EKF alone from the calibration).
-  bool pnp_initialisation = false;
-  /// The EKF's gate while initialising without PnP (chi-square, 2 degrees of freedom).
-  double initial_gate_chi2 = 400.0;
-  /// The covariance after a PnP start, as standard deviations.
-  double pnp_sigma_translation_m = 0.002;
-  double pnp_sigma_rotation_rad = 0.02;
-  /// The region-based search over the hand-eye (tool_acquisition.hpp), around the calibration,
-  /// for a tool not tracked: acquisition_interval_s after it started initialising (or, lost,
-  /// after its last update) and every acquisition_interval_s after, until it is tracked. It
-  /// finds tools the keypoints' windows cannot reach (a calibration 15 mm / 8 degrees off moves
-  /// a tool near the lens 500-700 px); false: the windows alone. Every 0.1 s: a tool entering
-  /// the view grows by a few hundred pixels a frame, and each search that comes later than the
-  /// first one that could find it leaves it drawn where the calibration puts it (20 ms a
-  /// search on this project's 2-core machine, docs/tracking.md).
-  bool acquisition = true;
-  ToolAcquisitionOptions acquisition_search;
-  ToolColourOptions acquisition_colours;
-  double acquisition_interval_s = 0.1;
+};
+
+/// Stage 2, the region-based search over the hand-eye (tool_acquisition.hpp), around the
+/// calibration, for a tool not tracked: it finds tools the keypoints' windows cannot reach when
+/// the calibration is far off.
+struct TrackerAcquisitionOptions {
+  /// false: the windows alone.
+  bool enabled = true;
+  /// The first search interval_s after the tool started initialising (or, lost, after its last
+  /// update), then every interval_s until it is tracked.
+  double interval_s = 0.1;
   /// When > 0, the searches take at most about this share of the tracker's time: after one that
   /// took t seconds of wall clock, the next waits t (1 - share) / share seconds of frame stamps
   /// besides the interval. For a tracker on the wall clock (the real-time pipeline), where a
   /// search's time is frames the keypoints do not see; 0 (off) keeps a run that is not on the
   /// wall clock the same from one machine to another.
-  double acquisition_max_share = 0.0;
-  /// The search's best hypothesis replaces the estimate only when it shows at least
-  /// acquisition_min_pixels (at the search's scoring size: 240 at 360 px wide is about 960 of a
-  /// 720x576 image) with a normalised score of at least acquisition_min_score, and beats the
-  /// estimate's and the calibration's own scores, the normalised ones by acquisition_min_gain.
-  int acquisition_min_pixels = 240;
-  double acquisition_min_score = 0.4;
-  double acquisition_min_gain = 0.1;
+  double max_share = 0.0;
+  /// The search's best hypothesis replaces the estimate only when it shows at least min_pixels
+  /// (at the search's scoring size) with a normalised score of at least min_score, and beats
+  /// the estimate's and the calibration's own scores, the normalised ones by min_gain.
+  int min_pixels = 240;
+  double min_score = 0.4;
+  double min_gain = 0.1;
   /// The covariance after an acquisition, as standard deviations.
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;
-  /// The EKF's relinearisation (hand_eye_window.hpp): a tool's kept keypoints of the last
-  /// seconds are stored while it is tracked, and every window_solve_interval_s the hand-eye is
-  /// solved again over them, robustly, from the EKF's estimate; the solution replaces the
-  /// estimate (the covariance is kept). Without it an EKF started 15 mm / 8 degrees off keeps
-  /// what it learned from linearisations far from the truth (docs/tracking.md). false: the EKF
-  /// alone.
-  bool window_solve = true;
-  HandEyeWindowOptions window;
-  /// Every 0.5 s: 3 ms per solve over a full window (sarpd-bench-window), about 1 % of the
-  /// tracker's time for two tools.
-  double window_solve_interval_s = 0.5;
-  /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", field, ...) (and the nested
-  /// options' own errors).
+  ToolAcquisitionOptions search;
+  ToolColourOptions colours;
+};
+
+/// Stage 3, per tool and eye: the raster at (delayed joints, current hand-eye), the points
+/// measured on it and their templates.
+struct TrackerTemplateOptions {
+  /// Half-size of the square patch cut around each keypoint, pixels at the working size.
+  int patch_radius_px = 22;
+  /// Surface points measured per tool and eye beyond the named keypoints, taken on a grid over
+  /// the raster (not on the shaft, whose template would slide along it); 0: the named keypoints
+  /// only. A tool shows only a few of its named keypoints at a time.
+  int surface_keypoints = 12;
+  /// A keypoint is measured only where it is seen: at most this far behind the drawn surface
+  /// at its pixel (m). Keypoints of the real tool may lie a little inside the parametric model;
+  /// those on the far side of the 7.5 mm clevis are well beyond this.
+  double keypoint_depth_tolerance_m = 0.0025;
+  /// Points on the shaft's two silhouette lines, every shaft_edge_step_m from its wrist end over
+  /// shaft_edge_length_m (0 length: none), measured along the line's normal only (stage 4). The
+  /// shaft is the tool's long lever: its image direction is what pins the hand-eye's rotation
+  /// down. Not while initialising.
+  double shaft_edge_length_m = 0.05;
+  double shaft_edge_step_m = 0.005;
+  ToolRasterOptions raster;
+  /// The gradients of the templates, and of the response maps they are matched in (stage 4), so
+  /// that both quantise the same way.
+  GradientOptions gradient;
+  TemplateOptions extraction;
+};
+
+/// Stage 4: each template searched in a window around its predicted pixel, each shaft edge
+/// point by a 1D search along its normal.
+struct TrackerMatchingOptions {
+  /// Search windows: three standard deviations of the point's projection under the EKF's
+  /// covariance, within these bounds (pixels at the working size); the widest while
+  /// initialising, when the calibration's error is not in the covariance.
+  int search_radius_min_px = 8;
+  int search_radius_max_px = 160;
+  /// An edge is taken where the grey level changes by at least edge_min_step over 2 px, and the
+  /// next strongest change along the search (3 px away or more) is weaker by edge_ambiguity.
+  double edge_min_step = 20.0;
+  double edge_ambiguity = 0.8;
+  MatchOptions match;
+};
+
+/// Stage 6: the EKF's measurement update per eye (hand_eye_ekf.hpp), and its start.
+struct TrackerEkfOptions {
+  /// The hand-eye is constant in truth: a slow random walk lets the filter average many frames
+  /// (the depth of a small tool is weakly seen in one image, and a rotation about the shaft
+  /// through the remote centre moves the wrist by a fraction of a pixel). A robot whose
+  /// effective hand-eye changes with its pose (kinematic errors) wants a faster walk.
+  HandEyeEkfOptions model{.sigma_translation_per_sqrt_s = 0.00002,
+                          .sigma_rotation_per_sqrt_s = 0.00005,
+                          .initial_sigma_translation_m = 0.01,
+                          .initial_sigma_rotation_rad = 0.07,
+                          .sigma_pixel = 2.0,
+                          .gate_chi2 = 9.21,
+                          .gate_chi2_line = 6.63};
+  /// The gate while initialising without PnP (chi-square, 2 degrees of freedom): the calibration
+  /// may be off by more than its covariance says, and the context has already removed what
+  /// disagrees.
+  double initial_gate_chi2 = 400.0;
+  /// Keypoints an update needs (after the context and the gate) to count (stage 8's status).
+  std::size_t min_keypoints = 3;
+  /// Start with PnP over a few frames (pnp_initializer.hpp; false: the EKF alone from the
+  /// calibration).
+  bool pnp_initialisation = false;
+  PnpOptions pnp;
+  /// A tool's keypoints span a few millimetres and spread little in the base frame over a few
+  /// frames of motion, hence the low spread.
+  PnpInitializerOptions pnp_frames{
+      .min_points = 24, .min_frames = 5, .min_spread_m = 0.0015, .max_frames = 10};
+  /// The covariance after a PnP start, as standard deviations.
+  double pnp_sigma_translation_m = 0.002;
+  double pnp_sigma_rotation_rad = 0.02;
+};
+
+/// Stage 7, the EKF's relinearisation (hand_eye_window.hpp): a tool's kept measurements of the
+/// last seconds are stored while it is tracked, and every interval_s the hand-eye is solved
+/// again over them, robustly, from the EKF's estimate; the solution replaces the estimate (the
+/// covariance is kept). Without it an EKF started far off keeps what it learned from
+/// linearisations far from the truth.
+struct TrackerWindowOptions {
+  /// false: the EKF alone.
+  bool enabled = true;
+  double interval_s = 0.5;
+  /// The window (frames stored) and its solve.
+  HandEyeWindowOptions solve;
+};
+
+/// Stage 8: the status, the re-initialisation and the paper's filter on the EKF's output.
+struct TrackerStatusOptions {
+  /// Tracking becomes lost after this long without an update that counted.
+  double lost_after_s = 0.25;
+  /// Tracking is declared after this many consecutive updates that counted (from initialising
+  /// or lost), unless PnP succeeded first.
+  int confirm_updates = 3;
+  /// Back to the calibration beyond what the calibration may be off (15 mm / 8 degrees in the
+  /// issue's acceptance).
+  HandEyeReinitOptions reinit{.max_translation_m = 0.025, .max_angle_rad = 0.21};
+  /// eq. 4-6: what the display draws with.
+  geometry::HandEyeFilterOptions filter;
+};
+
+/// The options of HandEyeTracker, one struct per stage of a frame, in the order they run
+/// (docs/tracking.md says what the defaults were tuned on).
+struct HandEyeTrackerOptions {
+  TrackerImageOptions images;             ///< 1
+  TrackerAcquisitionOptions acquisition;  ///< 2
+  TrackerTemplateOptions templates;       ///< 3
+  TrackerMatchingOptions matching;        ///< 4
+  GeometricContextOptions context;        ///< 5: the detections kept per tool and eye
+  TrackerEkfOptions ekf;                  ///< 6
+  TrackerWindowOptions window;            ///< 7
+  TrackerStatusOptions status;            ///< 8
+  /// Throws sarpd::Error::inOptions("HandEyeTrackerOptions", "<stage>.<field>", ...); a nested
+  /// struct's own error is given after its field ("HandEyeTrackerOptions.ekf.model:
+  /// HandEyeEkfOptions.gate_chi2: ...").
   void validate() const;
 };
 
@@ -188,9 +238,15 @@ struct ToolTrackResult {
   /// The window's solve replaced the EKF's estimate in this frame.
   bool window_solved = false;
   bool reinitialised = false;
-  /// Why nothing was measured, when nothing was ("no joints", "joints not finite", "left image
-  /// is 640x480, the calibration's is 720x576", ...); empty otherwise.
-  std::string problem;
+  /// Why nothing was measured (or, for a bad right image, only the left image), kNone when
+  /// the input was good.
+  TrackProblem problem = TrackProblem::kNone;
+  /// The sizes, for the wrong-size problems ("left image is 640x480, the calibration's is
+  /// 720x576"; the right image's ends in " (left image only)"); empty otherwise.
+  std::string problem_detail;
+  /// The text for the log: problem_detail when there is one, else toString(problem) ("" for
+  /// kNone).
+  [[nodiscard]] std::string problemText() const;
 };
 
 /// Where the last frame's time went (wall clock, seconds). The stages per tool and eye are
@@ -265,6 +321,31 @@ class HandEyeTracker {
 
   void resetTool(ToolState& tool) const;
 
+  // The stages of track(), in order; each works on the frame's detail::TrackFrame.
+  /// 1. The images' problem and the working-size images (hand_eye_tracker.cpp) ...
+  void checkImages(detail::TrackFrame& frame, const cv::Mat& left, const cv::Mat& right) const;
+  /// ... and per tool: the EKF's random walk, whether its joints can be measured, and its tasks
+  /// (one per eye).
+  void startTools(detail::TrackFrame& frame, std::span<const ToolObservation> observations);
+  /// 2. The region-based search for the tools not tracked (tracker_acquisition.cpp).
+  void acquireTools(detail::TrackFrame& frame);
+  /// 3. Rasters, named and surface keypoints, shaft edge points, template cuts
+  /// (tracker_templates.cpp).
+  void buildTemplates(detail::TrackFrame& frame) const;
+  /// 4. Response maps, edge searches, template matches (tracker_matching.cpp).
+  void matchTemplates(detail::TrackFrame& frame) const;
+  /// 5. The geometric context per tool and eye: kept detections, traces (tracker_context.cpp).
+  void keepConsistent(detail::TrackFrame& frame);
+  /// 6. The EKF's update per eye, its gates, the PnP start (tracker_ekf_update.cpp).
+  void updateEkf(detail::TrackFrame& frame);
+  /// 8, first half: the status transitions and the re-initialisation (tracker_status.cpp);
+  /// before the window solve, which works only while a tool is tracked.
+  void updateStatus(detail::TrackFrame& frame);
+  /// 7. The window solve every window.interval_s (tracker_window.cpp).
+  void solveWindows(detail::TrackFrame& frame);
+  /// 8. The eq. 4-6 filter, the confidence and the results (tracker_status.cpp).
+  void filterResults(detail::TrackFrame& frame);
+
   camera::StereoRig rig_;
   camera::StereoRig working_rig_;  ///< the rig at the working size
   int working_factor_ = 1;
@@ -278,7 +359,7 @@ class HandEyeTracker {
   std::vector<KeypointTrace> traces_;
   TrackTiming timing_;
   std::optional<std::int64_t> last_stamp_ns_;
-  /// No search before this stamp (acquisition_max_share).
+  /// No search before this stamp (acquisition.max_share).
   std::optional<std::int64_t> next_acquisition_ns_;
 };
 
