@@ -22,7 +22,7 @@ set(SARPD_RENDER_GL_SOURCES
     gl_check.cpp gl_context.cpp gl_objects.cpp gl_mesh.cpp gl_camera.cpp render_options.cpp
     hud.cpp tool_footprint.cpp vertex_warp.cpp silhouette_edges.cpp view_aligned_cylinder.cpp
     display_window.cpp
-    stereo_ar_renderer.cpp)
+    vertex_warp_pass.cpp map_composite_pass.cpp stereo_ar_renderer.cpp)
 
 sarpd_add_module(render
   SOURCES ${SARPD_RENDER_MESH_SOURCES} ${SARPD_RENDER_GL_SOURCES} "${SARPD_RENDER_SHADER_HEADER}"

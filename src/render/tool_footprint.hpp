@@ -3,8 +3,9 @@
 // Where the tools are, as rectangles (internal to the render module): each part's bounding box,
 // in slices, projected into the pinhole canvas; the display pixels that sample those canvas
 // rectangles through the distortion map (a block table of the map's bounds). Both distortion
-// methods confine their work to these rectangles: the map composite draws and clears only there,
-// the vertex warp clears its depth and stencil only there.
+// methods confine their work to these rectangles: the map composite draws and clears only there;
+// the vertex warp draws only there, and clears its depth and stencil once every 16 frames
+// (vertex_warp_pass.cpp).
 
 #include <vector>
 

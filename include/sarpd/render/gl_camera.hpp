@@ -10,8 +10,9 @@
 // sarpd keeps IMAGE ROWS TOP-DOWN in every GL target: GL window row r (counted from GL's bottom)
 // holds image row r. Then cv::Mat rows upload to texture rows unchanged and glReadPixels returns
 // cv::Mat order, and a point lands at window (u + 0.5, v + 0.5): exactly OpenCV's pixel. The
-// price is a y flip in the projection, which turns counter-clockwise faces clockwise on screen;
-// sarpd draws without face culling. Only a window's final blit flips back to GL's bottom-up.
+// price is a y flip in the projection, which turns counter-clockwise faces clockwise on screen
+// (the vertex warp culls with glFrontFace(GL_CW)). Only a window's final blit flips back to GL's
+// bottom-up.
 
 #include <Eigen/Core>
 

@@ -9,7 +9,8 @@
 //    and blended straight over the image, the dotted outline along their silhouettes;
 //  * kMapComposite (the paper's): the tools rendered into a pinhole canvas, then a composite
 //    shader samples it through the distortion maps (uploaded once as textures) near the tools.
-// docs/render.md has the details and the measured frame rates.
+// Each method is a pass of its own (src/render/distortion_pass.hpp); docs/render.md has the
+// details and the measured frame rates.
 //
 // Needs a current GlContext on the calling thread (and that context must outlive the renderer).
 // Per-frame problems are statuses (ToolStatus); configuration errors throw sarpd::Error.
@@ -60,7 +61,8 @@ class StereoArRenderer {
 
   /// Uploads a tool's parts (each validated: a bad mesh throws sarpd::Error naming the part);
   /// returns its index, the position of its ToolFrameInput in render(). At most 15 tools (each
-  /// is a code in the pinhole canvas's alpha); a 16th throws sarpd::Error.
+  /// is a code: in the pinhole canvas's alpha, in the vertex warp's stencil); a 16th throws
+  /// sarpd::Error.
   std::size_t addTool(std::span<const ToolPartMesh> parts);
   [[nodiscard]] std::size_t toolCount() const;
 
