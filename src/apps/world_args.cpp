@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -44,10 +45,18 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
 
 std::vector<sim::ArmHandEye> readArmHandEyes(const std::vector<std::string>& files) {
   std::vector<sim::ArmHandEye> out;
-  for (const std::string& f : files) {
+  for (const std::string& given : files) {
+    // ARM=FILE.json: a dvrk_camera_registration JSON, which does not name its arm.
+    const auto eq = given.find('=');
+    const std::string arm = eq == std::string::npos ? "" : given.substr(0, eq);
+    const std::string f = eq == std::string::npos ? given : given.substr(eq + 1);
     calibration::HandEyeFile file;
     try {
-      file = calibration::readHandEyeYaml(f);
+      if (std::filesystem::path(f).extension() == ".json" && arm.empty())
+        throw Error(fmt::format("{}: a dVRK registration names no arm: give it as ARM={}", f, f));
+      file = calibration::readHandEyeFile(f, arm);
+      if (!arm.empty() && file.arm != arm)
+        throw Error(fmt::format("{}: the hand-eye of {}, given as {}'s", f, file.arm, arm));
     } catch (const Error& e) {
       throw Error(fmt::format("--handeye: {}", e.what()));
     }
@@ -61,8 +70,9 @@ std::vector<sim::ArmHandEye> readArmHandEyes(const std::vector<std::string>& fil
 
 void addHandEyeOption(CLI::App& command, std::vector<std::string>& files) {
   command.add_option("--handeye", files,
-                     "hand-eye YAML of an arm (sarpd calibrate handeye) for the console to use "
-                     "instead of its calibration; once per arm");
+                     "an arm's hand-eye for the console to use instead of its calibration, once "
+                     "per arm: the YAML of sarpd calibrate handeye, or ARM=FILE.json for a "
+                     "dvrk_camera_registration JSON (its -open-cv file)");
 }
 
 void addWorldOptions(CLI::App& command, WorldArgs& args) {

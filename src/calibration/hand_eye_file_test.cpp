@@ -69,5 +69,49 @@ TEST(HandEyeFile, DvrkJsonInBothAxes) {
     }
 }
 
+TEST(HandEyeFile, ADvrkRegistrationReadsBackInEitherAxesAndEitherSpelling) {
+  const auto dir = sarpd::testing::testDirectory();
+  const geometry::Pose T = samplePose();
+  writeDvrkRegistrationJson(dir / "PSM1-registration-open-cv.json", T, "camera", false);
+  writeDvrkRegistrationJson(dir / "PSM1-registration-dVRK.json", T, "camera", true);
+  const HandEyeFile cv = readDvrkRegistrationJson(dir / "PSM1-registration-open-cv.json", "PSM1");
+  EXPECT_EQ(cv.arm, "PSM1");
+  EXPECT_TRUE(cv.T_cam_base.isApprox(T, 1e-15));
+  const HandEyeFile dvrk = readDvrkRegistrationJson(dir / "PSM1-registration-dVRK.json", "PSM1",
+                                                    RegistrationAxes::kDvrk);
+  EXPECT_TRUE(dvrk.T_cam_base.isApprox(T, 1e-15));
+  // dVRK 2.4's system files spell the keys with underscores.
+  const auto underscored = sarpd::testing::writeText(
+      dir / "system.json",
+      R"({"base_frame": {"reference_frame": "HRSV", "transform": [[-1.0, 0.0, 0.0, 0.18],
+          [0.0, 0.866025404, 0.5, 0.4], [0.0, 0.5, -0.866025404, 0.475], [0, 0, 0, 1]]}})");
+  const HandEyeFile u = readDvrkRegistrationJson(underscored, "PSM2");
+  EXPECT_DOUBLE_EQ(u.T_cam_base.translation().z(), 0.475);
+  // By extension: a .json is a registration, anything else sarpd's YAML.
+  EXPECT_TRUE(readHandEyeFile(dir / "PSM1-registration-open-cv.json", "PSM1")
+                  .T_cam_base.isApprox(T, 1e-15));
+}
+
+TEST(HandEyeFile, ABadRegistrationNamesTheFileAndTheField) {
+  const auto dir = sarpd::testing::testDirectory();
+  const auto e = [&](const std::string& text) {
+    return sarpd::testing::errorOf([&] {
+      (void)readDvrkRegistrationJson(sarpd::testing::writeText(dir / "r.json", text), "PSM1");
+    });
+  };
+  const std::string file = (dir / "r.json").string();
+  EXPECT_EQ(e(R"({"frame": {}})"), file + ": no 'base-frame' (or 'base_frame')");
+  EXPECT_EQ(e(R"({"base-frame": {"reference-frame": "c"}})"),
+            file + ": base-frame.transform: missing");
+  EXPECT_NE(e(R"({"base-frame": {"reference-frame": "c", "transform": [[1, 0, 0, 0]]}})")
+                .find(file + ": base-frame.transform"),
+            std::string::npos);
+  EXPECT_NE(e("{not json").find("not JSON"), std::string::npos);
+  EXPECT_NE(sarpd::testing::errorOf([&] {
+              (void)readDvrkRegistrationJson(dir / "none.json", "PSM1");
+            }).find("cannot be opened"),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace sarpd::calibration

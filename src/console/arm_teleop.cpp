@@ -43,6 +43,7 @@ bool ArmTeleop::measured(const kinematics::PsmJoints& q, double jaw) {
 
 void ArmTeleop::resync() {
   mapping_.reset();
+  last_mapping_.reset();
 }
 
 void ArmTeleop::setState(const ArmState& state) {
@@ -58,6 +59,7 @@ ArmCommand ArmTeleop::master(const teleop::MasterSample& sample) {
     return refuse(sample.stamp, teleop::MappingStatus::kRejectedStampNotMonotonic);
   const teleop::MappingStatus status = mapping_->update(sample);
   if (teleop::isRejected(status)) return refuse(sample.stamp, status);
+  last_mapping_ = status;
   const bool holding = status == teleop::MappingStatus::kClutched ||
                        status == teleop::MappingStatus::kOperatorAbsent;
   // The mapping's target keeps the stamp of the sample it followed last while it holds.

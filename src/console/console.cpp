@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <utility>
@@ -191,7 +192,8 @@ std::vector<Console::ArmView> Console::armViews() const {
   std::vector<ArmView> out;
   for (const Arm& a : arms_)
     out.push_back({a.teleop.prediction(), a.teleop.started(), a.teleop.state(),
-                   a.T_cam_base_external, a.external_source, a.off_prediction_m});
+                   a.T_cam_base_external, a.external_source, a.off_prediction_m,
+                   a.teleop.lastMapping()});
   return out;
 }
 
@@ -313,6 +315,8 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     if (!view.started)
       source = view.state.ready() ? "waiting for its joints"
                                   : fmt::format("not ready ({})", armStateText(view.state));
+    else if (view.mapping == teleop::MappingStatus::kClutched)
+      source += ", clutch";
     hud.tools.push_back({.name = armName(a),
                          .tracking = std::move(source),
                          .alpha = visible ? inputs[a].alpha : 0.0F,
@@ -321,6 +325,10 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
       hud.alerts.push_back(
           fmt::format("{} NOT READY: {}: no commands sent", armName(a), armStateText(view.state)));
   }
+  if (std::any_of(views.begin(), views.end(), [](const ArmView& v) {
+        return v.mapping == teleop::MappingStatus::kOperatorAbsent;
+      }))
+    hud.alerts.emplace_back("NO OPERATOR: the arms hold");
   for (const std::string& alert : alerts)
     hud.alerts.push_back(alert);
   const auto render_start = std::chrono::steady_clock::now();

@@ -47,6 +47,22 @@ pt = m["kinematics_only"]["per_tool"]
 assert pt["PSM1"]["tip_error_mm_mean"] < 0.5, pt
 assert pt["PSM2"]["tip_error_mm_mean"] > 3.0, pt  # still the 8 mm / 4 deg calibration
 PY
+# dVRK's registration JSON of the same calibration, given as ARM=FILE: the same hand-eye.
+expect_exit 0 "$SARPD" demo --out "$WORK/demo-json" --duration 1.5 --seed 2 --no-tracking \
+  --handeye "PSM1=$WORK/cal/PSM1-registration-open-cv.json"
+python3 - "$WORK/demo/metrics.json" "$WORK/demo-json/metrics.json" <<'PY' || fail "the registration JSON is not PSM1.yaml's hand-eye"
+import json, sys
+a, b = (json.load(open(f))["kinematics_only"]["per_tool"]["PSM1"] for f in sys.argv[1:])
+assert abs(a["tip_error_mm_mean"] - b["tip_error_mm_mean"]) < 1e-3, (a, b)
+PY
+expect_exit 2 "$SARPD" demo --out "$WORK/demo-json2" --duration 1 \
+  --handeye "$WORK/cal/PSM1-registration-open-cv.json"
+expect_one_line_stderr
+expect_stderr_contains "give it as ARM="
+printf '{"base-frame": {"reference-frame": "camera", "transform": [[1, 0, 0, 0]]}}\n' >"$WORK/bad-registration.json"
+expect_exit 2 "$SARPD" demo --out "$WORK/demo-json3" --duration 1 --handeye "PSM1=$WORK/bad-registration.json"
+expect_one_line_stderr
+expect_stderr_contains "bad-registration.json: base-frame.transform"
 printf 'arm: PSM9\nT_cam_base: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n' >"$WORK/psm9.yaml"
 expect_exit 2 "$SARPD" demo --out "$WORK/demo9" --duration 1 --handeye "$WORK/psm9.yaml"
 expect_one_line_stderr

@@ -51,6 +51,11 @@ class ArmTeleop {
   [[nodiscard]] bool started() const { return mapping_.has_value(); }
   [[nodiscard]] const ArmState& state() const { return state_; }
   [[nodiscard]] const teleop::Prediction& prediction() const { return predictor_.current(); }
+  /// The mapping's verdict on the last master sample it took (nullopt before any, or for a
+  /// source of targets): whether the arm holds for the clutch or for want of an operator.
+  [[nodiscard]] const std::optional<teleop::MappingStatus>& lastMapping() const {
+    return last_mapping_;
+  }
   [[nodiscard]] const kinematics::Psm& psm() const { return psm_; }
   /// Inputs refused so far (faults.rejected_inputs.master_commands).
   [[nodiscard]] std::size_t refused() const { return refused_; }
@@ -79,6 +84,7 @@ class ArmTeleop {
   teleop::SlaveTarget last_good_;     ///< the last target that passed the checks
   std::optional<TimeNs> last_input_;  ///< the time of the last input that was sent on
   std::size_t refused_ = 0;
+  std::optional<teleop::MappingStatus> last_mapping_;
   std::deque<std::pair<TimeNs, Vec3>> predicted_tips_;  ///< per input: its time, the tip
 };
 

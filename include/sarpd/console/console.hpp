@@ -132,6 +132,7 @@ class Console {
     std::optional<Pose> T_cam_base_external;
     std::string external_source;
     double off_prediction_m = 0.0;
+    std::optional<teleop::MappingStatus> mapping;  ///< the last master sample's verdict
   };
 
   void event(TimeNs t, ConsoleEventKind kind, std::optional<std::size_t> arm, std::string text);
