@@ -32,6 +32,9 @@ packages=(
   # ShapeShifter for the any-type delay relay; roscore, roslaunch, rosbag, and rospy with the
   # messages' Python side for the ROS integration tests; iproute2 for their two-host test
   ros-base-dev librosbag-dev
+  # rosbag's C++ API without playing (sarpd_bag_to_dataset): its header includes pluginlib's,
+  # which include Debian's class_loader 2, rcpputils, rcutils and ament_index_cpp
+  pluginlib-dev libclass-loader-dev librcpputils-dev librcutils-dev libament-index-cpp-dev
   libtopic-tools-dev libsensor-msgs-dev libgeometry-msgs-dev libstd-msgs-dev
   ros-core python3-rospy python3-rostopic python3-roslaunch python3-rosbag iproute2
   # dVRK's crtk_msgs (operating_state) is in no Debian package: its C++ header is generated from

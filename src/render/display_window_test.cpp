@@ -2,6 +2,7 @@
 // render_gl_test.window_under_xvfb); without one it skips.
 
 #include <cstdlib>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -79,6 +80,26 @@ TEST(DisplayWindow, BadOptionsAndHeadlessMainAreErrors) {
   if (!haveDisplay()) GTEST_SKIP() << "no DISPLAY: run under xvfb-run -a";
   GlContext headless({.width = 16, .height = 16});
   EXPECT_THROW(DisplayWindow(headless, {.visible = false}), Error);
+}
+
+TEST(DisplayWindow, OnAMonitorByIndexOrNameAndAnUnknownOneListsThem) {
+  if (!haveDisplay()) GTEST_SKIP() << "no DISPLAY: run under xvfb-run -a";
+  GlContext main({.kind = GlContextKind::kWindow, .width = 64, .height = 64, .visible = false});
+  // Xvfb has one monitor: index 0.
+  EXPECT_NO_THROW(
+      DisplayWindow(main, {.width = 64, .height = 48, .visible = false, .monitor = "0"}));
+  std::string message;
+  try {
+    DisplayWindow(main, {.visible = false, .monitor = "NoSuchMonitor"});
+  } catch (const Error& e) {
+    message = e.what();
+  }
+  EXPECT_NE(message.find("GlContextOptions.monitor: no monitor 'NoSuchMonitor'; the monitors are:"),
+            std::string::npos)
+      << message;
+  EXPECT_NE(message.find("0 '"), std::string::npos) << message;  // the first one, by its index
+  EXPECT_EQ(message.find('\n'), std::string::npos);              // one line
+  EXPECT_THROW(DisplayWindow(main, {.visible = false, .monitor = "7"}), Error);
 }
 
 }  // namespace

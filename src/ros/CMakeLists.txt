@@ -4,6 +4,25 @@
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(SARPD_ROS1 IMPORTED_TARGET roscpp rosconsole roscpp_serialization rostime
                   std_msgs sensor_msgs geometry_msgs topic_tools)
+# rosbag's C++ API: sarpd_bag_to_dataset reads a bag in order, without playing it. Debian's
+# rosbag_storage.pc requires a pluginlib.pc that no package ships: the libraries directly.
+find_library(SARPD_ROSBAG_STORAGE rosbag_storage REQUIRED)
+find_library(SARPD_ROSLZ4 roslz4 REQUIRED)
+find_library(SARPD_CLASS_LOADER class_loader REQUIRED)
+find_library(SARPD_CONSOLE_BRIDGE console_bridge REQUIRED)
+find_package(Boost REQUIRED COMPONENTS filesystem)
+# rosbag's header includes pluginlib's, which includes Debian's class_loader 2 and rcpputils
+# (librcpputils-dev, librcutils-dev) and ament_index_cpp (libament-index-cpp-dev); Debian installs
+# each one folder down.
+set(SARPD_ROSBAG_INCLUDES "")
+foreach(header IN ITEMS pluginlib/class_loader.hpp class_loader/multi_library_class_loader.hpp
+                        rcpputils/shared_library.hpp rcutils/allocator.h
+                        ament_index_cpp/get_package_prefix.hpp)
+  string(REGEX REPLACE "/.*" "" package "${header}")
+  string(MAKE_C_IDENTIFIER "${package}" id)
+  find_path(SARPD_${id}_INCLUDE "${header}" PATH_SUFFIXES "${package}" REQUIRED)
+  list(APPEND SARPD_ROSBAG_INCLUDES "${SARPD_${id}_INCLUDE}")
+endforeach()
 if(NOT SARPD_ROS1_FOUND)
   message(FATAL_ERROR "SARPD_WITH_ROS is ON but Debian's ROS 1 packages were not found by "
                       "pkg-config: run scripts/install-deps.sh, or configure with "
@@ -39,7 +58,7 @@ add_custom_target(sarpd_crtk_msgs DEPENDS ${SARPD_CRTK_HEADERS})
 sarpd_add_module(ros
   SOURCES frame_assembler.cpp link_monitor.cpp conversions.cpp delay_relay.cpp base_frame.cpp
           params.cpp console_world.cpp robot_side_inputs.cpp master_inputs.cpp
-          arm_state_inputs.cpp
+          arm_state_inputs.cpp session_recording.cpp
   PUBLIC_DEPS sarpd::console sarpd::sim_pipeline sarpd::sim sarpd::tracking sarpd::render
               sarpd::teleop sarpd::camera sarpd::calibration PkgConfig::SARPD_ROS1 ${OpenCV_LIBS}
   PRIVATE_DEPS fmt::fmt)
@@ -50,7 +69,7 @@ target_compile_options(sarpd_ros PUBLIC $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
 
 set(SARPD_ROS_PACKAGE_DIR "${PROJECT_BINARY_DIR}/ros/sarpd")
 # Targets ros_<node> (sarpd_sim is the simulator's library), programs sarpd_<node>.
-foreach(node console delay sim tracker record_dataset)
+foreach(node console delay sim tracker record_dataset bag_to_dataset capture)
   add_executable(ros_${node} ${node}_node.cpp)
   target_link_libraries(ros_${node} PRIVATE sarpd::ros fmt::fmt)
   set_target_properties(ros_${node} PROPERTIES OUTPUT_NAME sarpd_${node}
@@ -59,6 +78,9 @@ foreach(node console delay sim tracker record_dataset)
   sarpd_tsan_serial_opencv(ros_${node})
   sarpd_use_program_allocator(ros_${node})
 endforeach()
+target_link_libraries(ros_bag_to_dataset PRIVATE ${SARPD_ROSBAG_STORAGE} ${SARPD_ROSLZ4}
+                      ${SARPD_CLASS_LOADER} ${SARPD_CONSOLE_BRIDGE} Boost::filesystem)
+target_include_directories(ros_bag_to_dataset SYSTEM PRIVATE ${SARPD_ROSBAG_INCLUDES})
 
 # The ROS package around them: package.xml and the launch files (copied at configure time).
 configure_file(package.xml.in "${SARPD_ROS_PACKAGE_DIR}/package.xml" @ONLY)

@@ -12,21 +12,6 @@
 
 namespace sarpd::ros1 {
 
-namespace {
-
-console::ConsoleConfig simulatedConfig(const ::ros::NodeHandle& pnh, const std::string& scenario) {
-  const sim::Scenario s = sim::makeScenario(scenarioOptions(pnh, scenario));
-  if (!s.peg_transfer)
-    throw Error(fmt::format("parameter ~scenario: '{}' has no masters to follow", scenario));
-  console::ConsoleConfig out;
-  out.rig = s.world.rig;
-  out.arms = s.consoleArms();
-  // On ROS the two sides start apart: each arm starts from the robot's measured joints.
-  for (console::ConsoleArm& arm : out.arms)
-    arm.start.reset();
-  return out;
-}
-
 camera::StereoRig rigFromParams(const ::ros::NodeHandle& pnh) {
   const std::string stereo = param<std::string>(pnh, "stereo_calibration", "");
   const std::string left = param<std::string>(pnh, "left_camera_info", "");
@@ -42,6 +27,21 @@ camera::StereoRig rigFromParams(const ::ros::NodeHandle& pnh) {
         "~left_camera_info and ~right_camera_info (camera_calibration's YAML)");
   return camera::stereoRigFromCameraInfos(camera::readCameraInfoYaml(left),
                                           camera::readCameraInfoYaml(right));
+}
+
+namespace {
+
+console::ConsoleConfig simulatedConfig(const ::ros::NodeHandle& pnh, const std::string& scenario) {
+  const sim::Scenario s = sim::makeScenario(scenarioOptions(pnh, scenario));
+  if (!s.peg_transfer)
+    throw Error(fmt::format("parameter ~scenario: '{}' has no masters to follow", scenario));
+  console::ConsoleConfig out;
+  out.rig = s.world.rig;
+  out.arms = s.consoleArms();
+  // On ROS the two sides start apart: each arm starts from the robot's measured joints.
+  for (console::ConsoleArm& arm : out.arms)
+    arm.start.reset();
+  return out;
 }
 
 std::vector<std::string> perArm(const ::ros::NodeHandle& pnh, const std::string& name,
@@ -101,6 +101,23 @@ sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh, const std::st
   o.calibration = param<std::string>(pnh, "calibration", sarpd::davinciCalibrationFile());
   o.image_width = param<int>(pnh, "image_width", 0);
   o.image_height = param<int>(pnh, "image_height", 0);
+  return o;
+}
+
+SessionRecordingOptions recordingOptions(const ::ros::NodeHandle& pnh) {
+  SessionRecordingOptions o;
+  o.recorded_delay_s = param<double>(pnh, "recorded_delay_s", o.recorded_delay_s);
+  o.frame_rate_hz = param<double>(pnh, "frame_rate_hz", o.frame_rate_hz);
+  o.control_rate_hz = param<double>(pnh, "control_rate_hz", o.control_rate_hz);
+  o.writer.image_format = param<std::string>(pnh, "image_format", o.writer.image_format);
+  try {
+    o.validate();
+  } catch (const Error& e) {
+    throw Error(
+        fmt::format("parameters ~recorded_delay_s, ~frame_rate_hz, ~control_rate_hz, "
+                    "~image_format: {}",
+                    e.what()));
+  }
   return o;
 }
 

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <sarpd/console/console_config.hpp>
+#include <sarpd/ros/session_recording.hpp>
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
@@ -25,11 +26,19 @@ namespace sarpd::ros1 {
 /// sarpd::Error naming the parameter or file at fault.
 [[nodiscard]] console::ConsoleConfig consoleConfig(const ::ros::NodeHandle& pnh);
 
+/// A real dVRK's rig: ~stereo_calibration (OpenCV file, T in mm) or ~left_camera_info and
+/// ~right_camera_info (camera_calibration's YAML).
+[[nodiscard]] camera::StereoRig rigFromParams(const ::ros::NodeHandle& pnh);
+
 /// The simulated world's parameters, shared by sarpd_sim and a simulated console or tracker (the
 /// same values give the same world): ~scenario, ~seed, ~handeye_error_mm, ~handeye_error_deg,
 /// ~wrist_offset_deg, ~calibration, ~image_width, ~image_height.
 [[nodiscard]] sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh,
                                                    const std::string& scenario);
+
+/// A recording's options (session_recording.hpp): ~recorded_delay_s (the recorded session's one
+/// way delay), ~frame_rate_hz, ~control_rate_hz, ~image_format (png or jpg).
+[[nodiscard]] SessionRecordingOptions recordingOptions(const ::ros::NodeHandle& pnh);
 
 /// ~tracking_eyes: stereo (default) or mono.
 [[nodiscard]] tracking::TrackingEyes trackingEyes(const ::ros::NodeHandle& pnh);

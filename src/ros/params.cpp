@@ -1,3 +1,6 @@
+#include <cmath>
+
+#include <Eigen/Geometry>
 #include <fmt/format.h>
 
 #include <sarpd/ros/params.hpp>
@@ -41,6 +44,42 @@ std::vector<std::string> stringList(const ::ros::NodeHandle& nh, const std::stri
     throw Error(
         fmt::format("parameter {}/{}: expected a list of strings", nh.getNamespace(), name));
   return list;
+}
+
+std::optional<geometry::Pose> poseParam(const ::ros::NodeHandle& nh, const std::string& name) {
+  if (!nh.hasParam(name)) return std::nullopt;
+  const std::string where = fmt::format("parameter {}/{}", nh.getNamespace(), name);
+  std::vector<double> v;
+  if (!nh.getParam(name, v)) {
+    // A list of numbers from a command line arrives as one string.
+    std::vector<std::string> items = stringList(nh, name, {});
+    v.clear();
+    for (const std::string& item : items) {
+      std::size_t used = 0;
+      double x = 0.0;
+      try {
+        x = std::stod(item, &used);
+      } catch (const std::exception&) {
+        used = 0;
+      }
+      if (used != item.size())
+        throw Error(
+            fmt::format("{}: '{}' is not a number ([x, y, z, qx, qy, qz, qw])", where, item));
+      v.push_back(x);
+    }
+  }
+  if (v.size() != 7)
+    throw Error(fmt::format("{}: {} numbers, expected [x, y, z, qx, qy, qz, qw]", where, v.size()));
+  for (const double x : v)
+    if (!std::isfinite(x)) throw Error(fmt::format("{}: a number is not finite", where));
+  Eigen::Quaterniond q(v[6], v[3], v[4], v[5]);
+  if (std::abs(q.norm() - 1.0) > 1e-3)
+    throw Error(fmt::format("{}: the quaternion's norm is {}, expected 1", where, q.norm()));
+  q.normalize();
+  geometry::Pose T = geometry::Pose::Identity();
+  T.linear() = q.toRotationMatrix();
+  T.translation() = geometry::Vec3(v[0], v[1], v[2]);
+  return T;
 }
 
 std::vector<std::string> defaultMasters(const std::vector<std::string>& arms) {

@@ -10,7 +10,8 @@
 // and subscribes /<arm>/servo_cp (PoseStamped, in the arm's base frame as dVRK reads it) and
 // /<arm>/jaw/servo_jp (JointState). Every message of one camera frame has the frame's stamp (ROS
 // wall time). ~base_frame_<arm>: [x, y, z, qx, qy, qz, qw], the arm's dVRK base frame (identity
-// by default); ~disabled_arms: arms whose operating_state says DISABLED (they ignore servo_cp).
+// by default); ~disabled_arms: arms whose operating_state says DISABLED (they ignore servo_cp);
+// ~publish_masters: false publishes no masters and pedals (a test drives the console's masters).
 //
 // The script waits ~script_start_s with the masters at rest before it moves, so that a console
 // started with it engages (from the measured joints that reach it d/2 later) before the surgeon
@@ -49,28 +50,6 @@ struct ArmTopics {
   ::ros::Subscriber servo_cp, jaw_servo_jp;
 };
 
-/// ~base_frame_<arm>: the arm's dVRK base frame as [x, y, z, qx, qy, qz, qw]; the identity when
-/// not set.
-Pose baseFrameParam(const ::ros::NodeHandle& pnh, const std::string& arm) {
-  const std::string name = "base_frame_" + arm;
-  const std::vector<double> v = param<std::vector<double>>(pnh, name, {});
-  if (v.empty()) return Pose::Identity();
-  PoseMsg msg;
-  if (v.size() != 7)
-    throw Error(fmt::format("parameter ~{}: {} numbers, expected [x, y, z, qx, qy, qz, qw]", name,
-                            v.size()));
-  msg.position.x = v[0];
-  msg.position.y = v[1];
-  msg.position.z = v[2];
-  msg.orientation.x = v[3];
-  msg.orientation.y = v[4];
-  msg.orientation.z = v[5];
-  msg.orientation.w = v[6];
-  const Checked<Pose> T = fromPose(msg);
-  if (!T) throw Error(fmt::format("parameter ~{}: {}", name, T.problem));
-  return *T.value;
-}
-
 struct MasterTopics {
   ::ros::Publisher measured_cp, gripper;
 };
@@ -107,7 +86,8 @@ int run() {
   std::vector<Pose> base_frames;  // T_frame_base per arm
   std::vector<console::ArmState> arm_states;
   for (const sim::ArmSetup& arm : world.arms) {
-    base_frames.push_back(baseFrameParam(pnh, arm.name));
+    // ~base_frame_<arm>: the arm's dVRK base frame; the identity when not set.
+    base_frames.push_back(poseParam(pnh, "base_frame_" + arm.name).value_or(Pose::Identity()));
     const bool off = std::find(disabled.begin(), disabled.end(), arm.name) != disabled.end();
     arm_states.push_back(
         {.state = off ? console::OperatingState::kDisabled : console::OperatingState::kEnabled,
@@ -216,7 +196,11 @@ int run() {
 
   // The masters on their own thread, so that a frame being drawn never holds them up.
   std::atomic<bool> stop{false};
+  // ~publish_masters: false leaves the masters and pedals to someone else (a test at the
+  // console).
+  const bool publish_masters = param<bool>(pnh, "publish_masters", true);
   std::thread master_thread([&] {
+    if (!publish_masters) return;
     sim::PegTransferCommands surgeon(*scenario.peg_transfer);
     std::vector<MasterTopics> topics(arms);
     for (std::size_t a = 0; a < arms; ++a) {

@@ -1,6 +1,7 @@
 """A session recorded with rosbag and played back (issue 8): sim.launch record:=true for a few
 seconds, then replay.launch on the bag: the console draws the recorded robot side, delayed, and
-follows the recorded masters. Then bag_to_dataset.launch converts the bag into a dataset, and
+follows the recorded masters. Then bag_to_dataset.launch converts the bag into a dataset (issue
+30: read with rosbag's C++ API, every stereo pair a frame, the same dataset twice), and
 `sarpd replay` runs the console side on it: video and metrics, no accuracy metric (a bag has no
 ground truth)."""
 
@@ -47,28 +48,43 @@ def main():
         stack.stop("replay")
 
         # The bag into a dataset (the recorded session's delay: sim.launch's default 1 s round
-        # trip), and the console side replayed on it.
-        dataset = os.path.join(stack.dir, "dataset")
-        convert = stack.launch("convert", "bag_to_dataset.launch", f"bag:={bag}",
-                               f"out:={dataset}", "recorded_delay:=0.5", *SIZE)
-        try:
-            convert.wait(120)
-        except subprocess.TimeoutExpired:
-            harness.check(False, "the conversion ends with the bag (120 s)", failures)
-        log = stack.log("convert")
-        print("\n".join(line for line in log.splitlines() if "sarpd_record_dataset:" in line))
+        # trip), twice, and the console side replayed on it.
+        pairs = 0
+        for line in info.stdout.splitlines():
+            words = line.split()
+            if "/endoscope/left/image_raw" in words and "msgs" in words:
+                pairs = int(words[words.index("msgs") - 1])
+        datasets = []
+        for run in ("convert", "convert_again"):
+            dataset = os.path.join(stack.dir, run)
+            convert = stack.launch(run, "bag_to_dataset.launch", f"bag:={bag}",
+                                   f"out:={dataset}", "recorded_delay:=0.5", *SIZE)
+            try:
+                convert.wait(120)
+            except subprocess.TimeoutExpired:
+                harness.check(False, f"{run}: the conversion ends (120 s)", failures)
+            log = stack.log(run)
+            print("\n".join(line for line in log.splitlines() if "sarpd_bag_to_dataset:" in line))
+            datasets.append(dataset)
+        dataset = datasets[0]
+        same = all(open(os.path.join(datasets[0], f), "rb").read() ==
+                   open(os.path.join(datasets[1], f), "rb").read()
+                   for f in ("index.json", "robot.json", "commands.json")
+                   if os.path.isfile(os.path.join(datasets[0], f)))
+        harness.check(same, "the same bag gives the same dataset twice", failures)
         index_file = os.path.join(dataset, "index.json")
         harness.check(os.path.isfile(index_file), "the bag became a dataset", failures)
         if os.path.isfile(index_file):
             with open(index_file) as f:
                 index = json.load(f)
-            print(f"measured: {index['frame_count']} frames, {index['command_count']} commands, "
+            print(f"measured: {index['frame_count']} frames (and the rest frame) of {pairs} "
+                  f"stereo pairs in the bag, {index['command_count']} commands, "
                   f"{index['duration_ns'] / 1e9:.2f} s")
             harness.check(index["scenario"] == "recorded" and "ground_truth" not in index,
                           "a recorded dataset without ground truth", failures)
-            # 8 s of a 15-30 Hz robot side; 100 Hz commands.
-            harness.check(index["frame_count"] >= harness.at_least(60),
-                          f"{index['frame_count']} frames >= {harness.at_least(60)}",
+            # Every pair of the bag a frame (the last may lack the joints after it).
+            harness.check(index["frame_count"] + 1 >= pairs - 1,
+                          f"no frame dropped: {index['frame_count'] + 1} of {pairs} pairs",
                           failures)
             harness.check(index["command_count"] >= 300,
                           f"{index['command_count']} commands >= 300", failures)
@@ -94,7 +110,7 @@ def main():
                 harness.check(prediction["opacity_count"] > 0,
                               f"the overlay's opacity in {prediction['opacity_count']} frames",
                               failures)
-        harness.finish(failures, stack, ["convert", "replay", "record"])
+        harness.finish(failures, stack, ["convert", "convert_again", "replay", "record"])
 
 
 if __name__ == "__main__":

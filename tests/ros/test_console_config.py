@@ -33,6 +33,14 @@ def main():
             files[arm] = os.path.join(stack.dir, f"{arm}-handeye.yaml")
             with open(files[arm], "w") as f:
                 f.write(HANDEYE.format(arm=arm))
+        # dvrk_camera_registration's JSON, and one without its transform.
+        registration = os.path.join(stack.dir, "PSM1-registration-open-cv.json")
+        with open(registration, "w") as f:
+            f.write('{"base-frame": {"reference-frame": "camera", "transform": '
+                    '[[0, 1, 0, 0.01], [1, 0, 0, -0.02], [0, 0, -1, 0.12], [0, 0, 0, 1]]}}')
+        broken = os.path.join(stack.dir, "PSM1-broken.json")
+        with open(broken, "w") as f:
+            f.write('{"base_frame": {"reference_frame": "camera"}}')
         good = {
             "arms": "[PSM1, PSM2]",
             "left_camera_info": os.path.join(DATA, "davinci_left.yaml"),
@@ -48,6 +56,11 @@ def main():
         harness.check(code == 0, f"it shuts down cleanly on SIGINT (exit {code})", failures)
         harness.check("0 frames shown" in stack.log("console_ok"),
                       "it says what it did at shutdown", failures)
+        p = run_console(stack, "console_json",
+                        dict(good, handeye_files=f"[{registration}, {files['PSM2']}]"), 6)
+        harness.check(p.poll() is None, "the console runs with a dvrk_camera_registration JSON",
+                      failures)
+        stack.stop("console_json")
 
         bad = [
             ("no hand-eyes", {k: v for k, v in good.items() if k != "handeye_files"},
@@ -57,6 +70,9 @@ def main():
             ("a missing camera file", dict(good, left_camera_info="/nonexistent/left.yaml"),
              "/nonexistent/left.yaml"),
             ("an unknown arm model", dict(good, arm_models="PSM-Nope"), "PSM-Nope"),
+            ("a registration JSON without its transform",
+             dict(good, handeye_files=f"[{broken}, {files['PSM2']}]"),
+             f"{broken}: base_frame.transform: missing"),
             ("a wrong tracker", dict(good, tracker="sometimes"), "~tracker"),
         ]
         for i, (what, params, needle) in enumerate(bad):

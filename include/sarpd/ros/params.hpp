@@ -5,6 +5,7 @@
 // a missing one takes its default.
 
 #include <cstdint>
+#include <optional>
 #include <ros/ros.h>
 #include <string>
 #include <vector>
@@ -12,6 +13,7 @@
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/geometry/types.hpp>
 
 namespace sarpd::ros1 {
 
@@ -32,6 +34,11 @@ template <typename T>
 [[nodiscard]] std::vector<std::string> stringList(const ::ros::NodeHandle& nh,
                                                   const std::string& name,
                                                   const std::vector<std::string>& fallback);
+/// A pose as [x, y, z, qx, qy, qz, qw] (metres, a unit quaternion): a list of numbers, or the
+/// string "[x, y, ...]" a command line's `_name:=[...]` gives; nullopt when the parameter is not
+/// set. Throws sarpd::Error naming the parameter for anything else.
+[[nodiscard]] std::optional<geometry::Pose> poseParam(const ::ros::NodeHandle& nh,
+                                                      const std::string& name);
 /// dVRK's pairing of masters and arms: PSM1 follows MTMR, PSM2 MTML; throws sarpd::Error for an
 /// arm with no default (name its master in the ~masters parameter).
 [[nodiscard]] std::vector<std::string> defaultMasters(const std::vector<std::string>& arms);

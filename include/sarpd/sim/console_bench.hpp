@@ -1,6 +1,6 @@
 #pragma once
 
-// The console's live speed (`sarpd bench console`, docs/render.md): a recorded dataset's frames
+// The console's live speed (`sarpd bench console`, docs/datasets.md): a recorded dataset's frames
 // replayed on the wall clock at their recorded rate, as a robot side would send them, to a
 // console::Console that tracks (on its worker), predicts (the dataset's commands at the control
 // rate) and draws both eyes, then reads both back (what sarpd_console publishes). One thread

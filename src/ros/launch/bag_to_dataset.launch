@@ -1,10 +1,10 @@
 <!-- A recorded session's bag (sim.launch record:=true, or a real dVRK's of the same topics) into a
      sarpd dataset for `sarpd replay` (docs/ros.md, docs/datasets.md):
        roslaunch sarpd bag_to_dataset.launch bag:=/path/session.bag out:=/path/dataset
-     rosbag plays the robot side and the commands that reached the robot into
-     sarpd_record_dataset, which writes the dataset when the bag ends. The world is the simulated
-     one of `seed` (what its console knew); for a real dVRK run sarpd_record_dataset with
-     dvrk.launch's console parameters instead. -->
+     sarpd_bag_to_dataset reads the bag in order with rosbag's C++ API (no playing, no frame lost
+     for want of time, the same dataset every time) and ends the launch when it is done. The world
+     is the simulated one of `seed` (what its console knew); for a real dVRK give it dvrk.launch's
+     console parameters instead (arms, camera files, hand-eyes). -->
 <launch>
   <arg name="bag" doc="the session's bag"/>
   <arg name="out" doc="the dataset folder to write (must not exist, or be empty)"/>
@@ -15,9 +15,10 @@
   <arg name="image_width" default="0" doc="the recording's image size"/>
   <arg name="image_height" default="0"/>
   <arg name="image_format" default="png" doc="png (lossless) or jpg"/>
-  <arg name="rate" default="1.0" doc="rosbag play's speed factor"/>
 
-  <node pkg="sarpd" type="sarpd_record_dataset" name="sarpd_record_dataset" output="screen">
+  <node pkg="sarpd" type="sarpd_bag_to_dataset" name="sarpd_bag_to_dataset" output="screen"
+        required="true">
+    <param name="bag" value="$(arg bag)"/>
     <param name="scenario" value="peg-transfer"/>
     <param name="seed" value="$(arg seed)"/>
     <param name="image_width" value="$(arg image_width)"/>
@@ -27,10 +28,4 @@
     <param name="recorded_delay_s" value="$(arg recorded_delay)"/>
     <param name="image_format" value="$(arg image_format)"/>
   </node>
-  <!-- The end of the bag ends the launch (required), which stops the recorder: it then writes. -->
-  <node pkg="rosbag" type="play" name="sarpd_play" required="true"
-        args="--delay 3 --rate $(arg rate) $(arg bag) --topics
-              /PSM1/measured_js /PSM1/jaw/measured_js /PSM1/servo_cp /PSM1/jaw/servo_jp
-              /PSM2/measured_js /PSM2/jaw/measured_js /PSM2/servo_cp /PSM2/jaw/servo_jp
-              /$(arg rig)/left/image_raw /$(arg rig)/right/image_raw"/>
 </launch>

@@ -1,6 +1,6 @@
-<!-- sarpd on a real dVRK (docs/ros.md). The dVRK console (sawIntuitiveResearchKit) runs the arms
-     and publishes the CRTK topics; its own teleoperation must be off: sarpd_console maps the
-     masters to the arms itself, through the delay.
+<!-- sarpd on a real dVRK (docs/real-dvrk.md, docs/ros.md). The dVRK console
+     (sawIntuitiveResearchKit) runs the arms and publishes the CRTK topics; its own teleoperation
+     must be off: sarpd_console maps the masters to the arms itself, through the delay.
        roslaunch sarpd dvrk.launch handeye_psm1:=/path/PSM1-handeye.yaml \
                  left_camera_info:=/path/left.yaml right_camera_info:=/path/right.yaml
      delay:=0 (no artificial delay: the network's own) talks to the arms directly. -->
@@ -11,10 +11,14 @@
   <arg name="tool_model" default="LND400006" doc="LND400006 (Classic) or LND420006 (Si)"/>
   <arg name="left_camera_info" doc="camera_calibration's left.yaml"/>
   <arg name="right_camera_info" doc="camera_calibration's right.yaml"/>
-  <arg name="handeye_psm1" doc="sarpd calibrate handeye's YAML for PSM1"/>
+  <arg name="handeye_psm1"
+       doc="sarpd calibrate handeye's YAML for PSM1, or dvrk_camera_registration's -open-cv.json"/>
   <arg name="handeye_psm2" doc="... for PSM2"/>
   <arg name="tracker" default="internal" doc="internal, external (sarpd_tracker), off"/>
   <arg name="windows" default="false" doc="true: the two eyes in two windows (needs a display)"/>
+  <arg name="left_monitor" default="" doc="the left eye's monitor: an index or its name (DP-1)"/>
+  <arg name="right_monitor" default="" doc="the right eye's monitor"/>
+  <arg name="fullscreen" default="false" doc="true: each eye fills its monitor"/>
   <arg name="relayed" value="$(eval float(arg('delay')) > 0.0)"/>
 
   <group if="$(arg relayed)">
@@ -47,6 +51,9 @@
     <param name="rig" value="$(arg rig)"/>
     <param name="tracker" value="$(arg tracker)"/>
     <param name="windows" value="$(arg windows)"/>
+    <param name="left_monitor" value="$(arg left_monitor)"/>
+    <param name="right_monitor" value="$(arg right_monitor)"/>
+    <param name="fullscreen" value="$(arg fullscreen)"/>
     <param name="feedback_ns" value="/sarpd/delayed" if="$(arg relayed)"/>
     <param name="command_ns" value="/sarpd/command" if="$(arg relayed)"/>
   </node>

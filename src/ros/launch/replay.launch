@@ -32,9 +32,11 @@
   <node pkg="rosbag" type="play" name="sarpd_play" required="true"
         args="--delay 2 --rate $(arg rate) $(arg bag) --topics
               /PSM1/measured_js /PSM1/jaw/measured_js /PSM1/measured_cp /PSM1/setpoint_cp
+              /PSM1/local/measured_cp /PSM1/operating_state
               /PSM2/measured_js /PSM2/jaw/measured_js /PSM2/measured_cp /PSM2/setpoint_cp
+              /PSM2/local/measured_cp /PSM2/operating_state
               /$(arg rig)/left/image_raw /$(arg rig)/right/image_raw
               /$(arg rig)/left/camera_info /$(arg rig)/right/camera_info
               /MTMR/measured_cp /MTMR/gripper/measured_js /MTML/measured_cp
-              /MTML/gripper/measured_js /console/clutch"/>
+              /MTML/gripper/measured_js /console/clutch /console/operator_present"/>
 </launch>
