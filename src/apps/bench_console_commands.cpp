@@ -23,6 +23,7 @@ struct BenchConsoleArgs {
   double duration_s = 0.0;
   double tracking_rate_hz = 10.0;
   bool no_tracking = false;
+  bool readback = false;
   std::string eyes = "stereo";
   bool json = false;
 };
@@ -38,6 +39,7 @@ void benchConsole(const BenchConsoleArgs& args) {
   options.duration_s = args.duration_s;
   options.tracking_rate_hz = args.tracking_rate_hz;
   options.tracking = !args.no_tracking;
+  options.readback = args.readback;
   options.eyes = parseTrackingEyes(args.eyes);
   const sim::Dataset dataset = sim::readDataset(args.dataset);
   const sim::ConsoleBenchResult r = sim::benchConsole(dataset, options);
@@ -48,6 +50,7 @@ void benchConsole(const BenchConsoleArgs& args) {
   out["warmup_s"] = options.warmup_s;
   out["tracking"] = options.tracking;
   out["tracking_rate_hz"] = options.tracking_rate_hz;
+  out["display"] = options.readback ? "present + readback" : "present";
   out["display_fps"] = r.console.display_fps;
   out["arrival_to_display_ms_p50"] = r.console.latency_ms_p50;
   out["arrival_to_display_ms_p95"] = r.console.latency_ms_p95;
@@ -80,6 +83,8 @@ void addBenchConsoleCommands(CLI::App& app) {
                   "frames a second given to the tracker, as sarpd_console's (0: every frame)")
       ->capture_default_str();
   sub->add_flag("--no-tracking", args->no_tracking, "the console does not track");
+  sub->add_flag("--readback", args->readback,
+                "also read both eyes back at each display (sarpd_console's image_ar topics)");
   sub->add_option("--eyes", args->eyes, "the tracker's eyes: stereo or mono")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print one JSON object on one line");

@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstring>
 
 #include <fmt/format.h>
 
@@ -14,16 +15,24 @@ bool goodImage(const cv::Mat& image, cv::Size size) {
 }
 
 bool black(const cv::Mat& image, double max_mean) {
-  const cv::Scalar mean = cv::mean(image);
+  // Every 8th row: a frame whose light is gone is dark everywhere, and the mean of a whole
+  // large image is a few ms of the display's time. Row 8 (n - 1) is the last one sampled.
+  const int n = (image.rows + 7) / 8;
+  const cv::Mat every_8th_row(n, image.cols, image.type(), image.data, image.step[0] * 8);
+  const cv::Scalar mean = cv::mean(every_8th_row);
   return mean[0] < max_mean && mean[1] < max_mean && mean[2] < max_mean;
 }
 
 /// Same pixels. The same buffer is the common case of a frozen capture (the driver hands out its
-/// last buffer again); a copy is compared in full.
+/// last buffer again); a copy is compared row by row, and a live frame differs from the last one
+/// within its first bytes (the sensor's noise), so the comparison stops there.
 bool samePixels(const cv::Mat& a, const cv::Mat& b) {
   if (a.size() != b.size() || a.type() != b.type()) return false;
   if (a.data == b.data && a.step == b.step) return true;
-  return cv::norm(a, b, cv::NORM_INF) == 0.0;
+  const std::size_t row = a.cols * a.elemSize();
+  for (int y = 0; y < a.rows; ++y)
+    if (std::memcmp(a.ptr(y), b.ptr(y), row) != 0) return false;
+  return true;
 }
 
 /// The arm moved between the two frames: same pixels then mean a frozen capture that would put

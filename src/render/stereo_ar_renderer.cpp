@@ -59,7 +59,6 @@ struct StereoArRenderer::Impl {
   GlProgram hud_program;
   GlProgram present_program;
   GlTexture hud;
-  GlPixelBuffer readback;
   GlTexture layout_texture;
   GlFramebuffer layout_fbo;
 
@@ -75,7 +74,6 @@ struct StereoArRenderer::Impl {
     } else {
       pass = std::make_unique<detail::MapCompositePass>(options);
     }
-    readback = GlPixelBuffer::create(GL_PIXEL_PACK_BUFFER);
     for (std::size_t i = 0; i < cameras.size(); ++i) {
       EyeGl eye;
       eye.index = i;
@@ -357,19 +355,18 @@ void StereoArRenderer::finish() {
 }
 
 namespace {
-cv::Mat readBack(GlPixelBuffer& pbo, unsigned int fbo, int width, int height) {
+cv::Mat readBack(unsigned int fbo, int width, int height) {
   glBindFramebuffer(GL_READ_FRAMEBUFFER, fbo);
   glReadBuffer(GL_COLOR_ATTACHMENT0);
-  glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  const std::size_t bytes = static_cast<std::size_t>(width) * height * 3;
-  pbo.allocate(bytes, GL_STREAM_READ);
-  glReadPixels(0, 0, width, height, GL_BGR, GL_UNSIGNED_BYTE, nullptr);
+  glPixelStorei(GL_PACK_ALIGNMENT, 4);
+  // Four bytes a pixel, read as they are and the alpha dropped on the CPU: the driver's own
+  // conversion to three-byte GL_BGR took longer (docs/render.md, "Readback").
+  GlPixelBuffer::unbind(GL_PIXEL_PACK_BUFFER);  // into client memory, not a buffer object
+  cv::Mat rgba(height, width, CV_8UC4);
+  glReadPixels(0, 0, width, height, GL_BGRA, GL_UNSIGNED_BYTE, rgba.data);
   checkGl("StereoArRenderer readback");
-  cv::Mat out(height, width, CV_8UC3);
-  const void* data = pbo.mapForRead();
-  std::memcpy(out.data, data, bytes);
-  pbo.unmap();
-  GlPixelBuffer::unbind(GL_PIXEL_PACK_BUFFER);
+  cv::Mat out;
+  cv::cvtColor(rgba, out, cv::COLOR_BGRA2BGR);
   glBindFramebuffer(GL_READ_FRAMEBUFFER, 0);
   return out;
 }
@@ -377,7 +374,7 @@ cv::Mat readBack(GlPixelBuffer& pbo, unsigned int fbo, int width, int height) {
 
 cv::Mat StereoArRenderer::readEye(Eye eye) {
   EyeGl& e = impl_->eyes[eyeIndex(eye, impl_->eyes.size())];
-  return readBack(impl_->readback, e.output_fbo.id(), e.camera.width, e.camera.height);
+  return readBack(e.output_fbo.id(), e.camera.width, e.camera.height);
 }
 
 cv::Mat StereoArRenderer::readLayout(OutputLayout layout) {
@@ -391,7 +388,7 @@ cv::Mat StereoArRenderer::readLayout(OutputLayout layout) {
     impl_->layout_fbo.requireComplete("layout output");
   }
   present(layout, impl_->layout_fbo.id(), w, h, false);
-  return readBack(impl_->readback, impl_->layout_fbo.id(), w, h);
+  return readBack(impl_->layout_fbo.id(), w, h);
 }
 
 void StereoArRenderer::present(OutputLayout layout, unsigned int fbo, int target_width,

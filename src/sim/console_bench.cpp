@@ -127,8 +127,16 @@ ConsoleReplayTiming replay(const Replay& r) {
       const TimeNs t = since_start();
       if (console.receive(r.frames[i], t) != console::FrameRejection::kNone) continue;
       (void)console.display(t);
-      (void)console.readEye(render::Eye::kLeft);
-      (void)console.readEye(render::Eye::kRight);
+      // On the surgeon's displays: both eyes side by side into a window's framebuffer (rows
+      // bottom-up), as sarpd_console's windows show them; then, for the ROS topics, read back.
+      console.renderer().present(render::OutputLayout::kSideBySide, context.defaultFramebuffer(),
+                                 2 * r.dataset.world.rig.left.width,
+                                 r.dataset.world.rig.left.height, true);
+      render::StereoArRenderer::finish();
+      if (r.options.readback) {
+        (void)console.readEye(render::Eye::kLeft);
+        (void)console.readEye(render::Eye::kRight);
+      }
       displayed[i] = true;
       if (r.frames[i].stamp >= warmup)
         latency_ms.push_back(1e3 * std::chrono::duration<double>(Clock::now() - at).count());

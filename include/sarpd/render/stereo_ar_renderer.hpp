@@ -80,7 +80,7 @@ class StereoArRenderer {
   /// Waits until the GPU has finished (for latency measurements).
   static void finish();
 
-  /// One eye's last render as a CV_8UC3 BGR image (through a PBO).
+  /// One eye's last render as a CV_8UC3 BGR image (read as BGRA, the alpha dropped on the CPU).
   [[nodiscard]] cv::Mat readEye(Eye eye);
   /// Both eyes in one image: side by side (2W x H), anaglyph or one eye (W x H).
   [[nodiscard]] cv::Mat readLayout(OutputLayout layout);

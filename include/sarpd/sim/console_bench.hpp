@@ -3,7 +3,9 @@
 // The console's live speed (`sarpd bench console`, docs/datasets.md): a recorded dataset's frames
 // replayed on the wall clock at their recorded rate, as a robot side would send them, to a
 // console::Console that tracks (on its worker), predicts (the dataset's commands at the control
-// rate) and draws both eyes, then reads both back (what sarpd_console publishes). One thread
+// rate), draws both eyes and presents them side by side in a window's framebuffer (what
+// sarpd_console's windows show); with `readback`, it also reads both back (what sarpd_console
+// publishes on its image_ar topics). One thread
 // stands for the link: at each frame's time it puts the frame, loaded beforehand, in a slot,
 // replacing one the console has not taken (skipped). The console takes the newest, receives and
 // displays it. The same replay with a console that draws the images only (no prediction, no
@@ -27,6 +29,8 @@ struct ConsoleBenchOptions {
   tracking::TrackingEyes eyes = tracking::TrackingEyes::kStereo;
   /// Frames a second given to the tracker, as sarpd_console's ~tracking_rate_hz (0: every one).
   double tracking_rate_hz = 10.0;
+  /// Each display also read back, both eyes (the ROS topics' cost), not only presented.
+  bool readback = false;
   /// Throws sarpd::Error::inOptions("ConsoleBenchOptions", field, ...).
   void validate() const;
 };
