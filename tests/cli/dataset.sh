@@ -25,6 +25,27 @@ expect_exit 0 "$SARPD" demo --out "$WORK/demo" --duration 1.6 --seed 4 --delay 1
 cmp "$WORK/replay/metrics.json" "$WORK/demo/metrics.json" ||
   fail "replay and demo metrics differ: $(diff "$WORK/replay/metrics.json" "$WORK/demo/metrics.json" | head -20)"
 
+# The console's live speed on a recording (sarpd bench console): both replays run and report.
+BDS="$WORK/bench-ds"
+expect_exit 0 "$SARPD" sim record --out "$BDS" --duration 2.6 --seed 4 --image-size 360x288
+expect_exit 0 "$SARPD" bench console "$BDS" --json
+python3 - "$WORK/out" <<'PY' || fail "bench console: $(cat "$WORK/out")"
+import json, sys
+b = json.loads(open(sys.argv[1]).read().strip().splitlines()[-1])
+assert b["size"] == "360x288" and b["display"] == "present", b
+assert b["frames"] > 30 and 0 <= b["frames_skipped"] <= b["frames"], b
+# On the wall clock: displayed at all, and the latencies measured (no speed is asserted here).
+assert 0 < b["display_fps"] <= 31 and 0 < b["passthrough_fps"] <= 31, b
+assert 0 < b["arrival_to_display_ms_p50"] <= b["arrival_to_display_ms_p95"], b
+assert b["tracking"] and b["track_hz"] > 0, b
+PY
+expect_exit 2 "$SARPD" bench console "$BDS" --duration 1.5
+expect_stderr_contains "the warm-up of 1 s and one second timed need more"
+expect_one_line_stderr
+expect_exit 2 "$SARPD" bench console "$BDS" --tracking-rate -1
+expect_stderr_contains "--tracking-rate"
+expect_one_line_stderr
+
 # Refused: an --out in use, an unknown scenario.
 expect_exit 2 "$SARPD" sim record --out "$DS" --duration 1
 expect_stderr_contains "not an empty folder"
