@@ -17,6 +17,9 @@ add_subdirectory(sanitizers)
 add_test(NAME lint.clang_format COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/clang_format.sh"
                                         "${PROJECT_SOURCE_DIR}")
 set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
+add_test(NAME lint.module_rule COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/module_rule.sh"
+                                       "${PROJECT_SOURCE_DIR}")
+set_tests_properties(lint.module_rule PROPERTIES LABELS lint)
 
 # The viewer in a real window under Xvfb, driven by X key events from xdotool (issue 9). Both
 # come from scripts/install-deps.sh; the test fails, never skips, where they are missing.
