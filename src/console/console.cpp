@@ -86,27 +86,26 @@ std::vector<ConsoleEvent> Console::takeEvents() {
 
 ArmCommand Console::master(std::size_t arm, const teleop::MasterSample& sample) {
   const std::lock_guard lock(mutex_);
-  Arm& a = arms_.at(arm);
-  ArmCommand command = a.teleop.master(sample);
-  if (command.status == CommandStatus::kRefused) {
-    last_input_refusal_ = sample.stamp;
-    event(sample.stamp, ConsoleEventKind::kInputRefused, arm,
-          fmt::format("{}: master sample refused ({})", armName(arm),
-                      command.mapping ? teleop::mappingStatusName(*command.mapping) : "?"));
-  }
+  const ArmCommand command = arms_.at(arm).teleop.master(sample);
+  if (command.status == CommandStatus::kRefused)
+    refused(arm, sample.stamp,
+            fmt::format("master sample refused ({})",
+                        command.mapping ? teleop::mappingStatusName(*command.mapping) : "?"));
   return command;
 }
 
 ArmCommand Console::target(std::size_t arm, const teleop::SlaveTarget& target) {
   const std::lock_guard lock(mutex_);
-  Arm& a = arms_.at(arm);
-  ArmCommand command = a.teleop.target(target);
-  if (command.status == CommandStatus::kRefused) {
-    last_input_refusal_ = target.stamp;
-    event(target.stamp, ConsoleEventKind::kInputRefused, arm,
-          fmt::format("{}: target refused (not finite)", armName(arm)));
-  }
+  const ArmCommand command = arms_.at(arm).teleop.target(target);
+  if (command.status == CommandStatus::kRefused)
+    refused(arm, target.stamp, "target refused (not finite or out of order)");
   return command;
+}
+
+void Console::refused(std::size_t arm, TimeNs t, const std::string& why) {
+  // The caller holds the lock.
+  last_input_refusal_ = t;
+  event(t, ConsoleEventKind::kInputRefused, arm, fmt::format("{}: {}", armName(arm), why));
 }
 
 void Console::setArmState(std::size_t arm, const ArmState& state, TimeNs t) {

@@ -136,6 +136,8 @@ class Console {
   };
 
   void event(TimeNs t, ConsoleEventKind kind, std::optional<std::size_t> arm, std::string text);
+  /// An arm's input was refused at t: said, and held on the HUD for alert_hold_s.
+  void refused(std::size_t arm, TimeNs t, const std::string& why);
   [[nodiscard]] std::vector<ArmView> armViews() const;
   /// The new frame to the tracker, when tracking is on and its rate allows; the latest results.
   std::optional<TrackerSnapshot> track(const DelayedFrame& frame, bool fresh,
