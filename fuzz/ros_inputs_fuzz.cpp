@@ -5,7 +5,6 @@
 // Invariants: what a check accepts is finite and of the calibration's size; what the assembler
 // gives out is complete and finite, and its stamps only go forward (until clear()).
 #include <cmath>
-#include <optional>
 
 #include <sarpd/ros/conversions.hpp>
 #include <sarpd/ros/frame_assembler.hpp>
@@ -59,7 +58,13 @@ r1::JointStateMsg jointState(fz::ByteReader& in, std::size_t usual) {
   return msg;
 }
 
-void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, std::optional<r1::TimeNs>& last) {
+/// The stamp of the last frame taken since the assembler was last cleared, if any.
+struct LastFrame {
+  bool taken = false;
+  r1::TimeNs stamp = 0;
+};
+
+void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, LastFrame& last) {
   switch (in.below(6)) {
     case 0:
     case 1: {
@@ -118,7 +123,7 @@ void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, std::optional<r1::T
     }
     default: {
       if (in.below(16) == 0) {
-        last.reset();
+        last = {};
         return assembler.clear();
       }
       const r1::FrameAssembler::Taken taken = assembler.take();
@@ -129,8 +134,8 @@ void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, std::optional<r1::T
       for (const auto& q : f.q)
         for (const double v : q)
           fz::check(std::isfinite(v), "a frame's joints are finite");
-      fz::check(!last || f.stamp > *last, "frames go forward in time");
-      last = f.stamp;
+      fz::check(!last.taken || f.stamp > last.stamp, "frames go forward in time");
+      last = {true, f.stamp};
       return;
     }
   }
@@ -141,7 +146,7 @@ void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, std::optional<r1::T
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   fz::ByteReader in(data, size);
   r1::FrameAssembler assembler(r1::FrameAssemblerOptions{.arms = kArms});
-  std::optional<r1::TimeNs> last;
+  LastFrame last;
   for (int calls = 0; calls < 256 && !in.empty(); ++calls)
     feed(in, assembler, last);
   return 0;

@@ -61,12 +61,12 @@ int run() {
     ::ros::getGlobalCallbackQueue()->callAvailable(::ros::WallDuration(0.005));
     const std::optional<AssembledFrame> frame = inputs.take();
     if (!frame) continue;
-    std::vector<tracking::ToolObservation> tools;
+    std::vector<tracking::ToolObservation> observed;
     for (std::size_t a = 0; a < psms.size(); ++a)
-      tools.push_back({psms[a].fk(frame->q[a], frame->jaw[a])});
+      observed.push_back({psms[a].fk(frame->q[a], frame->jaw[a])});
     const auto start = std::chrono::steady_clock::now();
     const std::vector<tracking::ToolTrackResult> results =
-        tracker.track(frame->stamp, frame->left, frame->right, tools);
+        tracker.track(frame->stamp, frame->left, frame->right, observed);
     track_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     ++tracked;
     StringMsg line;
