@@ -6,6 +6,12 @@ sarpd_add_module(sim
   PUBLIC_DEPS sarpd::teleop sarpd::kinematics sarpd::geometry sarpd::study sarpd::common
   PRIVATE_DEPS sarpd::file_storage opencv_core fmt::fmt)
 
+# The realistic world's effects the console does not model (issue 29): the slave's dynamics, the
+# robot's kinematic errors, the endoscope's calibration errors, and the options that pick them.
+target_sources(sarpd_sim PRIVATE arm_dynamics.cpp kinematic_errors.cpp lens_errors.cpp
+                                 world_options.cpp)
+target_link_libraries(sarpd_sim PRIVATE sarpd::json_fields nlohmann_json::nlohmann_json)
+
 # The simulated endoscope's images (issue 5): scene state, camera effects, the GL renderer with its
 # own shaders (embedded at build time), the procedural tissue texture.
 find_package(PkgConfig REQUIRED)
@@ -27,6 +33,10 @@ if(SARPD_BUILD_TESTS)
     SOURCES minimum_jerk_test.cpp peg_transfer_operator_test.cpp davinci_recording_test.cpp
             peg_transfer_task_test.cpp
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
+  sarpd_add_test(sim_world_test
+    SOURCES arm_dynamics_test.cpp kinematic_errors_test.cpp lens_errors_test.cpp
+            world_options_test.cpp
+    DEPS sarpd::sim sarpd::kinematics sarpd::camera fmt::fmt)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test
     SOURCES endoscope_renderer_test.cpp image_effects_test.cpp occlusion_test.cpp

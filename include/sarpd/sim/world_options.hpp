@@ -1,0 +1,53 @@
+#pragma once
+
+// Which world the simulator runs (issue 29). The nominal world is built from the console's own
+// parts: its slave is the predictor's servo step with no lag, its kinematics and lens are the
+// console's, only the hand-eye and the wrist's encoders are off. The realistic world has effects
+// the console does not model, each with an option of its own and drawn from the seed:
+//   - the slave's dynamics (arm_dynamics.hpp): dVRK's joint PIDs on a plant, lag, overshoot,
+//     torque and velocity limits, encoder quantisation and noise;
+//   - the robot's kinematic errors (kinematic_errors.hpp): DH offsets and lengths, the
+//     insertion's scale, the wrist's coupling and backlash;
+//   - the endoscope's calibration errors (lens_errors.hpp): focal length, k1, baseline.
+// The console reads the same files in both; only what the camera sees and the robot does differ.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <sarpd/sim/arm_dynamics.hpp>
+#include <sarpd/sim/kinematic_errors.hpp>
+#include <sarpd/sim/lens_errors.hpp>
+
+namespace sarpd::sim {
+
+enum class WorldKind { kNominal, kRealistic };
+
+/// "nominal", "realistic".
+[[nodiscard]] std::string_view toString(WorldKind kind);
+/// The kind of a name; sarpd::Error naming `option` and the names for another.
+[[nodiscard]] WorldKind worldKindFromName(std::string_view name, std::string_view option);
+
+struct WorldOptions {
+  WorldKind kind = WorldKind::kNominal;
+  // The realistic world's effects, each switchable (ignored in the nominal world).
+  bool slave_dynamics = true;
+  bool kinematic_errors = true;
+  bool lens_errors = true;
+  ArmDynamicsOptions dynamics = dvrkLikeArmDynamics();
+  /// Each arm's inertias, friction and encoder noise scaled by a factor in [1 - spread, 1 + spread]
+  /// drawn from the seed: no two arms, no two seeds alike.
+  double dynamics_spread = 0.3;
+  KinematicErrorOptions kinematics;
+  LensErrorOptions lens;
+
+  [[nodiscard]] bool realistic() const { return kind == WorldKind::kRealistic; }
+  /// Throws sarpd::Error::inOptions("WorldOptions", field, ...) (and the nested options').
+  void validate() const;
+};
+
+/// Arm `arm`'s dynamics in `options`' world for `seed` (the spread applied).
+[[nodiscard]] ArmDynamicsOptions armDynamics(const WorldOptions& options, std::uint64_t seed,
+                                             std::size_t arm);
+
+}  // namespace sarpd::sim
