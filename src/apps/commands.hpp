@@ -4,6 +4,7 @@
 // A subcommand's callback does its work and throws sarpd::Error on bad input; main() turns that
 // into one line on stderr and exit code 2.
 
+#include <cstdint>
 #include <string>
 
 #include <CLI/CLI.hpp>
@@ -20,6 +21,9 @@ namespace sarpd::apps {
 
 /// "WIDTHxHEIGHT" (e.g. 1920x1080) -> size; sarpd::Error naming `option` otherwise.
 [[nodiscard]] cv::Size parseSize(const std::string& text, const std::string& option);
+
+/// Adds --seed to `command`: a whole number >= 0 (CLI11 alone would take -3 as 2^64 - 3).
+CLI::Option* addSeedOption(CLI::App& command, std::uint64_t& seed, const std::string& help);
 
 void addKinematicsCommands(CLI::App& app);
 void addCameraCommands(CLI::App& app);

@@ -21,6 +21,10 @@ int run(int argc, char** argv) {
       "teleoperated under delay",
       "sarpd"};
   app.set_version_flag("--version", std::string("sarpd ") + sarpd::apps::kVersion);
+  // A usage error is one line, as every other bad input is.
+  app.failure_message([](const CLI::App*, const CLI::Error& e) {
+    return fmt::format("sarpd: error: {} (see --help)\n", e.what());
+  });
   app.require_subcommand(1);
   sarpd::apps::addKinematicsCommands(app);
   sarpd::apps::addCameraCommands(app);

@@ -87,7 +87,7 @@ void runTrack(const TrackArgs& args) {
   options.ekf.pnp_initialisation = args.pnp;
   options.acquisition.enabled = !args.no_acquisition;
   options.window.enabled = !args.no_window_solve;
-  tracking::HandEyeTracker tracker(dataset.world.rig, tools, options);
+  tracking::HandEyeTracker tracker(dataset.world.rig_calibrated, tools, options);
 
   sim::MetricsOptions metrics_options;
   metrics_options.warmup_s = args.warmup_s;
@@ -126,9 +126,12 @@ void runTrack(const TrackArgs& args) {
       const sim::ArmSetup& arm = dataset.world.arms[a];
       const tracking::ToolTrackResult& r = results[a];
       sim::ToolFrameMetrics& m = fm.tools[a];
-      const sim::TrackingTruth truth{psms[a].fk(loaded.truth.q[a], loaded.truth.jaw[a]),
-                                     arm.T_cam_base_true};
-      sim::evaluateTracking(dataset.world.rig.left, fk_measured[a], r.T_cam_base,
+      const sim::TrackingTruth truth{
+          arm.truePsm().fk(loaded.truth.q[a], loaded.truth.jaw[a]), arm.T_cam_base_true,
+          dataset.world.rig == dataset.world.rig_calibrated
+              ? std::nullopt
+              : std::optional<camera::CameraModel>(dataset.world.rig.left)};
+      sim::evaluateTracking(dataset.world.rig_calibrated.left, fk_measured[a], r.T_cam_base,
                             arm.T_cam_base_calibrated, truth, tools[a].keypoints, m);
       m.tracking_confidence = r.confidence;
       m.tracking_status = r.status;
@@ -166,9 +169,10 @@ void runTrack(const TrackArgs& args) {
                              {"found", k.found},
                              {"kept", k.kept}};
         if (key != nullptr) {
-          const Pose T_eye_cam = k.eye == 0 ? Pose::Identity() : dataset.world.rig.T_right_left;
+          const Pose T_eye_cam =
+              k.eye == 0 ? Pose::Identity() : dataset.world.rig_calibrated.T_right_left;
           const auto uv = camera::project(
-              k.eye == 0 ? dataset.world.rig.left : dataset.world.rig.right,
+              k.eye == 0 ? dataset.world.rig_calibrated.left : dataset.world.rig_calibrated.right,
               T_eye_cam * (arm.T_cam_base_true * (truth.fk_true.link(key->link) * key->p_link)));
           if (uv) jk["true_px"] = {uv->x(), uv->y()};
         }
@@ -248,7 +252,7 @@ void benchTrack(const BenchTrackArgs& args) {
   const std::vector<tracking::TrackerTool> tools = sim::trackerTools(sequence.world, psms);
   tracking::HandEyeTrackerOptions options;
   options.images.eyes = eyes;
-  tracking::HandEyeTracker tracker(sequence.world.rig, tools, options);
+  tracking::HandEyeTracker tracker(sequence.world.rig_calibrated, tools, options);
   const std::size_t n = sequence.frames.size();
   const auto frameAt = [&](std::size_t i) -> const sim::RobotFrame& {
     const std::size_t period = 2 * (n - 1);

@@ -67,7 +67,7 @@ void addViewCommands(CLI::App& app) {
                   "window size over the display's (default 2)");
   sub->add_option("--calibration", args->calibration,
                   "OpenCV stereo calibration (default: the recorded da Vinci rig)");
-  sub->add_option("--seed", args->app.session.seed, "hand-eye error directions, noise (default 1)");
+  addSeedOption(*sub, args->app.session.seed, "hand-eye error directions, noise (default 1)");
   sub->add_option("--handeye-error-mm", args->app.session.handeye_error_mm,
                   "calibration error, translation (default 8)");
   sub->add_option("--handeye-error-deg", args->app.session.handeye_error_deg,

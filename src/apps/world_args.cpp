@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <numbers>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -24,6 +25,26 @@ void WorldArgs::check() const {
   if (!std::isfinite(duration_s) || duration_s <= 0.0)
     throw Error(fmt::format("--duration: must be > 0 seconds, got {}", duration_s));
   if (!image_size.empty()) (void)parseSize(image_size, "--image-size");
+  (void)sim::worldKindFromName(world_name, "--world");
+}
+
+sim::WorldOptions WorldArgs::worldOptions() const {
+  constexpr double kRadPerDeg = std::numbers::pi / 180.0;
+  sim::WorldOptions o;
+  o.kind = sim::worldKindFromName(world_name, "--world");
+  o.slave_dynamics = !no_slave_dynamics;
+  o.kinematic_errors = !no_kinematic_errors;
+  o.lens_errors = !no_lens_errors;
+  o.kinematics.joint_offset_max_rad = joint_offset_max_deg * kRadPerDeg;
+  o.kinematics.length_max_m = 1e-3 * link_error_max_mm;
+  o.kinematics.insertion_scale_max = 1e-2 * insertion_scale_max_pct;
+  o.kinematics.wrist_coupling_max = wrist_coupling_max;
+  o.kinematics.wrist_backlash_rad = wrist_backlash_deg * kRadPerDeg;
+  o.dynamics_spread = dynamics_spread;
+  o.lens.focal_scale_max = 1e-2 * focal_error_pct;
+  o.lens.k1_max = k1_error;
+  o.lens.baseline_max_m = 1e-3 * baseline_error_mm;
+  return o;
 }
 
 sim::ScenarioOptions WorldArgs::scenarioOptions() const {
@@ -40,6 +61,7 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
   }
   o.calibration = calibration;
   o.calibrated_handeyes = readArmHandEyes(handeye_files);
+  o.world = worldOptions();
   return o;
 }
 
@@ -75,6 +97,53 @@ void addHandEyeOption(CLI::App& command, std::vector<std::string>& files) {
                      "dvrk_camera_registration JSON (its -open-cv file)");
 }
 
+namespace {
+
+/// The realistic world's options (docs/world.md): its effects, each switchable, and their sizes.
+void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
+  const std::string group = "Realistic world (--world realistic; docs/world.md)";
+  const auto option = [&](const char* name, double& value, double lo, double hi, const char* help) {
+    command.add_option(name, value, help)->check(CLI::Range(lo, hi))->group(group);
+  };
+  command
+      .add_option("--world", args.world_name,
+                  "realistic (effects the console does not model, drawn from the seed) or "
+                  "nominal (the console's own parts; default)")
+      ->group(group);
+  command
+      .add_flag("--no-slave-dynamics", args.no_slave_dynamics,
+                "the slave's joints are the servo step's setpoint, no PID on a plant")
+      ->group(group);
+  command
+      .add_flag("--no-kinematic-errors", args.no_kinematic_errors,
+                "the robot's DH and wrist are the console's nominal ones")
+      ->group(group);
+  command
+      .add_flag("--no-lens-errors", args.no_lens_errors, "the endoscope is exactly its calibration")
+      ->group(group);
+  option("--joint-offset-max-deg", args.joint_offset_max_deg, 0.0, 11.0,
+         "each joint's zero off by up to this (default 1)");
+  option("--link-error-max-mm", args.link_error_max_mm, 0.0, 10.0,
+         "each length of the chain off by up to this (default 0.5)");
+  option("--insertion-scale-max-pct", args.insertion_scale_max_pct, 0.0, 10.0,
+         "the insertion's scale off by up to this (default 0.5)");
+  option("--wrist-coupling-max", args.wrist_coupling_max, 0.0, 0.2,
+         "the wrist joints' cross-coupling, each term up to this (default 0.02)");
+  option("--wrist-backlash-deg", args.wrist_backlash_deg, 0.0, 11.0,
+         "the wrist's play in pitch and yaw (default 0.5)");
+  option("--dynamics-spread", args.dynamics_spread, 0.0, 0.9,
+         "each arm's inertias, friction and encoder noise scaled by 1 +- up to this (default "
+         "0.3)");
+  option("--focal-error-pct", args.focal_error_pct, 0.0, 20.0,
+         "the true focal lengths off the calibration's by up to this (default 1)");
+  option("--k1-error", args.k1_error, 0.0, 0.5,
+         "the true k1 off the calibration's by up to this (default 0.02)");
+  option("--baseline-error-mm", args.baseline_error_mm, 0.0, 2.0,
+         "the true baseline off the calibration's by up to this (default 0.2)");
+}
+
+}  // namespace
+
 void addWorldOptions(CLI::App& command, WorldArgs& args) {
   command.add_option(
       "--scenario", args.scenario,
@@ -83,7 +152,7 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
   command.add_option(
       "--duration", args.duration_s,
       "simulated seconds (default 30; davinci-replay: at most the recording's 12.4)");
-  command.add_option("--seed", args.seed, "seed of the run (default 1)");
+  addSeedOption(command, args.seed, "seed of the run (default 1)");
   command.add_option("--handeye-error-mm", args.handeye_error_mm,
                      "calibrated vs true hand-eye translation (default 8)");
   command.add_option("--handeye-error-deg", args.handeye_error_deg,
@@ -97,6 +166,7 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
                      "OpenCV stereo calibration of the endoscope, T in mm (default: the recorded "
                      "da Vinci rig)");
   addHandEyeOption(command, args.handeye_files);
+  addRealisticWorldOptions(command, args);
 }
 
 }  // namespace sarpd::apps

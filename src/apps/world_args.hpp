@@ -26,12 +26,28 @@ struct WorldArgs {
   std::string calibration = davinciCalibrationFile();
   /// --handeye: hand-eye YAMLs (sarpd calibrate handeye) the console uses instead.
   std::vector<std::string> handeye_files;
+  /// --world and the realistic world's effects, in the CLI's units (degrees, mm, per cent).
+  std::string world_name = "nominal";
+  bool no_slave_dynamics = false;
+  bool no_kinematic_errors = false;
+  bool no_lens_errors = false;
+  double joint_offset_max_deg = 1.0;
+  double link_error_max_mm = 0.5;
+  double insertion_scale_max_pct = 0.5;
+  double wrist_coupling_max = 0.02;
+  double wrist_backlash_deg = 0.5;
+  double dynamics_spread = 0.3;
+  double focal_error_pct = 1.0;
+  double k1_error = 0.02;
+  double baseline_error_mm = 0.2;
 
   /// The checks a CLI user gets as "--option: ..." (sarpd::Error); the rest is the options
   /// structs' validate().
   void check() const;
   /// The scenario options these give (image size parsed).
   [[nodiscard]] sim::ScenarioOptions scenarioOptions() const;
+  /// The world options these give (--world parsed, the units converted).
+  [[nodiscard]] sim::WorldOptions worldOptions() const;
 
   /// Sets the world fields that sim::PipelineOptions and sim::RecordOptions share (same names).
   template <typename Options>
@@ -47,6 +63,7 @@ struct WorldArgs {
     options.image_height = world.image_height;
     options.calibration = world.calibration;
     options.calibrated_handeyes = world.calibrated_handeyes;
+    options.world = world.world;
   }
 };
 
@@ -58,7 +75,8 @@ struct WorldArgs {
 void addHandEyeOption(CLI::App& command, std::vector<std::string>& files);
 
 /// Adds --scenario --duration --seed --handeye-error-mm --handeye-error-deg --wrist-offset-deg
-/// --image-size --calibration to `command`, stored in `args` (which must outlive the parse).
+/// --image-size --calibration, --world and its effects' options to `command`, stored in `args`
+/// (which must outlive the parse).
 void addWorldOptions(CLI::App& command, WorldArgs& args);
 
 }  // namespace sarpd::apps

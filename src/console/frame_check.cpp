@@ -92,6 +92,12 @@ FrameRejection checkFrame(const DelayedFrame& frame, const DelayedFrame* last_go
       if (!std::isfinite(v)) return FrameRejection::kNonFiniteJoints;
     if (!std::isfinite(frame.jaw[a])) return FrameRejection::kNonFiniteJoints;
   }
+  // The setpoints are optional (a robot side may not send them), but all arms' or none.
+  if (!frame.q_setpoint.empty() && frame.q_setpoint.size() != arms)
+    return FrameRejection::kNonFiniteJoints;
+  for (const kinematics::PsmJoints& q : frame.q_setpoint)
+    for (const double v : q)
+      if (!std::isfinite(v)) return FrameRejection::kNonFiniteJoints;
   if (!goodImage(frame.left, image_size) || !goodImage(frame.right, image_size))
     return FrameRejection::kBadImages;
   if (black(frame.left, options.black_max_mean) || black(frame.right, options.black_max_mean))

@@ -53,6 +53,18 @@ TEST(FrameCheck, ANonFiniteJointOrJawOrAMissingArmIsRefused) {
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
 }
 
+// dVRK's setpoint_js beside measured_js: none is fine, one per arm is, anything else is not.
+TEST(FrameCheck, SetpointJointsAreForEveryArmOrNoneAndFinite) {
+  DelayedFrame f = goodFrame(100, 0);
+  f.q_setpoint = f.q;
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNone);
+  f.q_setpoint.pop_back();
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
+  f.q_setpoint = f.q;
+  f.q_setpoint[0][2] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNonFiniteJoints);
+}
+
 TEST(FrameCheck, ImagesOfAnotherSizeTypeOrNoneAreBad) {
   DelayedFrame f = goodFrame(100, 0);
   f.right = cv::Mat();

@@ -36,7 +36,7 @@ console::ConsoleConfig simulatedConfig(const ::ros::NodeHandle& pnh, const std::
   if (!s.peg_transfer)
     throw Error(fmt::format("parameter ~scenario: '{}' has no masters to follow", scenario));
   console::ConsoleConfig out;
-  out.rig = s.world.rig;
+  out.rig = s.world.rig_calibrated;
   out.arms = s.consoleArms();
   // On ROS the two sides start apart: each arm starts from the robot's measured joints.
   for (console::ConsoleArm& arm : out.arms)
@@ -101,6 +101,8 @@ sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh, const std::st
   o.calibration = param<std::string>(pnh, "calibration", sarpd::davinciCalibrationFile());
   o.image_width = param<int>(pnh, "image_width", 0);
   o.image_height = param<int>(pnh, "image_height", 0);
+  o.world.kind =
+      sim::worldKindFromName(param<std::string>(pnh, "world", "nominal"), "parameter ~world");
   return o;
 }
 

@@ -32,7 +32,8 @@ namespace sarpd::ros1 {
 
 /// The simulated world's parameters, shared by sarpd_sim and a simulated console or tracker (the
 /// same values give the same world): ~scenario, ~seed, ~handeye_error_mm, ~handeye_error_deg,
-/// ~wrist_offset_deg, ~calibration, ~image_width, ~image_height.
+/// ~wrist_offset_deg, ~calibration, ~image_width, ~image_height, ~world (nominal or realistic:
+/// its effects as sarpd demo draws them by default).
 [[nodiscard]] sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh,
                                                    const std::string& scenario);
 

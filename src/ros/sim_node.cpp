@@ -134,7 +134,7 @@ int run() {
   }
 
   const auto [left_info, right_info] =
-      camera::cameraInfosFromStereoRig(world.rig, rig + "_left", rig + "_right");
+      camera::cameraInfosFromStereoRig(world.rig_calibrated, rig + "_left", rig + "_right");
   ::ros::Publisher left_image = nh.advertise<ImageMsg>(rig + "/left/image_raw", 4);
   ::ros::Publisher right_image = nh.advertise<ImageMsg>(rig + "/right/image_raw", 4);
   ::ros::Publisher left_camera = nh.advertise<CameraInfoMsg>(rig + "/left/camera_info", 4);

@@ -68,7 +68,7 @@ endif()
 find_package(Threads REQUIRED)
 sarpd_add_module(sim_pipeline
   SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_setup.cpp
-          run_scorer.cpp demo_video.cpp console_bench.cpp
+          run_scorer.cpp world_meter.cpp kinematic_errors_json.cpp demo_video.cpp console_bench.cpp
           pipeline.cpp lockstep_pipeline.cpp realtime_pipeline.cpp
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp
@@ -88,10 +88,11 @@ if(SARPD_BUILD_TESTS)
     # Whole pipelines, minutes under ASan: started first, beside the CLI tests, so that no long
     # one is left at the end with the other core idle (docs/hardening.md, "CI's time").
     PROPERTIES COST 500)
-  # The fault schedule's pieces (issue 10), without GL.
+  # The fault schedule's pieces (issue 10) and the world meter (issue 29), without GL.
   sarpd_add_test(sim_faults_test
     SOURCES fault_schedule_test.cpp fault_metrics_test.cpp display_pacer_test.cpp
-    DEPS sarpd::sim_pipeline opencv_core nlohmann_json::nlohmann_json)
+            world_meter_test.cpp
+    DEPS sarpd::sim_pipeline sarpd::camera opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
   # what it runs (docs/hardening.md). Serial: on the wall clock, a test run beside another gets
   # too few frames under the sanitizers to check anything.

@@ -76,7 +76,7 @@ struct Replay {
 console::ConsoleConfig benchConsoleConfig(const Replay& r) {
   console::ConsoleConfig config;
   config.arms = consoleArms(r.dataset.world);
-  config.rig = r.dataset.world.rig;
+  config.rig = r.dataset.world.rig_calibrated;
   console::ConsoleOptions& o = config.options;
   o.delay_s = 0.0;  // the frames arrive when they were taken: the replay is the link
   o.prediction = r.full;

@@ -34,6 +34,7 @@ WorldSetup recordedWorld(const console::ConsoleConfig& config) {
   WorldSetup world;
   world.scenario = kRecordedScenario;
   world.rig = config.rig;
+  world.rig_calibrated = config.rig;
   for (const console::ConsoleArm& c : config.arms) {
     ArmSetup arm;
     arm.name = c.name;

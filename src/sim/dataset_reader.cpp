@@ -13,6 +13,7 @@
 #include <sarpd/common/json_fields.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/kinematic_errors_json.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
 
@@ -71,6 +72,8 @@ DatasetFrame robotFrame(const fs::path& dir, const json& j, const Place& at, std
   f.right = fileInside(dir, member(j, "right", at), at / "right");
   f.q = jointsPerArm(member(j, "q", at), at / "q", arms);
   f.jaw = numbersPerArm(member(j, "jaw", at), at / "jaw", arms);
+  if (j.contains("q_setpoint"))
+    f.q_setpoint = jointsPerArm(j["q_setpoint"], at / "q_setpoint", arms);
   return f;
 }
 
@@ -168,7 +171,8 @@ Dataset readDataset(const fs::path& dir) {
   // The world: the rig, the arms, the scenario's scene.
   d.world.scenario = d.scenario;
   const fs::path rig_file = fileInside(dir, member(index, "rig", top), top / "rig");
-  d.world.rig = camera::readOpenCvStereoCalibration(rig_file, 1e-3);
+  d.world.rig_calibrated = camera::readOpenCvStereoCalibration(rig_file, 1e-3);
+  d.world.rig = d.world.rig_calibrated;  // the camera's own, unless the ground truth has it
   const json& tools = anyArray(member(index, "tools", top), top / "tools");
   if (tools.empty()) throw Error::inFile(index_name, "tools", "no arm");
   for (std::size_t a = 0; a < tools.size(); ++a) {
@@ -211,6 +215,20 @@ Dataset readDataset(const fs::path& dir) {
         array(member(truth, "T_cam_base_true", gt), gt / "T_cam_base_true", arms);
     for (std::size_t a = 0; a < arms; ++a)
       d.world.arms[a].T_cam_base_true = pose(true_handeyes[a], (gt / "T_cam_base_true")[a]);
+    if (truth.contains("rig_true"))
+      d.world.rig = camera::readOpenCvStereoCalibration(
+          fileInside(dir, truth["rig_true"], gt / "rig_true"), 1e-3);
+    if (truth.contains("world")) {
+      const Place w = gt / "world";
+      d.world.kind = worldKindFromName(string(member(truth["world"], "kind", w), w / "kind"),
+                                       fmt::format("{}: world.kind", truth_file.string()));
+      const json& errors =
+          array(member(truth["world"], "kinematic_errors", w), w / "kinematic_errors", arms);
+      for (std::size_t a = 0; a < arms; ++a)
+        if (!errors[a].is_null())
+          d.world.arms[a].kinematic_errors =
+              readKinematicErrors(errors[a], (w / "kinematic_errors")[a]);
+    }
     const json& scene = member(truth, "scene", gt);
     d.world.scene.T_cam_board =
         pose(member(scene, "T_cam_board", gt / "scene"), gt / "scene.T_cam_board");
@@ -305,6 +323,7 @@ RobotFrame loadFrame(const Dataset& dataset, const DatasetFrame& frame) {
                         cv::Size(dataset.world.rig.right.width, dataset.world.rig.right.height));
   out.q = frame.q;
   out.jaw = frame.jaw;
+  out.q_setpoint = frame.q_setpoint;
   if (!dataset.ground_truth) return out;  // FrameTruth stays empty: nothing is scored
   // Ground truth: the silhouettes (bit a of the mask = arm a), the tips and the scene.
   const cv::Mat bits = readImage(frame.tool_masks, cv::IMREAD_UNCHANGED, size);
@@ -321,7 +340,7 @@ RobotFrame loadFrame(const Dataset& dataset, const DatasetFrame& frame) {
     cv::compare(bits & cv::Scalar(1 << a), 0, mask, cv::CMP_NE);  // 255 where the bit is set
     out.truth.tool_masks_left.push_back(mask);
     ToolSceneState tool;
-    tool.fk = arm.psm().fk(frame.q_true[a], frame.jaw_true[a]);
+    tool.fk = arm.truePsm().fk(frame.q_true[a], frame.jaw_true[a]);
     tool.T_cam_base = arm.T_cam_base_true;
     out.truth.p_tip_cam.push_back((arm.T_cam_base_true * tool.fk.T_base_tip()).translation());
     out.truth.scene.tools.push_back(tool);

@@ -42,6 +42,7 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
   so.image_height = options.image_height;
   so.calibration = options.calibration;
   so.calibrated_handeyes = options.calibrated_handeyes;
+  so.world = options.world;
   const Scenario scenario = makeScenario(so);  // validates
   TimeNs end = teleop::secondsToNs(options.duration_s);
   if (!scenario.davinci.empty()) end = std::min(end, scenario.length);

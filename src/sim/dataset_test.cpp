@@ -12,6 +12,7 @@
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/dataset_recorder.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
+#include <sarpd/sim/scenario.hpp>
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/testing/files.hpp>
 
@@ -130,6 +131,67 @@ TEST_F(RecordedDataset, ReplayGivesTheDemosMetrics) {
   replay.delay_s = 0.4;
   const PipelineResult c = runLockstep(replay);
   EXPECT_NE(metricsJson(b.summary, b.run).dump(2), metricsJson(c.summary, c.run).dump(2));
+}
+
+// A realistic world's recording (issue 29) keeps what the world was: the setpoints beside the
+// measured joints, the robot's kinematic errors and the camera's true rig in the ground truth
+// (the console's rig.xml stays the calibration), so that its replay scores as the demo does. Not
+// to the last digit: the encoders' noise is drawn per frame taken, and the demo's robot takes d/2
+// of frames at rest before the first command that the recording does not.
+TEST_F(RecordedDataset, ARealisticWorldRecordsItsSetpointsErrorsAndTrueRig) {
+  RecordOptions rec = shortRecording();
+  rec.duration_s = 1.2;
+  rec.world.kind = WorldKind::kRealistic;
+  const fs::path out = *dir_ / "realistic";
+  (void)recordDataset(rec, out);
+  const Dataset ds = readDataset(out);
+  EXPECT_EQ(ds.world.kind, WorldKind::kRealistic);
+  ASSERT_FALSE(ds.frames.empty());
+  ASSERT_EQ(ds.frames.back().q_setpoint.size(), 2U);
+  EXPECT_NE(ds.frames.back().q_setpoint[0], ds.frames.back().q[0]) << "the slave lags";
+  EXPECT_TRUE(fs::is_regular_file(out / "truth" / "rig_true.xml"));
+  EXPECT_FALSE(ds.world.rig == ds.world.rig_calibrated);
+  ScenarioOptions so;
+  so.seed = rec.seed;
+  so.calibration = kCalibration;
+  so.world = rec.world;
+  const Scenario s = makeScenario(so);
+  EXPECT_EQ(ds.world.rig_calibrated.left.K.fx, s.world.rig_calibrated.left.K.fx);
+  EXPECT_EQ(ds.world.rig.left.K.fx, s.world.rig.left.K.fx);
+  for (std::size_t a = 0; a < 2; ++a) {
+    ASSERT_TRUE(ds.world.arms[a].kinematic_errors.has_value());
+    EXPECT_EQ(ds.world.arms[a].kinematic_errors->joint_offset,
+              s.world.arms[a].kinematic_errors->joint_offset);
+    EXPECT_EQ(ds.world.arms[a].kinematic_errors->tip_length,
+              s.world.arms[a].kinematic_errors->tip_length);
+    EXPECT_TRUE(ds.world.arms[a].kinematic_errors->wrist_coupling.isApprox(
+        s.world.arms[a].kinematic_errors->wrist_coupling, 0.0));
+  }
+  PipelineOptions demo;
+  demo.tracking = false;
+  demo.duration_s = rec.duration_s;
+  demo.seed = rec.seed;
+  demo.warmup_s = 0.0;
+  demo.calibration = kCalibration;
+  demo.world = rec.world;
+  PipelineOptions replay = demo;
+  replay.dataset = out;
+  const PipelineResult a = runLockstep(demo);
+  const PipelineResult b = runLockstep(replay);
+  EXPECT_EQ(a.frames.size(), b.frames.size());
+  ASSERT_TRUE(a.summary.prediction_iou.all && b.summary.prediction_iou.all);
+  EXPECT_NEAR(a.summary.prediction_iou.all->mean, b.summary.prediction_iou.all->mean, 1e-3);
+  EXPECT_NEAR(a.summary.kinematics_only_tip_error.all->mean,
+              b.summary.kinematics_only_tip_error.all->mean, 10e-6);
+  EXPECT_NEAR(a.summary.prediction_tip_error.all->mean, b.summary.prediction_tip_error.all->mean,
+              10e-6);
+  ASSERT_TRUE(a.run.world && b.run.world);
+  EXPECT_EQ(b.run.world->name, "realistic");
+  ASSERT_TRUE(a.run.world->kinematic_tip_error_rms && b.run.world->kinematic_tip_error_rms);
+  EXPECT_NEAR(*a.run.world->kinematic_tip_error_rms, *b.run.world->kinematic_tip_error_rms, 10e-6);
+  ASSERT_TRUE(a.run.world->lens_reprojection_shift_px && b.run.world->lens_reprojection_shift_px);
+  EXPECT_NEAR(*a.run.world->lens_reprojection_shift_px, *b.run.world->lens_reprojection_shift_px,
+              1e-3);
 }
 
 // A real robot's recording (a converted ROS bag, docs/ros.md) has no ground truth: the recording
@@ -278,6 +340,7 @@ TEST(DatasetWriter, RefusesAFolderInUseAndLeavesNothingWhenNotFinished) {
     WorldSetup world;
     world.arms.resize(1);
     world.rig = camera::readOpenCvStereoCalibration(kCalibration, 1e-3);
+    world.rig_calibrated = world.rig;
     DatasetWriter writer(root / "unfinished", DatasetInfo{}, world);
     EXPECT_TRUE(fs::is_directory(root / "unfinished.partial"));
   }

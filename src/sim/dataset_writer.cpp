@@ -10,6 +10,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/common/json_fields.hpp>
 #include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/kinematic_errors_json.hpp>
 #include <sarpd/sim/report.hpp>
 
 namespace sarpd::sim {
@@ -51,6 +52,11 @@ json robotEntry(const DatasetFrame& f, const fs::path& dir) {
   for (const auto& q : f.q)
     j["q"].push_back(fromJoints(q));
   j["jaw"] = f.jaw;
+  if (!f.q_setpoint.empty()) {
+    j["q_setpoint"] = json::array();
+    for (const auto& q : f.q_setpoint)
+      j["q_setpoint"].push_back(fromJoints(q));
+  }
   return j;
 }
 
@@ -106,7 +112,10 @@ DatasetWriter::DatasetWriter(fs::path out, DatasetInfo info, const WorldSetup& w
   if (ec)
     throw Error::inFile(partial_.string(), "",
                         fmt::format("cannot create the folder: {}", ec.message()));
-  camera::writeOpenCvStereoCalibration(partial_ / "rig.xml", world_.rig, 1e-3);
+  // What the console knows of the endoscope; the camera's own, when it differs, is ground truth.
+  camera::writeOpenCvStereoCalibration(partial_ / "rig.xml", world_.rig_calibrated, 1e-3);
+  if (info_.ground_truth && !(world_.rig == world_.rig_calibrated))
+    camera::writeOpenCvStereoCalibration(partial_ / "truth" / "rig_true.xml", world_.rig, 1e-3);
 }
 
 DatasetWriter::~DatasetWriter() {
@@ -122,6 +131,7 @@ void DatasetWriter::addCommand(const ConsoleCommand& command) {
 DatasetFrame DatasetWriter::writeFrame(const RobotFrame& frame, const std::string& name) {
   const std::size_t arms = world_.arms.size();
   if (frame.q.size() != arms || frame.jaw.size() != arms ||
+      (!frame.q_setpoint.empty() && frame.q_setpoint.size() != arms) ||
       (info_.ground_truth &&
        (frame.truth.tool_masks_left.size() != arms || frame.truth.scene.tools.size() != arms)))
     throw Error(fmt::format("DatasetWriter: frame {} does not have {} arms", frame.index, arms));
@@ -130,6 +140,7 @@ DatasetFrame DatasetWriter::writeFrame(const RobotFrame& frame, const std::strin
   f.index = frame.index;
   f.q = frame.q;
   f.jaw = frame.jaw;
+  f.q_setpoint = frame.q_setpoint;
   const std::string ext = options_.image_format == "jpg" ? ".jpg" : ".png";
   f.left = partial_ / "frames" / (name + "_left" + ext);
   f.right = partial_ / "frames" / (name + "_right" + ext);
@@ -185,6 +196,15 @@ fs::path DatasetWriter::finish(TimeNs duration) {
     truth["T_cam_base_true"] = json::array();
     for (const ArmSetup& arm : world_.arms)
       truth["T_cam_base_true"].push_back(fromPose(arm.T_cam_base_true));
+    if (!(world_.rig == world_.rig_calibrated)) truth["rig_true"] = "truth/rig_true.xml";
+    // The realistic world's robot: its kind, and each arm's kinematic errors (null: none).
+    if (world_.kind != WorldKind::kNominal) {
+      truth["world"]["kind"] = std::string(toString(world_.kind));
+      truth["world"]["kinematic_errors"] = json::array();
+      for (const ArmSetup& arm : world_.arms)
+        truth["world"]["kinematic_errors"].push_back(
+            arm.kinematic_errors ? kinematicErrorsJson(*arm.kinematic_errors) : json(nullptr));
+    }
     truth["scene"]["T_cam_board"] = fromPose(world_.scene.T_cam_board);
     truth["scene"]["T_cam_peg"] = json::array();
     for (const Pose& T : world_.scene.T_cam_peg)

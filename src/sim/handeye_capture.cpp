@@ -180,7 +180,7 @@ HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
       calibration::planCapturePoses(psm, world.rig.left, arm.T_cam_base_true, true_mount, plan);
 
   fs::create_directories(out / "images");
-  camera::writeOpenCvStereoCalibration(out / "rig.xml", world.rig, 1e-3);
+  camera::writeOpenCvStereoCalibration(out / "rig.xml", world.rig_calibrated, 1e-3);
   const RayMap left_rays = rayMap(world.rig.left);
   const RayMap right_rays = rayMap(world.rig.right);
   const std::vector<Vec3> corners = calibration::boardCorners(true_mount.board);

@@ -122,6 +122,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
     accumulator.add(fm);
   result.summary = accumulator.summary();
   result.run = parts.run;
+  result.run.world = scorer.world(parts.run.seed);
   result.timing.mode = "lockstep";
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =

@@ -207,6 +207,47 @@ TEST(LockstepPipeline, WristOffsetsMoveTheTrueToolsSlightly) {
   }
 }
 
+// The realistic world (issue 29), with the true hand-eye and no tracker: the slave trails its
+// setpoints by tens of milliseconds, the robot's kinematics and the lens are not the console's,
+// so even a perfect hand-eye leaves the prediction and the kinematics off, by about a millimetre.
+// The nominal world, the same run: exact, and world.* says so.
+TEST(LockstepPipeline, TheRealisticWorldIsNotTheConsolesTwin) {
+  PipelineOptions o = shortRun();
+  o.duration_s = 4.0;
+  o.world.kind = WorldKind::kRealistic;
+  const PipelineResult r = runLockstep(o);
+  ASSERT_TRUE(r.run.world.has_value());
+  const WorldInfo& w = *r.run.world;
+  EXPECT_EQ(w.name, "realistic");
+  EXPECT_EQ(w.seed, o.seed);
+  ASSERT_TRUE(w.slave_lag && w.joint_tracking_error_rms && w.kinematic_tip_error_rms &&
+              w.lens_reprojection_shift_px);
+  EXPECT_GT(*w.slave_lag, 0.010);
+  EXPECT_LT(*w.slave_lag, 0.080);
+  EXPECT_GT(*w.joint_tracking_error_rms, 1e-4);
+  EXPECT_GT(*w.kinematic_tip_error_rms, 0.2e-3);
+  EXPECT_LT(*w.kinematic_tip_error_rms, 8e-3);
+  EXPECT_GT(*w.lens_reprojection_shift_px, 0.05);
+  ASSERT_TRUE(r.summary.prediction_tip_error.all && r.summary.kinematics_only_tip_error.all);
+  EXPECT_GT(r.summary.prediction_tip_error.all->mean, 0.1e-3) << "prediction no longer exact";
+  EXPECT_GT(r.summary.kinematics_only_tip_error.all->mean, 0.2e-3);
+  ASSERT_TRUE(r.summary.prediction_iou.all.has_value());
+  EXPECT_GT(r.summary.prediction_iou.all->mean, 0.7);
+
+  o.world.kind = WorldKind::kNominal;
+  const PipelineResult n = runLockstep(o);
+  ASSERT_TRUE(n.run.world.has_value());
+  EXPECT_EQ(n.run.world->name, "nominal");
+  EXPECT_FALSE(n.run.world->slave_lag.has_value()) << "the nominal robot sends no setpoints";
+  ASSERT_TRUE(n.run.world->lens_reprojection_shift_px.has_value());
+  EXPECT_EQ(*n.run.world->lens_reprojection_shift_px, 0.0);
+  EXPECT_LT(n.summary.prediction_tip_error.all->max, 1e-9);
+  const nlohmann::json j = metricsJson(r.summary, r.run);
+  EXPECT_EQ(j["world"]["name"], "realistic");
+  EXPECT_NEAR(j["world"]["slave_lag_ms"].get<double>(), 1e3 * *w.slave_lag, 1e-6);
+  EXPECT_TRUE(metricsJson(n.summary, n.run)["world"]["slave_lag_ms"].is_null());
+}
+
 // metrics.json is the same text for the same seed (nothing from the wall clock is in it), and
 // another seed (other hand-eye error directions, operator variation) changes it.
 TEST(LockstepPipeline, SameSeedSameMetricsJsonOtherSeedDiffers) {

@@ -77,6 +77,25 @@ void putQuantity(json& out, const std::string& prefix, const QuantitySummary& q,
     putStatistics(out["per_tool"][toolName(run, i)], prefix, q.per_tool[i], scale);
 }
 
+json optionalScaled(const std::optional<double>& v, double scale) {
+  return v ? rounded(*v * scale) : json(nullptr);
+}
+
+json worldJson(const WorldInfo& w) {
+  constexpr double kMm = 1e3;
+  constexpr double kMs = 1e3;
+  constexpr double kDeg = 180.0 / std::numbers::pi;
+  json j;
+  j["name"] = w.name;
+  j["seed"] = w.seed;
+  j["slave_lag_ms"] = optionalScaled(w.slave_lag, kMs);
+  j["joint_tracking_error_rms_deg"] = optionalScaled(w.joint_tracking_error_rms, kDeg);
+  j["insertion_tracking_error_rms_mm"] = optionalScaled(w.insertion_tracking_error_rms, kMm);
+  j["kinematic_tip_error_rms_mm"] = optionalScaled(w.kinematic_tip_error_rms, kMm);
+  j["lens_reprojection_shift_px"] = optionalScaled(w.lens_reprojection_shift_px, 1.0);
+  return j;
+}
+
 }  // namespace
 
 std::optional<Statistics> computeStatistics(std::vector<double> samples) {
@@ -289,6 +308,8 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   // The display rate on the pipeline's clock: deterministic in lock-step.
   json& render = j["render"];
   putQuantity(render, "fps", summary.display_fps, 1.0, run);
+
+  if (run.world) j["world"] = worldJson(*run.world);
   return j;
 }
 

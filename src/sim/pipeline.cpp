@@ -48,6 +48,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.image_height = o.image_height;
   so.calibration = o.calibration;
   so.calibrated_handeyes = o.calibrated_handeyes;
+  so.world = o.world;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
   parts.world = scenario->world;
@@ -134,6 +135,7 @@ void PipelineOptions::validate() const {
                                          fmt::join(names, ", ")));
     if (calibration.empty())
       throw Error::inOptions(kOptions, "calibration", "the endoscope calibration file is not set");
+    world.validate();
   } else if (!occlusions.empty()) {
     throw Error::inOptions(kOptions, "occlusions",
                            "a dataset's images are recorded: occlusions need the simulator");

@@ -25,7 +25,7 @@ console::ConsoleConfig consoleConfig(const PipelineParts& parts, const PipelineO
                                      bool asynchronous_tracking) {
   console::ConsoleConfig config;
   config.arms = parts.console_arms;
-  config.rig = parts.world.rig;
+  config.rig = parts.world.rig_calibrated;
   console::ConsoleOptions& c = config.options;
   c.delay_s = options.delay_s;
   c.prediction = options.prediction;

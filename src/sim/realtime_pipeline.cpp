@@ -97,6 +97,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   const int gl_height = parts.world.rig.left.height;
   const TimeNs end = parts.end;
   std::vector<FrameMetrics> frames;
+  WorldInfo world;  ///< the console thread's scorer's, set as it finishes
   sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
@@ -209,6 +210,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
             scorer.score(envelope.payload);
           rejected = console.rejections();
           frames = scorer.takeFrames();
+          world = scorer.world(parts.run.seed);
         });
   });
 
@@ -226,6 +228,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.summary = accumulator.summary();
   result.frames = std::move(frames);
   result.run = parts.run;
+  result.run.world = std::move(world);
   result.timing.mode = "realtime";
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =

@@ -28,10 +28,15 @@ RunScorer::RunScorer(const WorldSetup& world, double delay_s)
     : world_(world),
       half_delay_(teleop::secondsToNs(0.5 * delay_s)),
       psms_(world.psms()),
-      // The left eye alone: the prediction IoU compares left silhouettes.
-      mask_camera_(world.rig.left, toolMeshes(psms_), world.scene_meshes, maskLook()) {
-  for (const kinematics::Psm& psm : psms_)
-    keypoints_.push_back(tracking::trackerKeypoints(psm.tool().geometry));
+      // The predicted silhouettes as the console draws them: its meshes through its calibrated
+      // camera; the left eye alone, the prediction IoU compares left silhouettes.
+      mask_camera_(world.rig_calibrated.left, toolMeshes(psms_), world.scene_meshes, maskLook()),
+      world_meter_(world) {
+  if (!(world.rig == world.rig_calibrated)) camera_true_ = world.rig.left;
+  for (std::size_t a = 0; a < psms_.size(); ++a) {
+    keypoints_.push_back(tracking::trackerKeypoints(psms_[a].tool().geometry));
+    true_psms_.push_back(world.arms[a].truePsm());
+  }
 }
 
 RunScorer::~RunScorer() = default;
@@ -74,8 +79,9 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     if (tool.tracking) {
       // The corrected kinematics of this frame's joints against its truth.
       if (truth.q.size() == arms && truth.jaw.size() == arms) {
-        const TrackingTruth t{psms_[a].fk(truth.q[a], truth.jaw[a]), arm.T_cam_base_true};
-        evaluateTracking(world_.rig.left, tool.fk_measured, tool.T_cam_base,
+        const TrackingTruth t{true_psms_[a].fk(truth.q[a], truth.jaw[a]), arm.T_cam_base_true,
+                              camera_true_};
+        evaluateTracking(world_.rig_calibrated.left, tool.fk_measured, tool.T_cam_base,
                          arm.T_cam_base_calibrated, t, keypoints_[a], m);
       }
       m.tracking_confidence = tool.tracking_confidence;
@@ -98,6 +104,7 @@ void RunScorer::score(const RobotFrame& frame) {
   // The 1 us slack absorbs the rounding of frame times to whole nanoseconds.
   const auto last = pending_.upper_bound(frame.stamp + 1000);
   const FrameTruth& truth = frame.truth;
+  world_meter_.observe(frame);
   if (truth.tool_masks_left.empty() && truth.p_tip_cam.empty() && truth.scene.tools.empty()) {
     // A real robot's frame (a dataset without ground truth): nothing to score against.
     pending_.erase(pending_.begin(), last);

@@ -42,6 +42,7 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
   const PegTransferSetup& setup = op.setup();
   s.world.scenario = "peg-transfer";
   s.world.rig = rig;
+  s.world.rig_calibrated = rig;
   s.world.scene_meshes = sceneMeshesForLayout(setup.layout);
   s.world.scene = sceneStateForLayout(setup.layout);
   s.world.peg_transfer = setup.layout;
@@ -91,6 +92,7 @@ Scenario davinciReplay(const ScenarioOptions& o, const camera::StereoRig& rig) {
   Scenario s;
   s.world.scenario = "davinci-replay";
   s.world.rig = rig;
+  s.world.rig_calibrated = rig;
   double far_tip_z = 0.0;
   for (const auto& [name, key] : {std::pair{"PSM1", "psm1"}, std::pair{"PSM2", "psm2"}}) {
     const DavinciRecording recording =
@@ -152,6 +154,7 @@ void ScenarioOptions::validate() const {
                            fmt::format("must be in [0, 90] deg, got {}", handeye_error_deg));
   if (calibration.empty())
     throw Error::inOptions(kOptions, "calibration", "the endoscope calibration file is not set");
+  world.validate();
 }
 
 std::unique_ptr<CommandSource> Scenario::commands() const {
@@ -177,7 +180,23 @@ Scenario makeScenario(const ScenarioOptions& options) {
   Scenario s =
       options.name == "davinci-replay" ? davinciReplay(options, rig) : pegTransfer(options, rig);
   setCalibratedHandEyes(s.world, options.calibrated_handeyes);
+  applyWorldEffects(s.world, options.world, options.seed);
   return s;
+}
+
+void applyWorldEffects(WorldSetup& world, const WorldOptions& options, std::uint64_t seed) {
+  options.validate();
+  world.kind = options.kind;
+  if (!options.realistic()) return;
+  for (std::size_t a = 0; a < world.arms.size(); ++a) {
+    ArmSetup& arm = world.arms[a];
+    if (options.kinematic_errors) {
+      arm.kinematic_errors = drawKinematicErrors(options.kinematics, seed, a);
+      arm.wrist_offset_rad = {};  // the errors' joint offsets include the wrist's
+    }
+    if (options.slave_dynamics) arm.dynamics = armDynamics(options, seed, a);
+  }
+  if (options.lens_errors) world.rig = trueRig(world.rig_calibrated, options.lens, seed);
 }
 
 std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed, std::size_t arm) {

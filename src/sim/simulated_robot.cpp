@@ -7,6 +7,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
+#include <sarpd/teleop/delay_channel.hpp>
 
 namespace sarpd::sim {
 
@@ -63,6 +64,14 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
     wrist_offsets_.push_back(world.arms[a].wrist_offset_rad);
     slaves_.emplace_back(psms_[a], teleop::SimulatedPsmOptions{}, world.arms[a].q0,
                          world.arms[a].jaw0);
+    true_psms_.push_back(world.arms[a].truePsm());
+    dynamics_.emplace_back();
+    if (world.arms[a].dynamics)
+      dynamics_.back().emplace(*world.arms[a].dynamics, world.arms[a].q0,
+                               teleop::detail::splitMix64At(options_.seed, 0x656e63 + a));
+    transmission_.emplace_back();
+    if (world.arms[a].kinematic_errors)
+      transmission_.back().emplace(*world.arms[a].kinematic_errors, world.arms[a].q0);
   }
   const std::vector<std::string> arm_names = world.armNames();
   for (const OcclusionWindow& w : options_.occlusions)
@@ -115,9 +124,20 @@ void SimulatedRobot::command(const std::vector<teleop::SlaveTarget>& targets, Ti
 }
 
 void SimulatedRobot::advance(TimeNs t) {
-  for (auto& slave : slaves_)
-    slave.step(teleop::nsToSeconds(t - last_t_));
+  for (std::size_t a = 0; a < slaves_.size(); ++a) {
+    slaves_[a].step(teleop::nsToSeconds(t - last_t_));
+    if (dynamics_[a]) {
+      dynamics_[a]->setSetpoint(slaves_[a].setpointJoints());
+      dynamics_[a]->advance(t);
+    }
+    // The wrist's play follows the motors as they move.
+    if (transmission_[a]) (void)transmission_[a]->trueJoints(motorJoints(a));
+  }
   last_t_ = t;
+}
+
+kinematics::PsmJoints SimulatedRobot::motorJoints(std::size_t a) const {
+  return dynamics_[a] ? dynamics_[a]->position() : slaves_[a].measuredJoints();
 }
 
 std::optional<TimeNs> SimulatedRobot::nextFrameTime() const {
@@ -133,11 +153,15 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   world_.tools.clear();
   std::vector<kinematics::PsmJoints> q_true(arms);
   for (std::size_t a = 0; a < arms; ++a) {
-    q_true[a] = slaves_[a].measuredJoints();
-    for (std::size_t k = 0; k < 3; ++k)
-      q_true[a][3 + k] += wrist_offsets_[a][k];
+    if (transmission_[a]) {
+      q_true[a] = transmission_[a]->trueJoints(motorJoints(a));
+    } else {
+      q_true[a] = motorJoints(a);
+      for (std::size_t k = 0; k < 3; ++k)
+        q_true[a][3 + k] += wrist_offsets_[a][k];
+    }
     ToolSceneState tool;
-    tool.fk = psms_[a].fk(q_true[a], slaves_[a].measuredJaw());
+    tool.fk = true_psms_[a].fk(q_true[a], slaves_[a].measuredJaw());
     tool.T_cam_base = T_cam_base_true_[a];
     T_cam_tip_true[a] = T_cam_base_true_[a] * tool.fk.T_base_tip();
     world_.tools.push_back(tool);
@@ -189,8 +213,9 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   out.left = std::move(image.left);
   out.right = std::move(image.right);
   for (std::size_t a = 0; a < arms; ++a) {
-    out.q.push_back(slaves_[a].measuredJoints());
+    out.q.push_back(dynamics_[a] ? dynamics_[a]->measure() : slaves_[a].measuredJoints());
     out.jaw.push_back(slaves_[a].measuredJaw());
+    if (dynamics_[a]) out.q_setpoint.push_back(slaves_[a].setpointJoints());
     out.truth.q.push_back(q_true[a]);
     out.truth.jaw.push_back(slaves_[a].measuredJaw());
     out.truth.p_tip_cam.push_back(T_cam_tip_true[a].translation());

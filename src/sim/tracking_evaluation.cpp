@@ -17,7 +17,8 @@ void evaluateTracking(const camera::CameraModel& camera, const kinematics::PsmFk
     const auto shown =
         camera::project(camera, T_cam_base_tracked * (fk_measured.link(k.link) * k.p_link));
     const auto seen =
-        camera::project(camera, truth.T_cam_base_true * (truth.fk_true.link(k.link) * k.p_link));
+        camera::project(truth.camera_true ? *truth.camera_true : camera,
+                        truth.T_cam_base_true * (truth.fk_true.link(k.link) * k.p_link));
     if (!shown || !seen) continue;
     sum += (*shown - *seen).norm();
     ++count;

@@ -26,6 +26,10 @@ void setCalibratedHandEyes(WorldSetup& world, const std::vector<ArmHandEye>& han
   }
 }
 
+kinematics::Psm ArmSetup::truePsm() const {
+  return kinematic_errors ? trueKinematics(psm(), *kinematic_errors) : psm();
+}
+
 std::vector<kinematics::Psm> WorldSetup::psms() const {
   std::vector<kinematics::Psm> out;
   for (const ArmSetup& arm : arms)

@@ -65,7 +65,7 @@ ViewerSession::ViewerSession(const ViewerOptions& options, sim::Scenario scenari
       recorder_(options.trials_csv) {
   console::ConsoleConfig config;
   config.arms = scenario.consoleArms();
-  config.rig = world_.rig;
+  config.rig = world_.rig_calibrated;
   config.options.delay_s = delay_s_;
   config.options.prediction = options.prediction;
   config.options.tracking = true;  // setTracking() turns it off and on from the panel

@@ -86,4 +86,7 @@ expect_stderr_contains "000002_left.png"
 tail -n 1 "$WORK/err" | grep -q "^sarpd: error: .*000002_left.png" || fail "last line: $(tail -n 1 "$WORK/err")"
 [ ! -e "$WORK/bad2/metrics.json" ] && [ ! -e "$WORK/bad2/report.md" ] &&
   [ ! -e "$WORK/bad2/demo.mp4" ] || fail "a failed replay left outputs: $(ls "$WORK/bad2")"
+expect_exit 2 "$SARPD" sim record --out "$WORK/bad-seed" --seed -3
+expect_stderr_contains "--seed"
+expect_one_line_stderr
 echo "dataset: ok"

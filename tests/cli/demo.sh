@@ -51,7 +51,32 @@ expect_exit 2 "$SARPD" demo --out "$WORK/bad" --image-size 960by540
 expect_stderr_contains "--image-size"
 expect_one_line_stderr
 
+# The realistic world: metrics.json says what the console was up against.
+RW="$WORK/realistic"
+expect_exit 0 "$SARPD" demo --out "$RW" --world realistic --duration 2.5 --seed 1001 --no-tracking
+python3 - "$RW/metrics.json" <<'PY' || fail "realistic metrics.json lacks world.*: $(head -c 600 "$RW/metrics.json")"
+import json, sys
+w = json.load(open(sys.argv[1]))["world"]
+assert w["name"] == "realistic" and w["seed"] == 1001, w
+assert 5.0 < w["slave_lag_ms"] < 150.0, w
+assert w["joint_tracking_error_rms_deg"] > 0 and w["insertion_tracking_error_rms_mm"] > 0, w
+assert 0.1 < w["kinematic_tip_error_rms_mm"] < 10.0, w
+assert w["lens_reprojection_shift_px"] > 0, w
+PY
+grep -q '"name": "nominal"' "$OUT/metrics.json" || fail "the default run's world is not nominal"
+
 # Error paths.
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --world mars
+expect_stderr_contains "--world: unknown world 'mars'"
+expect_one_line_stderr
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --world realistic --focal-error-pct 50
+expect_stderr_contains "--focal-error-pct"
+expect_one_line_stderr
+for seed in -3 1.5 x; do
+  expect_exit 2 "$SARPD" demo --out "$WORK/bad" --seed "$seed"
+  expect_stderr_contains "--seed"
+  expect_one_line_stderr
+done
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --scenario no-such-task
 expect_stderr_contains "unknown scenario 'no-such-task'"
 expect_stderr_contains "davinci-replay"

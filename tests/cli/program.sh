@@ -8,5 +8,12 @@ expect_exit 0 "$SARPD" --version
 expect_stdout_contains "sarpd 0."
 
 expect_exit 2 "$SARPD" no-such-command
+expect_one_line_stderr
 expect_exit 2 "$SARPD"
+expect_one_line_stderr
+
+# Every command that takes a random seed refuses a negative one (CLI11 alone would wrap it).
+expect_exit 2 "$SARPD" view --seed -3
+expect_stderr_contains "--seed"
+expect_one_line_stderr
 echo "program: ok"

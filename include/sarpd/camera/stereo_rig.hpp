@@ -25,6 +25,11 @@ struct StereoRig {
   [[nodiscard]] StereoRig resampled(int width, int height) const;
   /// Distance between the two optical centres, metres.
   [[nodiscard]] double baseline() const { return T_right_left.translation().norm(); }
+
+  friend bool operator==(const StereoRig& a, const StereoRig& b) {
+    return a.left == b.left && a.right == b.right &&
+           a.T_right_left.matrix() == b.T_right_left.matrix();
+  }
 };
 
 }  // namespace sarpd::camera

@@ -23,6 +23,9 @@ struct DelayedFrame {
   cv::Mat right;
   std::vector<kinematics::PsmJoints> q;  ///< measured joints, one per arm
   std::vector<double> jaw;               ///< measured jaw, one per arm
+  /// The joints the robot's controllers were driving to when the frame was taken (dVRK's
+  /// setpoint_js), one per arm; empty when the robot side does not send them.
+  std::vector<kinematics::PsmJoints> q_setpoint;
 };
 
 }  // namespace sarpd::console

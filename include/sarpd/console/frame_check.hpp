@@ -26,7 +26,7 @@ namespace sarpd::console {
 enum class FrameRejection {
   kNone,             ///< accepted
   kBadImages,        ///< empty, not CV_8UC3, or not the rig's size
-  kNonFiniteJoints,  ///< a joint or jaw value is NaN or infinite, or one per arm is missing
+  kNonFiniteJoints,  ///< a joint, setpoint or jaw value is NaN or infinite, or an arm's missing
   kBlack,            ///< either image has every channel mean below black_max_mean
   kFrozen,           ///< both images equal to the last good frame's, the joints not
   kNotNewer,         ///< stamp at or before the last good frame's

@@ -44,6 +44,8 @@ struct DatasetFrame {
   std::filesystem::path left, right, tool_masks;
   std::vector<kinematics::PsmJoints> q;  ///< measured, per arm
   std::vector<double> jaw;
+  /// The joints the controllers drove to (dVRK's setpoint_js), per arm; empty when not recorded.
+  std::vector<kinematics::PsmJoints> q_setpoint;
   std::vector<kinematics::PsmJoints> q_true;  ///< ground truth, per arm
   std::vector<double> jaw_true;
   std::vector<Pose> T_cam_ring;  ///< ground truth, per ring

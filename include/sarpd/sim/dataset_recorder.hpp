@@ -27,6 +27,7 @@ struct RecordOptions {
   int image_height = 0;
   std::filesystem::path calibration;            ///< OpenCV stereo calibration (T in mm)
   std::vector<ArmHandEye> calibrated_handeyes;  ///< ScenarioOptions::calibrated_handeyes
+  WorldOptions world;                           ///< ScenarioOptions::world
   DatasetWriterOptions writer;
 
   /// Throws sarpd::Error::inOptions("RecordOptions", field, ...).

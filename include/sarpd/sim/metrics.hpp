@@ -78,6 +78,25 @@ struct FrameMetrics {
   bool stale = false;
 };
 
+/// How hard the run's world was (metrics.json's world.*, issue 29): what the console was up
+/// against, measured on the robot's frames and their truth. nullopt: not measured (no setpoints
+/// sent, no ground truth).
+struct WorldInfo {
+  std::string name;  ///< "nominal", "realistic", or "recorded" (a real robot's dataset)
+  std::uint64_t seed = 0;
+  /// The shift (s) that best aligns the measured joints to the setpoints the robot sent.
+  std::optional<double> slave_lag;
+  /// RMS of setpoint - measured over the frames: revolute joints (rad), the insertion (m).
+  std::optional<double> joint_tracking_error_rms;
+  std::optional<double> insertion_tracking_error_rms;
+  /// RMS over frames and tools of |true tip - tip of the nominal kinematics at the measured
+  /// joints|, both through the TRUE hand-eye: the error the robot's kinematics alone cause (m).
+  std::optional<double> kinematic_tip_error_rms;
+  /// The camera's deviation from its calibration: the mean reprojection shift (px) at the tools'
+  /// mean depth (sim/lens_errors.hpp).
+  std::optional<double> lens_reprojection_shift_px;
+};
+
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it
 /// measured.
 struct RunInfo {
@@ -87,6 +106,7 @@ struct RunInfo {
   bool prediction_enabled = true;
   bool tracking_enabled = true;
   std::vector<std::string> tool_names;  ///< e.g. {"PSM1", "PSM2"}; missing ones are "tool<i>"
+  std::optional<WorldInfo> world;       ///< metrics.json's "world", when measured
 };
 
 /// Statistics of one quantity over the summarised frames (all tools pooled, or one tool).

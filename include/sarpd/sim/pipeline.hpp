@@ -75,6 +75,8 @@ struct PipelineOptions {
   /// Calibrated hand-eyes for the console instead of the scenario's or dataset's
   /// (setCalibratedHandEyes).
   std::vector<ArmHandEye> calibrated_handeyes;
+  /// The simulated world: nominal or realistic (ScenarioOptions::world). Ignored with a dataset.
+  WorldOptions world;
   /// Tools hidden behind a flap of tissue for a while (occlusion.hpp); the simulated robot only.
   std::vector<OcclusionWindow> occlusions;
   /// Faults in the link, the camera, the encoders and the master (fault_schedule.hpp, `--faults`).

@@ -12,6 +12,7 @@
 // drawn in the true scene), from construction to destruction.
 
 #include <map>
+#include <optional>
 #include <vector>
 
 #include <sarpd/console/display_record.hpp>
@@ -19,6 +20,7 @@
 #include <sarpd/sim/endoscope_renderer.hpp>
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/world_meter.hpp>
 #include <sarpd/sim/world_setup.hpp>
 
 namespace sarpd::sim {
@@ -45,6 +47,8 @@ class RunScorer {
   void setDelay(double delay_s);
 
   [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
+  /// How hard the world was, over the frames score() saw (world_meter.hpp).
+  [[nodiscard]] WorldInfo world(std::uint64_t seed) const { return world_meter_.summary(seed); }
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
 
  private:
@@ -56,12 +60,15 @@ class RunScorer {
 
   WorldSetup world_;
   TimeNs half_delay_ = 0;
-  std::vector<kinematics::Psm> psms_;
+  std::vector<kinematics::Psm> psms_;               ///< the console's kinematics
+  std::vector<kinematics::Psm> true_psms_;          ///< the robot's (its kinematic errors)
+  std::optional<camera::CameraModel> camera_true_;  ///< the camera's, when not the calibrated one
   std::vector<std::vector<kinematics::ToolKeypoint>> keypoints_;  ///< the tracker's, per arm
   EndoscopeRenderer mask_camera_;
   FrameTruth shown_truth_;
   std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
   std::vector<FrameMetrics> frames_;
+  WorldMeter world_meter_;
 };
 
 }  // namespace sarpd::sim

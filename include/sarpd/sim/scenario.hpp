@@ -50,6 +50,9 @@ struct ScenarioOptions {
   /// Calibrated hand-eyes that replace the drawn ones (setCalibratedHandEyes) after the true
   /// ones are drawn from them: the camera sees the same world, the console knows it better.
   std::vector<ArmHandEye> calibrated_handeyes;
+  /// The nominal world (the console's own parts) or the realistic one, its effects drawn from
+  /// the seed (world_options.hpp).
+  WorldOptions world;
 
   /// Throws sarpd::Error::inOptions("ScenarioOptions", field, ...).
   void validate() const;
@@ -71,6 +74,11 @@ struct Scenario {
 
 /// Builds the scenario; throws sarpd::Error for an unknown name or unreadable files.
 [[nodiscard]] Scenario makeScenario(const ScenarioOptions& options);
+
+/// Makes `world` the realistic world of `options` for `seed` (nothing in the nominal one): each
+/// arm's kinematic errors (which replace its wrist offsets) and dynamics, the camera's true rig
+/// (the console keeps rig_calibrated).
+void applyWorldEffects(WorldSetup& world, const WorldOptions& options, std::uint64_t seed);
 
 /// T_cam_base_true = T_cam_base_calibrated * T_error, T_error a translation of error_m and a
 /// rotation of error_rad about directions drawn from the seed (one pair per arm).

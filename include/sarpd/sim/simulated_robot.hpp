@@ -1,10 +1,13 @@
 #pragma once
 
 // The simulator's robot side (DESIGN §6): one SimulatedPsm per arm servoing to the targets as
-// they arrive, and the stereo endoscope drawing the TRUE scene at each frame (slave FK, the TRUE
-// hand-eye, the rings: a ring follows the jaws between the operator's grasp and release, which
-// happen on the robot d/2 after the operator's time of the event). With interactive_task the
-// rings and pegs respond to the tools instead (PegTransferTask: grasp, hand-off, place, the
+// they arrive, and the stereo endoscope drawing the TRUE scene at each frame (the robot's FK, the
+// TRUE hand-eye, the rings: a ring follows the jaws between the operator's grasp and release, which
+// happen on the robot d/2 after the operator's time of the event). In the realistic world the
+// servo step's joints are a setpoint that each arm's controller and plant follow (ArmDynamics), the
+// encoders measure the plant, and the links are where the transmission and the robot's true
+// kinematics put them (KinematicErrors); the frames carry the setpoints too. With interactive_task
+// the rings and pegs respond to the tools instead (PegTransferTask: grasp, hand-off, place, the
 // task's errors), for a person driving the simulator live.
 //
 // THREADING: needs a current GL context on the calling thread (the EndoscopeRenderer's).
@@ -12,7 +15,9 @@
 #include <optional>
 #include <vector>
 
+#include <sarpd/sim/arm_dynamics.hpp>
 #include <sarpd/sim/endoscope_renderer.hpp>
+#include <sarpd/sim/kinematic_errors.hpp>
 #include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/sim/peg_transfer_task.hpp>
@@ -65,10 +70,16 @@ class SimulatedRobot final : public RobotSide {
   void resetTask();
 
  private:
+  /// Where arm a's motors are: its plant (the realistic world) or the servo step's joints.
+  [[nodiscard]] kinematics::PsmJoints motorJoints(std::size_t a) const;
+
   SimulatedRobotOptions options_;
   std::vector<kinematics::Psm> psms_;
   std::vector<Pose> T_cam_base_true_;
   std::vector<teleop::SimulatedPsm> slaves_;
+  std::vector<kinematics::Psm> true_psms_;                      ///< the robot's kinematics
+  std::vector<std::optional<ArmDynamics>> dynamics_;            ///< the realistic world's
+  std::vector<std::optional<JointTransmission>> transmission_;  ///< the realistic world's
   EndoscopeRenderer camera_;
   SceneState world_;
   std::vector<PegTransferEvent> events_;  ///< sorted by stamp

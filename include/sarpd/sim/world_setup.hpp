@@ -1,10 +1,11 @@
 #pragma once
 
-// What both sides of the pipeline agree on before a run (DESIGN §6): the arms with their
-// calibrated and true hand-eyes and start joints, the stereo rig and the scene. A scenario
-// (scenario.hpp) builds it from the simulator's options; a dataset (dataset.hpp) from its files.
-// The console uses the calibrated hand-eye; the true one is used only to render the robot's
-// camera and to score the metrics.
+// The world of a run (DESIGN §6): the arms with their calibrated and true hand-eyes, their start
+// joints and, in the realistic world, their true kinematics and dynamics; the stereo rig the
+// camera has and the one it was calibrated as; the scene. A scenario (scenario.hpp) builds it
+// from the simulator's options; a dataset (dataset.hpp) from its files. The console is given
+// only what a console knows of it (console_setup.hpp: the calibrated hand-eyes, the calibrated
+// rig); the rest renders the robot's camera and scores the metrics.
 
 #include <array>
 #include <optional>
@@ -15,6 +16,7 @@
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/scene_state.hpp>
+#include <sarpd/sim/world_options.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
 namespace sarpd::sim {
@@ -30,16 +32,27 @@ struct ArmSetup {
   /// ones plus these (rad): the encoders' small offsets, which the console does not know.
   std::array<double, 3> wrist_offset_rad{};
   double jaw0 = 0.0;
+  /// The realistic world: the robot's true kinematics and joint transmission (the nominal
+  /// world: none, the robot is its data sheet but for wrist_offset_rad).
+  std::optional<KinematicErrors> kinematic_errors;
+  /// The realistic world: the slave's joints as a controller on a plant (the nominal world:
+  /// none, the measured joints are the servo step's setpoint).
+  std::optional<ArmDynamicsOptions> dynamics;
 
-  /// The kinematics of arm_model + tool_model (sarpd::Error for an unknown name).
+  /// The kinematics of arm_model + tool_model (sarpd::Error for an unknown name): the console's.
   [[nodiscard]] kinematics::Psm psm() const;
+  /// The robot's own: psm() with the kinematic errors, when it has them.
+  [[nodiscard]] kinematics::Psm truePsm() const;
 };
 
 struct WorldSetup {
   std::string scenario;  ///< "peg-transfer", "davinci-replay"
+  WorldKind kind = WorldKind::kNominal;
   std::vector<ArmSetup> arms;
-  camera::StereoRig
-      rig;  ///< the endoscope (the simulator renders with it, the console draws with it)
+  camera::StereoRig rig;  ///< the endoscope as it is: the simulator's camera renders with it
+  /// The endoscope as it was calibrated: what the console reads (the realistic world's lens
+  /// errors apart, the same as rig).
+  camera::StereoRig rig_calibrated;
   SceneMeshes scene_meshes;
   /// The static scene at the start: board, pegs, rings where they begin; no tools.
   SceneState scene;
