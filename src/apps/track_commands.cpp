@@ -1,6 +1,7 @@
 // `sarpd track DATASET --out FILE.json`: the tracker run offline over a recorded dataset (sarpd sim
 // record), frame by frame as the console would see the delayed frames, with the evaluation
-// against the dataset's ground truth: per frame and summarised, with the demo's metric names.
+// against the dataset's ground truth: per frame and summarised, with the demo's metric names. A
+// dataset without ground truth (a real recording) is tracked all the same, its figures null.
 
 #include <chrono>
 #include <cmath>
@@ -126,13 +127,18 @@ void runTrack(const TrackArgs& args) {
       const sim::ArmSetup& arm = dataset.world.arms[a];
       const tracking::ToolTrackResult& r = results[a];
       sim::ToolFrameMetrics& m = fm.tools[a];
-      const sim::TrackingTruth truth{
-          arm.truePsm().fk(loaded.truth.q[a], loaded.truth.jaw[a]), arm.T_cam_base_true,
-          dataset.world.rig == dataset.world.rig_calibrated
-              ? std::nullopt
-              : std::optional<camera::CameraModel>(dataset.world.rig.left)};
-      sim::evaluateTracking(dataset.world.rig_calibrated.left, fk_measured[a], r.T_cam_base,
-                            arm.T_cam_base_calibrated, truth, tools[a].keypoints, m);
+      // A recording without ground truth (a real robot's) leaves every figure that needs the
+      // truth empty: null in the JSON, n/a in the summary line.
+      std::optional<sim::TrackingTruth> truth;
+      if (dataset.ground_truth) {
+        truth = sim::TrackingTruth{
+            arm.truePsm().fk(loaded.truth.q[a], loaded.truth.jaw[a]), arm.T_cam_base_true,
+            dataset.world.rig == dataset.world.rig_calibrated
+                ? std::nullopt
+                : std::optional<camera::CameraModel>(dataset.world.rig.left)};
+        sim::evaluateTracking(dataset.world.rig_calibrated.left, fk_measured[a], r.T_cam_base,
+                              arm.T_cam_base_calibrated, *truth, tools[a].keypoints, m);
+      }
       m.tracking_confidence = r.confidence;
       m.tracking_status = r.status;
       jf["tools"].push_back(
@@ -168,12 +174,12 @@ void runTrack(const TrackArgs& args) {
                              {"score", k.score},
                              {"found", k.found},
                              {"kept", k.kept}};
-        if (key != nullptr) {
+        if (key != nullptr && truth) {
           const Pose T_eye_cam =
               k.eye == 0 ? Pose::Identity() : dataset.world.rig_calibrated.T_right_left;
           const auto uv = camera::project(
               k.eye == 0 ? dataset.world.rig_calibrated.left : dataset.world.rig_calibrated.right,
-              T_eye_cam * (arm.T_cam_base_true * (truth.fk_true.link(key->link) * key->p_link)));
+              T_eye_cam * (arm.T_cam_base_true * (truth->fk_true.link(key->link) * key->p_link)));
           if (uv) jk["true_px"] = {uv->x(), uv->y()};
         }
         jf["tools"].back()["keypoints"].push_back(std::move(jk));
@@ -194,6 +200,7 @@ void runTrack(const TrackArgs& args) {
   nlohmann::json out;
   out["dataset"] = args.dataset;
   out["eyes"] = args.eyes;
+  out["ground_truth"] = dataset.ground_truth;
   out["frames"] = tracked_frames;
   out["warmup_s"] = args.warmup_s;
   out["tracking"] = summary["tracking"];

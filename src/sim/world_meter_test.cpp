@@ -21,7 +21,8 @@ JointSeries laggingSeries(double lag_s, int frames, double amplitude = 0.2) {
   const auto at = [&](double t) {
     kinematics::PsmJoints q{};
     for (std::size_t j = 0; j < 6; ++j)
-      q[j] = (j == 2 ? 0.1 : 1.0) * amplitude * std::sin(2.0 * std::numbers::pi * 0.4 * t + j);
+      q[j] = (j == 2 ? 0.1 : 1.0) * amplitude *
+             std::sin(2.0 * std::numbers::pi * 0.4 * t + static_cast<double>(j));
     return q;
   };
   for (int i = 0; i < frames; ++i) {

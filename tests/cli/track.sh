@@ -141,6 +141,39 @@ print(f"window solve: tip error {a:.2f} mm, hand-eye {ha:.2f} mm with it; {b:.2f
       f"without; {len(solved)} solutions taken")
 PY
 
+# A recording without ground truth (a real robot's, docs/datasets.md): the same frames with the
+# truth taken out. It is tracked all the same; every figure that needs the truth is null.
+REAL="$WORK/real"
+cp -r "$DS" "$REAL"
+rm -rf "$REAL/ground_truth.json" "$REAL/truth"
+python3 - "$REAL/index.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1]))
+del j["ground_truth"]
+j["scenario"] = "recorded"
+json.dump(j, open(sys.argv[1], "w"))
+PY
+expect_exit 0 "$SARPD" track "$REAL" --out "$WORK/real.json" --max-frames 20
+expect_stdout_contains "tip error n/a mm"
+python3 - "$WORK/real.json" <<'PY' || fail "track.json without ground truth is not right"
+import json, sys
+j = json.load(open(sys.argv[1]))
+assert j["ground_truth"] is False, j["ground_truth"]
+assert j["frames"] == 20 and len(j["per_frame"]) == 20, j["frames"]
+tools = [t for f in j["per_frame"] for t in f["tools"]]
+assert len(tools) == 40, len(tools)
+for t in tools:
+    for k in ("tip_error_mm", "kinematics_only_tip_error_mm", "handeye_error_mm",
+              "handeye_error_deg"):
+        assert t[k] is None, (k, t[k])
+    assert t["status"] in ("initialising", "tracking", "lost"), t["status"]
+    assert all("true_px" not in k for k in t["keypoints"]), "a keypoint has a true position"
+# The tracker ran: it found keypoints and says how sure it is.
+assert any(t["found"] > 0 for t in tools), "no keypoint found"
+assert any(t["status"] == "tracking" for t in tools), "never tracking"
+assert j["tracking"]["tip_error_mm_mean"] is None, j["tracking"]["tip_error_mm_mean"]
+PY
+
 # Errors: exit 2, one line naming the cause, no output file.
 expect_exit 2 "$SARPD" track "$WORK/no-such-dataset" --out "$WORK/bad.json"
 expect_stderr_contains "$WORK/no-such-dataset"
