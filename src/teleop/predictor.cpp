@@ -14,8 +14,19 @@ constexpr double kNsPerSecond = 1e9;
 
 }  // namespace
 
+const char* toString(PredictorModel model) {
+  switch (model) {
+    case PredictorModel::kSetpoint:
+      return "setpoint";
+    case PredictorModel::kDynamic:
+      return "dynamic";
+  }
+  return "unknown";
+}
+
 void PredictorOptions::validate() const {
   servo.validate();
+  response.validate();
   if (!std::isfinite(divergence_position_m) || divergence_position_m < 0.0) {
     throw Error::inOptions("PredictorOptions", "divergence_position_m",
                            fmt::format("must be finite and >= 0, got {}", divergence_position_m));

@@ -8,13 +8,23 @@
 #include <optional>
 
 #include <sarpd/kinematics/psm.hpp>
+#include <sarpd/teleop/slave_response.hpp>
 #include <sarpd/teleop/slave_servo.hpp>
 
 namespace sarpd::teleop {
 
+/// What the prediction shown is (--predictor): the paper's setpoint j_hat, or the joints the
+/// slave will measure, from a model of its response learnt on-line (slave_response.hpp).
+enum class PredictorModel { kSetpoint, kDynamic };
+
+[[nodiscard]] const char* toString(PredictorModel model);
+
 struct PredictorOptions {
   /// Must equal the slave's servo options for the prediction to be exact.
   SlaveServoOptions servo;
+  PredictorModel model = PredictorModel::kSetpoint;
+  /// The dynamic model's options (model kDynamic only).
+  SlaveResponseOptions response;
   /// The prediction "diverges" from the target when the predicted tip is further than this...
   double divergence_position_m = 0.5e-3;
   /// ...or turned more than this.
@@ -34,6 +44,9 @@ struct Prediction {
   bool diverges = false;
   double position_error_m = 0.0;    ///< |p(j_hat) - p_target|
   double rotation_error_rad = 0.0;  ///< angle between R(j_hat) and R_target
+  /// kDynamic: q and T_base_tip are the response model's (the measured joints expected); the
+  /// status and divergence stay the setpoint's.
+  PredictorModel model = PredictorModel::kSetpoint;
 };
 
 class Predictor {
