@@ -4,7 +4,8 @@ configure_file(version.hpp.in "${CMAKE_CURRENT_BINARY_DIR}/version.hpp" @ONLY)
 add_executable(sarpd main.cpp kinematics_commands.cpp camera_commands.cpp render_commands.cpp
                      demo_commands.cpp pipeline_outputs.cpp replay_commands.cpp sim_commands.cpp
                      world_args.cpp track_commands.cpp calibrate_commands.cpp study_commands.cpp
-                     view_commands.cpp bench_console_commands.cpp seed_option.cpp)
+                     view_commands.cpp bench_console_commands.cpp seed_option.cpp
+                     predictor_option.cpp)
 target_include_directories(sarpd PRIVATE "${CMAKE_CURRENT_BINARY_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(sarpd PRIVATE sarpd::viewer_app sarpd::study sarpd::calibration sarpd::json_fields sarpd::sim_pipeline sarpd::tracking sarpd::sim_report sarpd::render sarpd::kinematics sarpd::camera sarpd::geometry sarpd::common
                                     CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)

@@ -38,6 +38,11 @@ void addCalibrateCommands(CLI::App& app);
 void addStudyCommands(CLI::App& app);
 void addViewCommands(CLI::App& app);
 
+/// --predictor setpoint|dynamic (checked by CLI11: a bad value is one line, exit 2).
+CLI::Option* addPredictorOption(CLI::App& command, std::string& predictor);
+/// "setpoint" or "dynamic"; sarpd::Error naming --predictor otherwise.
+[[nodiscard]] teleop::PredictorModel parsePredictorModel(const std::string& name);
+
 /// The tracker's switches of `sarpd demo` and `sarpd replay`: --no-tracking, --no-acquisition,
 /// --no-window-solve and --tracking-eyes (mono|stereo).
 struct TrackingArgs {

@@ -27,6 +27,7 @@ struct DemoArgs {
   WorldArgs world;
   bool no_prediction = false;
   TrackingArgs tracking;
+  std::string predictor = "setpoint";
   bool realtime = false;
   std::vector<std::string> occlusions;  ///< ARM:START:DURATION
   std::string faults = "none";          ///< a fault schedule's name
@@ -42,6 +43,7 @@ void runDemo(const DemoArgs& args) {
   options.delay_s = args.delay_s;
   options.prediction = !args.no_prediction;
   args.tracking.applyTo(options);
+  options.predictor = parsePredictorModel(args.predictor);
   for (const std::string& o : args.occlusions)
     options.occlusions.push_back(sim::parseOcclusion(o));
   try {
@@ -66,6 +68,7 @@ void addDemoCommands(CLI::App& app) {
   addWorldOptions(*sub, args->world);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->tracking);
+  addPredictorOption(*sub, args->predictor);
   sub->add_option("--occlude", args->occlusions,
                   "hide an arm's tool behind a flap of tissue: ARM:START:DURATION in seconds of "
                   "robot time, e.g. PSM1:4:2 (repeatable)");

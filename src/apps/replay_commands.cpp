@@ -24,6 +24,7 @@ struct ReplayArgs {
   double delay_s = 1.0;
   bool no_prediction = false;
   TrackingArgs tracking;
+  std::string predictor = "setpoint";
   std::vector<std::string> handeye_files;
 };
 
@@ -37,6 +38,7 @@ void runReplay(const ReplayArgs& args) {
   options.duration_s = 3600.0;  // the dataset's own length
   options.prediction = !args.no_prediction;
   args.tracking.applyTo(options);
+  options.predictor = parsePredictorModel(args.predictor);
   options.calibrated_handeyes = readArmHandEyes(args.handeye_files);
   runPipelineAndWrite(options, false, args.out, "sarpd replay");
 }
@@ -55,6 +57,7 @@ void addReplayCommands(CLI::App& app) {
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->tracking);
+  addPredictorOption(*sub, args->predictor);
   sub->callback([args] { runReplay(*args); });
 }
 

@@ -19,6 +19,9 @@ ArmTeleop::ArmTeleop(const ConsoleArm& arm, const teleop::PredictorOptions& pred
       mapping_options_(arm.mapping),
       predictor_(psm_, predictor, arm.start ? arm.start->q : kinematics::PsmJoints{},
                  arm.start ? arm.start->jaw : 0.0),
+      model_(predictor.model),
+      response_(predictor.response),
+      shown_(predictor_.current()),
       history_(history) {
   mapping_options_.validate();
   if (arm.start) start(*arm.start);
@@ -37,6 +40,8 @@ void ArmTeleop::start(const ArmStart& start) {
 bool ArmTeleop::measured(const kinematics::PsmJoints& q, double jaw) {
   if (mapping_ || !state_.ready()) return false;
   predictor_.reset(q, jaw);
+  response_.clearCommands();
+  shown_ = predictor_.current();
   start({.q = q, .jaw = jaw, .T_base_tip = psm_.tipPose(q)});
   return true;
 }
@@ -88,10 +93,29 @@ ArmCommand ArmTeleop::send(const teleop::SlaveTarget& target, TimeNs input_time,
                            CommandStatus status, std::optional<teleop::MappingStatus> mapping) {
   if (status != CommandStatus::kRefused) last_good_ = target;
   last_input_ = input_time;
-  predicted_tips_.emplace_back(input_time, predictor_.update(target).T_base_tip.translation());
+  shown_ = predictor_.update(target);
+  if (model_ == teleop::PredictorModel::kDynamic) {
+    response_.command(input_time, shown_.q);
+    if (const std::optional<kinematics::PsmJoints> q = response_.predict()) {
+      shown_.q = *q;
+      shown_.T_base_tip = psm_.tipPose(*q);
+      shown_.model = teleop::PredictorModel::kDynamic;
+    }
+  }
+  predicted_tips_.emplace_back(input_time, shown_.T_base_tip.translation());
   while (predicted_tips_.size() > 1 && predicted_tips_.front().first < input_time - history_)
     predicted_tips_.pop_front();
   return {target, status, mapping};
+}
+
+void ArmTeleop::observeResponse(TimeNs stamp, const kinematics::PsmJoints& setpoint,
+                                const kinematics::PsmJoints& measured) {
+  if (model_ == teleop::PredictorModel::kDynamic) response_.observe(stamp, setpoint, measured);
+}
+
+std::optional<teleop::SlaveResponseState> ArmTeleop::responseState() const {
+  if (model_ != teleop::PredictorModel::kDynamic) return std::nullopt;
+  return response_.state();
 }
 
 std::optional<Vec3> ArmTeleop::predictedTipAt(TimeNs stamp) {

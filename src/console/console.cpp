@@ -32,6 +32,14 @@ std::string armStateText(const ArmState& s) {
   return fmt::format("{}{}", toString(s.state), s.homed ? "" : ", not homed");
 }
 
+/// The dynamic predictor on the HUD: "dynamic 41 ms, 6/6 joints", or what it waits for.
+std::string responseText(const teleop::SlaveResponseState& r) {
+  if (!r.sample_period_s) return "dynamic: learning the frame rate";
+  if (r.joints_usable == 0 || !r.lag_ms)
+    return fmt::format("dynamic: fitting ({} samples)", r.updates);
+  return fmt::format("dynamic {:.0f} ms, {}/6 joints", *r.lag_ms, r.joints_usable);
+}
+
 }  // namespace
 
 Console::Console(ConsoleConfig config)
@@ -169,6 +177,8 @@ FrameRejection Console::receive(const DelayedFrame& frame, TimeNs t) {
   const TimeNs predicted_at = frame.stamp - halfDelay() + 1000;
   for (std::size_t a = 0; a < arms_.size(); ++a) {
     Arm& arm = arms_[a];
+    if (!frame.q_setpoint.empty())
+      arm.teleop.observeResponse(frame.stamp, frame.q_setpoint[a], frame.q[a]);
     if (arm.teleop.measured(frame.q[a], frame.jaw[a]))
       event(t, ConsoleEventKind::kArmStarted, a,
             fmt::format("{}: follows its master from the measured joints", armName(a)));
@@ -192,7 +202,7 @@ std::vector<Console::ArmView> Console::armViews() const {
   for (const Arm& a : arms_)
     out.push_back({a.teleop.prediction(), a.teleop.started(), a.teleop.state(),
                    a.T_cam_base_external, a.external_source, a.off_prediction_m,
-                   a.teleop.lastMapping()});
+                   a.teleop.lastMapping(), a.teleop.responseState()});
   return out;
 }
 
@@ -269,6 +279,8 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     const kinematics::Psm& psm = arms_[a].teleop.psm();
     ToolShown& shown = rec.tools[a];
     shown.state = view.state;
+    shown.predictor_model = view.prediction.model;
+    shown.response = view.response;
     shown.fk_measured = fk_measured[a];
     shown.T_base_tip_shown = psm.tipPose(frame.q[a]);
     const OverlayHandEye handeye =
@@ -316,6 +328,7 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
                                   : fmt::format("not ready ({})", armStateText(view.state));
     else if (view.mapping == teleop::MappingStatus::kClutched)
       source += ", clutch";
+    if (view.started && view.response) source += ", " + responseText(*view.response);
     hud.tools.push_back({.name = armName(a),
                          .tracking = std::move(source),
                          .alpha = visible ? inputs[a].alpha : 0.0F,

@@ -123,6 +123,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   result.summary = accumulator.summary();
   result.run = parts.run;
   result.run.world = scorer.world(parts.run.seed);
+  result.run.predictor_fit = scorer.predictorFit();
   result.timing.mode = "lockstep";
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =

@@ -248,6 +248,53 @@ TEST(LockstepPipeline, TheRealisticWorldIsNotTheConsolesTwin) {
   EXPECT_TRUE(metricsJson(n.summary, n.run)["world"]["slave_lag_ms"].is_null());
 }
 
+// --predictor dynamic in the realistic world: the model of each joint's response, learnt from the
+// delayed (setpoint, measured) pairs, finds the slave's lag and predicts the joints the robot
+// measures closer than the setpoint does (the predictor's own error, prediction.joint_tip_error).
+// In the nominal world the slave is at its setpoint, and the setpoint predictor is exact there.
+TEST(LockstepPipeline, TheDynamicPredictorLearnsTheSlavesLagAndPredictsItsJoints) {
+  PipelineOptions o = shortRun();
+  o.duration_s = 8.0;
+  o.warmup_s = 4.0;  // after the fit is usable
+  o.world.kind = WorldKind::kRealistic;
+  o.seed = 7;
+  const PipelineResult setpoint = runLockstep(o);
+  o.predictor = teleop::PredictorModel::kDynamic;
+  const PipelineResult dynamic = runLockstep(o);
+  ASSERT_TRUE(setpoint.summary.prediction_joint_tip_error.all &&
+              dynamic.summary.prediction_joint_tip_error.all);
+  const double e_setpoint = setpoint.summary.prediction_joint_tip_error.all->mean;
+  const double e_dynamic = dynamic.summary.prediction_joint_tip_error.all->mean;
+  EXPECT_GT(e_setpoint, 0.2e-3) << "the realistic slave lags: the setpoint is off";
+  EXPECT_LT(e_dynamic, 0.7 * e_setpoint);
+  EXPECT_TRUE(setpoint.run.predictor_fit.empty());
+  ASSERT_EQ(dynamic.run.predictor_fit.size(), 2U);
+  ASSERT_TRUE(dynamic.run.world && dynamic.run.world->slave_lag);
+  for (const PredictorToolInfo& fit : dynamic.run.predictor_fit) {
+    EXPECT_EQ(fit.joints_usable, 6U);
+    EXPECT_GT(fit.dynamic_share, 0.3);
+    ASSERT_TRUE(fit.lag_ms);
+    // Tens of milliseconds, as the world's (the world meter's best-aligning shift weighs the
+    // joints that move most; the model's lag is the mean of each joint's low-frequency delay,
+    // so the two agree only roughly).
+    EXPECT_GT(*fit.lag_ms, 0.4 * 1e3 * *dynamic.run.world->slave_lag);
+    EXPECT_LT(*fit.lag_ms, 1.6 * 1e3 * *dynamic.run.world->slave_lag);
+  }
+  const nlohmann::json j = metricsJson(dynamic.summary, dynamic.run);
+  EXPECT_EQ(j["prediction"]["predictor"], "dynamic");
+  EXPECT_EQ(j["prediction"]["dynamic"]["per_tool"]["PSM1"]["joints_usable"], 6);
+  EXPECT_EQ(metricsJson(setpoint.summary, setpoint.run)["prediction"]["predictor"], "setpoint");
+  std::printf("joint tip error: setpoint %.3f mm, dynamic %.3f mm; lag %.1f ms (world %.1f ms)\n",
+              1e3 * e_setpoint, 1e3 * e_dynamic, *dynamic.run.predictor_fit[0].lag_ms,
+              1e3 * *dynamic.run.world->slave_lag);
+
+  o.world.kind = WorldKind::kNominal;
+  o.predictor = teleop::PredictorModel::kSetpoint;
+  const PipelineResult nominal = runLockstep(o);
+  ASSERT_TRUE(nominal.summary.prediction_joint_tip_error.all);
+  EXPECT_LT(nominal.summary.prediction_joint_tip_error.all->max, 1e-9);
+}
+
 // metrics.json is the same text for the same seed (nothing from the wall clock is in it), and
 // another seed (other hand-eye error directions, operator variation) changes it.
 TEST(LockstepPipeline, SameSeedSameMetricsJsonOtherSeedDiffers) {

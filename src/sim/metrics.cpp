@@ -222,6 +222,7 @@ MetricsSummary MetricsAccumulator::summary() const {
 
   out.prediction_iou = perTool(&ToolFrameMetrics::prediction_iou);
   out.prediction_tip_error = perTool(&ToolFrameMetrics::prediction_tip_error);
+  out.prediction_joint_tip_error = perTool(&ToolFrameMetrics::prediction_joint_tip_error);
   out.tracking_tip_error = perTool(&ToolFrameMetrics::tracking_tip_error);
   out.kinematics_only_tip_error = perTool(&ToolFrameMetrics::kinematics_only_tip_error);
   out.reprojection_error = perTool(&ToolFrameMetrics::reprojection_error);
@@ -275,7 +276,21 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   prediction["per_tool"] = json::object();
   putQuantity(prediction, "iou", summary.prediction_iou, 1.0, run);
   putQuantity(prediction, "tip_error_mm", summary.prediction_tip_error, kMm, run);
+  putQuantity(prediction, "joint_tip_error_mm", summary.prediction_joint_tip_error, kMm, run);
   putQuantity(prediction, "opacity", summary.opacity, 1.0, run);
+  prediction["predictor"] = run.predictor;
+  if (!run.predictor_fit.empty()) {
+    json& dynamic = prediction["dynamic"];
+    dynamic["per_tool"] = json::object();
+    for (std::size_t i = 0; i < run.predictor_fit.size(); ++i) {
+      const PredictorToolInfo& p = run.predictor_fit[i];
+      dynamic["per_tool"][toolName(run, i)] = {
+          {"dynamic_share", rounded(p.dynamic_share)},
+          {"joints_usable", p.joints_usable},
+          {"updates", p.updates},
+          {"lag_ms", p.lag_ms ? json(rounded(*p.lag_ms)) : json(nullptr)}};
+    }
+  }
 
   json& tracking = j["tracking"];
   tracking["per_tool"] = json::object();

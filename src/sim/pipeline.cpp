@@ -32,6 +32,7 @@ RunInfo runInfo(const PipelineOptions& o, const WorldSetup& world, std::uint64_t
   run.delay_s = o.delay_s;
   run.prediction_enabled = o.prediction;
   run.tracking_enabled = o.tracking;
+  run.predictor = teleop::toString(o.predictor);
   for (const ArmSetup& arm : world.arms)
     run.tool_names.push_back(arm.name);
   return run;

@@ -29,6 +29,7 @@ console::ConsoleConfig consoleConfig(const PipelineParts& parts, const PipelineO
   console::ConsoleOptions& c = config.options;
   c.delay_s = options.delay_s;
   c.prediction = options.prediction;
+  c.predictor.model = options.predictor;
   c.tracking = options.tracking;
   c.tracking_eyes = options.tracking_eyes;
   c.tracking_acquisition = options.tracking_acquisition;

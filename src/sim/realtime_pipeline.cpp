@@ -98,6 +98,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   const TimeNs end = parts.end;
   std::vector<FrameMetrics> frames;
   WorldInfo world;  ///< the console thread's scorer's, set as it finishes
+  std::vector<PredictorToolInfo> predictor_fit;  ///< likewise
   sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
@@ -211,6 +212,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           rejected = console.rejections();
           frames = scorer.takeFrames();
           world = scorer.world(parts.run.seed);
+          predictor_fit = scorer.predictorFit();
         });
   });
 
@@ -229,6 +231,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.frames = std::move(frames);
   result.run = parts.run;
   result.run.world = std::move(world);
+  result.run.predictor_fit = std::move(predictor_fit);
   result.timing.mode = "realtime";
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =

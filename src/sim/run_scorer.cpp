@@ -1,3 +1,5 @@
+#include <algorithm>
+
 #include <fmt/format.h>
 
 #include <sarpd/common/error.hpp>
@@ -41,6 +43,25 @@ RunScorer::RunScorer(const WorldSetup& world, double delay_s)
 
 RunScorer::~RunScorer() = default;
 
+std::vector<PredictorToolInfo> RunScorer::predictorFit() const {
+  std::vector<PredictorToolInfo> out;
+  if (std::none_of(predictor_.begin(), predictor_.end(),
+                   [](const PredictorTally& t) { return t.last.has_value(); }))
+    return out;
+  for (const PredictorTally& t : predictor_) {
+    PredictorToolInfo info;
+    info.dynamic_share =
+        t.displayed == 0 ? 0.0 : static_cast<double>(t.dynamic) / static_cast<double>(t.displayed);
+    if (t.last) {
+      info.joints_usable = t.last->joints_usable;
+      info.updates = t.last->updates;
+      info.lag_ms = t.last->lag_ms;
+    }
+    out.push_back(info);
+  }
+  return out;
+}
+
 void RunScorer::setDelay(double delay_s) {
   half_delay_ = teleop::secondsToNs(0.5 * delay_s);
 }
@@ -54,6 +75,13 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
   if (shown.tools.size() != arms)
     throw Error(
         fmt::format("RunScorer: a display of {} arms, the world has {}", shown.tools.size(), arms));
+  predictor_.resize(arms);
+  for (std::size_t a = 0; a < arms; ++a) {
+    PredictorTally& tally = predictor_[a];
+    ++tally.displayed;
+    if (shown.tools[a].predictor_model == teleop::PredictorModel::kDynamic) ++tally.dynamic;
+    if (shown.tools[a].response) tally.last = shown.tools[a].response;
+  }
   const FrameTruth& truth = shown_truth_;
   FrameMetrics fm;
   fm.t = shown.t;
@@ -105,6 +133,15 @@ void RunScorer::score(const RobotFrame& frame) {
   const auto last = pending_.upper_bound(frame.stamp + 1000);
   const FrameTruth& truth = frame.truth;
   world_meter_.observe(frame);
+  // The predictor against the joints measured: needs no truth.
+  if (frame.q.size() == arms) {
+    for (auto it = pending_.begin(); it != last; ++it)
+      for (std::size_t a = 0; a < arms; ++a)
+        frames_[it->second.frame].tools[a].prediction_joint_tip_error =
+            (it->second.fk[a].T_base_tip().translation() -
+             psms_[a].tipPose(frame.q[a]).translation())
+                .norm();
+  }
   if (truth.tool_masks_left.empty() && truth.p_tip_cam.empty() && truth.scene.tools.empty()) {
     // A real robot's frame (a dataset without ground truth): nothing to score against.
     pending_.erase(pending_.begin(), last);

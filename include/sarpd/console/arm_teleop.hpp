@@ -23,6 +23,7 @@
 #include <sarpd/console/console_status.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/teleop/predictor.hpp>
+#include <sarpd/teleop/slave_response.hpp>
 #include <sarpd/teleop/teleop_mapping.hpp>
 
 namespace sarpd::console {
@@ -50,7 +51,15 @@ class ArmTeleop {
 
   [[nodiscard]] bool started() const { return mapping_.has_value(); }
   [[nodiscard]] const ArmState& state() const { return state_; }
-  [[nodiscard]] const teleop::Prediction& prediction() const { return predictor_.current(); }
+  /// The prediction shown: the setpoint predictor's, or with PredictorModel::kDynamic and a
+  /// usable fit, the joints the slave is expected to measure (Prediction::model says which).
+  [[nodiscard]] const teleop::Prediction& prediction() const { return shown_; }
+  /// A delayed frame's setpoints and measured joints (robot time `stamp`): what the dynamic
+  /// model learns from. Ignored with PredictorModel::kSetpoint.
+  void observeResponse(TimeNs stamp, const kinematics::PsmJoints& setpoint,
+                       const kinematics::PsmJoints& measured);
+  /// The dynamic model's fit; nullopt with PredictorModel::kSetpoint.
+  [[nodiscard]] std::optional<teleop::SlaveResponseState> responseState() const;
   /// The mapping's verdict on the last master sample it took (nullopt before any, or for a
   /// source of targets): whether the arm holds for the clutch or for want of an operator.
   [[nodiscard]] const std::optional<teleop::MappingStatus>& lastMapping() const {
@@ -78,6 +87,9 @@ class ArmTeleop {
   kinematics::Psm psm_;
   teleop::TeleopMappingOptions mapping_options_;
   teleop::Predictor predictor_;
+  teleop::PredictorModel model_;
+  teleop::SlaveResponsePredictor response_;
+  teleop::Prediction shown_;  ///< predictor_'s, or the dynamic model's
   TimeNs history_;
   std::optional<teleop::TeleopMapping> mapping_;  ///< once started
   ArmState state_;

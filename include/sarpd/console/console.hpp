@@ -132,7 +132,8 @@ class Console {
     std::optional<Pose> T_cam_base_external;
     std::string external_source;
     double off_prediction_m = 0.0;
-    std::optional<teleop::MappingStatus> mapping;  ///< the last master sample's verdict
+    std::optional<teleop::MappingStatus> mapping;        ///< the last master sample's verdict
+    std::optional<teleop::SlaveResponseState> response;  ///< with the dynamic predictor
   };
 
   void event(TimeNs t, ConsoleEventKind kind, std::optional<std::size_t> arm, std::string text);

@@ -13,6 +13,7 @@
 #include <sarpd/geometry/types.hpp>
 #include <sarpd/kinematics/psm_frames.hpp>
 #include <sarpd/teleop/clock.hpp>
+#include <sarpd/teleop/predictor.hpp>
 #include <sarpd/tracking/track_status.hpp>
 
 namespace sarpd::console {
@@ -34,6 +35,10 @@ struct ToolShown {
   Uncertainty uncertainty = Uncertainty::kNone;
   /// The robot's state of the arm when the frame was shown.
   ArmState state;
+  /// What the prediction drawn is: the setpoint's, or the dynamic model's (--predictor).
+  teleop::PredictorModel predictor_model = teleop::PredictorModel::kSetpoint;
+  /// The dynamic model's fit; nullopt with the setpoint predictor.
+  std::optional<teleop::SlaveResponseState> response;
 };
 
 struct DisplayRecord {

@@ -32,6 +32,10 @@ struct ToolFrameMetrics {
   std::optional<double> prediction_iou;
   /// |predicted tip - true tip at execution|, m.
   std::optional<double> prediction_tip_error;
+  /// |predicted tip - tip at the joints the robot measured at execution|, both in the base frame
+  /// through the console's kinematics, m: the predictor's own error, without the hand-eye's or
+  /// the kinematics' (no truth needed: real recordings have it too).
+  std::optional<double> prediction_joint_tip_error;
   /// |tip from the corrected (tracked) kinematics - true tip|, m; nullopt when tracking is off.
   std::optional<double> tracking_tip_error;
   /// |tip from kinematics with the calibrated hand-eye only - true tip|, m.
@@ -99,6 +103,16 @@ struct WorldInfo {
 
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it
 /// measured.
+/// The dynamic predictor's fit for one tool (metrics.json's prediction.dynamic.per_tool).
+struct PredictorToolInfo {
+  /// The share of displayed frames whose prediction was the dynamic model's (the rest: the
+  /// setpoint's, while the fit was not usable).
+  double dynamic_share = 0.0;
+  std::size_t joints_usable = 0;  ///< at the end of the run
+  std::size_t updates = 0;        ///< the fewest samples a joint learnt from
+  std::optional<double> lag_ms;   ///< the model's lag behind the setpoint, at the end
+};
+
 struct RunInfo {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -107,6 +121,9 @@ struct RunInfo {
   bool tracking_enabled = true;
   std::vector<std::string> tool_names;  ///< e.g. {"PSM1", "PSM2"}; missing ones are "tool<i>"
   std::optional<WorldInfo> world;       ///< metrics.json's "world", when measured
+  std::string predictor = "setpoint";   ///< --predictor
+  /// Per tool, with the dynamic predictor (empty otherwise).
+  std::vector<PredictorToolInfo> predictor_fit;
 };
 
 /// Statistics of one quantity over the summarised frames (all tools pooled, or one tool).
@@ -154,10 +171,11 @@ struct MetricsSummary {
   TimeNs last_t = 0;                  ///< latest frame time
   TimeNs summary_from = 0;            ///< first_t + warmup
   QuantitySummary prediction_iou;
-  QuantitySummary prediction_tip_error;       ///< m
-  QuantitySummary tracking_tip_error;         ///< m
-  QuantitySummary kinematics_only_tip_error;  ///< m
-  QuantitySummary reprojection_error;         ///< px
+  QuantitySummary prediction_tip_error;        ///< m
+  QuantitySummary prediction_joint_tip_error;  ///< m
+  QuantitySummary tracking_tip_error;          ///< m
+  QuantitySummary kinematics_only_tip_error;   ///< m
+  QuantitySummary reprojection_error;          ///< px
   QuantitySummary opacity;
   QuantitySummary display_fps;  ///< per-frame quantities have no per_tool entries
   QuantitySummary render_fps;

@@ -57,6 +57,8 @@ struct PipelineOptions {
   int image_width = 0;
   int image_height = 0;
   bool prediction = true;  ///< false: the display shows the delayed images only
+  /// What the console predicts: the setpoint (the paper's) or the slave's measured joints.
+  teleop::PredictorModel predictor = teleop::PredictorModel::kSetpoint;
   /// The tracker corrects the hand-eye (false: the console uses the calibration).
   bool tracking = true;
   tracking::TrackingEyes tracking_eyes = tracking::TrackingEyes::kStereo;

@@ -49,6 +49,9 @@ class RunScorer {
   [[nodiscard]] const std::vector<FrameMetrics>& frames() const { return frames_; }
   /// How hard the world was, over the frames score() saw (world_meter.hpp).
   [[nodiscard]] WorldInfo world(std::uint64_t seed) const { return world_meter_.summary(seed); }
+  /// The dynamic predictor's fit per tool, over the frames displayed(); empty when no display
+  /// had one.
+  [[nodiscard]] std::vector<PredictorToolInfo> predictorFit() const;
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
 
  private:
@@ -69,6 +72,12 @@ class RunScorer {
   std::multimap<TimeNs, Pending> pending_;  ///< keyed by the execution time on the robot
   std::vector<FrameMetrics> frames_;
   WorldMeter world_meter_;
+  struct PredictorTally {
+    std::size_t displayed = 0;
+    std::size_t dynamic = 0;
+    std::optional<teleop::SlaveResponseState> last;
+  };
+  std::vector<PredictorTally> predictor_;  ///< per arm
 };
 
 }  // namespace sarpd::sim
