@@ -66,6 +66,12 @@ void runPipelineAndWrite(const sim::PipelineOptions& options, bool realtime, con
     std::fputs(fmt::format("{}: {}\n", command, video.fallbackMessage()).c_str(), stderr);
   nlohmann::json metrics = sim::metricsJson(result.summary, result.run);
   if (result.faults) metrics["faults"] = sim::faultsJson(*result.faults);
+  {
+    sim::MetricsAccumulator every_frame;  // warm-up 0
+    for (const sim::FrameMetrics& f : result.frames)
+      every_frame.add(f);
+    metrics["including_warmup"] = sim::includingWarmupJson(every_frame.summary(), result.run);
+  }
   sim::writeMetricsJson(out / "metrics.json", metrics);
   sim::writeMetricsJson(out / "timing.json",
                         sim::timingJson(result.summary, result.run, result.timing));

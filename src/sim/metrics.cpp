@@ -237,15 +237,23 @@ MetricsSummary MetricsAccumulator::summary() const {
   out.tracking_confidence = perTool(&ToolFrameMetrics::tracking_confidence);
   std::size_t with_status = 0;
   std::size_t tracking = 0;
+  std::size_t wrong_locks = 0;
   for (const FrameMetrics* f : used) {
     for (const ToolFrameMetrics& t : f->tools) {
       if (!t.tracking_status) continue;
       ++with_status;
-      if (*t.tracking_status == tracking::TrackStatus::kTracking) ++tracking;
+      if (*t.tracking_status != tracking::TrackStatus::kTracking) continue;
+      ++tracking;
+      if (!t.tracking_tip_error || !std::isfinite(*t.tracking_tip_error)) continue;
+      ++out.tracking_frames_scored;
+      if (*t.tracking_tip_error > kWrongLockTipError) ++wrong_locks;
     }
   }
   if (with_status > 0)
     out.tracking_share = static_cast<double>(tracking) / static_cast<double>(with_status);
+  if (out.tracking_frames_scored > 0)
+    out.wrong_lock_share =
+        static_cast<double>(wrong_locks) / static_cast<double>(out.tracking_frames_scored);
   out.occlusions = occlusionSummaries(frames_, out.tools);
   return out;
 }
@@ -301,6 +309,9 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(tracking, "confidence", summary.tracking_confidence, 1.0, run);
   tracking["tracking_share"] =
       summary.tracking_share ? json(rounded(*summary.tracking_share)) : json(nullptr);
+  tracking["wrong_lock_share"] =
+      summary.wrong_lock_share ? json(rounded(*summary.wrong_lock_share)) : json(nullptr);
+  tracking["wrong_lock_tip_error_mm"] = kWrongLockTipError * kMm;
   // Each occlusion (issue 6: lost while hidden, tracking again within 1 s of showing again).
   tracking["occlusions"] = json::array();
   const auto optional_s = [](const std::optional<double>& s) {
@@ -326,6 +337,19 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
 
   if (run.world) j["world"] = worldJson(*run.world);
   return j;
+}
+
+json includingWarmupJson(const MetricsSummary& all, const RunInfo& run) {
+  const json full = metricsJson(all, run);
+  json out;
+  for (const char* group : {"prediction", "tracking", "kinematics_only"}) {
+    out[group] = json::object();
+    for (const auto& [key, value] : full[group].items()) {
+      const bool mean = key.size() > 5 && key.compare(key.size() - 5, 5, "_mean") == 0;
+      if (mean || key == "tracking_share" || key == "wrong_lock_share") out[group][key] = value;
+    }
+  }
+  return out;
 }
 
 json timingJson(const MetricsSummary& summary, const RunInfo& run, const TimingInfo& timing) {

@@ -93,6 +93,51 @@ TEST(MetricsAccumulator, NonFiniteSamplesAreCountedNotUsed) {
   EXPECT_EQ(text.find("nan"), std::string::npos);
 }
 
+// Status honesty: a tool labelled "tracking" whose tracked tip is more than 3 mm off is a wrong
+// lock; the share is over the tool-frames labelled "tracking" only.
+TEST(MetricsAccumulator, WrongLocksAreCountedAmongTheFramesLabelledTracking) {
+  MetricsAccumulator acc;
+  const auto add = [&](int i, tracking::TrackStatus status, double tip_error_m) {
+    FrameMetrics f = frame(i, i * 33 * kMs, 0.5, 0.5);
+    f.tools.resize(1);
+    f.tools[0].tracking_status = status;
+    f.tools[0].tracking_tip_error = tip_error_m;
+    acc.add(f);
+  };
+  add(0, tracking::TrackStatus::kTracking, 0.5e-3);
+  add(1, tracking::TrackStatus::kTracking, 3.5e-3);  // a wrong lock
+  add(2, tracking::TrackStatus::kTracking, 2.9e-3);
+  add(3, tracking::TrackStatus::kTracking, 1.0e-3);
+  add(4, tracking::TrackStatus::kLost, 9.0e-3);  // honest: not labelled tracking
+  const MetricsSummary s = acc.summary();
+  EXPECT_EQ(s.tracking_frames_scored, 4U);
+  ASSERT_TRUE(s.wrong_lock_share.has_value());
+  EXPECT_DOUBLE_EQ(*s.wrong_lock_share, 0.25);
+  const nlohmann::json j = metricsJson(s, {});
+  EXPECT_DOUBLE_EQ(j["tracking"]["wrong_lock_share"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j["tracking"]["wrong_lock_tip_error_mm"].get<double>(), 3.0);
+  EXPECT_TRUE(
+      metricsJson(MetricsAccumulator().summary(), {})["tracking"]["wrong_lock_share"].is_null());
+}
+
+// "including_warmup" keeps the pooled means only, of a summary over every frame.
+TEST(MetricsJson, IncludingWarmupHasTheMeansOfEveryFrame) {
+  MetricsAccumulator warm({.warmup_s = 1.0});
+  MetricsAccumulator every;
+  for (int i = 0; i < 4; ++i) {
+    warm.add(frame(i, i * 500 * kMs, 0.2 * i, 0.2 * i));
+    every.add(frame(i, i * 500 * kMs, 0.2 * i, 0.2 * i));
+  }
+  const nlohmann::json j = includingWarmupJson(every.summary(), {});
+  // IoU 0, 0.2, 0.4, 0.6 over every frame; 0.4, 0.6 from 1 s.
+  EXPECT_NEAR(j["prediction"]["iou_mean"].get<double>(), 0.3, 1e-9);
+  EXPECT_NEAR(metricsJson(warm.summary(), {})["prediction"]["iou_mean"].get<double>(), 0.5, 1e-9);
+  EXPECT_FALSE(j["prediction"].contains("iou_p95"));
+  EXPECT_FALSE(j["prediction"].contains("per_tool"));
+  EXPECT_TRUE(j["tracking"].contains("tracking_share"));
+  EXPECT_TRUE(j["kinematics_only"].contains("tip_error_mm_mean"));
+}
+
 TEST(MetricsOptions, Validate) {
   MetricsOptions o;
   o.warmup_s = -1.0;

@@ -188,9 +188,17 @@ struct MetricsSummary {
   /// Per tool (pooled in `all`): the share of summarised frames in which the tracker's status
   /// was "tracking"; empty when tracking is off.
   std::optional<double> tracking_share;
+  /// Status honesty: of the summarised tool-frames labelled "tracking" whose tip error is
+  /// known, the share whose tracked tip is more than kWrongLockTipError from the truth (a wrong
+  /// lock shown as tracking). Empty when none is labelled "tracking".
+  std::optional<double> wrong_lock_share;
+  std::size_t tracking_frames_scored = 0;  ///< the tool-frames wrong_lock_share is over
   /// Every occlusion of the run, warm-up included, in the order they started.
   std::vector<OcclusionSummary> occlusions;
 };
+
+/// A tracked tip further than this from the truth is a wrong lock (issue 29's honesty bound).
+inline constexpr double kWrongLockTipError = 3e-3;  // m
 
 struct MetricsOptions {
   /// Frames earlier than this many seconds after the first frame are kept (and plotted) but left
@@ -225,6 +233,11 @@ class MetricsAccumulator {
 /// for byte. Nothing measured on the wall clock goes in here (see timingJson): in lock-step the
 /// same seed gives the same file. Keys are listed in docs/metrics.md.
 [[nodiscard]] nlohmann::json metricsJson(const MetricsSummary& summary, const RunInfo& run);
+
+/// metrics.json's "including_warmup": every pooled mean of prediction, tracking and
+/// kinematics_only (and the tracking and wrong-lock shares) of `all`, a summary of every frame
+/// (warm-up 0), beside the main figures that leave the warm-up out.
+[[nodiscard]] nlohmann::json includingWarmupJson(const MetricsSummary& all, const RunInfo& run);
 
 /// How a run went on the machine, for timing.json.
 struct TimingInfo {
