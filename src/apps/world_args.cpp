@@ -26,12 +26,14 @@ void WorldArgs::check() const {
     throw Error(fmt::format("--duration: must be > 0 seconds, got {}", duration_s));
   if (!image_size.empty()) (void)parseSize(image_size, "--image-size");
   (void)sim::worldKindFromName(world_name, "--world");
+  (void)sim::imageModeFromName(image_mode, "--image-mode");
 }
 
 sim::WorldOptions WorldArgs::worldOptions() const {
   constexpr double kRadPerDeg = std::numbers::pi / 180.0;
   sim::WorldOptions o;
   o.kind = sim::worldKindFromName(world_name, "--world");
+  o.image_mode = sim::imageModeFromName(image_mode, "--image-mode");
   o.slave_dynamics = !no_slave_dynamics;
   o.kinematic_errors = !no_kinematic_errors;
   o.lens_errors = !no_lens_errors;
@@ -109,6 +111,11 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
       .add_option("--world", args.world_name,
                   "realistic (effects the console does not model, drawn from the seed) or "
                   "nominal (the console's own parts; default)")
+      ->group(group);
+  command
+      .add_option("--image-mode", args.image_mode,
+                  "colour (default) or grey: the cameras send single-channel images, as a "
+                  "rectified mono pipeline does (either world)")
       ->group(group);
   command
       .add_flag("--no-slave-dynamics", args.no_slave_dynamics,

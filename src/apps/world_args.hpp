@@ -28,6 +28,7 @@ struct WorldArgs {
   std::vector<std::string> handeye_files;
   /// --world and the realistic world's effects, in the CLI's units (degrees, mm, per cent).
   std::string world_name = "nominal";
+  std::string image_mode = "colour";  ///< --image-mode colour|grey
   bool no_slave_dynamics = false;
   bool no_kinematic_errors = false;
   bool no_lens_errors = false;

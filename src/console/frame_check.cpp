@@ -10,8 +10,10 @@ namespace sarpd::console {
 
 namespace {
 
+/// 8-bit BGR, or 8-bit grey (a mono camera), of the rig's size.
 bool goodImage(const cv::Mat& image, cv::Size size) {
-  return !image.empty() && image.type() == CV_8UC3 && image.size() == size;
+  return !image.empty() && (image.type() == CV_8UC3 || image.type() == CV_8UC1) &&
+         image.size() == size;
 }
 
 bool black(const cv::Mat& image, double max_mean) {
@@ -98,7 +100,8 @@ FrameRejection checkFrame(const DelayedFrame& frame, const DelayedFrame* last_go
   for (const kinematics::PsmJoints& q : frame.q_setpoint)
     for (const double v : q)
       if (!std::isfinite(v)) return FrameRejection::kNonFiniteJoints;
-  if (!goodImage(frame.left, image_size) || !goodImage(frame.right, image_size))
+  if (!goodImage(frame.left, image_size) || !goodImage(frame.right, image_size) ||
+      frame.left.type() != frame.right.type())
     return FrameRejection::kBadImages;
   if (black(frame.left, options.black_max_mean) || black(frame.right, options.black_max_mean))
     return FrameRejection::kBlack;

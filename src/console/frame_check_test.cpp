@@ -4,6 +4,7 @@
 #include <limits>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include <sarpd/console/frame_check.hpp>
 #include <sarpd/testing/errors.hpp>
@@ -70,10 +71,28 @@ TEST(FrameCheck, ImagesOfAnotherSizeTypeOrNoneAreBad) {
   f.right = cv::Mat();
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
   f = goodFrame(100, 0);
-  f.left = cv::Mat(kSize, CV_8UC1, cv::Scalar(100));
+  f.left = cv::Mat(kSize, CV_8UC1, cv::Scalar(100));  // grey beside colour: a mixed-up pair
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
+  f = goodFrame(100, 0);
+  f.left = cv::Mat(kSize, CV_16UC1, cv::Scalar(100));
+  f.right = f.left.clone();
   EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kBadImages);
   f = goodFrame(100, 0);
   EXPECT_EQ(checkFrame(f, nullptr, 2, cv::Size(65, 48)), FrameRejection::kBadImages);
+}
+
+TEST(FrameCheck, AGreyCamerasPairIsTakenAndCheckedLikeAColourOne) {
+  DelayedFrame f = goodFrame(100, 0);
+  cv::cvtColor(f.left, f.left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(f.right, f.right, cv::COLOR_BGR2GRAY);
+  EXPECT_EQ(checkFrame(f, nullptr, 2, kSize), FrameRejection::kNone);
+  DelayedFrame black = f;
+  black.left = cv::Mat(kSize, CV_8UC1, cv::Scalar(4));
+  EXPECT_EQ(checkFrame(black, nullptr, 2, kSize), FrameRejection::kBlack);
+  DelayedFrame frozen = f;
+  frozen.stamp = 200;
+  frozen.q[0][0] += 0.01;
+  EXPECT_EQ(checkFrame(frozen, &f, 2, kSize), FrameRejection::kFrozen);
 }
 
 TEST(FrameCheck, ABlackImageInEitherEyeIsRefusedADarkOneIsNot) {

@@ -110,7 +110,8 @@ struct StereoArRenderer::Impl {
   void stageImage(EyeGl& eye, const cv::Mat& image, const char* which) {
     const std::string name = std::string("StereoArRenderer::setImages: ") + which + " image";
     if (image.empty()) throw Error(name + " is empty");
-    if (image.type() != CV_8UC3) throw Error(name + " must be CV_8UC3 (BGR)");
+    if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
+      throw Error(name + " must be CV_8UC3 (BGR) or CV_8UC1 (grey)");
     if (image.cols != eye.camera.width || image.rows != eye.camera.height) {
       throw Error(name + " is " + std::to_string(image.cols) + "x" + std::to_string(image.rows) +
                   ", the calibration's is " + std::to_string(eye.camera.width) + "x" +
@@ -120,11 +121,11 @@ struct StereoArRenderer::Impl {
     GlPixelBuffer& pbo = eye.uploads[static_cast<std::size_t>(eye.next_upload)];
     eye.pending_upload = eye.next_upload;
     eye.next_upload = 1 - eye.next_upload;
-    // BGR -> RGBA on the CPU, straight into the PBO: RGBA is the driver's native layout, so the
-    // upload is a plain copy (docs/render.md).
+    // BGR (or grey) -> RGBA on the CPU, straight into the PBO: RGBA is the driver's native
+    // layout, so the upload is a plain copy (docs/render.md).
     const std::size_t bytes = static_cast<std::size_t>(image.cols) * image.rows * 4;
     cv::Mat rgba(image.rows, image.cols, CV_8UC4, pbo.mapForWrite(bytes));
-    cv::cvtColor(image, rgba, cv::COLOR_BGR2RGBA);
+    cv::cvtColor(image, rgba, image.channels() == 1 ? cv::COLOR_GRAY2RGBA : cv::COLOR_BGR2RGBA);
     pbo.unmap();
     GlPixelBuffer::unbind(GL_PIXEL_UNPACK_BUFFER);
     checkGl("StereoArRenderer::setImages staging");

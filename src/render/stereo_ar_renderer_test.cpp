@@ -360,8 +360,22 @@ TEST_P(RendererTest, BadImagesAreClearErrors) {
     EXPECT_NE(std::string(e.what()).find("right image is 100x100"), std::string::npos) << e.what();
   }
   EXPECT_THROW(renderer_.setImages(cv::Mat(), good), Error);
-  EXPECT_THROW(renderer_.setImages(good, cv::Mat(good.size(), CV_8UC1)), Error);
+  EXPECT_THROW(renderer_.setImages(good, cv::Mat(good.size(), CV_16UC1)), Error);
   EXPECT_NO_THROW(checkGl("after bad images"));
+}
+
+// A grey camera's pair is drawn as it is: with no tool in sight, each eye is the grey image.
+TEST_P(RendererTest, AGreyPairIsDrawnGrey) {
+  cv::Mat left = noise(rig_.left, 1), right = noise(rig_.right, 2);
+  cv::cvtColor(left, left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right, right, cv::COLOR_BGR2GRAY);
+  renderer_.setImages(left, right);
+  (void)renderer_.render({});
+  cv::Mat as_bgr;
+  cv::cvtColor(left, as_bgr, cv::COLOR_GRAY2BGR);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), as_bgr, cv::NORM_INF), 0.0);
+  cv::cvtColor(right, as_bgr, cv::COLOR_GRAY2BGR);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kRight), as_bgr, cv::NORM_INF), 0.0);
 }
 
 TEST_P(RendererTest, RenderBeforeImagesIsAnError) {

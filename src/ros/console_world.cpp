@@ -103,6 +103,8 @@ sim::ScenarioOptions scenarioOptions(const ::ros::NodeHandle& pnh, const std::st
   o.image_height = param<int>(pnh, "image_height", 0);
   o.world.kind =
       sim::worldKindFromName(param<std::string>(pnh, "world", "nominal"), "parameter ~world");
+  o.world.image_mode = sim::imageModeFromName(param<std::string>(pnh, "image_mode", "colour"),
+                                              "parameter ~image_mode");
   return o;
 }
 

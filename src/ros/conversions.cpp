@@ -7,6 +7,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/camera/camera_model.hpp>
+#include <sarpd/common/error.hpp>
 #include <sarpd/ros/conversions.hpp>
 
 namespace sarpd::ros1 {
@@ -137,41 +138,46 @@ Checked<double> fromSingleJointState(const JointStateMsg& msg) {
   return {msg.position[0], {}};
 }
 
-ImageMsg toImage(const cv::Mat& bgr, TimeNs stamp, const std::string& frame_id) {
+ImageMsg toImage(const cv::Mat& image, TimeNs stamp, const std::string& frame_id) {
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
+    throw Error("toImage: the image must be 8-bit BGR (bgr8) or grey (mono8)");
   ImageMsg msg;
   msg.header.stamp = toRosTime(stamp);
   msg.header.frame_id = rosString(frame_id);
-  msg.height = static_cast<std::uint32_t>(bgr.rows);
-  msg.width = static_cast<std::uint32_t>(bgr.cols);
-  msg.encoding = "bgr8";
+  msg.height = static_cast<std::uint32_t>(image.rows);
+  msg.width = static_cast<std::uint32_t>(image.cols);
+  msg.encoding = image.channels() == 3 ? "bgr8" : "mono8";
   msg.is_bigendian = 0;
-  msg.step = static_cast<std::uint32_t>(bgr.cols * 3);
+  msg.step = static_cast<std::uint32_t>(image.cols * image.channels());
   msg.data.resize(static_cast<std::size_t>(msg.step) * msg.height);
-  for (int r = 0; r < bgr.rows; ++r)
-    std::memcpy(&msg.data[static_cast<std::size_t>(r) * msg.step], bgr.ptr(r), msg.step);
+  for (int r = 0; r < image.rows; ++r)
+    std::memcpy(&msg.data[static_cast<std::size_t>(r) * msg.step], image.ptr(r), msg.step);
   return msg;
 }
 
 Checked<cv::Mat> fromImage(const ImageMsg& msg, int width, int height) {
-  const bool bgr = msg.encoding == "bgr8";
-  if (!bgr && msg.encoding != "rgb8")
-    return problem<cv::Mat>(
-        fmt::format("encoding '{}', expected bgr8 or rgb8", toStdString(msg.encoding)));
+  const std::string encoding = toStdString(msg.encoding);
+  const bool bgr = encoding == "bgr8";
+  const bool mono = encoding == "mono8";
+  if (!bgr && !mono && encoding != "rgb8")
+    return problem<cv::Mat>(fmt::format("encoding '{}', expected bgr8, rgb8 or mono8", encoding));
   if (static_cast<int>(msg.width) != width || static_cast<int>(msg.height) != height)
     return problem<cv::Mat>(fmt::format("{} x {} pixels, the calibration's camera has {} x {}",
                                         msg.width, msg.height, width, height));
-  const std::size_t row = static_cast<std::size_t>(msg.width) * 3;
+  const int channels = mono ? 1 : 3;
+  const std::size_t row = static_cast<std::size_t>(msg.width) * channels;
   if (msg.step < row)
     return problem<cv::Mat>(
         fmt::format("step {} is shorter than a row of {} bytes", msg.step, row));
   if (msg.data.size() < static_cast<std::size_t>(msg.step) * msg.height)
     return problem<cv::Mat>(fmt::format("{} bytes of data for {} rows of step {}", msg.data.size(),
                                         msg.height, msg.step));
-  // The message's buffer wrapped, then copied (and swapped to BGR) into an image we own.
-  const cv::Mat wrapped(height, width, CV_8UC3, const_cast<std::uint8_t*>(msg.data.data()),
-                        msg.step);
+  // The message's buffer wrapped, then copied (and swapped to BGR) into an image we own; a grey
+  // camera's image stays grey (CV_8UC1): the console takes it as it is.
+  const cv::Mat wrapped(height, width, mono ? CV_8UC1 : CV_8UC3,
+                        const_cast<std::uint8_t*>(msg.data.data()), msg.step);
   cv::Mat out;
-  if (bgr)
+  if (bgr || mono)
     wrapped.copyTo(out);
   else
     cv::cvtColor(wrapped, out, cv::COLOR_RGB2BGR);

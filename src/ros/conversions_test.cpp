@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <sarpd/common/error.hpp>
 #include <sarpd/ros/conversions.hpp>
 
 namespace sarpd::ros1 {
@@ -108,9 +109,23 @@ TEST(Conversions, ImagesAreCheckedBeforeAByteIsRead) {
   EXPECT_EQ(swapped.value->at<cv::Vec3b>(1, 2)[0], bgr.at<cv::Vec3b>(1, 2)[2]);
 
   EXPECT_NE(fromImage(msg, 6, 3).problem.find("5 x 3 pixels"), std::string::npos);
-  ImageMsg mono = msg;
-  mono.encoding = "mono8";
-  EXPECT_NE(fromImage(mono, 5, 3).problem.find("mono8"), std::string::npos);
+  ImageMsg depth = msg;
+  depth.encoding = "16UC1";
+  EXPECT_NE(fromImage(depth, 5, 3).problem.find("16UC1"), std::string::npos);
+  // A grey camera's mono8 image stays grey, both ways.
+  cv::Mat grey(3, 5, CV_8UC1);
+  cv::randu(grey, 0, 255);
+  const ImageMsg mono = toImage(grey, 7, "left");
+  EXPECT_EQ(mono.encoding, "mono8");
+  EXPECT_EQ(mono.step, 5U);
+  const auto grey_back = fromImage(mono, 5, 3);
+  ASSERT_TRUE(grey_back);
+  EXPECT_EQ(grey_back.value->type(), CV_8UC1);
+  EXPECT_EQ(cv::norm(*grey_back.value, grey, cv::NORM_INF), 0.0);
+  ImageMsg short_mono = mono;
+  short_mono.data.resize(short_mono.data.size() - 1);
+  EXPECT_NE(fromImage(short_mono, 5, 3).problem.find("bytes of data"), std::string::npos);
+  EXPECT_THROW((void)toImage(cv::Mat(3, 5, CV_16UC1), 7, "left"), Error);
   ImageMsg truncated = msg;
   truncated.data.resize(truncated.data.size() - 1);
   EXPECT_NE(fromImage(truncated, 5, 3).problem.find("bytes of data"), std::string::npos);

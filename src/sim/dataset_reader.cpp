@@ -126,6 +126,13 @@ cv::Mat readImage(const fs::path& file, int flags, const cv::Size& size) {
   return image;
 }
 
+/// A camera image as it was recorded: 8-bit BGR, or 8-bit grey (a mono camera's) kept grey.
+cv::Mat readCameraImage(const fs::path& file, const cv::Size& size) {
+  cv::Mat image = readImage(file, cv::IMREAD_ANYCOLOR, size);
+  if (image.depth() != CV_8U) throw Error::inFile(file.string(), "", "image is not 8-bit");
+  return image;
+}
+
 }  // namespace
 
 Dataset readDataset(const fs::path& dir) {
@@ -318,9 +325,12 @@ RobotFrame loadFrame(const Dataset& dataset, const DatasetFrame& frame) {
   RobotFrame out;
   out.index = frame.index;
   out.stamp = frame.stamp;
-  out.left = readImage(frame.left, cv::IMREAD_COLOR, size);
-  out.right = readImage(frame.right, cv::IMREAD_COLOR,
-                        cv::Size(dataset.world.rig.right.width, dataset.world.rig.right.height));
+  out.left = readCameraImage(frame.left, size);
+  out.right = readCameraImage(
+      frame.right, cv::Size(dataset.world.rig.right.width, dataset.world.rig.right.height));
+  if (out.left.type() != out.right.type())
+    throw Error::inFile(frame.right.string(), "",
+                        "the right image is not of the left one's type (grey and colour mixed)");
   out.q = frame.q;
   out.jaw = frame.jaw;
   out.q_setpoint = frame.q_setpoint;

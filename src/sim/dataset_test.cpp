@@ -197,6 +197,30 @@ TEST_F(RecordedDataset, ARealisticWorldRecordsItsSetpointsErrorsAndTrueRig) {
 // A real robot's recording (a converted ROS bag, docs/ros.md) has no ground truth: the recording
 // above written again without it replays to the same display and opacities, with no accuracy
 // metric.
+// A grey camera's dataset keeps its images grey, and replays through the console as they are.
+TEST_F(RecordedDataset, AGreyCamerasImagesStayGreyFromRecordToReplay) {
+  RecordOptions rec = shortRecording();
+  rec.duration_s = 2.0;
+  rec.world.image_mode = ImageMode::kGrey;
+  const fs::path out = *dir_ / "grey";
+  (void)recordDataset(rec, out);
+  const Dataset ds = readDataset(out);
+  ASSERT_FALSE(ds.frames.empty());
+  const RobotFrame frame = loadFrame(ds, ds.frames.back());
+  EXPECT_EQ(frame.left.type(), CV_8UC1);
+  EXPECT_EQ(frame.right.type(), CV_8UC1);
+  PipelineOptions o;
+  o.dataset = out;
+  o.duration_s = 3600.0;
+  o.delay_s = 0.4;
+  o.warmup_s = 0.0;
+  o.tracking = true;
+  const PipelineResult r = runLockstep(o);
+  ASSERT_TRUE(r.summary.prediction_iou.all && r.summary.tracking_share);
+  EXPECT_GT(r.summary.prediction_iou.all->mean, 0.5);
+  EXPECT_GT(*r.summary.tracking_share, 0.0) << "the tracker measured nothing in grey images";
+}
+
 TEST_F(RecordedDataset, WithoutGroundTruthReplaysWithoutAccuracyMetrics) {
   const Dataset full = readDataset(*dir_ / "peg");
   const fs::path out = *dir_ / "recorded";

@@ -12,6 +12,7 @@ cv::Mat composeDemoFrame(const cv::Mat& ar_side_by_side, const cv::Mat& left,
   ar_side_by_side.copyTo(out(cv::Rect(0, 0, w, h)));
   cv::Mat plain;
   cv::hconcat(left, right, plain);
+  if (plain.channels() == 1) cv::cvtColor(plain, plain, cv::COLOR_GRAY2BGR);  // a grey camera's
   cv::Mat half;
   cv::resize(plain, half, cv::Size(w / 2, h / 2), 0.0, 0.0, cv::INTER_AREA);
   half.copyTo(out(cv::Rect(0, h, half.cols, half.rows)));

@@ -187,6 +187,7 @@ Scenario makeScenario(const ScenarioOptions& options) {
 void applyWorldEffects(WorldSetup& world, const WorldOptions& options, std::uint64_t seed) {
   options.validate();
   world.kind = options.kind;
+  world.image_mode = options.image_mode;
   if (!options.realistic()) return;
   for (std::size_t a = 0; a < world.arms.size(); ++a) {
     ArmSetup& arm = world.arms[a];

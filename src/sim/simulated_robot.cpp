@@ -3,6 +3,7 @@
 #include <utility>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/render/tool_mesh.hpp>
@@ -56,6 +57,7 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
       camera_(world.rig, toolMeshes(psms_), withOccluder(world.scene_meshes, options_),
               lookWithSeed(options.seed)),
       world_(world.scene),
+      image_mode_(world.image_mode),
       events_(std::move(events)),
       ring_holder_(world.scene.T_cam_ring.size()),
       T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
@@ -210,8 +212,14 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   RobotFrame out;
   out.index = next_frame_;
   out.stamp = t;
-  out.left = std::move(image.left);
-  out.right = std::move(image.right);
+  if (image_mode_ == ImageMode::kGrey) {
+    // A mono camera: the sensor's one channel, as a rectified grey pipeline sends it.
+    cv::cvtColor(image.left, out.left, cv::COLOR_BGR2GRAY);
+    cv::cvtColor(image.right, out.right, cv::COLOR_BGR2GRAY);
+  } else {
+    out.left = std::move(image.left);
+    out.right = std::move(image.right);
+  }
   for (std::size_t a = 0; a < arms; ++a) {
     out.q.push_back(dynamics_[a] ? dynamics_[a]->measure() : slaves_[a].measuredJoints());
     out.jaw.push_back(slaves_[a].measuredJaw());

@@ -18,6 +18,22 @@ std::string_view toString(WorldKind kind) {
   return "unknown";
 }
 
+std::string_view toString(ImageMode mode) {
+  switch (mode) {
+    case ImageMode::kColour:
+      return "colour";
+    case ImageMode::kGrey:
+      return "grey";
+  }
+  return "unknown";
+}
+
+ImageMode imageModeFromName(std::string_view name, std::string_view option) {
+  if (name == "colour") return ImageMode::kColour;
+  if (name == "grey") return ImageMode::kGrey;
+  throw Error(fmt::format("{}: unknown image mode '{}'; expected colour or grey", option, name));
+}
+
 WorldKind worldKindFromName(std::string_view name, std::string_view option) {
   if (name == "nominal") return WorldKind::kNominal;
   if (name == "realistic") return WorldKind::kRealistic;

@@ -35,8 +35,8 @@ struct ImageCheck {
 ImageCheck checkImage(const cv::Mat& image, const camera::CameraModel& camera, bool left) {
   if (image.empty())
     return {left ? TrackProblem::kLeftImageEmpty : TrackProblem::kRightImageEmpty, {}};
-  if (image.type() != CV_8UC3)
-    return {left ? TrackProblem::kLeftImageNotBgr8 : TrackProblem::kRightImageNotBgr8, {}};
+  if (image.type() != CV_8UC3 && image.type() != CV_8UC1)
+    return {left ? TrackProblem::kLeftImageWrongType : TrackProblem::kRightImageWrongType, {}};
   if (image.cols != camera.width || image.rows != camera.height) {
     return {left ? TrackProblem::kLeftImageWrongSize : TrackProblem::kRightImageWrongSize,
             fmt::format("{} image is {}x{}, the calibration's is {}x{}{}", left ? "left" : "right",

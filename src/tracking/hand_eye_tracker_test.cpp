@@ -260,9 +260,15 @@ TEST(HandEyeTracker, BadInputIsAProblemNotACrash) {
   EXPECT_EQ(once(small, right, {{f}}).problemText(),
             "left image is 640x480, the calibration's is 720x576");
   EXPECT_EQ(once(cv::Mat(), right, {{f}}).problemText(), "left image is empty");
-  cv::Mat grey;
-  cv::cvtColor(left, grey, cv::COLOR_BGR2GRAY);
-  EXPECT_EQ(once(grey, right, {{f}}).problemText(), "left image is not BGR 8-bit");
+  EXPECT_EQ(once(cv::Mat(576, 720, CV_16UC1, cv::Scalar(0)), right, {{f}}).problemText(),
+            "left image is not 8-bit BGR or grey");
+  // A grey camera's pair (mono8) is measured as it is.
+  cv::Mat grey_left, grey_right;
+  cv::cvtColor(left, grey_left, cv::COLOR_BGR2GRAY);
+  cv::cvtColor(right, grey_right, cv::COLOR_BGR2GRAY);
+  const ToolTrackResult grey = once(grey_left, grey_right, {{f}});
+  EXPECT_EQ(grey.problem, TrackProblem::kNone) << grey.problemText();
+  EXPECT_GT(grey.used, 0U);
   // A bad right image: measured in the left one only.
   const ToolTrackResult r = once(left, small, {{f}});
   EXPECT_EQ(r.problemText(),

@@ -44,6 +44,9 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
   const camera::CameraModel& cam = scoring_camera_;
   cv::Mat small;
   cv::resize(frame.working[0], small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
+  // A grey camera's image: the colour model sees neutral pixels (docs/tracking.md says what it
+  // can then tell apart).
+  if (small.channels() == 1) cv::cvtColor(small, small, cv::COLOR_GRAY2BGR);
   cv::Mat log_odds = instrumentLogOdds(small, o.colours);
   for (std::size_t t = 0; t < n; ++t) {
     const ToolState& s = tools_[t];

@@ -69,6 +69,9 @@ grep -q '"name": "nominal"' "$OUT/metrics.json" || fail "the default run's world
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --world mars
 expect_stderr_contains "--world: unknown world 'mars'"
 expect_one_line_stderr
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --image-mode gray
+expect_stderr_contains "--image-mode: unknown image mode 'gray'"
+expect_one_line_stderr
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --predictor oracle
 expect_stderr_contains "--predictor"
 expect_stderr_contains "oracle"

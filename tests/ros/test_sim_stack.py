@@ -139,10 +139,11 @@ def main():
             small = Image(height=10, width=10, encoding="bgr8", step=30, data=bytes(300))
             small.header.stamp = rospy.Time.now()
             pubs["image"].publish(small)
-            mono = Image(height=int(HEIGHT), width=int(WIDTH), encoding="mono8", step=int(WIDTH),
-                         data=bytes(int(WIDTH) * int(HEIGHT)))
-            mono.header.stamp = rospy.Time.now()
-            pubs["image"].publish(mono)
+            # A depth image: not a camera's (grey mono8 images are taken).
+            depth = Image(height=int(HEIGHT), width=int(WIDTH), encoding="16UC1",
+                          step=2 * int(WIDTH), data=bytes(2 * int(WIDTH) * int(HEIGHT)))
+            depth.header.stamp = rospy.Time.now()
+            pubs["image"].publish(depth)
             short = JointState(position=[0.1, 0.2, 0.3])
             short.header.stamp = rospy.Time.now()
             pubs["js"].publish(short)
@@ -155,7 +156,7 @@ def main():
             pose.pose.orientation.w = 1.0
             pubs["mtm"].publish(pose)
             time.sleep(0.1)
-        needles = ["10 x 10 pixels", "encoding 'mono8'", "3 joint positions",
+        needles = ["10 x 10 pixels", "encoding '16UC1'", "3 joint positions",
                    "joint 2 is not finite", "the position is not finite"]
         # Each kind is logged once however often it comes: wait until all are in (a sanitizer's
         # build takes longer to get there), then give a second repeat the time to show up.

@@ -19,7 +19,7 @@ using teleop::TimeNs;
 struct DelayedFrame {
   std::uint64_t index = 0;  ///< camera frame number
   TimeNs stamp = 0;         ///< robot time the images were taken and the joints measured
-  cv::Mat left;             ///< CV_8UC3 BGR
+  cv::Mat left;             ///< CV_8UC3 BGR, or CV_8UC1 grey (a mono camera; shown as grey)
   cv::Mat right;
   std::vector<kinematics::PsmJoints> q;  ///< measured joints, one per arm
   std::vector<double> jaw;               ///< measured jaw, one per arm

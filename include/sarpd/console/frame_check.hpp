@@ -4,7 +4,8 @@
 // prediction from data it has rejected"). A rejected frame is neither displayed nor tracked, and
 // its joints never reach the overlay; the display keeps showing the last good frame, marked stale
 // on the HUD. The checks are the ones a real endoscope and a real arm can fail:
-//   - images that are not the rig's size or not 8-bit BGR (a misconfigured driver);
+//   - images that are not the rig's size, not 8-bit BGR or grey, or not both of one type (a
+//     misconfigured driver);
 //   - a joint or jaw value that is not finite (an encoder or a message corrupted);
 //   - a black image (the light source or the camera head gone);
 //   - the same images as the last good frame under a new stamp while the arms moved (a frozen
@@ -25,7 +26,7 @@ namespace sarpd::console {
 
 enum class FrameRejection {
   kNone,             ///< accepted
-  kBadImages,        ///< empty, not CV_8UC3, or not the rig's size
+  kBadImages,        ///< empty, not CV_8UC3 or CV_8UC1 (both alike), or not the rig's size
   kNonFiniteJoints,  ///< a joint, setpoint or jaw value is NaN or infinite, or an arm's missing
   kBlack,            ///< either image has every channel mean below black_max_mean
   kFrozen,           ///< both images equal to the last good frame's, the joints not

@@ -66,8 +66,9 @@ class StereoArRenderer {
   std::size_t addTool(std::span<const ToolPartMesh> parts);
   [[nodiscard]] std::size_t toolCount() const;
 
-  /// The endoscope images (CV_8UC3 BGR), uploaded through PBOs. Throws sarpd::Error when one is
-  /// empty, not CV_8UC3, or not the calibration's size; `right` is ignored for a mono camera.
+  /// The endoscope images (CV_8UC3 BGR, or CV_8UC1 grey from a mono camera), uploaded through
+  /// PBOs. Throws sarpd::Error when one is empty, of another type, or not the calibration's size;
+  /// `right` is ignored for a mono camera.
   void setImages(const cv::Mat& left, const cv::Mat& right = cv::Mat());
 
   /// The HUD image (premultiplied BGRA, hud.hpp's renderHud) drawn at the top-left corner of each

@@ -49,10 +49,11 @@ struct Checked {
                                                const std::string& name);
 [[nodiscard]] Checked<double> fromSingleJointState(const JointStateMsg& msg);
 
-/// A BGR image as sensor_msgs/Image (encoding bgr8), copied.
-[[nodiscard]] ImageMsg toImage(const cv::Mat& bgr, TimeNs stamp, const std::string& frame_id);
-/// A CV_8UC3 BGR image of exactly width x height from bgr8 or rgb8 (copied): the size, encoding,
-/// step and data length are checked before a byte is read.
+/// A BGR (CV_8UC3) or grey (CV_8UC1) image as sensor_msgs/Image (bgr8 or mono8), copied;
+/// sarpd::Error for another type.
+[[nodiscard]] ImageMsg toImage(const cv::Mat& image, TimeNs stamp, const std::string& frame_id);
+/// An image of exactly width x height (copied): CV_8UC3 BGR from bgr8 or rgb8, CV_8UC1 from mono8
+/// (a grey camera). The size, encoding, step and data length are checked before a byte is read.
 [[nodiscard]] Checked<cv::Mat> fromImage(const ImageMsg& msg, int width, int height);
 
 [[nodiscard]] CameraInfoMsg toCameraInfoMsg(const camera::CameraInfo& info, TimeNs stamp,

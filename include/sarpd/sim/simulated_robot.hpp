@@ -82,6 +82,7 @@ class SimulatedRobot final : public RobotSide {
   std::vector<std::optional<JointTransmission>> transmission_;  ///< the realistic world's
   EndoscopeRenderer camera_;
   SceneState world_;
+  ImageMode image_mode_;                  ///< what the cameras send
   std::vector<PegTransferEvent> events_;  ///< sorted by stamp
   std::size_t next_event_ = 0;
   std::vector<std::optional<std::size_t>> ring_holder_;

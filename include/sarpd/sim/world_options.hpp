@@ -23,6 +23,15 @@ namespace sarpd::sim {
 
 enum class WorldKind { kNominal, kRealistic };
 
+/// What the endoscope's cameras send: colour (BGR) or grey (a rectified mono pipeline's
+/// single-channel images, mono8 on ROS). Either world may have either.
+enum class ImageMode { kColour, kGrey };
+
+/// "colour", "grey".
+[[nodiscard]] std::string_view toString(ImageMode mode);
+/// The mode of a name; sarpd::Error naming `option` and the names for another.
+[[nodiscard]] ImageMode imageModeFromName(std::string_view name, std::string_view option);
+
 /// "nominal", "realistic".
 [[nodiscard]] std::string_view toString(WorldKind kind);
 /// The kind of a name; sarpd::Error naming `option` and the names for another.
@@ -30,6 +39,7 @@ enum class WorldKind { kNominal, kRealistic };
 
 struct WorldOptions {
   WorldKind kind = WorldKind::kNominal;
+  ImageMode image_mode = ImageMode::kColour;  ///< in either world
   // The realistic world's effects, each switchable (ignored in the nominal world).
   bool slave_dynamics = true;
   bool kinematic_errors = true;

@@ -48,6 +48,8 @@ struct ArmSetup {
 struct WorldSetup {
   std::string scenario;  ///< "peg-transfer", "davinci-replay"
   WorldKind kind = WorldKind::kNominal;
+  /// What the cameras send (the robot converts its rendered images to grey for kGrey).
+  ImageMode image_mode = ImageMode::kColour;
   std::vector<ArmSetup> arms;
   camera::StereoRig rig;  ///< the endoscope as it is: the simulator's camera renders with it
   /// The endoscope as it was calibrated: what the console reads (the realistic world's lens

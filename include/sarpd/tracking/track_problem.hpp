@@ -13,11 +13,11 @@ enum class TrackProblem {
   kJointsNotFinite,  ///< a link's FK is not finite: nothing measured
   /// The left image is unusable: nothing measured.
   kLeftImageEmpty,
-  kLeftImageNotBgr8,
+  kLeftImageWrongType,
   kLeftImageWrongSize,  ///< not the calibration's size
   /// Stereo: the right image is unusable, the keypoints are measured in the left image only.
   kRightImageEmpty,
-  kRightImageNotBgr8,
+  kRightImageWrongType,
   kRightImageWrongSize,
 };
 
@@ -34,14 +34,14 @@ enum class TrackProblem {
       return "joints not finite";
     case TrackProblem::kLeftImageEmpty:
       return "left image is empty";
-    case TrackProblem::kLeftImageNotBgr8:
-      return "left image is not BGR 8-bit";
+    case TrackProblem::kLeftImageWrongType:
+      return "left image is not 8-bit BGR or grey";
     case TrackProblem::kLeftImageWrongSize:
       return "left image is not the calibration's size";
     case TrackProblem::kRightImageEmpty:
       return "right image is empty (left image only)";
-    case TrackProblem::kRightImageNotBgr8:
-      return "right image is not BGR 8-bit (left image only)";
+    case TrackProblem::kRightImageWrongType:
+      return "right image is not 8-bit BGR or grey (left image only)";
     case TrackProblem::kRightImageWrongSize:
       return "right image is not the calibration's size (left image only)";
   }
