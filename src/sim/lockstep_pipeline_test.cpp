@@ -295,6 +295,29 @@ TEST(LockstepPipeline, TheDynamicPredictorLearnsTheSlavesLagAndPredictsItsJoints
   EXPECT_LT(nominal.summary.prediction_joint_tip_error.all->max, 1e-9);
 }
 
+// The README's headline, on a held-out seed (never tuned on) and a shorter run: the realistic
+// world, d = 1 s, calibration 8 mm / 4 deg, tracking on, the dynamic predictor. The tolerances are
+// the acceptance bounds; scripts/evaluate.sh measures the 30 s figures (docs/metrics.md).
+TEST(LockstepPipeline, TheHeadlineHoldsOnAHeldOutSeedInTheRealisticWorld) {
+  PipelineOptions o;
+  o.delay_s = 1.0;
+  o.duration_s = 10.0;
+  o.seed = 1002;
+  o.world.kind = WorldKind::kRealistic;
+  o.predictor = teleop::PredictorModel::kDynamic;
+  o.calibration = sarpd::davinciCalibrationFile();
+  const PipelineResult r = runLockstep(o);
+  ASSERT_TRUE(r.summary.tracking_tip_error.all && r.summary.prediction_iou.all &&
+              r.summary.prediction_tip_error.all && r.summary.kinematics_only_tip_error.all);
+  EXPECT_LT(r.summary.tracking_tip_error.all->mean, 1.5e-3);
+  EXPECT_GT(r.summary.prediction_iou.all->mean, 0.85);
+  EXPECT_LT(r.summary.prediction_tip_error.all->mean, 1.5e-3);
+  EXPECT_GT(r.summary.kinematics_only_tip_error.all->mean, 5e-3) << "the calibration is off";
+  std::printf("seed 1002, 10 s: tracking %.2f mm, prediction IoU %.3f, tip %.2f mm\n",
+              1e3 * r.summary.tracking_tip_error.all->mean, r.summary.prediction_iou.all->mean,
+              1e3 * r.summary.prediction_tip_error.all->mean);
+}
+
 // metrics.json is the same text for the same seed (nothing from the wall clock is in it), and
 // another seed (other hand-eye error directions, operator variation) changes it.
 TEST(LockstepPipeline, SameSeedSameMetricsJsonOtherSeedDiffers) {
