@@ -75,9 +75,11 @@ void feed(fz::ByteReader& in, r1::FrameAssembler& assembler, LastFrame& last) {
         fz::check(!img.problem.empty(), "a refused image says why");
         return;
       }
+      // BGR from bgr8 and rgb8, grey from mono8 (a mono camera's).
+      const int type = msg.encoding == "mono8" ? CV_8UC1 : CV_8UC3;
       fz::check(
-          img.value->cols == kWidth && img.value->rows == kHeight && img.value->type() == CV_8UC3,
-          "an accepted image is BGR of the calibration's size");
+          img.value->cols == kWidth && img.value->rows == kHeight && img.value->type() == type,
+          "an accepted image is BGR (grey for mono8) of the calibration's size");
       if (left)
         assembler.addLeft(r1::toNs(msg.header.stamp), *img.value);
       else
