@@ -49,11 +49,17 @@ def main():
 
         # The bag into a dataset (the recorded session's delay: sim.launch's default 1 s round
         # trip), twice, and the console side replayed on it.
-        pairs = 0
+        # A pair is a frame once every arm's joints are in the bag too: rosbag subscribes to the
+        # topics one by one, so under a slow build (TSan) the first pairs may come before an
+        # arm's joints, which the assembler drops (frame_assembler.hpp).
+        counts = {}
         for line in info.stdout.splitlines():
             words = line.split()
-            if "/endoscope/left/image_raw" in words and "msgs" in words:
-                pairs = int(words[words.index("msgs") - 1])
+            for topic in ("/endoscope/left/image_raw", "/PSM1/measured_js", "/PSM2/measured_js"):
+                if topic in words and "msgs" in words:
+                    counts[topic] = int(words[words.index("msgs") - 1])
+        pairs = min(counts.values()) if len(counts) == 3 else 0
+        print(f"in the bag: {counts}")
         datasets = []
         for run in ("convert", "convert_again"):
             dataset = os.path.join(stack.dir, run)
@@ -82,10 +88,11 @@ def main():
                   f"{index['duration_ns'] / 1e9:.2f} s")
             harness.check(index["scenario"] == "recorded" and "ground_truth" not in index,
                           "a recorded dataset without ground truth", failures)
-            # Every pair of the bag a frame (the last may lack the joints after it).
-            harness.check(index["frame_count"] + 1 >= pairs - 1,
-                          f"no frame dropped: {index['frame_count'] + 1} of {pairs} pairs",
-                          failures)
+            # Every pair of the bag with its joints a frame (the last may lack the joints after
+            # it).
+            harness.check(pairs > 30 and index["frame_count"] + 1 >= pairs - 1,
+                          f"no frame dropped: {index['frame_count'] + 1} of {pairs} pairs with "
+                          f"their joints", failures)
             harness.check(index["command_count"] >= 300,
                           f"{index['command_count']} commands >= 300", failures)
             sarpd = os.path.join(os.path.dirname(stack.package_root), "sarpd")
