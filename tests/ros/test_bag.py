@@ -49,16 +49,18 @@ def main():
 
         # The bag into a dataset (the recorded session's delay: sim.launch's default 1 s round
         # trip), twice, and the console side replayed on it.
-        # A pair is a frame once every arm's joints are in the bag too: rosbag subscribes to the
-        # topics one by one, so under a slow build (TSan) the first pairs may come before an
-        # arm's joints, which the assembler drops (frame_assembler.hpp).
+        # A pair is a frame once every arm's joints and jaw are in the bag too: rosbag subscribes
+        # to the topics one by one, so under a slow build (TSan) the first pairs may come before
+        # an arm's joints or jaw, which the assembler drops (frame_assembler.hpp).
+        needed = ("/endoscope/left/image_raw", "/PSM1/measured_js", "/PSM2/measured_js",
+                  "/PSM1/jaw/measured_js", "/PSM2/jaw/measured_js")
         counts = {}
         for line in info.stdout.splitlines():
             words = line.split()
-            for topic in ("/endoscope/left/image_raw", "/PSM1/measured_js", "/PSM2/measured_js"):
+            for topic in needed:
                 if topic in words and "msgs" in words:
                     counts[topic] = int(words[words.index("msgs") - 1])
-        pairs = min(counts.values()) if len(counts) == 3 else 0
+        pairs = min(counts.values()) if len(counts) == len(needed) else 0
         print(f"in the bag: {counts}")
         datasets = []
         for run in ("convert", "convert_again"):
@@ -92,7 +94,7 @@ def main():
             # it).
             harness.check(pairs > 30 and index["frame_count"] + 1 >= pairs - 1,
                           f"no frame dropped: {index['frame_count'] + 1} of {pairs} pairs with "
-                          f"their joints", failures)
+                          f"their joints and jaws", failures)
             harness.check(index["command_count"] >= 300,
                           f"{index['command_count']} commands >= 300", failures)
             sarpd = os.path.join(os.path.dirname(stack.package_root), "sarpd")
