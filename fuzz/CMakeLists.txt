@@ -55,6 +55,11 @@ else()
       DEPS sarpd::camera sarpd::kinematics sarpd::teleop PkgConfig::SARPD_FUZZ_ROS1 fmt::fmt
            opencv_imgproc)
     target_compile_options(fuzz_ros_inputs PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
+    # dVRK's operating state, which sarpd generates (src/ros does it for the other builds).
+    include("${PROJECT_SOURCE_DIR}/cmake/SarpdCrtkMsgs.cmake")
+    sarpd_crtk_msgs(sarpd_fuzz_crtk_msgs "${CMAKE_CURRENT_BINARY_DIR}/generated")
+    add_dependencies(fuzz_ros_inputs sarpd_fuzz_crtk_msgs)
+    target_include_directories(fuzz_ros_inputs SYSTEM PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
   else()
     message(WARNING "fuzz: Debian's ROS 1 headers not found: no fuzz_ros_inputs")
   endif()

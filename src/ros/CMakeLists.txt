@@ -29,29 +29,10 @@ if(NOT SARPD_ROS1_FOUND)
                       "-DSARPD_WITH_ROS=OFF to build without the ROS nodes")
 endif()
 
-# dVRK's operating state (crtk_msgs/operating_state) is in no Debian package: its header is
-# generated from the message definition by ROS's own C++ generator (python3-gencpp), so that its
-# serialisation and MD5 sum are ROS's.
-find_program(SARPD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
-find_file(SARPD_GENCPP gen_cpp.py PATHS /usr/lib/gencpp NO_DEFAULT_PATH REQUIRED)
-pkg_get_variable(SARPD_STD_MSGS_PREFIX std_msgs prefix)
+# dVRK's operating state (crtk_msgs/operating_state), generated (cmake/SarpdCrtkMsgs.cmake).
+include("${PROJECT_SOURCE_DIR}/cmake/SarpdCrtkMsgs.cmake")
 set(SARPD_ROS_MSG_DIR "${CMAKE_CURRENT_BINARY_DIR}/generated")
-set(SARPD_CRTK_MSGS operating_state)
-set(SARPD_CRTK_HEADERS "")
-foreach(msg IN LISTS SARPD_CRTK_MSGS)
-  set(src "${CMAKE_CURRENT_SOURCE_DIR}/msg/crtk_msgs/${msg}.msg")
-  set(header "${SARPD_ROS_MSG_DIR}/crtk_msgs/${msg}.h")
-  add_custom_command(
-    OUTPUT "${header}"
-    COMMAND "${SARPD_SYSTEM_PYTHON}" "${SARPD_GENCPP}" "${src}" -p crtk_msgs
-            "-Icrtk_msgs:${CMAKE_CURRENT_SOURCE_DIR}/msg/crtk_msgs"
-            "-Istd_msgs:${SARPD_STD_MSGS_PREFIX}/share/std_msgs/msg"
-            -o "${SARPD_ROS_MSG_DIR}/crtk_msgs" -e /usr/share/gencpp
-    DEPENDS "${src}" VERBATIM
-    COMMENT "gencpp: crtk_msgs/${msg}")
-  list(APPEND SARPD_CRTK_HEADERS "${header}")
-endforeach()
-add_custom_target(sarpd_crtk_msgs DEPENDS ${SARPD_CRTK_HEADERS})
+sarpd_crtk_msgs(sarpd_crtk_msgs "${SARPD_ROS_MSG_DIR}")
 
 # The adapter's library: conversions and the relay use ROS; the frame assembler, the link
 # monitor and the base frame estimate are ROS-free (tested without a master).
