@@ -52,7 +52,8 @@ else()
     sarpd_add_fuzzer(ros_inputs
       SOURCES ros_inputs_fuzz.cpp "${PROJECT_SOURCE_DIR}/src/ros/conversions.cpp"
               "${PROJECT_SOURCE_DIR}/src/ros/frame_assembler.cpp"
-      DEPS sarpd::camera sarpd::kinematics sarpd::teleop PkgConfig::SARPD_FUZZ_ROS1 fmt::fmt
+      DEPS sarpd::console sarpd::camera sarpd::kinematics sarpd::teleop PkgConfig::SARPD_FUZZ_ROS1
+           fmt::fmt
            opencv_imgproc)
     target_compile_options(fuzz_ros_inputs PRIVATE $<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>)
     # dVRK's operating state, which sarpd generates (src/ros does it for the other builds).
