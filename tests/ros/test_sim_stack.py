@@ -6,7 +6,8 @@ Checks, and prints as measured:
   2. the relay's one-way delay within +-5 ms of 0.5 s (the median; the percentiles printed; under
      a sanitizer's slowdown only never early);
   3. killing sarpd_sim: the console keeps running and says so (log and /sarpd/status); restarting
-     it: image_ar from the new sim's frames within 2 s of its first frame;
+     it: image_ar from the new sim's frames within 2 s of its first frame (the part past the
+     relay's delay scaled by a sanitizer's slowdown);
   4. malformed messages (images of the wrong size and encoding, JointStates of the wrong length
      and with NaN, a NaN master pose) are dropped and logged once each, and the console goes on.
 """
@@ -27,6 +28,11 @@ MIN_RATE_HZ = 4.0 / harness.SLOWDOWN
 # how slow TSan is, not how the relay keeps time.
 DELAY_EARLY_S = 0.005 * harness.SLOWDOWN
 DELAY_LATE_S = 0.005 if harness.SLOWDOWN == 1 else None
+# issue 8's bound on the recovery after a restart: 2 s from the new sim's first frame to the first
+# AR frame made from it, 0.5 s of it the relay's delay. The rest is the stack's own work (the relay
+# and the console reconnecting, a frame or two dropped until the new sim's joints arrive), which
+# stretches with a sanitizer's slowdown (2.10 s in one TSan CI run, at 2.7 Hz of AR frames).
+RECOVERY_S = 0.5 + 1.5 * harness.SLOWDOWN
 SIM_SIZE = ["_image_width:=" + WIDTH, "_image_height:=" + HEIGHT]
 
 
@@ -122,7 +128,8 @@ def main():
             print(f"measured: the restarted sim's first frame after {first_raw[0] - restarted:.2f} "
                   f"s (its start-up); the console showed the new frames {recovery:.2f} s after "
                   f"that (0.5 s of it the relay's delay)")
-            harness.check(recovery <= 2.0, f"the console recovers in {recovery:.2f} s <= 2 s",
+            harness.check(recovery <= RECOVERY_S,
+                          f"the console recovers in {recovery:.2f} s <= {RECOVERY_S:.1f} s",
                           failures)
         else:
             harness.check(False, "the console shows the restarted sim's frames", failures)
