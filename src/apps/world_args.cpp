@@ -27,6 +27,7 @@ void WorldArgs::check() const {
   if (!image_size.empty()) (void)parseSize(image_size, "--image-size");
   (void)sim::worldKindFromName(world_name, "--world");
   (void)sim::imageModeFromName(image_mode, "--image-mode");
+  (void)sim::backgroundChoiceFromName(background, "--background");
 }
 
 sim::WorldOptions WorldArgs::worldOptions() const {
@@ -37,6 +38,11 @@ sim::WorldOptions WorldArgs::worldOptions() const {
   o.slave_dynamics = !no_slave_dynamics;
   o.kinematic_errors = !no_kinematic_errors;
   o.lens_errors = !no_lens_errors;
+  o.look.enabled = !no_look;
+  o.look.background = sim::backgroundChoiceFromName(background, "--background");
+  o.look.haze = !no_haze;
+  o.look.jpeg = !no_jpeg;
+  o.look.auto_exposure = !no_auto_exposure;
   o.kinematics.joint_offset_max_rad = joint_offset_max_deg * kRadPerDeg;
   o.kinematics.length_max_m = 1e-3 * link_error_max_mm;
   o.kinematics.insertion_scale_max = 1e-2 * insertion_scale_max_pct;
@@ -127,6 +133,23 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
       ->group(group);
   command
       .add_flag("--no-lens-errors", args.no_lens_errors, "the endoscope is exactly its calibration")
+      ->group(group);
+  command
+      .add_option("--background", args.background,
+                  "what lies behind the board: tissue, bench (a plain white or grey lab bench) "
+                  "or per-seed (default: drawn, half of the seeds each)")
+      ->group(group);
+  command
+      .add_flag("--no-look", args.no_look,
+                "the nominal world's look: no drawn light, materials or background, no smoke, "
+                "exposure control or JPEG")
+      ->group(group);
+  command.add_flag("--no-haze", args.no_haze, "no smoke in front of the scene")->group(group);
+  command.add_flag("--no-jpeg", args.no_jpeg, "the camera sends its images uncompressed")
+      ->group(group);
+  command
+      .add_flag("--no-auto-exposure", args.no_auto_exposure,
+                "the camera's gain stays at 1 whatever the scene's brightness")
       ->group(group);
   option("--joint-offset-max-deg", args.joint_offset_max_deg, 0.0, 11.0,
          "each joint's zero off by up to this (default 1)");

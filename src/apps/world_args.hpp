@@ -32,6 +32,11 @@ struct WorldArgs {
   bool no_slave_dynamics = false;
   bool no_kinematic_errors = false;
   bool no_lens_errors = false;
+  std::string background = "per-seed";  ///< --background tissue|bench|per-seed
+  bool no_look = false;
+  bool no_haze = false;
+  bool no_jpeg = false;
+  bool no_auto_exposure = false;
   double joint_offset_max_deg = 1.0;
   double link_error_max_mm = 0.5;
   double insertion_scale_max_pct = 0.5;

@@ -7,13 +7,15 @@ sarpd_add_module(sim
   PRIVATE_DEPS sarpd::file_storage opencv_core fmt::fmt)
 
 # The realistic world's effects the console does not model (issue 29): the slave's dynamics, the
-# robot's kinematic errors, the endoscope's calibration errors, and the options that pick them.
+# robot's kinematic errors, the endoscope's calibration errors, the images' drawn look, and the
+# options that pick them.
 target_sources(sarpd_sim PRIVATE arm_dynamics.cpp kinematic_errors.cpp lens_errors.cpp
-                                 world_options.cpp)
+                                 world_look.cpp world_options.cpp)
 target_link_libraries(sarpd_sim PRIVATE sarpd::json_fields nlohmann_json::nlohmann_json)
 
 # The simulated endoscope's images (issue 5): scene state, camera effects, the GL renderer with its
-# own shaders (embedded at build time), the procedural tissue texture.
+# own shaders (embedded at build time), the procedural tissue texture, and the realistic world's
+# camera electronics (issue 29: smoke, auto-exposure, JPEG).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
 include(EmbedShaders)
@@ -23,9 +25,10 @@ set(SARPD_SIM_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/sim_embedded_
 sarpd_embed_shaders(OUTPUT "${SARPD_SIM_SHADER_HEADER}" NAMESPACE sarpd::sim::shaders
                     SOURCES ${SARPD_SIM_SHADERS})
 target_sources(sarpd_sim PRIVATE scene_state.cpp occlusion.cpp image_effects.cpp tissue_texture.cpp
-                                 endoscope_renderer.cpp "${SARPD_SIM_SHADER_HEADER}")
+                                 endoscope_renderer.cpp camera_electronics.cpp
+                                 "${SARPD_SIM_SHADER_HEADER}")
 target_link_libraries(sarpd_sim PUBLIC sarpd::render sarpd::camera opencv_core
-                      PRIVATE opencv_imgproc PkgConfig::EPOXY)
+                      PRIVATE opencv_imgproc opencv_imgcodecs PkgConfig::EPOXY)
 target_include_directories(sarpd_sim PRIVATE "${CMAKE_CURRENT_BINARY_DIR}/generated")
 
 if(SARPD_BUILD_TESTS)
@@ -35,11 +38,12 @@ if(SARPD_BUILD_TESTS)
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
   sarpd_add_test(sim_world_test
     SOURCES arm_dynamics_test.cpp kinematic_errors_test.cpp lens_errors_test.cpp
-            world_options_test.cpp
+            world_look_test.cpp world_options_test.cpp
     DEPS sarpd::sim sarpd::kinematics sarpd::camera fmt::fmt)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test
-    SOURCES endoscope_renderer_test.cpp image_effects_test.cpp occlusion_test.cpp
+    SOURCES endoscope_renderer_test.cpp image_effects_test.cpp camera_electronics_test.cpp
+            occlusion_test.cpp
     DEPS sarpd::sim sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
 endif()

@@ -129,6 +129,9 @@ void EndoscopeLookOptions::validate() const {
   requireFinitePositive(light_falloff_m, "light_falloff_m");
   requireRange(light_cone_exponent, 0.0, 1000.0, "light_cone_exponent");
   requireRange(ambient, 0.0, 1.0, "ambient");
+  if (!light_colour.allFinite() || (light_colour.array() < 0.0F).any() ||
+      (light_colour.array() > 10.0F).any())
+    throw Error::inOptions(kLook, "light_colour", "each component must be in [0, 10]");
   requireColour(shaft_colour, "shaft_colour");
   requireColour(metal_colour, "metal_colour");
   requireColour(board_colour, "board_colour");
@@ -146,6 +149,8 @@ void EndoscopeLookOptions::validate() const {
   requireRange(tissue_shininess, 1.0, 10000.0, "tissue_shininess");
   requireRange(tissue_depth_m, 0.0, 10.0, "tissue_depth_m");
   requireFinitePositive(tissue_size_m, "tissue_size_m");
+  requireRange(tissue_mottle, 0.0, 1.0, "tissue_mottle");
+  requireRange(tissue_pale_patches, 0.0, 1.0, "tissue_pale_patches");
   if (tissue_texture_px < 16 || tissue_texture_px > 4096)
     throw Error::inOptions(kLook, "tissue_texture_px",
                            fmt::format("must be in [16, 4096], got {}", tissue_texture_px));
@@ -293,6 +298,7 @@ struct EndoscopeRenderer::Impl {
     program.set("u_light_falloff", static_cast<float>(look.light_falloff_m));
     program.set("u_light_cone", static_cast<float>(look.light_cone_exponent));
     program.set("u_ambient", static_cast<float>(look.ambient));
+    program.set("u_light_colour", look.light_colour);
     program.set("u_texture", 0);
     program.set("u_texture_size", static_cast<float>(look.tissue_size_m));
     tissue_texture.bind(0);

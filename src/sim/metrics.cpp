@@ -93,6 +93,19 @@ json worldJson(const WorldInfo& w) {
   j["insertion_tracking_error_rms_mm"] = optionalScaled(w.insertion_tracking_error_rms, kMm);
   j["kinematic_tip_error_rms_mm"] = optionalScaled(w.kinematic_tip_error_rms, kMm);
   j["lens_reprojection_shift_px"] = optionalScaled(w.lens_reprojection_shift_px, 1.0);
+  j["look"] = nullptr;
+  if (w.look) {
+    const LookInfo& l = *w.look;
+    j["look"] = {{"background", l.background},
+                 {"bench_grey", l.background == "bench" ? json(l.bench_grey) : json(nullptr)},
+                 {"light_temperature_k", l.light_temperature_k},
+                 {"light_intensity", l.light_intensity},
+                 {"haze_density", l.haze_density},
+                 {"blur_sigma_px", l.blur_sigma_px},
+                 {"noise_sigma", l.noise_sigma},
+                 {"jpeg_quality", l.jpeg_quality > 0 ? json(l.jpeg_quality) : json(nullptr)},
+                 {"auto_exposure", l.auto_exposure}};
+  }
   return j;
 }
 

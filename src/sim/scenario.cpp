@@ -198,6 +198,7 @@ void applyWorldEffects(WorldSetup& world, const WorldOptions& options, std::uint
     if (options.slave_dynamics) arm.dynamics = armDynamics(options, seed, a);
   }
   if (options.lens_errors) world.rig = trueRig(world.rig_calibrated, options.lens, seed);
+  if (options.look.enabled) world.look = drawWorldLook(options.look, seed);
 }
 
 std::array<double, 3> wristOffsets(double max_rad, std::uint64_t seed, std::size_t arm) {

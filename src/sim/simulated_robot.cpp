@@ -25,9 +25,28 @@ SceneMeshes withOccluder(SceneMeshes meshes, const SimulatedRobotOptions& option
   return meshes;
 }
 
-EndoscopeLookOptions lookWithSeed(std::uint64_t seed) {
+/// The camera's look: the nominal one, or the realistic world's drawn look (world_look.hpp).
+EndoscopeLookOptions cameraLook(const std::optional<WorldLook>& drawn, std::uint64_t seed) {
   EndoscopeLookOptions look;
   look.seed = seed;
+  if (!drawn) return look;
+  look.light_intensity *= drawn->light_intensity;
+  look.light_colour = drawn->light_colour;
+  const auto grey = [](double g) { return Eigen::Vector3f::Constant(static_cast<float>(g)); };
+  look.shaft_colour = grey(drawn->shaft_grey);
+  // Steel is a touch blue, as the nominal look's.
+  look.metal_colour = grey(drawn->metal_grey) + Eigen::Vector3f(-0.01F, 0.0F, 0.02F);
+  look.metal_shininess = drawn->metal_shininess;
+  look.blur_sigma_px = drawn->blur_sigma_px;
+  look.noise_sigma = drawn->noise_sigma;
+  if (drawn->background == Background::kBench) {
+    // A plain bench: an even albedo with faint unevenness, dull, no vessels.
+    look.tissue_colour = grey(drawn->bench_grey);
+    look.tissue_veins = 0;
+    look.tissue_mottle = 0.04;
+    look.tissue_pale_patches = 0.0;
+    look.tissue_specular = 0.1;
+  }
   return look;
 }
 
@@ -55,12 +74,13 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
     : options_(validated(options)),
       psms_(world.psms()),
       camera_(world.rig, toolMeshes(psms_), withOccluder(world.scene_meshes, options_),
-              lookWithSeed(options.seed)),
+              cameraLook(world.look, options.seed)),
       world_(world.scene),
       image_mode_(world.image_mode),
       events_(std::move(events)),
       ring_holder_(world.scene.T_cam_ring.size()),
       T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
+  if (world.look) electronics_.emplace(*world.look, options_.seed);
   for (std::size_t a = 0; a < world.arms.size(); ++a) {
     T_cam_base_true_.push_back(world.arms[a].T_cam_base_true);
     wrist_offsets_.push_back(world.arms[a].wrist_offset_rad);
@@ -209,6 +229,8 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   SimFrame image =
       camera_.render(world_, options_.silhouettes ? EndoscopeOutputs::kImagesAndSilhouettes
                                                   : EndoscopeOutputs::kImages);
+  if (electronics_ && !image.left.empty())
+    electronics_->process(image.left, image.right, next_frame_);
   RobotFrame out;
   out.index = next_frame_;
   out.stamp = t;

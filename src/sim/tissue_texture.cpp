@@ -75,6 +75,8 @@ cv::Mat makeTissueTexture(const EndoscopeLookOptions& look) {
   cv::GaussianBlur(vessels, vessels, cv::Size(0, 0), std::max(0.5, 1.2 * n / 1024.0));
 
   const Eigen::Vector3f pale(0.85F, 0.55F, 0.45F);
+  const auto mottle = static_cast<float>(look.tissue_mottle);
+  const auto pale_weight = static_cast<float>(look.tissue_pale_patches);
   cv::Mat out(n, n, CV_8UC3);
   for (int y = 0; y < n; ++y) {
     const auto* s = shade.ptr<float>(y);
@@ -82,9 +84,9 @@ cv::Mat makeTissueTexture(const EndoscopeLookOptions& look) {
     const auto* m = vessels.ptr<float>(y);
     auto* o = out.ptr<cv::Vec3b>(y);
     for (int x = 0; x < n; ++x) {
-      const float pale_mix = std::clamp(0.5F * h[x], 0.0F, 0.6F);
+      const float pale_mix = pale_weight * std::clamp(0.5F * h[x], 0.0F, 0.6F);
       Eigen::Vector3f c = (1.0F - pale_mix) * look.tissue_colour + pale_mix * pale;
-      c *= 1.0F + 0.35F * s[x];
+      c *= 1.0F + mottle * s[x];
       const float vessel = std::clamp(0.8F * m[x], 0.0F, 0.8F);
       c = (1.0F - vessel) * c + vessel * look.vein_colour;
       // RGB in [0, 1] -> BGR bytes.

@@ -131,6 +131,18 @@ WorldInfo WorldMeter::summary(std::uint64_t seed) const {
     w.lens_reprojection_shift_px =
         meanReprojectionShiftPx(world_.rig_calibrated, world_.rig, depth_sum_ / n);
   }
+  if (world_.look) {
+    const WorldLook& l = *world_.look;
+    w.look = LookInfo{std::string(toString(l.background)),
+                      l.bench_grey,
+                      l.light_temperature_k,
+                      l.light_intensity,
+                      l.haze_density,
+                      l.blur_sigma_px,
+                      l.noise_sigma,
+                      l.jpeg_quality,
+                      l.auto_exposure};
+  }
   return w;
 }
 

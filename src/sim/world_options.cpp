@@ -45,6 +45,7 @@ void WorldOptions::validate() const {
     dynamics.validate();
     kinematics.validate();
     lens.validate();
+    look.validate();
   } catch (const Error& e) {
     throw Error(fmt::format("WorldOptions: {}", e.what()));
   }

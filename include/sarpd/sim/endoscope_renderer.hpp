@@ -40,6 +40,9 @@ struct EndoscopeLookOptions {
   double light_falloff_m = 0.14;     ///< distance at which the light has fallen to half
   double light_cone_exponent = 3.0;  ///< k in cos(angle off the axis)^k; 0: even all round
   double ambient = 0.12;             ///< fraction of the albedo lit without the light
+  /// The light's colour as the white-balanced camera sees it (world_look.hpp's
+  /// blackBodyColour), multiplying all the lighting, ambient and highlights included.
+  Eigen::Vector3f light_colour{1.0F, 1.0F, 1.0F};
   // Tools: specular metal.
   Eigen::Vector3f shaft_colour{0.16F, 0.16F, 0.17F};  ///< the dark grey shaft tube
   Eigen::Vector3f metal_colour{0.55F, 0.56F, 0.58F};  ///< clevis and jaws (and any other part)
@@ -56,11 +59,13 @@ struct EndoscopeLookOptions {
   // Tissue background: a plane under the board, textured once from `seed`.
   Eigen::Vector3f tissue_colour{0.72F, 0.30F, 0.28F};  ///< pinkish red, the mean of the texture
   Eigen::Vector3f vein_colour{0.42F, 0.10F, 0.16F};
-  double tissue_depth_m = 0.012;  ///< how far below the board's top face the tissue lies
-  double tissue_size_m = 0.30;    ///< side of the square tissue plane, centred under the board
-  int tissue_texture_px = 1024;   ///< texture side
-  int tissue_veins = 40;          ///< number of vessels drawn
-  double tissue_specular = 0.35;  ///< wet tissue: broad, faint highlights
+  double tissue_depth_m = 0.012;     ///< how far below the board's top face the tissue lies
+  double tissue_size_m = 0.30;       ///< side of the square tissue plane, centred under the board
+  int tissue_texture_px = 1024;      ///< texture side
+  int tissue_veins = 40;             ///< number of vessels drawn
+  double tissue_mottle = 0.35;       ///< the texture's brightness variation, +- this fraction
+  double tissue_pale_patches = 1.0;  ///< how strongly paler, yellower patches show (0: none)
+  double tissue_specular = 0.35;     ///< wet tissue: broad, faint highlights
   double tissue_shininess = 10.0;
   // Camera effects (image_effects.hpp), in this order after distortion.
   double blur_sigma_px = 0.8;
@@ -140,7 +145,8 @@ class EndoscopeRenderer {
 };
 
 /// The tissue texture alone: pinkish-red fractal noise with branching vessels, from a seed
-/// (CV_8UC3 BGR, size x size). Deterministic per seed.
+/// (CV_8UC3 BGR, size x size). Deterministic per seed. With no veins, no pale patches and a
+/// faint mottle it is a lab bench's plain surface (world_look.hpp).
 [[nodiscard]] cv::Mat makeTissueTexture(const EndoscopeLookOptions& look);
 
 }  // namespace sarpd::sim

@@ -85,6 +85,20 @@ struct FrameMetrics {
 /// How hard the run's world was (metrics.json's world.*, issue 29): what the console was up
 /// against, measured on the robot's frames and their truth. nullopt: not measured (no setpoints
 /// sent, no ground truth).
+/// The realistic world's drawn look, as metrics.json's world.look reports it (sim/world_look.hpp
+/// draws it).
+struct LookInfo {
+  std::string background;  ///< "tissue" or "bench"
+  double bench_grey = 0.0;
+  double light_temperature_k = 0.0;
+  double light_intensity = 0.0;  ///< times the nominal light's
+  double haze_density = 0.0;
+  double blur_sigma_px = 0.0;
+  double noise_sigma = 0.0;  ///< grey levels
+  int jpeg_quality = 0;      ///< 0: none
+  bool auto_exposure = false;
+};
+
 struct WorldInfo {
   std::string name;  ///< "nominal", "realistic", or "recorded" (a real robot's dataset)
   std::uint64_t seed = 0;
@@ -99,6 +113,8 @@ struct WorldInfo {
   /// The camera's deviation from its calibration: the mean reprojection shift (px) at the tools'
   /// mean depth (sim/lens_errors.hpp).
   std::optional<double> lens_reprojection_shift_px;
+  /// The realistic world's drawn look (none: the nominal look, or a recording).
+  std::optional<LookInfo> look;
 };
 
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it

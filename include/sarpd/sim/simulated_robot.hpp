@@ -16,6 +16,7 @@
 #include <vector>
 
 #include <sarpd/sim/arm_dynamics.hpp>
+#include <sarpd/sim/camera_electronics.hpp>
 #include <sarpd/sim/endoscope_renderer.hpp>
 #include <sarpd/sim/kinematic_errors.hpp>
 #include <sarpd/sim/occlusion.hpp>
@@ -81,6 +82,7 @@ class SimulatedRobot final : public RobotSide {
   std::vector<std::optional<ArmDynamics>> dynamics_;            ///< the realistic world's
   std::vector<std::optional<JointTransmission>> transmission_;  ///< the realistic world's
   EndoscopeRenderer camera_;
+  std::optional<CameraElectronics> electronics_;  ///< the realistic world's look
   SceneState world_;
   ImageMode image_mode_;                  ///< what the cameras send
   std::vector<PegTransferEvent> events_;  ///< sorted by stamp

@@ -5,7 +5,9 @@
 // joint tracking error, the tip error the robot's kinematic errors alone cause at the true
 // hand-eye, the lens's deviation from its calibration. It reads the frames' measured joints,
 // setpoints and truth, never the world's drawn parameters (a dataset of a real robot has none),
-// so it measures the same way on a simulated robot, a recorded dataset and a real one.
+// so it measures the same way on a simulated robot, a recorded dataset and a real one. The one
+// exception is the look (light, background, smoke, JPEG), which it repeats as drawn: an image's
+// look has no single measure.
 
 #include <cstdint>
 #include <vector>

@@ -8,7 +8,9 @@
 //     torque and velocity limits, encoder quantisation and noise;
 //   - the robot's kinematic errors (kinematic_errors.hpp): DH offsets and lengths, the
 //     insertion's scale, the wrist's coupling and backlash;
-//   - the endoscope's calibration errors (lens_errors.hpp): focal length, k1, baseline.
+//   - the endoscope's calibration errors (lens_errors.hpp): focal length, k1, baseline;
+//   - the images' look (world_look.hpp): light, materials, background, smoke, the camera's
+//     exposure control, noise and JPEG.
 // The console reads the same files in both; only what the camera sees and the robot does differ.
 
 #include <string>
@@ -18,6 +20,7 @@
 #include <sarpd/sim/arm_dynamics.hpp>
 #include <sarpd/sim/kinematic_errors.hpp>
 #include <sarpd/sim/lens_errors.hpp>
+#include <sarpd/sim/world_look.hpp>
 
 namespace sarpd::sim {
 
@@ -50,6 +53,7 @@ struct WorldOptions {
   double dynamics_spread = 0.3;
   KinematicErrorOptions kinematics;
   LensErrorOptions lens;
+  LookOptions look;
 
   [[nodiscard]] bool realistic() const { return kind == WorldKind::kRealistic; }
   /// Throws sarpd::Error::inOptions("WorldOptions", field, ...) (and the nested options').

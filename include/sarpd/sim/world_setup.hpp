@@ -16,6 +16,7 @@
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/scene_state.hpp>
+#include <sarpd/sim/world_look.hpp>
 #include <sarpd/sim/world_options.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
 
@@ -56,6 +57,9 @@ struct WorldSetup {
   /// errors apart, the same as rig).
   camera::StereoRig rig_calibrated;
   SceneMeshes scene_meshes;
+  /// The realistic world's drawn look (light, materials, background, camera electronics); none:
+  /// the nominal look.
+  std::optional<WorldLook> look;
   /// The static scene at the start: board, pegs, rings where they begin; no tools.
   SceneState scene;
   /// The peg-transfer layout the scene was built from (scenario "peg-transfer"; none for the

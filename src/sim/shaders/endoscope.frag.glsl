@@ -12,6 +12,7 @@ uniform float u_light_falloff;  // d_half, metres
 uniform vec3 u_light_axis_eye;  // unit, the endoscope's viewing direction in the GL eye frame
 uniform float u_light_cone;     // k
 uniform float u_ambient;
+uniform vec3 u_light_colour;  // the white-balanced light's colour (its luminance 1)
 uniform vec3 u_albedo;
 uniform float u_specular;
 uniform float u_shininess;
@@ -36,7 +37,8 @@ void main() {
   float diffuse = max(dot(n, l), 0.0);
   vec3 h = normalize(l + v);
   float spec = diffuse > 0.0 ? pow(max(dot(n, h), 0.0), u_shininess) : 0.0;
-  vec3 c = albedo * (u_ambient + intensity * diffuse) + vec3(intensity * u_specular * spec);
+  vec3 c = u_light_colour * (albedo * (u_ambient + intensity * diffuse) +
+                            vec3(intensity * u_specular * spec));
   o_colour = vec4(clamp(c, 0.0, 1.0), 1.0);
   o_id = u_id;
 }
