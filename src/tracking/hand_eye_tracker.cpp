@@ -114,6 +114,13 @@ void HandEyeTrackerOptions::validate() const {
   positive("ekf.pnp_sigma_rotation_rad", ekf.pnp_sigma_rotation_rad);
 
   positive("window.interval_s", window.interval_s);
+  positive("window.sigma_pixel_min_px", window.sigma_pixel_min_px);
+  if (!(window.sigma_pixel_max_px >= window.sigma_pixel_min_px) ||
+      !std::isfinite(window.sigma_pixel_max_px))
+    throw Error::inOptions(kOptions, "window.sigma_pixel_max_px",
+                           fmt::format("must be finite and >= window.sigma_pixel_min_px ({}), "
+                                       "got {}",
+                                       window.sigma_pixel_min_px, window.sigma_pixel_max_px));
   nested("window.solve", window.solve);
 
   positive("status.lost_after_s", status.lost_after_s);
@@ -162,6 +169,7 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
                 std::move(acquirer),
                 HandEyeWindow(options_.window.solve),
                 std::nullopt,
+                options_.ekf.model.sigma_pixel,
                 std::nullopt,
                 std::nullopt,
                 TrackStatus::kInitialising,
@@ -184,6 +192,7 @@ HandEyeTracker::HandEyeTracker(camera::StereoRig rig, std::vector<TrackerTool> t
 
 void HandEyeTracker::resetTool(ToolState& s) const {
   s.ekf = initialHandEyeState(s.tool.T_cam_base_calib, options_.ekf.model);
+  s.sigma_pixel = options_.ekf.model.sigma_pixel;
   s.filter.reset();
   s.pnp.reset();
   s.window.reset();

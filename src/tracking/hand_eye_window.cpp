@@ -96,6 +96,33 @@ WindowCost handEyeWindowCost(std::span<const WindowEye> eyes,
   return accumulate(eyes, measurements, T_cam_base, loss_scale_px, nullptr, nullptr);
 }
 
+std::optional<double> handEyeWindowResidualScale(std::span<const WindowEye> eyes,
+                                                 std::span<const WindowMeasurement> measurements,
+                                                 const geometry::Pose& T_cam_base) {
+  std::vector<double> abs_residuals;
+  for (const WindowMeasurement& m : measurements) {
+    if (m.eye >= eyes.size())
+      throw Error(fmt::format("hand-eye window: eye {} of a measurement, the rig has {}", m.eye,
+                              eyes.size()));
+    const KeypointMeasurement& k = m.keypoint;
+    if (!finite(k)) continue;
+    const auto uv = camera::projectFromFrame(eyes[m.eye].camera, eyes[m.eye].T_eye_cam * T_cam_base,
+                                             k.p_base, nullptr, nullptr);
+    if (!uv) continue;
+    const geometry::Vec2 r = k.uv - *uv;
+    if (k.normal) {
+      abs_residuals.push_back(std::abs(k.normal->normalized().dot(r)));
+    } else {
+      abs_residuals.push_back(std::abs(r.x()));
+      abs_residuals.push_back(std::abs(r.y()));
+    }
+  }
+  if (abs_residuals.empty()) return std::nullopt;
+  const auto mid = abs_residuals.begin() + static_cast<std::ptrdiff_t>(abs_residuals.size() / 2);
+  std::nth_element(abs_residuals.begin(), mid, abs_residuals.end());
+  return 1.4826 * *mid;
+}
+
 std::optional<HandEyeWindowSolution> solveHandEyeWindow(
     std::span<const WindowEye> eyes, std::span<const WindowMeasurement> measurements,
     const geometry::Pose& T_cam_base_start, const HandEyeWindowOptions& options) {

@@ -31,6 +31,7 @@ void HandEyeTracker::updateEkf(detail::TrackFrame& frame) {
         // Initialising, the calibration may be off by more than its covariance says: the gate
         // opens wider (the geometric context has already removed what disagrees).
         HandEyeEkfOptions ekf = o.model;
+        ekf.sigma_pixel = s.sigma_pixel;
         if (s.status == TrackStatus::kInitialising) ekf.gate_chi2 = o.initial_gate_chi2;
         const HandEyeUpdateReport u =
             task.eye == 0 ? updateHandEye(s.ekf, working_rig_.left, task.kept, ekf)
@@ -40,6 +41,7 @@ void HandEyeTracker::updateEkf(detail::TrackFrame& frame) {
         sq_sum += u.rms_residual_px * u.rms_residual_px * static_cast<double>(u.used);
       }
     }
+    r.sigma_pixel_px = s.sigma_pixel;
     if (r.used > 0) r.rms_residual_px = std::sqrt(sq_sum / static_cast<double>(r.used));
     tf.counted = r.used >= o.min_keypoints;
 

@@ -49,17 +49,24 @@ void HandEyeTracker::buildTemplates(detail::TrackFrame& frame) const {
     const cv::Rect image(0, 0, cam.width, cam.height);
     // One search per point: its template cut from the raster around its projection (in the
     // next loop, where the cuts of all tools and eyes share the threads).
+    const double nominal_sigma = options_.ekf.model.sigma_pixel;
+    const double excess_noise_sq =
+        std::max(0.0, s.sigma_pixel * s.sigma_pixel - nominal_sigma * nominal_sigma);
     const auto add = [&](std::size_t keypoint, const geometry::Vec3& p_base) {
       geometry::Mat26 J_eye;
       const auto uv = camera::projectFromFrame(cam, T_eye_base, p_base, nullptr, &J_eye);
       if (!uv || !uv->allFinite()) return;
       int radius = options_.matching.search_radius_max_px;
       if (s.status != TrackStatus::kInitialising) {
-        // Three standard deviations of the keypoint's projection under the EKF's covariance.
+        // Three standard deviations of the keypoint's projection under the EKF's covariance ...
         const geometry::Mat26 J = J_eye * Ad;
         const Eigen::Matrix2d S = J * s.ekf.P * J.transpose();
-        const double sigma = std::sqrt(std::max(
-            0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()));
+        // Plus the measurement noise the residuals show beyond the configured one (which the
+        // margin covers): on real images a match may sit several pixels from a right estimate.
+        const double sigma = std::sqrt(
+            std::max(0.0,
+                     Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d>(S).eigenvalues().maxCoeff()) +
+            excess_noise_sq);
         radius = detail::windowRadius(sigma, tp.gradient.spread, options_.matching);
       }
       const cv::Point anchor(static_cast<int>(std::lround(uv->x())),
@@ -130,7 +137,8 @@ void HandEyeTracker::buildTemplates(detail::TrackFrame& frame) const {
             if (outward.norm() < 1.0) continue;
             const geometry::Vec2 normal = outward.normalized();
             const Eigen::Matrix<double, 1, 6> h = normal.transpose() * (J_eye * Ad);
-            const double sigma = std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)));
+            const double sigma = std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)) +
+                                           excess_noise_sq);
             task.edges.push_back({*uv, normal, p_base,
                                   detail::windowRadius(sigma, 2, options_.matching), std::nullopt});
           }

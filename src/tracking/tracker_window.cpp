@@ -1,8 +1,10 @@
 // Stage 7 of HandEyeTracker::track: the window solve (hand_eye_window.hpp), the EKF's
 // relinearisation. While a tool is tracked its kept measurements are stored, and every
 // TrackerWindowOptions::interval_s the hand-eye is solved again over the stored ones from the
-// EKF's estimate; a solution that lowers the cost replaces the estimate (the covariance kept).
+// EKF's estimate; a solution that lowers the cost replaces the estimate (the covariance kept),
+// and the residuals' robust scale there becomes the tool's measurement noise.
 
+#include <algorithm>
 #include <cstddef>
 #include <vector>
 
@@ -32,6 +34,10 @@ void HandEyeTracker::solveWindows(detail::TrackFrame& frame) {
     if (solved && solved->cost < solved->cost_start) {
       s.ekf.T_cam_base = solved->T_cam_base;
       frame.results[t].window_solved = true;
+    }
+    if (o.adapt_sigma_pixel) {
+      const auto scale = handEyeWindowResidualScale(window_eyes_, stored, s.ekf.T_cam_base);
+      if (scale) s.sigma_pixel = std::clamp(*scale, o.sigma_pixel_min_px, o.sigma_pixel_max_px);
     }
   }
 }

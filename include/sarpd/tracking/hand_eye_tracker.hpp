@@ -174,6 +174,16 @@ struct TrackerEkfOptions {
 struct TrackerWindowOptions {
   /// false: the EKF alone.
   bool enabled = true;
+  /// After each solve, the EKF's measurement noise for the tool becomes the residuals' robust
+  /// scale at the solution (handEyeWindowResidualScale), within these bounds (pixels at the
+  /// working size), and its search windows widen by what it has beyond ekf.model.sigma_pixel
+  /// (which holds until the first solve): the noise the model-against-image residuals actually
+  /// show. The floor is the configured noise: the residuals of a model mismatch are correlated
+  /// from frame to frame, so a lower figure would make the EKF overconfident (docs/tracking.md).
+  /// false: ekf.model.sigma_pixel throughout.
+  bool adapt_sigma_pixel = true;
+  double sigma_pixel_min_px = 2.0;
+  double sigma_pixel_max_px = 6.0;
   double interval_s = 0.5;
   /// The window (frames stored) and its solve.
   HandEyeWindowOptions solve;
@@ -230,6 +240,8 @@ struct ToolTrackResult {
   std::size_t used = 0;       ///< of those, passed the EKF's gate
   double rms_residual_px = 0.0;
   int search_radius_px = 0;
+  /// The measurement noise the EKF used (pixels at the working size).
+  double sigma_pixel_px = 0.0;
   bool pnp_started = false;  ///< PnP set the estimate in this frame
   /// The region-based search's best normalised score when it ran in this frame, and whether its
   /// hypothesis was taken.
@@ -305,6 +317,9 @@ class HandEyeTracker {
     ToolAcquirer acquirer;
     HandEyeWindow window;
     std::optional<std::int64_t> last_window_solve_ns;
+    /// The EKF's measurement noise for this tool (pixels at the working size): the options'
+    /// until the window measures it (TrackerWindowOptions::adapt_sigma_pixel).
+    double sigma_pixel = 0.0;
     std::optional<std::int64_t> last_acquisition_ns;
     /// When the tool last started initialising (its first frame, or a re-initialisation).
     std::optional<std::int64_t> initialising_since_ns;

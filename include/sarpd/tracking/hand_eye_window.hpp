@@ -82,6 +82,15 @@ struct WindowCost {
                                            std::span<const WindowMeasurement> measurements,
                                            const geometry::Pose& T_cam_base, double loss_scale_px);
 
+/// The residuals' robust scale at T_cam_base (pixels): 1.4826 times the median of their
+/// absolute components (a keypoint's two, an edge point's along its normal), the standard
+/// deviation of Gaussian residuals that a minority of outliers leaves nearly unchanged. What the
+/// measurements actually scatter by, model against image, for the EKF's measurement noise
+/// (HandEyeTracker's stage 7). nullopt when no measurement can be projected.
+[[nodiscard]] std::optional<double> handEyeWindowResidualScale(
+    std::span<const WindowEye> eyes, std::span<const WindowMeasurement> measurements,
+    const geometry::Pose& T_cam_base);
+
 /// The robust solve from T_cam_base_start. nullopt when no measurement can be projected at the
 /// start. The cost never rises (a step that would raise it is not taken). Validates the options.
 [[nodiscard]] std::optional<HandEyeWindowSolution> solveHandEyeWindow(
