@@ -124,6 +124,7 @@ void HandEyeTrackerOptions::validate() const {
   nested("window.solve", window.solve);
 
   positive("status.lost_after_s", status.lost_after_s);
+  positive("status.max_tip_sigma_m", status.max_tip_sigma_m);
   in_range("status.confirm_updates", status.confirm_updates, 1, 1000);
   nested("status.reinit", status.reinit);
   nested("status.filter", status.filter);

@@ -4,7 +4,9 @@
 // (sim_pipeline_test) and `sarpd track` (tests/cli/track.sh).
 
 #include <cmath>
+#include <optional>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -27,6 +29,12 @@ using test::Scene;
 using test::testRig;
 using test::trueHandEye;
 
+/// Locked on: tracking, or tracking while the tip's uncertainty is above the bound (the label
+/// differs, the tracker's work does not).
+bool locked(TrackStatus s) {
+  return s == TrackStatus::kTracking || s == TrackStatus::kUncertain;
+}
+
 TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
   const Scene scene;
   for (const TrackingEyes eyes : {TrackingEyes::kStereo, TrackingEyes::kMono}) {
@@ -38,6 +46,7 @@ TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
     double sum = 0.0;
     int counted = 0;
     int tracking = 0;
+    int locked_frames = 0;
     for (int k = 0; k < 75; ++k) {
       const std::vector<ToolTrackResult> r = scene.track(tracker, k);
       ASSERT_EQ(r.size(), 1U);
@@ -46,17 +55,20 @@ TEST(HandEyeTracker, CorrectsTheCalibrationInBothModes) {
         sum += scene.tipError(r[0].T_cam_base, k);
         ++counted;
         tracking += r[0].status == TrackStatus::kTracking ? 1 : 0;
+        locked_frames += locked(r[0].status) ? 1 : 0;
       }
     }
     const double mean = sum / counted;
-    std::printf("%s: tip error %.2f mm from 1 s (calibration %.2f mm), tracked %d / %d\n",
-                eyes == TrackingEyes::kStereo ? "stereo" : "mono", 1e3 * mean, 1e3 * before,
-                tracking, counted);
+    std::printf(
+        "%s: tip error %.2f mm from 1 s (calibration %.2f mm), locked %d / %d (tracking %d, the "
+        "rest uncertain)\n",
+        eyes == TrackingEyes::kStereo ? "stereo" : "mono", 1e3 * mean, 1e3 * before, locked_frames,
+        counted, tracking);
     // The simulator's peg transfer gives well under 1 mm (docs/tracking.md); this scene's
     // synthetic look and open jaws leave the depth less well seen: a bound at a quarter of the
     // calibration's error.
     EXPECT_LT(mean, 0.25 * before);
-    EXPECT_EQ(tracking, counted);
+    EXPECT_EQ(locked_frames, counted);
     EXPECT_GT(tracker.results()[0].confidence, 0.5);
   }
 }
@@ -107,7 +119,7 @@ TEST(HandEyeTracker, TheSearchFindsAToolTheWindowsMiss) {
       if (acquisition) {
         EXPECT_LT(mean, 0.0015);
         EXPECT_GE(acquired, 1);
-        EXPECT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+        EXPECT_TRUE(locked(tracker.results()[0].status));
       } else {
         EXPECT_GT(mean, 0.005);  // what the search is there for
         EXPECT_EQ(acquired, 0);
@@ -171,7 +183,7 @@ TEST(HandEyeTracker, TheWindowSolveCorrectsWhatTheEkfLearnedFarOff) {
     (window ? tip_on : tip_off) = mean;
     if (window) {
       EXPECT_GE(solved, 2);
-      EXPECT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+      EXPECT_TRUE(locked(tracker.results()[0].status));
     } else {
       EXPECT_EQ(solved, 0);
     }
@@ -185,7 +197,7 @@ TEST(HandEyeTracker, LostWhenTheViewGoesBlackAndBackWhenItReturns) {
   HandEyeTracker tracker(testRig(), {scene.tool()});
   for (int k = 0; k < 45; ++k)
     (void)scene.track(tracker, k);
-  ASSERT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+  ASSERT_TRUE(locked(tracker.results()[0].status));
   // 2 s of black frames: lost within lost_after_s, the hand-eye kept from then on.
   int lost_at = -1;
   Pose before = Pose::Identity();
@@ -204,7 +216,7 @@ TEST(HandEyeTracker, LostWhenTheViewGoesBlackAndBackWhenItReturns) {
   int back_at = -1;
   for (int k = 105; k < 135; ++k) {
     const std::vector<ToolTrackResult> r = scene.track(tracker, k);
-    if (r[0].status == TrackStatus::kTracking) {
+    if (locked(r[0].status)) {
       back_at = k;
       break;
     }
@@ -213,6 +225,60 @@ TEST(HandEyeTracker, LostWhenTheViewGoesBlackAndBackWhenItReturns) {
   EXPECT_LE(back_at - 105, 30);
   EXPECT_LT(scene.tipError(tracker.results()[0].T_cam_base, back_at),
             0.25 * scene.tipError(calibratedHandEye(), back_at));
+}
+
+// The label follows the tip's uncertainty under the EKF's covariance: uncertain above the bound,
+// tracking at or below it, and the uncertainty falls as the lock gathers measurements.
+TEST(HandEyeTracker, ALockIsUncertainWhileItsTipIsNotPinnedDown) {
+  const Scene scene;
+  HandEyeTrackerOptions options;
+  HandEyeTracker tracker(testRig(), {scene.tool()}, options);
+  std::optional<double> first_sigma;
+  double last_sigma = 0.0;
+  int uncertain = 0;
+  int tracking = 0;
+  for (int k = 0; k < 75; ++k) {
+    const ToolTrackResult r = scene.track(tracker, k)[0];
+    ASSERT_TRUE(r.tip_sigma_m.has_value()) << k;
+    if (!locked(r.status)) continue;
+    if (!first_sigma) first_sigma = *r.tip_sigma_m;
+    last_sigma = *r.tip_sigma_m;
+    if (r.status == TrackStatus::kUncertain) {
+      ++uncertain;
+      EXPECT_GT(*r.tip_sigma_m, options.status.max_tip_sigma_m) << k;
+    } else {
+      ++tracking;
+      EXPECT_LE(*r.tip_sigma_m, options.status.max_tip_sigma_m) << k;
+    }
+  }
+  ASSERT_TRUE(first_sigma.has_value());
+  // Mono (the default): the depth is weakly seen, so the lock firms up slowly.
+  std::printf(
+      "mono: tip sigma %.3f mm at the lock, %.3f mm after 2.5 s; %d frames uncertain, "
+      "%d tracking\n",
+      1e3 * *first_sigma, 1e3 * last_sigma, uncertain, tracking);
+  EXPECT_GT(uncertain, 0);  // a fresh lock is not yet trusted
+  EXPECT_LT(last_sigma, 0.5 * *first_sigma);
+  // A bound no lock exceeds labels every locked frame tracking; the estimates are the same.
+  HandEyeTrackerOptions loose = options;
+  loose.status.max_tip_sigma_m = 1.0;
+  HandEyeTracker a(testRig(), {scene.tool()}, options);
+  HandEyeTracker b(testRig(), {scene.tool()}, loose);
+  for (int k = 0; k < 40; ++k) {
+    cv::theRNG().state = 100 + k;  // the same images' noise for both
+    const ToolTrackResult ra = scene.track(a, k)[0];
+    cv::theRNG().state = 100 + k;
+    const ToolTrackResult rb = scene.track(b, k)[0];
+    EXPECT_NE(rb.status, TrackStatus::kUncertain);
+    EXPECT_TRUE(ra.T_cam_base.isApprox(rb.T_cam_base, 1e-12)) << k;
+  }
+  loose.status.max_tip_sigma_m = 0.0;
+  try {
+    HandEyeTracker bad(testRig(), {scene.tool()}, loose);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("status.max_tip_sigma_m"), std::string::npos) << e.what();
+  }
 }
 
 TEST(HandEyeTracker, NoDriftOnAStaticScene) {
@@ -244,7 +310,7 @@ TEST(HandEyeTracker, BadInputIsAProblemNotACrash) {
   HandEyeTracker tracker(testRig(), {scene.tool()}, options);
   for (int k = 0; k < 40; ++k)
     (void)scene.track(tracker, k);
-  ASSERT_EQ(tracker.results()[0].status, TrackStatus::kTracking);
+  ASSERT_TRUE(locked(tracker.results()[0].status));
   const Pose good = tracker.results()[0].T_cam_base;
   const camera::StereoRig rig = testRig();
   const kinematics::PsmFk f = scene.fk(40);

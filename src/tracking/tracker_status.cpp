@@ -1,17 +1,34 @@
-// Stage 8 of HandEyeTracker::track: each tool's status (initialising, tracking, lost) and its
+// Stage 8 of HandEyeTracker::track: each tool's status (initialising, tracking, lost; reported as
+// uncertain while tracked with a tip uncertainty above the bound) and its
 // re-initialisation when the estimate strays from the calibration (run before the window solve
 // of stage 7, which works only while a tool is tracked), then the paper's filter (eq. 4-6) on
 // the EKF's output, the confidence and the results.
 
 #include <algorithm>
+#include <cmath>
 #include <cstddef>
 
+#include <sarpd/geometry/so3.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 #include <sarpd/tracking/pnp_initializer.hpp>
 
 #include "tracker_frame.hpp"
 
 namespace sarpd::tracking {
+
+namespace {
+
+/// The root of the trace of the tip's covariance in the camera frame: the state's perturbation
+/// is Exp(delta) * T with delta = (rho, phi), so the tip q = T p moves by rho - [q]x phi.
+double tipSigma(const HandEyeEkfState& ekf, const kinematics::PsmFk& fk) {
+  const geometry::Vec3 q = ekf.T_cam_base * fk.T_base_tip().translation();
+  Eigen::Matrix<double, 3, 6> J;
+  J.leftCols<3>().setIdentity();
+  J.rightCols<3>() = -geometry::hat(q);
+  return std::sqrt(std::max(0.0, (J * ekf.P * J.transpose()).trace()));
+}
+
+}  // namespace
 
 void HandEyeTracker::updateStatus(detail::TrackFrame& frame) {
   const TrackerStatusOptions& o = options_.status;
@@ -65,7 +82,11 @@ void HandEyeTracker::filterResults(detail::TrackFrame& frame) {
             : 0.0;
     s.confidence = s.status == TrackStatus::kTracking ? 0.7 * s.confidence + 0.3 * instant
                                                       : 0.7 * s.confidence;
+    if (tf.fk != nullptr) r.tip_sigma_m = tipSigma(s.ekf, *tf.fk);
     r.status = s.status;
+    if (r.status == TrackStatus::kTracking && r.tip_sigma_m &&
+        *r.tip_sigma_m > options_.status.max_tip_sigma_m)
+      r.status = TrackStatus::kUncertain;
     r.confidence = s.confidence;
     r.T_cam_base_ekf = s.ekf.T_cam_base;
     r.T_cam_base = s.filter.estimate().value_or(s.tool.T_cam_base_calib);

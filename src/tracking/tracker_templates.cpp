@@ -137,8 +137,8 @@ void HandEyeTracker::buildTemplates(detail::TrackFrame& frame) const {
             if (outward.norm() < 1.0) continue;
             const geometry::Vec2 normal = outward.normalized();
             const Eigen::Matrix<double, 1, 6> h = normal.transpose() * (J_eye * Ad);
-            const double sigma = std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)) +
-                                           excess_noise_sq);
+            const double sigma =
+                std::sqrt(std::max(0.0, (h * s.ekf.P * h.transpose())(0, 0)) + excess_noise_sq);
             task.edges.push_back({*uv, normal, p_base,
                                   detail::windowRadius(sigma, 2, options_.matching), std::nullopt});
           }

@@ -34,7 +34,7 @@ for f in pf:
     assert len({t["name"] for t in f["tools"]}) == 2, [t["name"] for t in f["tools"]]
     for t in f["tools"]:
         assert keys <= set(t), sorted(keys - set(t))
-        assert t["status"] in ("initialising", "tracking", "lost"), t["status"]
+        assert t["status"] in ("initialising", "tracking", "uncertain", "lost"), t["status"]
 
 tr, ko = j["tracking"], j["kinematics_only"]
 for k in ("tip_error_mm_mean", "reprojection_error_px_mean", "handeye_error_mm_mean",
@@ -166,11 +166,12 @@ for t in tools:
     for k in ("tip_error_mm", "kinematics_only_tip_error_mm", "handeye_error_mm",
               "handeye_error_deg"):
         assert t[k] is None, (k, t[k])
-    assert t["status"] in ("initialising", "tracking", "lost"), t["status"]
+    assert t["status"] in ("initialising", "tracking", "uncertain", "lost"), t["status"]
     assert all("true_px" not in k for k in t["keypoints"]), "a keypoint has a true position"
 # The tracker ran: it found keypoints and says how sure it is.
 assert any(t["found"] > 0 for t in tools), "no keypoint found"
-assert any(t["status"] == "tracking" for t in tools), "never tracking"
+# Locked within 20 frames (a lock that young is mostly labelled uncertain: docs/tracking.md).
+assert any(t["status"] in ("tracking", "uncertain") for t in tools), "never locked"
 assert j["tracking"]["tip_error_mm_mean"] is None, j["tracking"]["tip_error_mm_mean"]
 PY
 

@@ -15,7 +15,8 @@
 //     its Mahalanobis distance; or PnP over a few frames to start (pnp_initializer);
 //  7. window solve: the hand-eye solved again, robustly, over the kept measurements of the last
 //     seconds (hand_eye_window): the EKF's relinearisation;
-//  8. status (initialising, tracking, lost), re-initialisation when the estimate strays from
+//  8. status (initialising, tracking, lost; a tracked tool whose tip the EKF's covariance does
+//     not pin down is reported uncertain), re-initialisation when the estimate strays from
 //     the calibration, and the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's
 //     output: what the display draws with. The status is settled before the window solve,
 //     which stores and solves only while the tool is tracked.
@@ -196,6 +197,10 @@ struct TrackerStatusOptions {
   /// Tracking is declared after this many consecutive updates that counted (from initialising
   /// or lost), unless PnP succeeded first.
   int confirm_updates = 3;
+  /// A tool the EKF tracks is reported kUncertain while the tip's uncertainty under its
+  /// covariance (ToolTrackResult::tip_sigma_m) is above this: the status is honest about a lock
+  /// that its measurements do not pin down yet (docs/tracking.md says what it was tuned on).
+  double max_tip_sigma_m = 0.0002;
   /// Back to the calibration beyond what the calibration may be off (15 mm / 8 degrees in the
   /// issue's acceptance).
   HandEyeReinitOptions reinit{.max_translation_m = 0.025, .max_angle_rad = 0.21};
@@ -242,6 +247,9 @@ struct ToolTrackResult {
   int search_radius_px = 0;
   /// The measurement noise the EKF used (pixels at the working size).
   double sigma_pixel_px = 0.0;
+  /// The tool tip's position uncertainty under the EKF's covariance (m, the root of the trace of
+  /// its 3x3 covariance in the camera frame); nullopt without joints for the frame.
+  std::optional<double> tip_sigma_m;
   bool pnp_started = false;  ///< PnP set the estimate in this frame
   /// The region-based search's best normalised score when it ran in this frame, and whether its
   /// hypothesis was taken.

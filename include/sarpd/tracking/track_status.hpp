@@ -10,16 +10,22 @@ namespace sarpd::tracking {
 enum class TrackStatus {
   kInitialising,  ///< looking for the tool with wide windows; PnP once enough is seen
   kTracking,      ///< the EKF is updated with enough keypoints
-  kLost,          ///< no usable keypoints for a while: the last hand-eye is kept
+  /// Updated as when tracking, but the tip's uncertainty under the EKF's covariance is above
+  /// TrackerStatusOptions::max_tip_sigma_m: a lock too young or too weakly measured to trust
+  /// (docs/tracking.md). The tracker works on as when tracking; only the label differs.
+  kUncertain,
+  kLost,  ///< no usable keypoints for a while: the last hand-eye is kept
 };
 
-/// "initialising", "tracking", "lost": the words of the log, the HUD and metrics.json.
+/// "initialising", "tracking", "uncertain", "lost": the words of the log, the HUD and metrics.json.
 [[nodiscard]] constexpr std::string_view toString(TrackStatus status) {
   switch (status) {
     case TrackStatus::kInitialising:
       return "initialising";
     case TrackStatus::kTracking:
       return "tracking";
+    case TrackStatus::kUncertain:
+      return "uncertain";
     case TrackStatus::kLost:
       return "lost";
   }
