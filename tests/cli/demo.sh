@@ -64,6 +64,20 @@ assert 0.1 < w["kinematic_tip_error_rms_mm"] < 10.0, w
 assert w["lens_reprojection_shift_px"] > 0, w
 PY
 grep -q '"name": "nominal"' "$OUT/metrics.json" || fail "the default run's world is not nominal"
+python3 - "$OUT/metrics.json" <<'PY' || fail "the nominal world has a drawn look"
+import json, sys
+assert json.load(open(sys.argv[1]))["world"]["look"] is None
+PY
+python3 - "$RW/metrics.json" <<'PY' || fail "the realistic world's look is not in metrics.json"
+import json, sys
+look = json.load(open(sys.argv[1]))["world"]["look"]
+assert look["background"] in ("tissue", "bench"), look
+assert 3000 <= look["light_temperature_k"] <= 6500, look
+assert look["auto_exposure"] is True and 70 <= look["jpeg_quality"] <= 95, look
+PY
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --background lawn
+expect_stderr_contains "--background: unknown background 'lawn'"
+expect_one_line_stderr
 
 # Error paths.
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --world mars
