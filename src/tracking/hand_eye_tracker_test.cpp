@@ -240,6 +240,9 @@ TEST(HandEyeTracker, ALockIsUncertainWhileItsTipIsNotPinnedDown) {
   for (int k = 0; k < 75; ++k) {
     const ToolTrackResult r = scene.track(tracker, k)[0];
     ASSERT_TRUE(r.tip_sigma_m.has_value()) << k;
+    // The measurement noise follows the window's residuals within its bounds.
+    EXPECT_GE(r.sigma_pixel_px, options.window.sigma_pixel_min_px) << k;
+    EXPECT_LE(r.sigma_pixel_px, options.window.sigma_pixel_max_px) << k;
     if (!locked(r.status)) continue;
     if (!first_sigma) first_sigma = *r.tip_sigma_m;
     last_sigma = *r.tip_sigma_m;
@@ -271,6 +274,15 @@ TEST(HandEyeTracker, ALockIsUncertainWhileItsTipIsNotPinnedDown) {
     const ToolTrackResult rb = scene.track(b, k)[0];
     EXPECT_NE(rb.status, TrackStatus::kUncertain);
     EXPECT_TRUE(ra.T_cam_base.isApprox(rb.T_cam_base, 1e-12)) << k;
+  }
+  HandEyeTrackerOptions crossed = options;
+  crossed.window.sigma_pixel_max_px = 1.0;  // below the minimum
+  try {
+    HandEyeTracker bad(testRig(), {scene.tool()}, crossed);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("window.sigma_pixel_max_px"), std::string::npos)
+        << e.what();
   }
   loose.status.max_tip_sigma_m = 0.0;
   try {

@@ -20,6 +20,12 @@ bool finite(const KeypointMeasurement& k) {
   return k.uv.allFinite() && k.p_base.allFinite() && (!k.normal || k.normal->allFinite());
 }
 
+void requireEye(const WindowMeasurement& m, std::span<const WindowEye> eyes) {
+  if (m.eye >= eyes.size())
+    throw Error(fmt::format("hand-eye window: eye {} of a measurement, the rig has {}", m.eye,
+                            eyes.size()));
+}
+
 /// Accumulates the weighted normal equations (when H and g are given) and the robust cost of
 /// T_cam_base over the measurements.
 WindowCost accumulate(std::span<const WindowEye> eyes,
@@ -36,9 +42,7 @@ WindowCost accumulate(std::span<const WindowEye> eyes,
   }
   WindowCost out;
   for (const WindowMeasurement& m : measurements) {
-    if (m.eye >= eyes.size())
-      throw Error(fmt::format("hand-eye window: eye {} of a measurement, the rig has {}", m.eye,
-                              eyes.size()));
+    requireEye(m, eyes);
     const KeypointMeasurement& k = m.keypoint;
     if (!finite(k)) continue;
     geometry::Mat26 J_eye;
@@ -101,9 +105,7 @@ std::optional<double> handEyeWindowResidualScale(std::span<const WindowEye> eyes
                                                  const geometry::Pose& T_cam_base) {
   std::vector<double> abs_residuals;
   for (const WindowMeasurement& m : measurements) {
-    if (m.eye >= eyes.size())
-      throw Error(fmt::format("hand-eye window: eye {} of a measurement, the rig has {}", m.eye,
-                              eyes.size()));
+    requireEye(m, eyes);
     const KeypointMeasurement& k = m.keypoint;
     if (!finite(k)) continue;
     const auto uv = camera::projectFromFrame(eyes[m.eye].camera, eyes[m.eye].T_eye_cam * T_cam_base,

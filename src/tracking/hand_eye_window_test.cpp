@@ -147,6 +147,28 @@ TEST(HandEyeWindow, AnEdgePointCountsAlongItsNormalOnly) {
               1e-6);
 }
 
+// The residuals' robust scale: the noise's sigma for Gaussian residuals, nearly unchanged by a
+// fifth of gross outliers, and growing with the pose's error.
+TEST(HandEyeWindow, TheResidualScaleIsTheNoiseDespiteOutliers) {
+  std::mt19937 rng(11);
+  const std::vector<WindowEye> eyes = stereoEyes();
+  const Pose T_true = randomCorrection(rng, 15.0, 8.0) * calibrated();
+  for (const double noise : {1.0, 3.0, 7.0}) {
+    const std::vector<WindowMeasurement> clean = windowFrames(T_true, rng, 20, noise, 0.0);
+    const std::vector<WindowMeasurement> dirty = windowFrames(T_true, rng, 20, noise, 0.2);
+    const auto a = handEyeWindowResidualScale(eyes, clean, T_true);
+    const auto b = handEyeWindowResidualScale(eyes, dirty, T_true);
+    ASSERT_TRUE(a && b);
+    EXPECT_NEAR(*a, noise, 0.15 * noise) << noise;
+    EXPECT_NEAR(*b, noise, 0.4 * noise) << noise;
+  }
+  const std::vector<WindowMeasurement> m = windowFrames(T_true, rng, 20, 1.0, 0.0);
+  const Pose off = randomCorrection(rng, 3.0, 1.0) * T_true;
+  EXPECT_GT(*handEyeWindowResidualScale(eyes, m, off),
+            2.0 * *handEyeWindowResidualScale(eyes, m, T_true));
+  EXPECT_FALSE(handEyeWindowResidualScale(eyes, {}, T_true).has_value());
+}
+
 TEST(HandEyeWindow, NothingInFrontOfTheEyesGivesNoSolution) {
   const std::vector<WindowEye> eyes = stereoEyes();
   const Vec3 behind = calibrated().inverse() * Vec3(0.0, 0.0, -0.1);
