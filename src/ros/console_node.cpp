@@ -63,6 +63,13 @@ console::ConsoleOptions consoleOptions(const ::ros::NodeHandle& pnh, const std::
   o.tracking_eyes = trackingEyes(pnh);
   o.asynchronous_tracking = true;
   o.stale_after_s = param<double>(pnh, "stale_after_s", o.stale_after_s);
+  // ~predictor: setpoint (the paper's) or dynamic (the joints the slave will measure, learnt
+  // from the delayed setpoint_js / measured_js pairs; docs/prediction.md).
+  const std::string predictor = param<std::string>(pnh, "predictor", "setpoint");
+  if (predictor == "dynamic")
+    o.predictor.model = teleop::PredictorModel::kDynamic;
+  else if (predictor != "setpoint")
+    throw Error(fmt::format("parameter ~predictor: '{}', expected setpoint or dynamic", predictor));
   return o;
 }
 

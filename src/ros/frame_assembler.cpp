@@ -43,6 +43,7 @@ FrameAssembler::FrameAssembler(FrameAssemblerOptions options) : options_(options
   joint_tolerance_ = teleop::secondsToNs(options_.joint_tolerance_s);
   joints_.resize(options_.arms);
   jaws_.resize(options_.arms);
+  setpoints_.resize(options_.arms);
 }
 
 void FrameAssembler::addImage(std::deque<Image>& images, TimeNs stamp, cv::Mat image,
@@ -80,6 +81,12 @@ void FrameAssembler::addJoints(std::size_t arm, TimeNs stamp, const kinematics::
   if (arm >= joints_.size())
     throw Error(fmt::format("FrameAssembler: arm {} of {}", arm, joints_.size()));
   addSample(joints_[arm], stamp, q);
+}
+
+void FrameAssembler::addSetpoint(std::size_t arm, TimeNs stamp, const kinematics::PsmJoints& q) {
+  if (arm >= setpoints_.size())
+    throw Error(fmt::format("FrameAssembler: arm {} of {}", arm, setpoints_.size()));
+  addSample(setpoints_[arm], stamp, q);
 }
 
 void FrameAssembler::addJaw(std::size_t arm, TimeNs stamp, double jaw) {
@@ -140,6 +147,14 @@ FrameAssembler::Taken FrameAssembler::take() {
       frame.jaw.push_back(jaw);
     }
     if (waiting && !too_far && !before_joints) continue;
+    // The setpoints when every arm has one already; else none (they only teach the predictor).
+    std::vector<kinematics::PsmJoints> setpoints;
+    for (std::size_t a = 0; a < options_.arms; ++a) {
+      kinematics::PsmJoints q{};
+      if (nearest(setpoints_[a], l->stamp, q) != Found::kYes) break;
+      setpoints.push_back(q);
+    }
+    if (setpoints.size() == options_.arms) frame.q_setpoint = std::move(setpoints);
     // This pair is done with, and every older one: a frame is shown, or dropped once.
     const TimeNs stamp = l->stamp;
     done_until_ = stamp;
@@ -173,6 +188,8 @@ void FrameAssembler::clear() {
   for (auto& j : joints_)
     j.clear();
   for (auto& j : jaws_)
+    j.clear();
+  for (auto& j : setpoints_)
     j.clear();
 }
 

@@ -38,6 +38,43 @@ TEST(FrameAssembler, PutsTogetherWhatCameWithTheSameStampInAnyOrder) {
   EXPECT_FALSE(assembler.take().frame);  // taken once
 }
 
+// setpoint_js is optional: a frame carries the setpoints when every arm's came with it, and is
+// never held back or dropped without them.
+TEST(FrameAssembler, CarriesTheSetpointsWhenEveryArmHasThem) {
+  FrameAssembler assembler(FrameAssemblerOptions{.arms = 2});
+  const auto pair = [&](TimeNs t) {
+    assembler.addLeft(t, image(1));
+    assembler.addRight(t, image(2));
+    for (std::size_t a = 0; a < 2; ++a) {
+      assembler.addJoints(a, t, joints(0.1 * static_cast<double>(a + 1)));
+      assembler.addJaw(a, t, 0.0);
+    }
+  };
+  pair(100 * kMs);
+  assembler.addSetpoint(0, 100 * kMs, joints(0.15));  // arm 1's setpoint missing
+  auto taken = assembler.take();
+  ASSERT_TRUE(taken.frame);
+  EXPECT_TRUE(taken.frame->q_setpoint.empty());
+  pair(133 * kMs);
+  assembler.addSetpoint(0, 133 * kMs, joints(0.15));
+  assembler.addSetpoint(1, 133 * kMs, joints(0.25));
+  taken = assembler.take();
+  ASSERT_TRUE(taken.frame);
+  ASSERT_EQ(taken.frame->q_setpoint.size(), 2U);
+  EXPECT_DOUBLE_EQ(taken.frame->q_setpoint[0][0], 0.15);
+  EXPECT_DOUBLE_EQ(taken.frame->q_setpoint[1][0], 0.25);
+  EXPECT_DOUBLE_EQ(taken.frame->q[1][0], 0.2);  // the measured joints beside them
+  // Setpoints too far from the frame's stamp are left out, not a reason to drop it.
+  pair(300 * kMs);
+  assembler.addSetpoint(0, 200 * kMs, joints(0.15));
+  assembler.addSetpoint(1, 200 * kMs, joints(0.25));
+  taken = assembler.take();
+  ASSERT_TRUE(taken.frame);
+  EXPECT_TRUE(taken.problem.empty());
+  EXPECT_TRUE(taken.frame->q_setpoint.empty());
+  EXPECT_THROW(assembler.addSetpoint(2, 300 * kMs, joints(0.0)), Error);
+}
+
 TEST(FrameAssembler, TakesTheNearestJointsOnceALaterSampleHasCome) {
   FrameAssembler assembler(FrameAssemblerOptions{.arms = 1, .joint_tolerance_s = 0.02});
   assembler.addLeft(100 * kMs, image(1));

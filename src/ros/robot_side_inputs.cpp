@@ -40,6 +40,15 @@ RobotSideInputs::RobotSideInputs(::ros::NodeHandle& nh, const std::string& feedb
           assembler_.addJoints(a, toNs(msg->header.stamp), *q.value);
         },
         ::ros::VoidConstPtr(), hints));
+    const std::string setpoint = joinTopic(feedback_ns, arms[a] + "/setpoint_js");
+    subscribers_.push_back(nh.subscribe<JointStateMsg>(
+        setpoint, 50,
+        [this, a, setpoint](const JointStateMsg::ConstPtr& msg) {
+          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
+          if (!q) return warnOnce(problems_, node_, setpoint, q.problem);
+          assembler_.addSetpoint(a, toNs(msg->header.stamp), *q.value);
+        },
+        ::ros::VoidConstPtr(), hints));
     subscribers_.push_back(nh.subscribe<JointStateMsg>(
         jaw, 50,
         [this, a, jaw](const JointStateMsg::ConstPtr& msg) {

@@ -2,7 +2,8 @@
 // of the simulated world (SimulatedRobot: the PSMs servoing to what arrives on servo_cp and
 // jaw/servo_jp, the endoscope drawing the TRUE scene) and, as the dVRK console would, the scripted
 // surgeon's masters. Publishes with dVRK 2.3's CRTK names:
-//   /<arm>/measured_js, /<arm>/jaw/measured_js, /<arm>/measured_cp, /<arm>/local/measured_cp,
+//   /<arm>/measured_js, /<arm>/setpoint_js, /<arm>/jaw/measured_js, /<arm>/measured_cp,
+//   /<arm>/local/measured_cp,
 //   /<arm>/setpoint_cp, /<arm>/operating_state                                         (per frame)
 //   /<rig>/left|right/image_raw, /<rig>/left|right/camera_info                          (per frame)
 //   /<mtm>/measured_cp, /<mtm>/gripper/measured_js, /console/clutch,
@@ -45,8 +46,8 @@ using namespace sarpd;
 using namespace sarpd::ros1;
 
 struct ArmTopics {
-  ::ros::Publisher measured_js, jaw_measured_js, measured_cp, local_measured_cp, setpoint_cp,
-      operating_state;
+  ::ros::Publisher measured_js, setpoint_js, jaw_measured_js, measured_cp, local_measured_cp,
+      setpoint_cp, operating_state;
   ::ros::Subscriber servo_cp, jaw_servo_jp;
 };
 
@@ -144,6 +145,7 @@ int run() {
     const std::string& name = world.arms[a].name;
     ArmTopics& t = arm_topics[a];
     t.measured_js = nh.advertise<JointStateMsg>(name + "/measured_js", 10);
+    t.setpoint_js = nh.advertise<JointStateMsg>(name + "/setpoint_js", 10);
     t.jaw_measured_js = nh.advertise<JointStateMsg>(name + "/jaw/measured_js", 10);
     t.measured_cp = nh.advertise<PoseStampedMsg>(name + "/measured_cp", 10);
     t.local_measured_cp = nh.advertise<PoseStampedMsg>(name + "/local/measured_cp", 10);
@@ -267,6 +269,10 @@ int run() {
       const teleop::TimeNs stamp = start_stamp + frame.stamp;
       for (std::size_t a = 0; a < arms; ++a) {
         arm_topics[a].measured_js.publish(toJointState(frame.q[a], stamp));
+        // The realistic world's controller follows a setpoint (the nominal world's measured
+        // joints are the setpoint, and dVRK publishes both).
+        arm_topics[a].setpoint_js.publish(
+            toJointState(frame.q_setpoint.empty() ? frame.q[a] : frame.q_setpoint[a], stamp));
         arm_topics[a].jaw_measured_js.publish(toSingleJointState(frame.jaw[a], stamp, "jaw"));
         const Pose T_base_tip = psms[a].tipPose(frame.q[a]);
         const std::string frame_id = world.arms[a].name + "_base";

@@ -11,7 +11,9 @@
 // a sample at or after that stamp has come (samples arrive in stamp order: dVRK publishes its
 // joints far more often than its video, the simulator with the same stamp as the images). A pair
 // whose joints are too far off is dropped, and said so (take()'s problem); one taken before the
-// arm's first joints (the console started mid-stream) is dropped silently.
+// arm's first joints (the console started mid-stream) is dropped silently. The setpoints
+// (setpoint_js) are optional: a frame carries them when every arm has one within joint_tolerance
+// already (the dynamic predictor learns from them), and is never held back or dropped for them.
 //
 // ROS-free (plain values), so that its rules are tested without a master.
 
@@ -55,6 +57,8 @@ class FrameAssembler {
   void addRight(TimeNs stamp, cv::Mat image);
   void addJoints(std::size_t arm, TimeNs stamp, const kinematics::PsmJoints& q);
   void addJaw(std::size_t arm, TimeNs stamp, double jaw);
+  /// The joints the robot's controller was sent (dVRK's setpoint_js): optional.
+  void addSetpoint(std::size_t arm, TimeNs stamp, const kinematics::PsmJoints& q);
 
   struct Taken {
     std::optional<AssembledFrame> frame;  ///< the newest complete one, older ones dropped
@@ -95,6 +99,7 @@ class FrameAssembler {
   std::deque<Image> right_;
   std::vector<std::deque<Sample<kinematics::PsmJoints>>> joints_;
   std::vector<std::deque<Sample<double>>> jaws_;
+  std::vector<std::deque<Sample<kinematics::PsmJoints>>> setpoints_;
   std::uint64_t dropped_ = 0;
   std::uint64_t assembled_ = 0;       ///< frames completed so far: the next one's index
   std::optional<TimeNs> done_until_;  ///< the newest left stamp done with, since clear()

@@ -1,7 +1,8 @@
 #pragma once
 
 // The delayed robot side as a node receives it (sarpd_console, sarpd_tracker): each arm's
-// measured_js and jaw/measured_js and the stereo images /<rig>/left|right/image_raw under a
+// measured_js and jaw/measured_js (and setpoint_js, optional: the dynamic predictor learns from
+// it) and the stereo images /<rig>/left|right/image_raw under a
 // namespace, each message checked (conversions.hpp: a bad one is logged once and dropped) and put
 // into a FrameAssembler. The callbacks run on whichever thread spins the node handle's queue; so
 // must take().

@@ -26,9 +26,9 @@
       <param name="delay_s" value="$(eval float(arg('delay')) / 2.0)"/>
       <param name="out_ns" value="/sarpd/delayed"/>
       <rosparam param="topics" subst_value="true">
-        [PSM1/measured_js, PSM1/jaw/measured_js, PSM1/measured_cp, PSM1/local/measured_cp,
+        [PSM1/measured_js, PSM1/setpoint_js, PSM1/jaw/measured_js, PSM1/measured_cp, PSM1/local/measured_cp,
          PSM1/operating_state,
-         PSM2/measured_js, PSM2/jaw/measured_js, PSM2/measured_cp, PSM2/local/measured_cp,
+         PSM2/measured_js, PSM2/setpoint_js, PSM2/jaw/measured_js, PSM2/measured_cp, PSM2/local/measured_cp,
          PSM2/operating_state,
          $(arg rig)/left/image_raw, $(arg rig)/right/image_raw]
       </rosparam>
