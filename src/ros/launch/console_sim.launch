@@ -7,6 +7,7 @@
   <arg name="tracker" default="internal"
        doc="internal: the console tracks; external: sarpd_tracker's hand-eyes; off: the calibration"/>
   <arg name="prediction" default="true"/>
+  <arg name="predictor" default="setpoint"/>
   <arg name="windows" default="false" doc="true: the two eyes in two windows (needs a display)"/>
   <arg name="image_width" default="0"/>
   <arg name="image_height" default="0"/>
@@ -20,6 +21,7 @@
     <param name="rig" value="$(arg rig)"/>
     <param name="tracker" value="$(arg tracker)"/>
     <param name="prediction" value="$(arg prediction)"/>
+    <param name="predictor" value="$(arg predictor)"/>
     <param name="windows" value="$(arg windows)"/>
     <param name="feedback_ns" value="/sarpd/delayed"/>
     <param name="command_ns" value="/sarpd/command"/>
