@@ -1,6 +1,8 @@
 // The simulator's frame (what sarpd_sim and `sarpd demo` pay per camera frame, DESIGN §6):
 // SimulatedRobot::capture on the peg-transfer world, at 360 x 288 and at the calibration's
-// 720 x 576, with and without the tools' true silhouettes (which only the metrics read); and the
+// 720 x 576, with and without the tools' true silhouettes (which only the metrics read), in the
+// nominal world and in the realistic one (its slave dynamics and its look: smoke, exposure
+// control and JPEG after the renderer, world_look.hpp); and the
 // camera effects it applies to each eye, one by one, at 720 x 576.
 //   build/release/sarpd-bench-sim [--benchmark_filter=Capture]
 
@@ -32,8 +34,9 @@ double processCpuSeconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
-sim::Scenario scenario(int width, int height) {
+sim::Scenario scenario(int width, int height, bool realistic) {
   sim::ScenarioOptions o;
+  if (realistic) o.world.kind = sim::WorldKind::kRealistic;
   o.calibration = sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml";
   o.image_width = width;
   o.image_height = height;
@@ -44,7 +47,7 @@ void BM_Capture(benchmark::State& state) {
   const int width = static_cast<int>(state.range(0));
   const int height = width * 576 / 720;
   const bool silhouettes = state.range(1) != 0;
-  const sim::Scenario s = scenario(width, height);
+  const sim::Scenario s = scenario(width, height, state.range(2) != 0);
   render::GlContext context(render::GlContextOptions{.width = 64, .height = 64});
   sim::SimulatedRobotOptions options;
   options.silhouettes = silhouettes;
@@ -63,8 +66,8 @@ void BM_Capture(benchmark::State& state) {
   state.counters["process_cpu_ms"] = 1e3 * cpu_s / static_cast<double>(state.iterations());
 }
 BENCHMARK(BM_Capture)
-    ->ArgsProduct({{360, 720}, {1, 0}})
-    ->ArgNames({"width", "silhouettes"})
+    ->ArgsProduct({{360, 720}, {1, 0}, {0, 1}})
+    ->ArgNames({"width", "silhouettes", "realistic"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
@@ -76,7 +79,7 @@ cv::Mat endoscopeImage() {
 }
 
 void BM_Distort(benchmark::State& state) {
-  const sim::Scenario s = scenario(0, 0);
+  const sim::Scenario s = scenario(0, 0, false);
   const camera::CameraModel& cam = s.world.rig.left;
   const camera::DistortionMaps maps =
       camera::computeDistortionMaps(cam, camera::pinholeCanvasCovering(cam, 2));
