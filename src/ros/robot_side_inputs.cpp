@@ -29,26 +29,25 @@ RobotSideInputs::RobotSideInputs(::ros::NodeHandle& nh, const std::string& feedb
         },
         ::ros::VoidConstPtr(), hints));
   }
+  // An arm's measured joints or setpoints: checked, then handed to the assembler with `add`.
+  const auto subscribePsmJoints = [&](const std::string& topic, auto add) {
+    subscribers_.push_back(nh.subscribe<JointStateMsg>(
+        topic, 50,
+        [this, topic, add](const JointStateMsg::ConstPtr& msg) {
+          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
+          if (!q) return warnOnce(problems_, node_, topic, q.problem);
+          add(toNs(msg->header.stamp), *q.value);
+        },
+        ::ros::VoidConstPtr(), hints));
+  };
   for (std::size_t a = 0; a < arms.size(); ++a) {
-    const std::string js = joinTopic(feedback_ns, arms[a] + "/measured_js");
     const std::string jaw = joinTopic(feedback_ns, arms[a] + "/jaw/measured_js");
-    subscribers_.push_back(nh.subscribe<JointStateMsg>(
-        js, 50,
-        [this, a, js](const JointStateMsg::ConstPtr& msg) {
-          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
-          if (!q) return warnOnce(problems_, node_, js, q.problem);
-          assembler_.addJoints(a, toNs(msg->header.stamp), *q.value);
-        },
-        ::ros::VoidConstPtr(), hints));
-    const std::string setpoint = joinTopic(feedback_ns, arms[a] + "/setpoint_js");
-    subscribers_.push_back(nh.subscribe<JointStateMsg>(
-        setpoint, 50,
-        [this, a, setpoint](const JointStateMsg::ConstPtr& msg) {
-          const Checked<kinematics::PsmJoints> q = fromPsmJointState(*msg);
-          if (!q) return warnOnce(problems_, node_, setpoint, q.problem);
-          assembler_.addSetpoint(a, toNs(msg->header.stamp), *q.value);
-        },
-        ::ros::VoidConstPtr(), hints));
+    subscribePsmJoints(
+        joinTopic(feedback_ns, arms[a] + "/measured_js"),
+        [this, a](TimeNs t, const kinematics::PsmJoints& q) { assembler_.addJoints(a, t, q); });
+    subscribePsmJoints(
+        joinTopic(feedback_ns, arms[a] + "/setpoint_js"),
+        [this, a](TimeNs t, const kinematics::PsmJoints& q) { assembler_.addSetpoint(a, t, q); });
     subscribers_.push_back(nh.subscribe<JointStateMsg>(
         jaw, 50,
         [this, a, jaw](const JointStateMsg::ConstPtr& msg) {
