@@ -43,6 +43,7 @@ sim::WorldOptions WorldArgs::worldOptions() const {
   o.look.haze = !no_haze;
   o.look.jpeg = !no_jpeg;
   o.look.auto_exposure = !no_auto_exposure;
+  o.look.motion_blur = !no_motion_blur;
   o.kinematics.joint_offset_max_rad = joint_offset_max_deg * kRadPerDeg;
   o.kinematics.length_max_m = 1e-3 * link_error_max_mm;
   o.kinematics.insertion_scale_max = 1e-2 * insertion_scale_max_pct;
@@ -150,6 +151,10 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
   command
       .add_flag("--no-auto-exposure", args.no_auto_exposure,
                 "the camera's gain stays at 1 whatever the scene's brightness")
+      ->group(group);
+  command
+      .add_flag("--no-motion-blur", args.no_motion_blur,
+                "the sensor's exposure is instantaneous: moving tools are not smeared")
       ->group(group);
   option("--joint-offset-max-deg", args.joint_offset_max_deg, 0.0, 11.0,
          "each joint's zero off by up to this (default 1)");

@@ -72,7 +72,7 @@ endif()
 find_package(Threads REQUIRED)
 sarpd_add_module(sim_pipeline
   SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_setup.cpp
-          run_scorer.cpp world_meter.cpp kinematic_errors_json.cpp demo_video.cpp console_bench.cpp
+          run_scorer.cpp world_meter.cpp kinematic_errors_json.cpp world_look_json.cpp demo_video.cpp console_bench.cpp
           pipeline.cpp lockstep_pipeline.cpp realtime_pipeline.cpp
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp

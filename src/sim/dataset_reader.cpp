@@ -16,6 +16,7 @@
 #include <sarpd/sim/kinematic_errors_json.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
+#include <sarpd/sim/world_look_json.hpp>
 
 namespace sarpd::sim {
 
@@ -235,6 +236,8 @@ Dataset readDataset(const fs::path& dir) {
         if (!errors[a].is_null())
           d.world.arms[a].kinematic_errors =
               readKinematicErrors(errors[a], (w / "kinematic_errors")[a]);
+      if (truth["world"].contains("look"))
+        d.world.look = readWorldLook(truth["world"]["look"], w / "look");
     }
     const json& scene = member(truth, "scene", gt);
     d.world.scene.T_cam_board =

@@ -3,6 +3,7 @@
 #include <string>
 #include <unistd.h>
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -13,6 +14,7 @@
 #include <sarpd/sim/dataset_recorder.hpp>
 #include <sarpd/sim/lockstep_pipeline.hpp>
 #include <sarpd/sim/scenario.hpp>
+#include <sarpd/sim/world_look_json.hpp>
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/testing/files.hpp>
 
@@ -192,6 +194,43 @@ TEST_F(RecordedDataset, ARealisticWorldRecordsItsSetpointsErrorsAndTrueRig) {
   ASSERT_TRUE(a.run.world->lens_reprojection_shift_px && b.run.world->lens_reprojection_shift_px);
   EXPECT_NEAR(*a.run.world->lens_reprojection_shift_px, *b.run.world->lens_reprojection_shift_px,
               1e-3);
+  // The drawn look travels in the ground truth: the replay reports the demo's world.look.
+  ASSERT_TRUE(a.run.world->look && b.run.world->look);
+  EXPECT_EQ(b.run.world->look->background, a.run.world->look->background);
+  EXPECT_EQ(b.run.world->look->light_temperature_k, a.run.world->look->light_temperature_k);
+  EXPECT_EQ(b.run.world->look->noise_sigma, a.run.world->look->noise_sigma);
+  EXPECT_EQ(b.run.world->look->jpeg_quality, a.run.world->look->jpeg_quality);
+  EXPECT_EQ(b.run.world->look->auto_exposure, a.run.world->look->auto_exposure);
+}
+
+// The look's JSON is read back to the bit, and a damaged entry names its field.
+TEST(WorldLookJson, RoundTripsAndNamesABadField) {
+  LookOptions options;
+  const WorldLook look = drawWorldLook(options, 17);
+  const std::string file = "ground_truth.json";
+  const json_fields::Place at{file, "world.look"};
+  const WorldLook back = readWorldLook(worldLookJson(look), at);
+  EXPECT_EQ(back.background, look.background);
+  EXPECT_EQ(back.bench_grey, look.bench_grey);
+  EXPECT_EQ(back.light_temperature_k, look.light_temperature_k);
+  EXPECT_EQ(back.light_intensity, look.light_intensity);
+  EXPECT_TRUE(back.light_colour.isApprox(look.light_colour, 0.0F));
+  EXPECT_EQ(back.metal_shininess, look.metal_shininess);
+  EXPECT_EQ(back.haze_density, look.haze_density);
+  EXPECT_EQ(back.blur_sigma_px, look.blur_sigma_px);
+  EXPECT_EQ(back.noise_sigma, look.noise_sigma);
+  EXPECT_EQ(back.jpeg_quality, look.jpeg_quality);
+  EXPECT_EQ(back.auto_exposure, look.auto_exposure);
+  EXPECT_EQ(back.auto_exposure_target, look.auto_exposure_target);
+  nlohmann::json bad = worldLookJson(look);
+  bad["background"] = "carpet";
+  const std::string background_error = testing::errorOf([&] { (void)readWorldLook(bad, at); });
+  EXPECT_THAT(background_error, ::testing::HasSubstr("world.look.background"));
+  EXPECT_THAT(background_error, ::testing::HasSubstr("carpet"));
+  bad = worldLookJson(look);
+  bad["jpeg_quality"] = 90.5;
+  EXPECT_THAT(testing::errorOf([&] { (void)readWorldLook(bad, at); }),
+              ::testing::HasSubstr("world.look.jpeg_quality"));
 }
 
 // A real robot's recording (a converted ROS bag, docs/ros.md) has no ground truth: the recording

@@ -12,6 +12,7 @@
 #include <sarpd/sim/dataset.hpp>
 #include <sarpd/sim/kinematic_errors_json.hpp>
 #include <sarpd/sim/report.hpp>
+#include <sarpd/sim/world_look_json.hpp>
 
 namespace sarpd::sim {
 
@@ -204,6 +205,7 @@ fs::path DatasetWriter::finish(TimeNs duration) {
       for (const ArmSetup& arm : world_.arms)
         truth["world"]["kinematic_errors"].push_back(
             arm.kinematic_errors ? kinematicErrorsJson(*arm.kinematic_errors) : json(nullptr));
+      if (world_.look) truth["world"]["look"] = worldLookJson(*world_.look);
     }
     truth["scene"]["T_cam_board"] = fromPose(world_.scene.T_cam_board);
     truth["scene"]["T_cam_peg"] = json::array();

@@ -269,22 +269,124 @@ struct EndoscopeRenderer::Impl {
     return image;
   }
 
-  SimFrame render(const SceneState& scene, EndoscopeOutputs outputs) {
-    const bool want_images = outputs != EndoscopeOutputs::kSilhouettes;
-    const bool want_silhouettes = outputs != EndoscopeOutputs::kImages;
-    SimFrame frame;
-    frame.frame_index = scene.frame_index;
-    // Which tools are drawn this frame, checked once for both eyes.
-    frame.tool_status.assign(tools.size(), ToolRenderStatus::kNotVisible);
+  /// Which tools `scene` draws, checked once for both eyes.
+  [[nodiscard]] std::vector<ToolRenderStatus> toolStatus(const SceneState& scene) const {
+    std::vector<ToolRenderStatus> status(tools.size(), ToolRenderStatus::kNotVisible);
     for (std::size_t t = 0; t < tools.size() && t < scene.tools.size(); ++t) {
       const ToolSceneState& s = scene.tools[t];
       if (!s.visible) continue;
       bool finite = finitePose(s.T_cam_base);
       for (const PartGl& part : tools[t])
         finite = finite && finitePose(s.fk.link(part.link));
-      frame.tool_status[t] = finite ? ToolRenderStatus::kDrawn : ToolRenderStatus::kInvalidPose;
+      status[t] = finite ? ToolRenderStatus::kDrawn : ToolRenderStatus::kInvalidPose;
     }
+    return status;
+  }
+
+  /// Draws `scene` into the eye's canvas (colour, and the tools' ids when asked).
+  void drawEye(const EyeGl& eye, const SceneState& scene,
+               const std::vector<ToolRenderStatus>& tool_status, bool want_silhouettes) const {
     const bool board_ok = finitePose(scene.T_cam_board);
+    const int w = eye.maps.canvas.width;
+    const int h = eye.maps.canvas.height;
+    eye.fbo.bind();
+    // Without silhouettes the id target is left out: llvmpipe then neither clears nor writes it.
+    const GLenum buffers[] = {GL_COLOR_ATTACHMENT0,
+                              want_silhouettes ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
+    glDrawBuffers(2, buffers);
+    glViewport(0, 0, w, h);
+    const GLfloat clear_colour[] = {0.0F, 0.0F, 0.0F, 1.0F};
+    const GLfloat clear_id[] = {0.0F, 0.0F, 0.0F, 0.0F};
+    glClearBufferfv(GL_COLOR, 0, clear_colour);
+    glClearBufferfv(GL_COLOR, 1, clear_id);
+    glClear(GL_DEPTH_BUFFER_BIT);
+
+    // The left camera frame is the world; the eye's view is its pose in it.
+    const Eigen::Matrix4f view = render::glViewFromVisionPose(eye.T_eye_left);
+    program.set("u_projection", eye.projection);
+    const Eigen::Vector4f light_eye =
+        view * Eigen::Vector4f(static_cast<float>(p_light_left.x()),
+                               static_cast<float>(p_light_left.y()),
+                               static_cast<float>(p_light_left.z()), 1.0F);
+    program.set("u_light_eye", Eigen::Vector3f(light_eye.head<3>()));
+    // The light looks along the left camera's optical axis (the endoscope's).
+    const Eigen::Vector4f axis_eye = view * Eigen::Vector4f(0.0F, 0.0F, 1.0F, 0.0F);
+    program.set("u_light_axis_eye", Eigen::Vector3f(axis_eye.head<3>().normalized()));
+
+    // Nearest first (a flap, the tools, what lies on the board, the board, the tissue), so
+    // that the depth test rejects hidden fragments before they are shaded: llvmpipe's
+    // shading is most of a frame. The image is the same in any order (GL_LESS keeps the
+    // nearest), but for exact depth ties.
+    // A flap of tissue: the tissue's texture and sheen, and id 0, so that a tool loses the
+    // pixels it covers from its true silhouette.
+    if (occluder)
+      for (const Pose& T : scene.T_cam_occluder)
+        if (finitePose(T))
+          draw(*occluder, view, T,
+               {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
+
+    const Material shaft{look.shaft_colour, look.shaft_specular, look.shaft_shininess, false};
+    const Material metal{look.metal_colour, look.metal_specular, look.metal_shininess, false};
+    for (std::size_t t = 0; t < tools.size(); ++t) {
+      if (tool_status[t] != ToolRenderStatus::kDrawn) continue;
+      const ToolSceneState& s = scene.tools[t];
+      const auto id = static_cast<float>(t + 1) / 255.0F;
+      for (const PartGl& part : tools[t])
+        draw(part.mesh, view, s.T_cam_base * s.fk.link(part.link), part.shaft ? shaft : metal, id);
+    }
+    const Material ring_material{look.ring_colour, look.scene_specular, look.scene_shininess,
+                                 false};
+    if (ring)
+      for (const Pose& T : scene.T_cam_ring)
+        if (finitePose(T)) draw(*ring, view, T, ring_material, 0.0F);
+    const Material peg_material{look.peg_colour, look.scene_specular, look.scene_shininess, false};
+    if (peg)
+      for (const Pose& T : scene.T_cam_peg)
+        if (finitePose(T)) draw(*peg, view, T, peg_material, 0.0F);
+    if (board_ok) {
+      Pose T_board_tissue = Pose::Identity();
+      T_board_tissue.translation() = geometry::Vec3(0.0, 0.0, -look.tissue_depth_m);
+      if (board)
+        draw(*board, view, scene.T_cam_board,
+             {look.board_colour, look.scene_specular, look.scene_shininess, false}, 0.0F);
+      draw(*tissue, view, scene.T_cam_board * T_board_tissue,
+           {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
+    }
+    render::checkGl("EndoscopeRenderer draw");
+  }
+
+  /// The tools' silhouettes of what the eye's canvas holds, distorted.
+  [[nodiscard]] std::vector<cv::Mat> readMasks(const EyeGl& eye,
+                                               const std::vector<ToolRenderStatus>& status) const {
+    const cv::Mat ids_pinhole = readAttachment(GL_COLOR_ATTACHMENT1, eye.maps.canvas.width,
+                                               eye.maps.canvas.height, GL_RED, CV_8UC1);
+    // Nearest: an id is a label, never to be interpolated.
+    const cv::Mat ids = camera::applyDistortionMaps(ids_pinhole, eye.maps, cv::INTER_NEAREST);
+    std::vector<cv::Mat> masks(tools.size());
+    for (std::size_t t = 0; t < tools.size(); ++t) {
+      if (status[t] == ToolRenderStatus::kDrawn) {
+        cv::compare(ids, cv::Scalar(static_cast<double>(t + 1)), masks[t], cv::CMP_EQ);
+      } else {
+        masks[t] = cv::Mat::zeros(ids.size(), CV_8UC1);
+      }
+    }
+    return masks;
+  }
+
+  /// `exposure`: the scene at instants spread evenly over the sensor's exposure, in time order
+  /// (one: an instantaneous exposure). The image is the mean of their renders, finished once;
+  /// the silhouettes and tool_status are the middle instant's.
+  SimFrame render(const std::vector<SceneState>& exposure, EndoscopeOutputs outputs) {
+    const bool want_images = outputs != EndoscopeOutputs::kSilhouettes;
+    const bool want_silhouettes = outputs != EndoscopeOutputs::kImages;
+    const std::size_t mid = exposure.size() / 2;
+    const SceneState& scene = exposure[mid];
+    SimFrame frame;
+    frame.frame_index = scene.frame_index;
+    std::vector<std::vector<ToolRenderStatus>> status;
+    for (const SceneState& instant : exposure)
+      status.push_back(toolStatus(instant));
+    frame.tool_status = status[mid];
 
     const GlStateGuard guard;
     glDisable(GL_BLEND);
@@ -307,93 +409,30 @@ struct EndoscopeRenderer::Impl {
       const EyeGl& eye = eyes[e];
       const int w = eye.maps.canvas.width;
       const int h = eye.maps.canvas.height;
-      eye.fbo.bind();
-      // Without silhouettes the id target is left out: llvmpipe then neither clears nor writes it.
-      const GLenum buffers[] = {GL_COLOR_ATTACHMENT0,
-                                want_silhouettes ? GLenum{GL_COLOR_ATTACHMENT1} : GLenum{GL_NONE}};
-      glDrawBuffers(2, buffers);
-      glViewport(0, 0, w, h);
-      const GLfloat clear_colour[] = {0.0F, 0.0F, 0.0F, 1.0F};
-      const GLfloat clear_id[] = {0.0F, 0.0F, 0.0F, 0.0F};
-      glClearBufferfv(GL_COLOR, 0, clear_colour);
-      glClearBufferfv(GL_COLOR, 1, clear_id);
-      glClear(GL_DEPTH_BUFFER_BIT);
-
-      // The left camera frame is the world; the eye's view is its pose in it.
-      const Eigen::Matrix4f view = render::glViewFromVisionPose(eye.T_eye_left);
-      program.set("u_projection", eye.projection);
-      const Eigen::Vector4f light_eye =
-          view * Eigen::Vector4f(static_cast<float>(p_light_left.x()),
-                                 static_cast<float>(p_light_left.y()),
-                                 static_cast<float>(p_light_left.z()), 1.0F);
-      program.set("u_light_eye", Eigen::Vector3f(light_eye.head<3>()));
-      // The light looks along the left camera's optical axis (the endoscope's).
-      const Eigen::Vector4f axis_eye = view * Eigen::Vector4f(0.0F, 0.0F, 1.0F, 0.0F);
-      program.set("u_light_axis_eye", Eigen::Vector3f(axis_eye.head<3>().normalized()));
-
-      // Nearest first (a flap, the tools, what lies on the board, the board, the tissue), so
-      // that the depth test rejects hidden fragments before they are shaded: llvmpipe's
-      // shading is most of a frame. The image is the same in any order (GL_LESS keeps the
-      // nearest), but for exact depth ties.
-      // A flap of tissue: the tissue's texture and sheen, and id 0, so that a tool loses the
-      // pixels it covers from its true silhouette.
-      if (occluder)
-        for (const Pose& T : scene.T_cam_occluder)
-          if (finitePose(T))
-            draw(*occluder, view, T,
-                 {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
-
-      const Material shaft{look.shaft_colour, look.shaft_specular, look.shaft_shininess, false};
-      const Material metal{look.metal_colour, look.metal_specular, look.metal_shininess, false};
-      for (std::size_t t = 0; t < tools.size(); ++t) {
-        if (frame.tool_status[t] != ToolRenderStatus::kDrawn) continue;
-        const ToolSceneState& s = scene.tools[t];
-        const auto id = static_cast<float>(t + 1) / 255.0F;
-        for (const PartGl& part : tools[t])
-          draw(part.mesh, view, s.T_cam_base * s.fk.link(part.link), part.shaft ? shaft : metal,
-               id);
-      }
-      const Material ring_material{look.ring_colour, look.scene_specular, look.scene_shininess,
-                                   false};
-      if (ring)
-        for (const Pose& T : scene.T_cam_ring)
-          if (finitePose(T)) draw(*ring, view, T, ring_material, 0.0F);
-      const Material peg_material{look.peg_colour, look.scene_specular, look.scene_shininess,
-                                  false};
-      if (peg)
-        for (const Pose& T : scene.T_cam_peg)
-          if (finitePose(T)) draw(*peg, view, T, peg_material, 0.0F);
-      if (board_ok) {
-        Pose T_board_tissue = Pose::Identity();
-        T_board_tissue.translation() = geometry::Vec3(0.0, 0.0, -look.tissue_depth_m);
-        if (board)
-          draw(*board, view, scene.T_cam_board,
-               {look.board_colour, look.scene_specular, look.scene_shininess, false}, 0.0F);
-        draw(*tissue, view, scene.T_cam_board * T_board_tissue,
-             {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
-      }
-      render::checkGl("EndoscopeRenderer draw");
-
-      glBindFramebuffer(GL_READ_FRAMEBUFFER, eye.fbo.id());
-      cv::Mat image;
-      if (want_images)
-        image = finishImage(readAttachment(GL_COLOR_ATTACHMENT0, w, h, GL_BGR, CV_8UC3), eye,
-                            scene.frame_index, e);
+      cv::Mat pinhole;  // the colour the sensor integrates, before the lens's distortion
+      cv::Mat sum;
       std::vector<cv::Mat> masks;
-      if (want_silhouettes) {
-        const cv::Mat ids_pinhole = readAttachment(GL_COLOR_ATTACHMENT1, w, h, GL_RED, CV_8UC1);
-        // Nearest: an id is a label, never to be interpolated.
-        const cv::Mat ids = camera::applyDistortionMaps(ids_pinhole, eye.maps, cv::INTER_NEAREST);
-        masks.resize(tools.size());
-        for (std::size_t t = 0; t < tools.size(); ++t) {
-          if (frame.tool_status[t] == ToolRenderStatus::kDrawn) {
-            cv::compare(ids, cv::Scalar(static_cast<double>(t + 1)), masks[t], cv::CMP_EQ);
-          } else {
-            masks[t] = cv::Mat::zeros(ids.size(), CV_8UC1);
+      for (std::size_t k = 0; k < exposure.size(); ++k) {
+        const bool ids_now = want_silhouettes && k == mid;
+        if (!want_images && !ids_now) continue;
+        drawEye(eye, exposure[k], status[k], ids_now);
+        glBindFramebuffer(GL_READ_FRAMEBUFFER, eye.fbo.id());
+        if (want_images) {
+          pinhole = readAttachment(GL_COLOR_ATTACHMENT0, w, h, GL_BGR, CV_8UC3);
+          if (exposure.size() > 1) {
+            if (sum.empty()) sum = cv::Mat::zeros(pinhole.size(), CV_32FC3);
+            cv::accumulate(pinhole, sum);
           }
         }
+        if (ids_now) masks = readMasks(eye, status[k]);
+        render::checkGl("EndoscopeRenderer readback");
       }
-      render::checkGl("EndoscopeRenderer readback");
+      cv::Mat image;
+      if (want_images) {
+        if (exposure.size() > 1)
+          sum.convertTo(pinhole, CV_8UC3, 1.0 / static_cast<double>(exposure.size()));
+        image = finishImage(pinhole, eye, scene.frame_index, e);
+      }
       if (e == 0) {
         frame.left = std::move(image);
         frame.tool_masks_left = std::move(masks);
@@ -428,7 +467,13 @@ EndoscopeRenderer::EndoscopeRenderer(EndoscopeRenderer&&) noexcept = default;
 EndoscopeRenderer& EndoscopeRenderer::operator=(EndoscopeRenderer&&) noexcept = default;
 
 SimFrame EndoscopeRenderer::render(const SceneState& scene, EndoscopeOutputs outputs) {
-  return impl_->render(scene, outputs);
+  return impl_->render({scene}, outputs);
+}
+
+SimFrame EndoscopeRenderer::renderExposure(const std::vector<SceneState>& exposure,
+                                           EndoscopeOutputs outputs) {
+  if (exposure.empty()) throw Error("EndoscopeRenderer::renderExposure: no instant given");
+  return impl_->render(exposure, outputs);
 }
 
 std::size_t EndoscopeRenderer::toolCount() const {

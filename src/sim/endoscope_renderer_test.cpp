@@ -357,6 +357,42 @@ TEST_F(EndoscopeRendererTest, OutputsLeftOutStayEmptyAndTheRestIsUnchanged) {
   EXPECT_EQ(cv::norm(again.left, both.left, cv::NORM_INF), 0.0);
 }
 
+// Motion blur (renderExposure): the image is the mean of the instants' renders (every finishing
+// step is linear once the noise is off, so up to the 8-bit rounding of each), a tool moved
+// between them leaves a smear that none of them has alone, and the silhouettes are the middle
+// instant's. One instant is render(); none is an error.
+TEST_F(EndoscopeRendererTest, AnExposureAveragesItsInstantsAndKeepsTheMiddlesSilhouettes) {
+  EndoscopeLookOptions look = cleanLook();
+  look.blur_sigma_px = 0.8;
+  EndoscopeRenderer renderer(rig_, {render::buildToolMeshes(psm_.tool().geometry)}, meshes_, look);
+  const SceneState middle = sceneWithOneTool();
+  std::vector<SceneState> exposure(3, middle);
+  exposure[0].tools[0].T_cam_base.translation().x() -= 0.002;  // 2 mm at 9 cm: about 20 px
+  exposure[2].tools[0].T_cam_base.translation().x() += 0.002;
+  const SimFrame blurred = renderer.renderExposure(exposure);
+  const SimFrame sharp = renderer.render(middle);
+  ASSERT_EQ(blurred.tool_masks_left.size(), 1U);
+  EXPECT_EQ(cv::norm(blurred.tool_masks_left[0], sharp.tool_masks_left[0], cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(blurred.tool_masks_right[0], sharp.tool_masks_right[0], cv::NORM_INF), 0.0);
+  EXPECT_EQ(blurred.tool_status, sharp.tool_status);
+  for (const auto& [eye_blurred, eye_of] :
+       {std::pair{blurred.left, &SimFrame::left}, std::pair{blurred.right, &SimFrame::right}}) {
+    cv::Mat sum = cv::Mat::zeros(eye_blurred.size(), CV_32FC3);
+    for (const SceneState& instant : exposure)
+      cv::accumulate(renderer.render(instant).*eye_of, sum);
+    cv::Mat mean;
+    sum.convertTo(mean, CV_8UC3, 1.0 / 3.0);
+    EXPECT_LE(cv::norm(eye_blurred, mean, cv::NORM_INF), 3.0);
+    cv::Mat changed;
+    cv::absdiff(eye_blurred, sharp.*eye_of, changed);
+    cv::cvtColor(changed, changed, cv::COLOR_BGR2GRAY);
+    EXPECT_GT(cv::countNonZero(changed > 20), 300) << "no smear where the tool moved";
+  }
+  const SimFrame one = renderer.renderExposure({middle});
+  EXPECT_EQ(cv::norm(one.left, sharp.left, cv::NORM_INF), 0.0);
+  EXPECT_THROW((void)renderer.renderExposure({}), Error);
+}
+
 TEST_F(EndoscopeRendererTest, EffectsFollowTheOptions) {
   EndoscopeLookOptions clean = cleanLook();
   EndoscopeRenderer plain(rig_, {}, meshes_, clean);

@@ -104,7 +104,8 @@ json worldJson(const WorldInfo& w) {
                  {"blur_sigma_px", l.blur_sigma_px},
                  {"noise_sigma", l.noise_sigma},
                  {"jpeg_quality", l.jpeg_quality > 0 ? json(l.jpeg_quality) : json(nullptr)},
-                 {"auto_exposure", l.auto_exposure}};
+                 {"auto_exposure", l.auto_exposure},
+                 {"exposure_ms", l.exposure_s > 0.0 ? json(1e3 * l.exposure_s) : json(nullptr)}};
   }
   return j;
 }

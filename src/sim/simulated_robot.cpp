@@ -81,6 +81,8 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
       ring_holder_(world.scene.T_cam_ring.size()),
       T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
   if (world.look) electronics_.emplace(*world.look, options_.seed);
+  look_ = world.look;
+  fx_px_ = world.rig.left.K.fx;
   for (std::size_t a = 0; a < world.arms.size(); ++a) {
     T_cam_base_true_.push_back(world.arms[a].T_cam_base_true);
     wrist_offsets_.push_back(world.arms[a].wrist_offset_rad);
@@ -158,6 +160,45 @@ void SimulatedRobot::advance(TimeNs t) {
   last_t_ = t;
 }
 
+std::vector<SceneState> SimulatedRobot::exposureInstants(
+    TimeNs t, const std::vector<kinematics::PsmJoints>& q_true) const {
+  if (!look_ || look_->exposure_s <= 0.0 || look_->exposure_instants < 3 || !last_frame_ ||
+      t <= last_frame_->t || last_frame_->q.size() != q_true.size())
+    return {world_};
+  const double dt = teleop::nsToSeconds(t - last_frame_->t);
+  const int n = look_->exposure_instants;
+  // The tools at time t + tau: their joints and jaws moved at the last frame interval's rates.
+  const auto toolsAt = [&](double tau) {
+    std::vector<ToolSceneState> tools = world_.tools;
+    for (std::size_t a = 0; a < tools.size() && a < q_true.size(); ++a) {
+      kinematics::PsmJoints q = q_true[a];
+      for (std::size_t k = 0; k < q.size(); ++k)
+        q[k] += tau * (q_true[a][k] - last_frame_->q[a][k]) / dt;
+      const double jaw = slaves_[a].measuredJaw();
+      tools[a].fk = true_psms_[a].fk(q, jaw + tau * (jaw - last_frame_->jaw[a]) / dt);
+    }
+    return tools;
+  };
+  const double half = 0.5 * look_->exposure_s;
+  const std::vector<ToolSceneState> first = toolsAt(-half);
+  const std::vector<ToolSceneState> last = toolsAt(half);
+  double blur_px = 0.0;  // how far a tip moves over the exposure, in the image
+  for (std::size_t a = 0; a < first.size(); ++a) {
+    const geometry::Vec3 p0 = first[a].T_cam_base * first[a].fk.T_base_tip().translation();
+    const geometry::Vec3 p1 = last[a].T_cam_base * last[a].fk.T_base_tip().translation();
+    const double z = std::max(0.01, 0.5 * (p0.z() + p1.z()));
+    blur_px = std::max(blur_px, fx_px_ * (p1 - p0).norm() / z);
+  }
+  if (!std::isfinite(blur_px) || blur_px < 0.5) return {world_};
+  std::vector<SceneState> out(static_cast<std::size_t>(n), world_);
+  for (int i = 0; i < n; ++i) {
+    if (2 * i + 1 == n) continue;  // the middle instant is the frame's own scene
+    const double tau = look_->exposure_s * (static_cast<double>(i) / (n - 1) - 0.5);
+    out[static_cast<std::size_t>(i)].tools = toolsAt(tau);
+  }
+  return out;
+}
+
 kinematics::PsmJoints SimulatedRobot::motorJoints(std::size_t a) const {
   return dynamics_[a] ? dynamics_[a]->position() : slaves_[a].measuredJoints();
 }
@@ -226,9 +267,14 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
   }
   world_.frame_index = next_frame_;
 
-  SimFrame image =
-      camera_.render(world_, options_.silhouettes ? EndoscopeOutputs::kImagesAndSilhouettes
-                                                  : EndoscopeOutputs::kImages);
+  const EndoscopeOutputs outputs =
+      options_.silhouettes ? EndoscopeOutputs::kImagesAndSilhouettes : EndoscopeOutputs::kImages;
+  const std::vector<SceneState> exposure = exposureInstants(t, q_true);
+  SimFrame image = exposure.size() > 1 ? camera_.renderExposure(exposure, outputs)
+                                       : camera_.render(world_, outputs);
+  last_frame_ = LastFrame{t, q_true, {}};
+  for (std::size_t a = 0; a < arms; ++a)
+    last_frame_->jaw.push_back(slaves_[a].measuredJaw());
   if (electronics_ && !image.left.empty())
     electronics_->process(image.left, image.right, next_frame_);
   RobotFrame out;

@@ -90,6 +90,10 @@ void LookOptions::validate() const {
       auto_exposure_target >= 1.0)
     throw Error::inOptions(kLook, "auto_exposure_target",
                            fmt::format("must be in (0, 1), got {}", auto_exposure_target));
+  requireRange(exposure_s, 0.0, 0.1, "exposure_s");
+  if (exposure_instants < 3 || exposure_instants > 15 || exposure_instants % 2 == 0)
+    throw Error::inOptions(kLook, "exposure_instants",
+                           fmt::format("must be odd, in [3, 15], got {}", exposure_instants));
   if (!std::isfinite(white_balance_k) || white_balance_k < 1000.0 || white_balance_k > 40000.0)
     throw Error::inOptions(kLook, "white_balance_k",
                            fmt::format("must be in [1000, 40000] K, got {}", white_balance_k));
@@ -144,6 +148,10 @@ WorldLook drawWorldLook(const LookOptions& options, std::uint64_t seed) {
   look.jpeg_quality = options.jpeg ? static_cast<int>(std::lround(quality)) : 0;
   look.auto_exposure = options.auto_exposure;
   look.auto_exposure_target = options.auto_exposure_target;
+  // Drawn last, so that every seed keeps the look it had before motion blur was added.
+  const double exposure = draw(options.exposure_s);
+  look.exposure_s = options.motion_blur ? exposure : 0.0;
+  look.exposure_instants = options.motion_blur ? options.exposure_instants : 1;
   return look;
 }
 

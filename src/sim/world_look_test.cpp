@@ -58,6 +58,9 @@ TEST(WorldLook, DrawsAreWithinTheirRangesDeterministicAndDifferBySeed) {
     EXPECT_GE(a.bench_grey, 0.55);
     EXPECT_LE(a.bench_grey, 0.92);
     EXPECT_TRUE(a.auto_exposure);
+    EXPECT_GE(a.exposure_s, 0.008);
+    EXPECT_LE(a.exposure_s, 0.020);
+    EXPECT_EQ(a.exposure_instants, 3);
     backgrounds.insert(a.background);
     temperatures.insert(a.light_temperature_k);
   }
@@ -70,12 +73,15 @@ TEST(WorldLook, EachEffectHasItsSwitchAndTheBackgroundCanBeFixed) {
   o.haze = false;
   o.jpeg = false;
   o.auto_exposure = false;
+  o.motion_blur = false;
   o.background = BackgroundChoice::kBench;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
     const WorldLook l = drawWorldLook(o, seed);
     EXPECT_EQ(l.haze_density, 0.0);
     EXPECT_EQ(l.jpeg_quality, 0);
     EXPECT_FALSE(l.auto_exposure);
+    EXPECT_EQ(l.exposure_s, 0.0);
+    EXPECT_EQ(l.exposure_instants, 1);
     EXPECT_EQ(l.background, Background::kBench);
   }
   // Switching an effect off leaves the other draws as they were.
@@ -83,6 +89,7 @@ TEST(WorldLook, EachEffectHasItsSwitchAndTheBackgroundCanBeFixed) {
   const WorldLook off = drawWorldLook(o, 3);
   EXPECT_EQ(on.light_temperature_k, off.light_temperature_k);
   EXPECT_EQ(on.noise_sigma, off.noise_sigma);
+  EXPECT_EQ(on.jpeg_quality, drawWorldLook(LookOptions{.motion_blur = false}, 3).jpeg_quality);
 }
 
 TEST(WorldLook, NamesRoundTripAndBadOptionsNameTheirField) {
@@ -107,6 +114,15 @@ TEST(WorldLook, NamesRoundTripAndBadOptionsNameTheirField) {
   o = {};
   o.auto_exposure_target = 1.5;
   EXPECT_THROW(o.validate(), Error);
+  o = {};
+  o.exposure_instants = 4;  // even: no instant at the stamp
+  try {
+    o.validate();
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("LookOptions.exposure_instants"), std::string::npos)
+        << e.what();
+  }
   EXPECT_NO_THROW(LookOptions{}.validate());
 }
 

@@ -141,7 +141,8 @@ WorldInfo WorldMeter::summary(std::uint64_t seed) const {
                       l.blur_sigma_px,
                       l.noise_sigma,
                       l.jpeg_quality,
-                      l.auto_exposure};
+                      l.auto_exposure,
+                      l.exposure_s};
   }
   return w;
 }

@@ -1,10 +1,13 @@
 # `sarpd sim record --scenario handeye-calibration`, `sarpd calibrate handeye` and `sarpd
 # calibrate stereo`: issue 7's accuracy on a simulated capture set, the files the rest of sarpd
-# reads, and degenerate data as one error line, exit 2.
+# reads, and degenerate data as one error line, exit 2. In the nominal world, where issue 7's
+# accuracy is defined: the realistic world's kinematic errors bias any hand-eye fit by millimetres
+# (docs/calibration.md).
 source "$(dirname "$0")/../lib/assert.sh"
 
 SET="$WORK/set"
-expect_exit 0 "$SARPD" sim record --scenario handeye-calibration --out "$SET" --seed 2 --arm PSM1
+expect_exit 0 "$SARPD" sim record --scenario handeye-calibration --out "$SET" --world nominal \
+  --seed 2 --arm PSM1
 expect_stdout_contains "20 hand-eye captures of PSM1 (2 with a glare)"
 for f in captures.json joints.csv rig.xml ground_truth.json images/000_left.png images/019_right.png; do
   [ -f "$SET/$f" ] || fail "the capture set lacks $f"
@@ -38,7 +41,7 @@ PY
 grep -q "^arm: PSM1" "$WORK/cal/PSM1.yaml" || fail "PSM1.yaml names no arm"
 
 # The rest of sarpd reads it: the console then knows PSM1's hand-eye to a fraction of a mm.
-expect_exit 0 "$SARPD" demo --out "$WORK/demo" --duration 1.5 --seed 2 --no-tracking \
+expect_exit 0 "$SARPD" demo --out "$WORK/demo" --world nominal --duration 1.5 --seed 2 --no-tracking \
   --handeye "$WORK/cal/PSM1.yaml"
 python3 - "$WORK/demo/metrics.json" <<'PY' || fail "the demo did not use the calibrated hand-eye"
 import json, sys
@@ -48,8 +51,8 @@ assert pt["PSM1"]["tip_error_mm_mean"] < 0.5, pt
 assert pt["PSM2"]["tip_error_mm_mean"] > 3.0, pt  # still the 8 mm / 4 deg calibration
 PY
 # dVRK's registration JSON of the same calibration, given as ARM=FILE: the same hand-eye.
-expect_exit 0 "$SARPD" demo --out "$WORK/demo-json" --duration 1.5 --seed 2 --no-tracking \
-  --handeye "PSM1=$WORK/cal/PSM1-registration-open-cv.json"
+expect_exit 0 "$SARPD" demo --out "$WORK/demo-json" --world nominal --duration 1.5 --seed 2 \
+  --no-tracking --handeye "PSM1=$WORK/cal/PSM1-registration-open-cv.json"
 python3 - "$WORK/demo/metrics.json" "$WORK/demo-json/metrics.json" <<'PY' || fail "the registration JSON is not PSM1.yaml's hand-eye"
 import json, sys
 a, b = (json.load(open(f))["kinematics_only"]["per_tool"]["PSM1"] for f in sys.argv[1:])

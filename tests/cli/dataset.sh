@@ -1,9 +1,11 @@
 # `sarpd sim record` and `sarpd replay`: the round trip gives the demo's metrics.json byte for
-# byte; damaged datasets are one error line naming the file, exit 2.
+# byte in the nominal world (the realistic world's encoders and sensor draw their noise per frame
+# taken, so its replay matches the demo to micrometres: sim_pipeline_test checks that); damaged
+# datasets are one error line naming the file, exit 2.
 source "$(dirname "$0")/../lib/assert.sh"
 
 DS="$WORK/ds"
-expect_exit 0 "$SARPD" sim record --out "$DS" --duration 1.6 --seed 4
+expect_exit 0 "$SARPD" sim record --out "$DS" --world nominal --duration 1.6 --seed 4
 expect_stdout_contains "49 frames"
 for f in index.json rig.xml robot.json commands.json ground_truth.json frames/rest_left.png \
          frames/000048_right.png truth/000048_tools.png; do
@@ -21,7 +23,8 @@ expect_exit 0 "$SARPD" replay "$DS" --out "$WORK/replay" --delay 1 --no-tracking
 for f in demo.mp4 metrics.json timing.json report.md; do
   [ -s "$WORK/replay/$f" ] || fail "replay did not write $f"
 done
-expect_exit 0 "$SARPD" demo --out "$WORK/demo" --duration 1.6 --seed 4 --delay 1 --no-tracking
+expect_exit 0 "$SARPD" demo --out "$WORK/demo" --world nominal --duration 1.6 --seed 4 --delay 1 \
+  --no-tracking
 cmp "$WORK/replay/metrics.json" "$WORK/demo/metrics.json" ||
   fail "replay and demo metrics differ: $(diff "$WORK/replay/metrics.json" "$WORK/demo/metrics.json" | head -20)"
 

@@ -3,7 +3,7 @@
 source "$(dirname "$0")/../lib/assert.sh"
 
 OUT="$WORK/demo"
-expect_exit 0 "$SARPD" demo --out "$OUT" --duration 1.5 --delay 1.0 --seed 3 \
+expect_exit 0 "$SARPD" demo --out "$OUT" --world nominal --duration 1.5 --delay 1.0 --seed 3 \
   --handeye-error-mm 0 --handeye-error-deg 0 --no-tracking
 expect_stdout_contains "prediction IoU mean"
 for f in demo.mp4 metrics.json timing.json report.md prediction_iou.png tip_errors.png fps.png; do
@@ -63,7 +63,7 @@ assert w["joint_tracking_error_rms_deg"] > 0 and w["insertion_tracking_error_rms
 assert 0.1 < w["kinematic_tip_error_rms_mm"] < 10.0, w
 assert w["lens_reprojection_shift_px"] > 0, w
 PY
-grep -q '"name": "nominal"' "$OUT/metrics.json" || fail "the default run's world is not nominal"
+grep -q '"name": "nominal"' "$OUT/metrics.json" || fail "the --world nominal run's world is not nominal"
 python3 - "$OUT/metrics.json" <<'PY' || fail "the nominal world has a drawn look"
 import json, sys
 assert json.load(open(sys.argv[1]))["world"]["look"] is None
@@ -74,6 +74,7 @@ look = json.load(open(sys.argv[1]))["world"]["look"]
 assert look["background"] in ("tissue", "bench"), look
 assert 3000 <= look["light_temperature_k"] <= 6500, look
 assert look["auto_exposure"] is True and 70 <= look["jpeg_quality"] <= 95, look
+assert 8.0 <= look["exposure_ms"] <= 20.0, look  # motion blur
 PY
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --background lawn
 expect_stderr_contains "--background: unknown background 'lawn'"

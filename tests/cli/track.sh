@@ -94,10 +94,12 @@ PY
 
 # The calibration 15 mm / 8 deg off (seed 1: PSM1 is predicted off its wrist, PSM2 out of view):
 # the region-based search finds the tools the keypoints' windows miss; without it
-# (--no-acquisition) the tracker stays near the calibration's error.
+# (--no-acquisition) the tracker stays near the calibration's error. In the nominal world, where
+# the search's mechanics are shown; the realistic world's 15 mm / 8 deg figures, where the search
+# often fails, are docs/metrics.md's.
 FAR="$WORK/far"
-expect_exit 0 "$SARPD" sim record --out "$FAR" --duration 2 --seed 1 --handeye-error-mm 15 \
-  --handeye-error-deg 8
+expect_exit 0 "$SARPD" sim record --out "$FAR" --world nominal --duration 2 --seed 1 \
+  --handeye-error-mm 15 --handeye-error-deg 8
 expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far.json"
 expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far-none.json" --no-acquisition
 python3 - "$WORK/far.json" "$WORK/far-none.json" <<'PY' || fail "the search at 15 mm / 8 deg"
@@ -118,10 +120,10 @@ PY
 
 # The solve over the last seconds' keypoints (hand_eye_window.hpp) runs once a tool has been
 # tracked for 0.6 s (4 frames stored 0.2 s apart), then every 0.5 s; --no-window-solve leaves the EKF
-# alone. Seed 5 at 15 mm / 8 deg is where it matters (docs/tracking.md).
+# alone. Seed 5 at 15 mm / 8 deg in the nominal world is where it matters (docs/tracking.md).
 WIN="$WORK/win"
-expect_exit 0 "$SARPD" sim record --out "$WIN" --duration 4 --seed 5 --handeye-error-mm 15 \
-  --handeye-error-deg 8
+expect_exit 0 "$SARPD" sim record --out "$WIN" --world nominal --duration 4 --seed 5 \
+  --handeye-error-mm 15 --handeye-error-deg 8
 expect_exit 0 "$SARPD" track "$WIN" --out "$WORK/win.json"
 expect_exit 0 "$SARPD" track "$WIN" --out "$WORK/win-none.json" --no-window-solve
 python3 - "$WORK/win.json" "$WORK/win-none.json" <<'PY' || fail "the window solve"

@@ -131,6 +131,13 @@ class EndoscopeRenderer {
   /// is in it is the same whatever else is.
   [[nodiscard]] SimFrame render(const SceneState& scene,
                                 EndoscopeOutputs outputs = EndoscopeOutputs::kImagesAndSilhouettes);
+  /// Motion blur: the image a sensor integrates over its exposure, the mean of the renders of
+  /// `exposure` (the scene at instants spread evenly over the exposure, in time order), finished
+  /// once (distortion, blur, vignetting, noise). The silhouettes and tool_status are the middle
+  /// instant's. One instant is render(). Throws sarpd::Error for none.
+  [[nodiscard]] SimFrame renderExposure(
+      const std::vector<SceneState>& exposure,
+      EndoscopeOutputs outputs = EndoscopeOutputs::kImagesAndSilhouettes);
 
   [[nodiscard]] std::size_t toolCount() const;
   [[nodiscard]] bool stereo() const;

@@ -97,6 +97,7 @@ struct LookInfo {
   double noise_sigma = 0.0;  ///< grey levels
   int jpeg_quality = 0;      ///< 0: none
   bool auto_exposure = false;
+  double exposure_s = 0.0;  ///< the motion blur's exposure; 0: none (metrics.json: exposure_ms)
 };
 
 struct WorldInfo {

@@ -73,6 +73,11 @@ class SimulatedRobot final : public RobotSide {
  private:
   /// Where arm a's motors are: its plant (the realistic world) or the servo step's joints.
   [[nodiscard]] kinematics::PsmJoints motorJoints(std::size_t a) const;
+  /// The scene at the exposure's instants around `t` (world_ at t in the middle), the tools
+  /// moved at their joints' rates since the last frame; just world_ when the look has no motion
+  /// blur, at the first frame, or when no tool tip moves 0.5 px over the exposure.
+  [[nodiscard]] std::vector<SceneState> exposureInstants(
+      TimeNs t, const std::vector<kinematics::PsmJoints>& q_true) const;
 
   SimulatedRobotOptions options_;
   std::vector<kinematics::Psm> psms_;
@@ -93,6 +98,15 @@ class SimulatedRobot final : public RobotSide {
   std::vector<std::size_t> occluded_arm_;             ///< per options_.occlusions entry
   std::uint64_t next_frame_ = 0;
   TimeNs last_t_ = 0;
+  /// The last frame's true joints and jaws, and its time: the joints' rates over the exposure.
+  struct LastFrame {
+    TimeNs t = 0;
+    std::vector<kinematics::PsmJoints> q;
+    std::vector<double> jaw;
+  };
+  std::optional<LastFrame> last_frame_;
+  double fx_px_ = 0.0;             ///< the true left camera's focal length: how far a motion blurs
+  std::optional<WorldLook> look_;  ///< the realistic world's (its exposure)
   std::optional<PegTransferTask> task_;  ///< interactive_task only
 };
 

@@ -50,6 +50,12 @@ struct LookOptions {
   DrawRange jpeg_quality{70.0, 95.0};
   bool auto_exposure = true;
   double auto_exposure_target = 0.42;  ///< the mean brightness the exposure control keeps, 0..1
+  /// Motion blur: the sensor integrates over an exposure of this length, centred on the frame's
+  /// stamp (an endoscope at 30 Hz exposes for 1/120 to 1/50 s).
+  bool motion_blur = true;
+  DrawRange exposure_s{0.008, 0.020};
+  /// The renders averaged over the exposure: odd, 3-15, so that the middle one is the stamp's.
+  int exposure_instants = 3;
   /// The camera's white balance is set for this light (the "daylight" preset): a warmer or
   /// cooler light tints the image.
   double white_balance_k = 5500.0;
@@ -74,6 +80,8 @@ struct WorldLook {
   int jpeg_quality = 0;  ///< 0: no JPEG
   bool auto_exposure = false;
   double auto_exposure_target = 0.42;
+  double exposure_s = 0.0;    ///< 0: instantaneous (no motion blur)
+  int exposure_instants = 1;  ///< the renders averaged over the exposure
 };
 
 /// The look of `seed`'s realistic world (deterministic per seed).
