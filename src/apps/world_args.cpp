@@ -116,8 +116,8 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
   };
   command
       .add_option("--world", args.world_name,
-                  "realistic (effects the console does not model, drawn from the seed) or "
-                  "nominal (the console's own parts; default)")
+                  "realistic (effects the console does not model, drawn from the seed; the "
+                  "default) or nominal (the console's own parts: timing and identity checks)")
       ->group(group);
   command
       .add_option("--image-mode", args.image_mode,

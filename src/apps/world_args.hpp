@@ -27,7 +27,7 @@ struct WorldArgs {
   /// --handeye: hand-eye YAMLs (sarpd calibrate handeye) the console uses instead.
   std::vector<std::string> handeye_files;
   /// --world and the realistic world's effects, in the CLI's units (degrees, mm, per cent).
-  std::string world_name = "nominal";
+  std::string world_name = "realistic";
   std::string image_mode = "colour";  ///< --image-mode colour|grey
   bool no_slave_dynamics = false;
   bool no_kinematic_errors = false;

@@ -51,9 +51,9 @@ expect_exit 2 "$SARPD" demo --out "$WORK/bad" --image-size 960by540
 expect_stderr_contains "--image-size"
 expect_one_line_stderr
 
-# The realistic world: metrics.json says what the console was up against.
+# The realistic world, the default: metrics.json says what the console was up against.
 RW="$WORK/realistic"
-expect_exit 0 "$SARPD" demo --out "$RW" --world realistic --duration 2.5 --seed 1001 --no-tracking
+expect_exit 0 "$SARPD" demo --out "$RW" --duration 2.5 --seed 1001 --no-tracking
 python3 - "$RW/metrics.json" <<'PY' || fail "realistic metrics.json lacks world.*: $(head -c 600 "$RW/metrics.json")"
 import json, sys
 w = json.load(open(sys.argv[1]))["world"]
