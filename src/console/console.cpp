@@ -32,14 +32,6 @@ std::string armStateText(const ArmState& s) {
   return fmt::format("{}{}", toString(s.state), s.homed ? "" : ", not homed");
 }
 
-/// The dynamic predictor on the HUD: "dynamic 41 ms, 6/6 joints", or what it waits for.
-std::string responseText(const teleop::SlaveResponseState& r) {
-  if (!r.sample_period_s) return "dynamic: learning the frame rate";
-  if (r.joints_usable == 0 || !r.lag_ms)
-    return fmt::format("dynamic: fitting ({} samples)", r.updates);
-  return fmt::format("dynamic {:.0f} ms, {}/6 joints", *r.lag_ms, r.joints_usable);
-}
-
 }  // namespace
 
 Console::Console(ConsoleConfig config)

@@ -1,3 +1,5 @@
+#include <fmt/format.h>
+
 #include <sarpd/console/console_events.hpp>
 #include <sarpd/console/console_status.hpp>
 
@@ -81,6 +83,13 @@ std::string_view toString(ConsoleEventKind kind) {
       return "tracker failed";
   }
   return "unknown";
+}
+
+std::string responseText(const teleop::SlaveResponseState& r) {
+  if (!r.sample_period_s) return "dynamic: learning the frame rate";
+  if (r.joints_usable == 0 || !r.lag_ms)
+    return fmt::format("dynamic: fitting ({} samples)", r.updates);
+  return fmt::format("dynamic {:.0f} ms, {}/6 joints", *r.lag_ms, r.joints_usable);
 }
 
 }  // namespace sarpd::console

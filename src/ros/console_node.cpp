@@ -5,7 +5,8 @@
 // Out, under ~command_ns: each arm's servo_cp (in dVRK's base frame) and jaw/servo_jp, only to an
 // arm that is ENABLED and homed; the AR display on /sarpd/left/image_ar and /sarpd/right/image_ar
 // (stamped with the delayed frame's stamp) and in two windows on chosen monitors, the hand-eye
-// drawn with on /sarpd/<arm>/T_cam_base, and the console's state on /sarpd/status (latched).
+// drawn with on /sarpd/<arm>/T_cam_base, and the console's state on /sarpd/status (latched; with
+// ~predictor dynamic, each arm's fit whenever its usable joints change).
 //
 // Threads: the masters' callbacks run on a spinner of their own (a command never waits for a
 // frame being drawn); images, joints and the arms' states are queued on the main thread, which
@@ -216,6 +217,8 @@ int run() {
   std::optional<teleop::TimeNs> last_shown;
   std::uint64_t shown_frames = 0;
   std::vector<console::ArmState> said_states(arms);
+  // The dynamic predictor's fit, said on /sarpd/status whenever an arm's usable joints change.
+  std::vector<std::optional<std::size_t>> said_usable(arms);
   const teleop::TimeNs redisplay_period = 200'000'000;
   const auto publish = [&](const console::DisplayRecord& shown) {
     for (auto& display : displays)
@@ -227,6 +230,14 @@ int run() {
     for (std::size_t a = 0; a < arms; ++a)
       handeye[a].publish(
           toPoseStamped(shown.tools[a].T_cam_base, shown.frame_stamp, rig + "_left"));
+    for (std::size_t a = 0; a < arms; ++a) {
+      const std::optional<teleop::SlaveResponseState>& fit = shown.tools[a].response;
+      if (!fit || said_usable[a] == fit->joints_usable) continue;
+      said_usable[a] = fit->joints_usable;
+      const std::string text = arm_names[a] + " predictor: " + console::responseText(*fit);
+      ROS_INFO("sarpd_console: %s", text.c_str());
+      say(text);
+    }
   };
   ProblemLog event_problems;  // the main thread's
   const auto logEvents = [&] {

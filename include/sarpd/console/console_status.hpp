@@ -5,9 +5,11 @@
 // with came from, and why its overlay cannot be trusted at a moment.
 
 #include <optional>
+#include <string>
 #include <string_view>
 
 #include <sarpd/teleop/messages.hpp>
+#include <sarpd/teleop/slave_response.hpp>
 #include <sarpd/teleop/teleop_mapping.hpp>
 
 namespace sarpd::console {
@@ -72,5 +74,9 @@ enum class OverlayState {
   kWaitingForJoints,  ///< the arm has not started (no measured joints yet)
 };
 [[nodiscard]] std::string_view toString(OverlayState state);
+
+/// The dynamic predictor's fit as the HUD and a ROS node's status say it: "dynamic 41 ms, 6/6
+/// joints", or what it waits for.
+[[nodiscard]] std::string responseText(const teleop::SlaveResponseState& response);
 
 }  // namespace sarpd::console
