@@ -28,6 +28,7 @@ void WorldArgs::check() const {
   (void)sim::worldKindFromName(world_name, "--world");
   (void)sim::imageModeFromName(image_mode, "--image-mode");
   (void)sim::backgroundChoiceFromName(background, "--background");
+  (void)sim::instrumentsFromName(instruments, "--instruments");
 }
 
 sim::WorldOptions WorldArgs::worldOptions() const {
@@ -44,6 +45,7 @@ sim::WorldOptions WorldArgs::worldOptions() const {
   o.look.jpeg = !no_jpeg;
   o.look.auto_exposure = !no_auto_exposure;
   o.look.motion_blur = !no_motion_blur;
+  o.instruments = sim::instrumentsFromName(instruments, "--instruments");
   o.kinematics.joint_offset_max_rad = joint_offset_max_deg * kRadPerDeg;
   o.kinematics.length_max_m = 1e-3 * link_error_max_mm;
   o.kinematics.insertion_scale_max = 1e-2 * insertion_scale_max_pct;
@@ -151,6 +153,11 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
   command
       .add_flag("--no-auto-exposure", args.no_auto_exposure,
                 "the camera's gain stays at 1 whatever the scene's brightness")
+      ->group(group);
+  command
+      .add_option("--instruments", args.instruments,
+                  "how the world draws the tools: console (the console's own parametric model; "
+                  "default) or dvrk (dVRK's meshes, which the console does not have)")
       ->group(group);
   command
       .add_flag("--no-motion-blur", args.no_motion_blur,

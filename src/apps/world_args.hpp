@@ -38,6 +38,7 @@ struct WorldArgs {
   bool no_jpeg = false;
   bool no_auto_exposure = false;
   bool no_motion_blur = false;
+  std::string instruments = "console";  ///< --instruments console|dvrk
   double joint_offset_max_deg = 1.0;
   double link_error_max_mm = 0.5;
   double insertion_scale_max_pct = 0.5;

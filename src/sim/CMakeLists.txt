@@ -10,7 +10,7 @@ sarpd_add_module(sim
 # robot's kinematic errors, the endoscope's calibration errors, the images' drawn look, and the
 # options that pick them.
 target_sources(sarpd_sim PRIVATE arm_dynamics.cpp kinematic_errors.cpp lens_errors.cpp
-                                 world_look.cpp world_options.cpp)
+                                 world_look.cpp world_options.cpp dvrk_instrument.cpp)
 target_link_libraries(sarpd_sim PRIVATE sarpd::json_fields nlohmann_json::nlohmann_json)
 
 # The simulated endoscope's images (issue 5): scene state, camera effects, the GL renderer with its
@@ -43,7 +43,7 @@ if(SARPD_BUILD_TESTS)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test
     SOURCES endoscope_renderer_test.cpp image_effects_test.cpp camera_electronics_test.cpp
-            occlusion_test.cpp
+            occlusion_test.cpp dvrk_instrument_test.cpp
     DEPS sarpd::sim sarpd::render sarpd::camera sarpd::kinematics PkgConfig::EPOXY opencv_core
          opencv_imgproc opencv_imgcodecs opencv_calib3d)
 endif()
@@ -72,7 +72,8 @@ endif()
 find_package(Threads REQUIRED)
 sarpd_add_module(sim_pipeline
   SOURCES world_setup.cpp command_source.cpp scenario.cpp simulated_robot.cpp console_setup.cpp
-          run_scorer.cpp world_meter.cpp kinematic_errors_json.cpp world_look_json.cpp demo_video.cpp console_bench.cpp
+          run_scorer.cpp world_meter.cpp kinematic_errors_json.cpp world_look_json.cpp
+          demo_video.cpp console_bench.cpp
           pipeline.cpp lockstep_pipeline.cpp realtime_pipeline.cpp
           dataset_reader.cpp dataset_writer.cpp dataset_robot.cpp dataset_recorder.cpp
           handeye_capture.cpp

@@ -8,11 +8,13 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/common/inside_folder.hpp>
 #include <sarpd/common/json_fields.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/dvrk_instrument.hpp>
 #include <sarpd/sim/kinematic_errors_json.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
@@ -238,6 +240,14 @@ Dataset readDataset(const fs::path& dir) {
               readKinematicErrors(errors[a], (w / "kinematic_errors")[a]);
       if (truth["world"].contains("look"))
         d.world.look = readWorldLook(truth["world"]["look"], w / "look");
+      // The images are drawn already; the drawn tool only says what drew them (world.instruments).
+      if (truth["world"].contains("instruments") &&
+          instrumentsFromName(string(truth["world"]["instruments"], w / "instruments"),
+                              fmt::format("{}: world.instruments", truth_file.string())) ==
+              Instruments::kDvrkMeshes)
+        for (ArmSetup& arm : d.world.arms)
+          arm.drawn_tool =
+              dvrkInstrumentGeometry(arm.psm().tool(), shippedDataDir() / "dvrk-model");
     }
     const json& scene = member(truth, "scene", gt);
     d.world.scene.T_cam_board =

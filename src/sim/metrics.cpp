@@ -87,6 +87,7 @@ json worldJson(const WorldInfo& w) {
   constexpr double kDeg = 180.0 / std::numbers::pi;
   json j;
   j["name"] = w.name;
+  j["instruments"] = w.instruments ? json(*w.instruments) : json(nullptr);
   j["seed"] = w.seed;
   j["slave_lag_ms"] = optionalScaled(w.slave_lag, kMs);
   j["joint_tracking_error_rms_deg"] = optionalScaled(w.joint_tracking_error_rms, kDeg);

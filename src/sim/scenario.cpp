@@ -7,11 +7,13 @@
 #include <fmt/ranges.h>
 
 #include <sarpd/camera/opencv_stereo_file.hpp>
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/ik.hpp>
 #include <sarpd/sim/console_setup.hpp>
 #include <sarpd/sim/davinci_recording.hpp>
+#include <sarpd/sim/dvrk_instrument.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/teleop/delay_channel.hpp>
@@ -196,6 +198,8 @@ void applyWorldEffects(WorldSetup& world, const WorldOptions& options, std::uint
       arm.wrist_offset_rad = {};  // the errors' joint offsets include the wrist's
     }
     if (options.slave_dynamics) arm.dynamics = armDynamics(options, seed, a);
+    if (options.instruments == Instruments::kDvrkMeshes)
+      arm.drawn_tool = dvrkInstrumentGeometry(arm.psm().tool(), shippedDataDir() / "dvrk-model");
   }
   if (options.lens_errors) world.rig = trueRig(world.rig_calibrated, options.lens, seed);
   if (options.look.enabled) world.look = drawWorldLook(options.look, seed);

@@ -73,7 +73,7 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
                                SimulatedRobotOptions options)
     : options_(validated(options)),
       psms_(world.psms()),
-      camera_(world.rig, toolMeshes(psms_), withOccluder(world.scene_meshes, options_),
+      camera_(world.rig, drawnToolMeshes(world, psms_), withOccluder(world.scene_meshes, options_),
               cameraLook(world.look, options.seed)),
       world_(world.scene),
       image_mode_(world.image_mode),

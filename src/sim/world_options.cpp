@@ -34,6 +34,22 @@ ImageMode imageModeFromName(std::string_view name, std::string_view option) {
   throw Error(fmt::format("{}: unknown image mode '{}'; expected colour or grey", option, name));
 }
 
+std::string_view toString(Instruments instruments) {
+  switch (instruments) {
+    case Instruments::kConsoleModel:
+      return "console";
+    case Instruments::kDvrkMeshes:
+      return "dvrk";
+  }
+  return "unknown";
+}
+
+Instruments instrumentsFromName(std::string_view name, std::string_view option) {
+  if (name == "console") return Instruments::kConsoleModel;
+  if (name == "dvrk") return Instruments::kDvrkMeshes;
+  throw Error(fmt::format("{}: unknown instruments '{}'; expected console or dvrk", option, name));
+}
+
 WorldKind worldKindFromName(std::string_view name, std::string_view option) {
   if (name == "nominal") return WorldKind::kNominal;
   if (name == "realistic") return WorldKind::kRealistic;

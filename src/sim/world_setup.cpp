@@ -62,4 +62,15 @@ std::vector<std::vector<render::ToolPartMesh>> toolMeshes(
   return out;
 }
 
+std::vector<std::vector<render::ToolPartMesh>> drawnToolMeshes(
+    const WorldSetup& world, const std::vector<kinematics::Psm>& psms) {
+  std::vector<std::vector<render::ToolPartMesh>> out;
+  for (std::size_t a = 0; a < psms.size(); ++a) {
+    const bool own = a < world.arms.size() && world.arms[a].drawn_tool;
+    out.push_back(
+        render::buildToolMeshes(own ? *world.arms[a].drawn_tool : psms[a].tool().geometry));
+  }
+  return out;
+}
+
 }  // namespace sarpd::sim

@@ -76,6 +76,13 @@ assert 3000 <= look["light_temperature_k"] <= 6500, look
 assert look["auto_exposure"] is True and 70 <= look["jpeg_quality"] <= 95, look
 assert 8.0 <= look["exposure_ms"] <= 20.0, look  # motion blur
 PY
+grep -q '"instruments": "console"' "$RW/metrics.json" || fail "the realistic world's default instruments are not the console's model"
+# dVRK's meshes in the world's images (sim/dvrk_instrument.hpp); a bad value is one line, exit 2.
+expect_exit 0 "$SARPD" demo --out "$WORK/dvrk" --instruments dvrk --duration 1 --seed 1001 --no-tracking
+grep -q '"instruments": "dvrk"' "$WORK/dvrk/metrics.json" || fail "--instruments dvrk is not in metrics.json"
+expect_exit 2 "$SARPD" demo --out "$WORK/bad" --instruments wood
+expect_stderr_contains "--instruments: unknown instruments 'wood'"
+expect_one_line_stderr
 expect_exit 2 "$SARPD" demo --out "$WORK/bad" --background lawn
 expect_stderr_contains "--background: unknown background 'lawn'"
 expect_one_line_stderr

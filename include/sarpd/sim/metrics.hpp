@@ -116,6 +116,9 @@ struct WorldInfo {
   std::optional<double> lens_reprojection_shift_px;
   /// The realistic world's drawn look (none: the nominal look, or a recording).
   std::optional<LookInfo> look;
+  /// How the tools were drawn: "console" (the console's model) or "dvrk" (dVRK's meshes); none
+  /// for a recording without ground truth.
+  std::optional<std::string> instruments;
 };
 
 /// What a run was: the settings metrics.json and report.md repeat so that a file says what it

@@ -30,6 +30,13 @@ enum class WorldKind { kNominal, kRealistic };
 /// single-channel images, mono8 on ROS). Either world may have either.
 enum class ImageMode { kColour, kGrey };
 
+/// How the realistic world draws the instruments: with the console's own parametric model, or
+/// with dVRK's meshes (sim/dvrk_instrument.hpp), which the console does not have.
+enum class Instruments { kConsoleModel, kDvrkMeshes };
+/// "console", "dvrk".
+[[nodiscard]] std::string_view toString(Instruments instruments);
+[[nodiscard]] Instruments instrumentsFromName(std::string_view name, std::string_view option);
+
 /// "colour", "grey".
 [[nodiscard]] std::string_view toString(ImageMode mode);
 /// The mode of a name; sarpd::Error naming `option` and the names for another.
@@ -54,6 +61,7 @@ struct WorldOptions {
   KinematicErrorOptions kinematics;
   LensErrorOptions lens;
   LookOptions look;
+  Instruments instruments = Instruments::kConsoleModel;
 
   [[nodiscard]] bool realistic() const { return kind == WorldKind::kRealistic; }
   /// Throws sarpd::Error::inOptions("WorldOptions", field, ...) (and the nested options').

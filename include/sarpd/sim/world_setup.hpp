@@ -39,6 +39,9 @@ struct ArmSetup {
   /// The realistic world: the slave's joints as a controller on a plant (the nominal world:
   /// none, the measured joints are the servo step's setpoint).
   std::optional<ArmDynamicsOptions> dynamics;
+  /// The realistic world: the instrument as the camera sees it, when it is not the console's
+  /// model (dVRK's meshes, sim/dvrk_instrument.hpp).
+  std::optional<kinematics::ToolGeometry> drawn_tool;
 
   /// The kinematics of arm_model + tool_model (sarpd::Error for an unknown name): the console's.
   [[nodiscard]] kinematics::Psm psm() const;
@@ -91,5 +94,9 @@ void setCalibratedHandEyes(WorldSetup& world, const std::vector<ArmHandEye>& han
 /// The parametric meshes of each arm's tool (render::buildToolMeshes), in order.
 [[nodiscard]] std::vector<std::vector<render::ToolPartMesh>> toolMeshes(
     const std::vector<kinematics::Psm>& psms);
+/// The meshes the simulator's camera draws each arm's tool with: its drawn_tool when it has one,
+/// else `psms`' model (world.psms(), in order).
+[[nodiscard]] std::vector<std::vector<render::ToolPartMesh>> drawnToolMeshes(
+    const WorldSetup& world, const std::vector<kinematics::Psm>& psms);
 
 }  // namespace sarpd::sim
