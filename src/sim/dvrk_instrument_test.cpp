@@ -1,7 +1,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -38,20 +37,48 @@ std::string readText(const fs::path& path) {
   return s.str();
 }
 
+/// `urdf` without its XML comments.
+std::string withoutComments(std::string urdf) {
+  for (std::size_t begin = urdf.find("<!--"); begin != std::string::npos;
+       begin = urdf.find("<!--", begin)) {
+    const std::size_t end = urdf.find("-->", begin);
+    urdf.erase(begin, end == std::string::npos ? std::string::npos : end + 3 - begin);
+  }
+  return urdf;
+}
+
+/// The text of `<link name="${prefix}LINK">` up to its `</link>`; empty when there is none.
+std::string linkBlock(const std::string& urdf, const std::string& link) {
+  const std::size_t begin = urdf.find("<link name=\"${prefix}" + link + "\">");
+  if (begin == std::string::npos) return {};
+  const std::size_t end = urdf.find("</link>", begin);
+  return urdf.substr(begin, end == std::string::npos ? std::string::npos : end - begin);
+}
+
+/// The numbers of attribute `name="..."` in `element`.
+std::vector<double> attributeNumbers(const std::string& element, const std::string& name) {
+  const std::size_t begin = element.find(name + "=\"");
+  if (begin == std::string::npos) return {};
+  const std::size_t first = begin + name.size() + 2;
+  std::istringstream values(element.substr(first, element.find('"', first) - first));
+  std::vector<double> out;
+  double v = 0.0;
+  while (values >> v)
+    out.push_back(v);
+  return out;
+}
+
 /// The <visual><origin> of `link` in dvrk_model's URDF text (comments removed): xyz then rpy.
 std::vector<double> urdfVisualOrigin(const std::string& urdf, const std::string& link) {
-  const std::string text = std::regex_replace(urdf, std::regex("<!--[\\s\\S]*?-->"), "");
-  const std::regex block("<link name=\"\\$\\{prefix\\}" + link +
-                         "\">\\s*<visual>\\s*<origin rpy=\"([^\"]*)\" xyz=\"([^\"]*)\"");
-  std::smatch m;
-  if (!std::regex_search(text, m, block)) return {};
-  std::vector<double> out;
-  for (const std::string& part : {m[2].str(), m[1].str()}) {
-    std::istringstream values(part);
-    double v = 0.0;
-    while (values >> v)
-      out.push_back(v);
-  }
+  const std::string block = linkBlock(withoutComments(urdf), link);
+  const std::size_t visual = block.find("<visual>");
+  if (visual == std::string::npos) return {};
+  const std::size_t origin = block.find("<origin", visual);
+  if (origin == std::string::npos) return {};
+  const std::string element = block.substr(origin, block.find("/>", origin) - origin);
+  std::vector<double> out = attributeNumbers(element, "xyz");
+  const std::vector<double> rpy = attributeNumbers(element, "rpy");
+  out.insert(out.end(), rpy.begin(), rpy.end());
   return out;
 }
 
@@ -70,9 +97,10 @@ TEST(DvrkInstrument, EveryVisualOriginIsTheUrdfs) {
     }
     EXPECT_TRUE(fs::is_regular_file(dvrkModelDir() / "meshes" / "psm" / std::string(v.mesh_file)))
         << v.mesh_file;
-    const std::regex mesh("<link name=\"\\$\\{prefix\\}" + std::string(v.urdf_link) +
-                          "\">[\\s\\S]*?meshes/psm/" + std::string(v.mesh_file));
-    EXPECT_TRUE(std::regex_search(urdf, mesh)) << v.urdf_link << " does not draw " << v.mesh_file;
+    EXPECT_NE(linkBlock(withoutComments(urdf), std::string(v.urdf_link))
+                  .find("meshes/psm/" + std::string(v.mesh_file)),
+              std::string::npos)
+        << v.urdf_link << " does not draw " << v.mesh_file;
   }
 }
 
