@@ -207,10 +207,7 @@ fs::path DatasetWriter::finish(TimeNs duration) {
         truth["world"]["kinematic_errors"].push_back(
             arm.kinematic_errors ? kinematicErrorsJson(*arm.kinematic_errors) : json(nullptr));
       if (world_.look) truth["world"]["look"] = worldLookJson(*world_.look);
-      const bool dvrk = std::any_of(world_.arms.begin(), world_.arms.end(),
-                                    [](const ArmSetup& arm) { return arm.drawn_tool.has_value(); });
-      truth["world"]["instruments"] =
-          std::string(toString(dvrk ? Instruments::kDvrkMeshes : Instruments::kConsoleModel));
+      truth["world"]["instruments"] = std::string(toString(world_.instruments()));
     }
     truth["scene"]["T_cam_board"] = fromPose(world_.scene.T_cam_board);
     truth["scene"]["T_cam_peg"] = json::array();

@@ -106,12 +106,7 @@ void WorldMeter::observe(const RobotFrame& frame) {
 WorldInfo WorldMeter::summary(std::uint64_t seed) const {
   WorldInfo w;
   w.name = std::string(toString(world_.kind));
-  if (world_.scenario != "recorded")
-    w.instruments = std::string(
-        toString(std::any_of(world_.arms.begin(), world_.arms.end(),
-                             [](const ArmSetup& arm) { return arm.drawn_tool.has_value(); })
-                     ? Instruments::kDvrkMeshes
-                     : Instruments::kConsoleModel));
+  if (world_.scenario != "recorded") w.instruments = std::string(toString(world_.instruments()));
   if (world_.scenario == "recorded") w.name = "recorded";
   w.seed = seed;
   w.slave_lag = bestAligningShift(series_);

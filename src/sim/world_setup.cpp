@@ -37,6 +37,13 @@ std::vector<kinematics::Psm> WorldSetup::psms() const {
   return out;
 }
 
+Instruments WorldSetup::instruments() const {
+  return std::any_of(arms.begin(), arms.end(),
+                     [](const ArmSetup& arm) { return arm.drawn_tool.has_value(); })
+             ? Instruments::kDvrkMeshes
+             : Instruments::kConsoleModel;
+}
+
 std::vector<std::string> WorldSetup::armNames() const {
   std::vector<std::string> out;
   for (const ArmSetup& arm : arms)

@@ -74,6 +74,9 @@ struct WorldSetup {
   [[nodiscard]] std::vector<kinematics::Psm> psms() const;
   /// The arms' names, in order.
   [[nodiscard]] std::vector<std::string> armNames() const;
+  /// What drew the tools: dVRK's meshes when an arm has its own drawn_tool, else the console's
+  /// model.
+  [[nodiscard]] Instruments instruments() const;
 };
 
 /// A calibrated hand-eye for one arm, e.g. from `sarpd calibrate handeye` (its YAML).
