@@ -191,7 +191,9 @@ std::vector<SceneState> SimulatedRobot::exposureInstants(
   }
   if (!std::isfinite(blur_px) || blur_px < 0.5) return {world_};
   std::vector<SceneState> out(static_cast<std::size_t>(n), world_);
-  for (int i = 0; i < n; ++i) {
+  out.front().tools = first;  // the exposure's ends, drawn above to size the blur
+  out.back().tools = last;
+  for (int i = 1; i + 1 < n; ++i) {
     if (2 * i + 1 == n) continue;  // the middle instant is the frame's own scene
     const double tau = look_->exposure_s * (static_cast<double>(i) / (n - 1) - 0.5);
     out[static_cast<std::size_t>(i)].tools = toolsAt(tau);
