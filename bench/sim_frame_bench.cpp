@@ -3,9 +3,14 @@
 // 720 x 576, with and without the tools' true silhouettes (which only the metrics read), in the
 // nominal world and in the realistic one (its slave dynamics and its look: smoke, exposure
 // control and JPEG after the renderer, world_look.hpp); and the
-// camera effects it applies to each eye, one by one, at 720 x 576.
+// camera effects it applies to each eye, one by one, at 720 x 576. BM_Capture's robot stands
+// still; BM_PegTransfer drives it through the scripted peg transfer's first seconds, as `sarpd
+// sim record` does, so that what depends on motion (the realistic world's motion blur: several
+// renders per frame while a tool moves) is paid as in a run.
 //   build/release/sarpd-bench-sim [--benchmark_filter=Capture]
 
+#include <algorithm>
+#include <memory>
 #include <sys/resource.h>
 
 #include <benchmark/benchmark.h>
@@ -17,6 +22,7 @@
 #include <sarpd/sim/image_effects.hpp>
 #include <sarpd/sim/scenario.hpp>
 #include <sarpd/sim/simulated_robot.hpp>
+#include <sarpd/sim/zero_delay_drive.hpp>
 
 namespace {
 
@@ -34,9 +40,10 @@ double processCpuSeconds() {
   return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
-sim::Scenario scenario(int width, int height, bool realistic) {
+sim::Scenario scenario(int width, int height, bool realistic, bool motion_blur = true) {
   sim::ScenarioOptions o;
   if (realistic) o.world.kind = sim::WorldKind::kRealistic;
+  o.world.look.motion_blur = motion_blur;
   o.calibration = sarpd::shippedDataDir() / "davinci-tooltrack" / "out_camera_data.xml";
   o.image_width = width;
   o.image_height = height;
@@ -70,6 +77,44 @@ BENCHMARK(BM_Capture)
     ->ArgNames({"width", "silhouettes", "realistic"})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
+
+/// The world: 0 nominal, 1 realistic without motion blur, 2 realistic (its default look).
+void BM_PegTransfer(benchmark::State& state) {
+  const int width = static_cast<int>(state.range(0));
+  const int world = static_cast<int>(state.range(1));
+  const sim::Scenario s = scenario(width, width * 576 / 720, world > 0, world == 2);
+  render::GlContext context(render::GlContextOptions{.width = 64, .height = 64});
+  // The script's first seconds: the tools reach for the first rings, at surgical speeds.
+  constexpr double kSeconds = 3.0;
+  std::size_t frames = 0;
+  const double cpu_start = processCpuSeconds();
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim::SimulatedRobot robot(s.world, s.events, {});
+    const std::unique_ptr<sim::CommandSource> commands = s.commands();
+    sim::ZeroDelayDrive drive;
+    drive.arms = s.consoleArms();
+    drive.end = teleop::secondsToNs(kSeconds);
+    drive.on_frame = [&](sim::RobotFrame&& frame) {
+      benchmark::DoNotOptimize(frame.left.data);
+      ++frames;
+      return true;
+    };
+    state.ResumeTiming();
+    sim::driveWithoutDelay(robot, *commands, drive);
+  }
+  const double cpu_s = processCpuSeconds() - cpu_start;
+  state.counters["fps"] =
+      benchmark::Counter(static_cast<double>(frames), benchmark::Counter::kIsRate);
+  state.counters["process_cpu_ms_per_frame"] =
+      1e3 * cpu_s / static_cast<double>(std::max<std::size_t>(frames, 1));
+}
+BENCHMARK(BM_PegTransfer)
+    ->ArgsProduct({{360, 720}, {0, 1, 2}})
+    ->ArgNames({"width", "world"})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime()
+    ->Iterations(2);
 
 cv::Mat endoscopeImage() {
   cv::Mat image(576, 720, CV_8UC3);
