@@ -38,7 +38,7 @@ if(SARPD_BUILD_TESTS)
     DEPS sarpd::sim sarpd::teleop sarpd::kinematics opencv_core opencv_calib3d fmt::fmt)
   sarpd_add_test(sim_world_test
     SOURCES arm_dynamics_test.cpp kinematic_errors_test.cpp lens_errors_test.cpp
-            world_look_test.cpp world_options_test.cpp
+            world_look_test.cpp world_options_test.cpp scene_state_test.cpp
     DEPS sarpd::sim sarpd::kinematics sarpd::camera fmt::fmt)
   # GL tests (headless EGL): the endoscope images and the camera effects.
   sarpd_add_test(sim_image_test

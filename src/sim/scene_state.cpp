@@ -63,4 +63,19 @@ SceneState sceneStateForLayout(const PegTransferLayout& layout) {
   return s;
 }
 
+std::vector<Pose> ringsCarriedTo(const SceneState& frame, std::span<const ToolSceneState> tools,
+                                 std::span<const std::optional<std::size_t>> holders) {
+  std::vector<Pose> rings = frame.T_cam_ring;
+  for (std::size_t r = 0; r < rings.size() && r < holders.size(); ++r) {
+    const std::optional<std::size_t> a = holders[r];
+    if (!a || *a >= tools.size() || *a >= frame.tools.size()) continue;
+    const ToolSceneState& then = frame.tools[*a];
+    const ToolSceneState& now = tools[*a];
+    const Pose T_cam_tip_frame = then.T_cam_base * then.fk.T_base_tip();
+    const Pose T_cam_tip = now.T_cam_base * now.fk.T_base_tip();
+    rings[r] = T_cam_tip * (T_cam_tip_frame.inverse() * frame.T_cam_ring[r]);
+  }
+  return rings;
+}
+
 }  // namespace sarpd::sim

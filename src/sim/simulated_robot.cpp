@@ -198,6 +198,21 @@ std::vector<SceneState> SimulatedRobot::exposureInstants(
     const double tau = look_->exposure_s * (static_cast<double>(i) / (n - 1) - 0.5);
     out[static_cast<std::size_t>(i)].tools = toolsAt(tau);
   }
+  // A held ring moves with its holder's tip over the exposure, and is blurred as the tool is.
+  const std::vector<std::optional<std::size_t>> holders = ringHolders();
+  for (int i = 0; i < n; ++i) {
+    if (2 * i + 1 == n) continue;
+    SceneState& instant = out[static_cast<std::size_t>(i)];
+    instant.T_cam_ring = ringsCarriedTo(world_, instant.tools, holders);
+  }
+  return out;
+}
+
+std::vector<std::optional<std::size_t>> SimulatedRobot::ringHolders() const {
+  if (!task_) return ring_holder_;
+  std::vector<std::optional<std::size_t>> out;
+  for (const RingStatus& ring : task_->rings())
+    out.push_back(ring.state == RingState::kHeld ? ring.leader : std::nullopt);
   return out;
 }
 

@@ -4,7 +4,10 @@
 // the TRUE hand-eye, and the scene objects, all handed in by the simulated world. The renderer
 // keeps no state between frames apart from its meshes.
 
+#include <cstddef>
 #include <cstdint>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include <sarpd/geometry/types.hpp>
@@ -48,5 +51,13 @@ struct SceneMeshes {
 /// The static part of the scene from a layout: the board under the pegs, the pegs, the rings at
 /// their start; no tools, frame 0. The world moves the rings and adds the tools.
 [[nodiscard]] SceneState sceneStateForLayout(const PegTransferLayout& layout);
+
+/// The rings when the tools are at `tools` instead of at frame.tools (another instant of the
+/// frame's exposure: motion blur). A ring that an arm holds (holders[r], the arm's index in
+/// frame.tools) keeps its pose relative to that arm's tip; the others stay where the frame has
+/// them.
+[[nodiscard]] std::vector<Pose> ringsCarriedTo(const SceneState& frame,
+                                               std::span<const ToolSceneState> tools,
+                                               std::span<const std::optional<std::size_t>> holders);
 
 }  // namespace sarpd::sim

@@ -78,6 +78,8 @@ class SimulatedRobot final : public RobotSide {
   /// blur, at the first frame, or when no tool tip moves 0.5 px over the exposure.
   [[nodiscard]] std::vector<SceneState> exposureInstants(
       TimeNs t, const std::vector<kinematics::PsmJoints>& q_true) const;
+  /// Per ring, the arm holding it (the task's leader, or the scripted events' holder).
+  [[nodiscard]] std::vector<std::optional<std::size_t>> ringHolders() const;
 
   SimulatedRobotOptions options_;
   std::vector<kinematics::Psm> psms_;
