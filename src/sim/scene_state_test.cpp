@@ -11,8 +11,6 @@
 namespace sarpd::sim {
 namespace {
 
-using geometry::Vec3;
-
 Pose tipInCamera(const ToolSceneState& tool) {
   return tool.T_cam_base * tool.fk.T_base_tip();
 }
