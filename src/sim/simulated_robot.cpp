@@ -191,18 +191,14 @@ std::vector<SceneState> SimulatedRobot::exposureInstants(
   }
   if (!std::isfinite(blur_px) || blur_px < 0.5) return {world_};
   std::vector<SceneState> out(static_cast<std::size_t>(n), world_);
-  out.front().tools = first;  // the exposure's ends, drawn above to size the blur
-  out.back().tools = last;
-  for (int i = 1; i + 1 < n; ++i) {
-    if (2 * i + 1 == n) continue;  // the middle instant is the frame's own scene
-    const double tau = look_->exposure_s * (static_cast<double>(i) / (n - 1) - 0.5);
-    out[static_cast<std::size_t>(i)].tools = toolsAt(tau);
-  }
-  // A held ring moves with its holder's tip over the exposure, and is blurred as the tool is.
   const std::vector<std::optional<std::size_t>> holders = ringHolders();
   for (int i = 0; i < n; ++i) {
-    if (2 * i + 1 == n) continue;
+    if (2 * i + 1 == n) continue;  // the middle instant is the frame's own scene
     SceneState& instant = out[static_cast<std::size_t>(i)];
+    // The exposure's ends were drawn above to size the blur.
+    const double tau = look_->exposure_s * (static_cast<double>(i) / (n - 1) - 0.5);
+    instant.tools = i == 0 ? first : i + 1 == n ? last : toolsAt(tau);
+    // A held ring moves with its holder's tip, and is blurred as the tool is.
     instant.T_cam_ring = ringsCarriedTo(world_, instant.tools, holders);
   }
   return out;
