@@ -25,11 +25,11 @@ void BM_AcquisitionSearch(benchmark::State& state) {
   const cv::Mat image = scene.image(full, tracking::test::trueHandEye(), fk, 0);
   cv::Mat small;
   cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
-  const cv::Mat log_odds = tracking::instrumentLogOdds(small);
+  const cv::Mat bins = tracking::colourBins(small);
   const sarpd::geometry::Pose calib = tracking::test::calibratedHandEye(0.015, 8.0);
   int hypotheses = 0;
   for (auto _ : state) {
-    const tracking::ToolAcquisitionResult a = acquirer.acquire(cam, log_odds, calib, fk);
+    const tracking::ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
     hypotheses = a.hypotheses;
     benchmark::DoNotOptimize(a);
   }

@@ -74,7 +74,7 @@ void HandEyeTrackerOptions::validate() const {
   in_range("images.max_working_width", images.max_working_width, 160, 100000);
 
   nested("acquisition.search", acquisition.search);
-  nested("acquisition.colours", acquisition.colours);
+  nested("acquisition.bins", acquisition.bins);
   positive("acquisition.interval_s", acquisition.interval_s);
   if (!(acquisition.max_share >= 0.0 && acquisition.max_share <= 1.0))
     throw Error::inOptions(

@@ -19,7 +19,7 @@ namespace sarpd::tracking {
 
 namespace {
 
-constexpr const char* kColourOptions = "ToolColourOptions";
+constexpr const char* kBinOptions = "ColourBinOptions";
 constexpr const char* kOptions = "ToolAcquisitionOptions";
 
 void requirePositive(const char* type, const char* field, double v) {
@@ -27,18 +27,37 @@ void requirePositive(const char* type, const char* field, double v) {
     throw Error::inOptions(type, field, fmt::format("must be finite and > 0, got {}", v));
 }
 
-void requireProbability(const char* field, double p) {
-  if (!(p > 0.0 && p < 1.0))
-    throw Error::inOptions(kColourOptions, field, fmt::format("must be in (0, 1), got {}", p));
+void requireRange(const char* type, const char* field, int v, int lo, int hi) {
+  if (v < lo || v > hi)
+    throw Error::inOptions(type, field, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
 }
 
 void requireRange(const char* field, int v, int lo, int hi) {
-  if (v < lo || v > hi)
-    throw Error::inOptions(kOptions, field, fmt::format("must be in [{}, {}], got {}", lo, hi, v));
+  requireRange(kOptions, field, v, lo, hi);
 }
 
-float logOdds(double p) {
-  return static_cast<float>(std::log(p / (1.0 - p)));
+/// n log n, 0 at 0.
+double nLogN(int n) {
+  return n > 0 ? n * std::log(static_cast<double>(n)) : 0.0;
+}
+
+/// Checks a bin image against the camera.
+void checkBins(const camera::CameraModel& camera, const cv::Mat& bins) {
+  if (bins.type() != CV_16UC1 || bins.cols != camera.width || bins.rows != camera.height) {
+    throw Error(fmt::format("ToolAcquirer: the bin image must be CV_16UC1 of {}x{}", camera.width,
+                            camera.height));
+  }
+}
+
+/// The number of bins of a bin image: one more than its largest bin not ignored.
+int binCountOf(const cv::Mat& bins) {
+  int count = 0;
+  for (int y = 0; y < bins.rows; ++y) {
+    const auto* row = bins.ptr<std::uint16_t>(y);
+    for (int x = 0; x < bins.cols; ++x)
+      if (row[x] != kIgnoredBin) count = std::max(count, row[x] + 1);
+  }
+  return count;
 }
 
 std::vector<render::ToolPartMesh> partsWhere(std::span<const render::ToolPartMesh> parts,
@@ -49,19 +68,6 @@ std::vector<render::ToolPartMesh> partsWhere(std::span<const render::ToolPartMes
   if (!cylinder && out.empty())
     throw Error("ToolAcquirer: the tool has no parts besides its shaft (a wrist to draw)");
   return out;
-}
-
-/// The largest log-odds of the image (what a normalised score is relative to), after checking
-/// that the image is CV_32FC1 of the camera's size.
-double largestLogOdds(const camera::CameraModel& camera, const cv::Mat& log_odds) {
-  if (log_odds.type() != CV_32FC1 || log_odds.cols != camera.width ||
-      log_odds.rows != camera.height) {
-    throw Error(fmt::format("ToolAcquirer: the log-odds image must be CV_32FC1 of {}x{}",
-                            camera.width, camera.height));
-  }
-  double largest = 0.0;
-  cv::minMaxLoc(log_odds, nullptr, &largest);
-  return largest;
 }
 
 /// A point of the unit ball in `dims` dimensions, uniformly.
@@ -79,51 +85,36 @@ Eigen::Matrix<double, N, 1> uniformInBall(std::mt19937_64& rng) {
 
 }  // namespace
 
-void ToolColourOptions::validate() const {
-  requirePositive(kColourOptions, "max_chroma_ratio", max_chroma_ratio);
-  if (!std::isfinite(max_warmth))
-    throw Error::inOptions(kColourOptions, "max_warmth", "must be finite");
-  if (!(std::isfinite(ambiguous_warmth) && ambiguous_warmth >= max_warmth)) {
-    throw Error::inOptions(
-        kColourOptions, "ambiguous_warmth",
-        fmt::format("must be finite and >= max_warmth ({}), got {}", max_warmth, ambiguous_warmth));
-  }
-  requirePositive(kColourOptions, "dark_floor", dark_floor);
-  if (!(std::isfinite(min_value) && min_value >= 0.0))
-    throw Error::inOptions(kColourOptions, "min_value",
-                           fmt::format("must be finite and >= 0, got {}", min_value));
-  requireProbability("instrument_probability", instrument_probability);
-  requireProbability("ambiguous_probability", ambiguous_probability);
-  requireProbability("background_probability", background_probability);
+void ColourBinOptions::validate() const {
+  requireRange(kBinOptions, "levels", levels, 2, 32);
+  requireRange(kBinOptions, "grey_levels", grey_levels, 2, 256);
 }
 
-cv::Mat instrumentLogOdds(const cv::Mat& bgr, const ToolColourOptions& options) {
+int colourBinCount(int channels, const ColourBinOptions& options) {
+  return channels == 1 ? options.grey_levels : options.levels * options.levels * options.levels;
+}
+
+cv::Mat colourBins(const cv::Mat& image, const ColourBinOptions& options) {
   options.validate();
-  if (bgr.empty() || bgr.type() != CV_8UC3)
-    throw Error("instrumentLogOdds: the image must be BGR 8-bit and not empty");
-  const float instrument = logOdds(options.instrument_probability);
-  const float ambiguous = logOdds(options.ambiguous_probability);
-  const float background = logOdds(options.background_probability);
-  cv::Mat out(bgr.size(), CV_32FC1);
-  for (int y = 0; y < bgr.rows; ++y) {
-    const auto* in = bgr.ptr<cv::Vec3b>(y);
-    auto* o = out.ptr<float>(y);
-    for (int x = 0; x < bgr.cols; ++x) {
-      const int b = in[x][0];
-      const int g = in[x][1];
-      const int r = in[x][2];
-      if (std::max({b, g, r}) < options.min_value) {  // too dark to have a colour
-        o[x] = ambiguous;
-        continue;
-      }
-      const double v = std::max(static_cast<double>(std::max({b, g, r})), options.dark_floor);
-      const double chroma = (std::max({b, g, r}) - std::min({b, g, r})) / v;
-      const double warmth = (r - b) / v;
-      if (chroma > options.max_chroma_ratio || warmth > options.ambiguous_warmth) {
-        o[x] = background;
-      } else {
-        o[x] = warmth <= options.max_warmth ? instrument : ambiguous;
-      }
+  if (image.empty() || (image.type() != CV_8UC3 && image.type() != CV_8UC1))
+    throw Error("colourBins: the image must be 8-bit BGR or grey and not empty");
+  cv::Mat out(image.size(), CV_16UC1);
+  const int n = image.channels() == 1 ? options.grey_levels : options.levels;
+  // Level of a channel's value: floor(v * n / 256).
+  std::array<std::uint16_t, 256> level{};
+  for (int v = 0; v < 256; ++v)
+    level[static_cast<std::size_t>(v)] = static_cast<std::uint16_t>(v * n / 256);
+  for (int y = 0; y < image.rows; ++y) {
+    auto* o = out.ptr<std::uint16_t>(y);
+    if (image.channels() == 1) {
+      const auto* in = image.ptr<std::uint8_t>(y);
+      for (int x = 0; x < image.cols; ++x)
+        o[x] = level[in[x]];
+    } else {
+      const auto* in = image.ptr<cv::Vec3b>(y);
+      for (int x = 0; x < image.cols; ++x)
+        o[x] = static_cast<std::uint16_t>((level[in[x][0]] * n + level[in[x][1]]) * n +
+                                          level[in[x][2]]);
     }
   }
   return out;
@@ -141,6 +132,8 @@ void ToolAcquisitionOptions::validate() const {
     throw Error::inOptions(kOptions, "anchored_share",
                            fmt::format("must be in [0, 1], got {}", anchored_share));
   requireRange("iterations", iterations, 0, 1000);
+  requireRange("refine_iterations", refine_iterations, 0, 1000);
+  requireRange("band_px", band_px, 1, 100);
   requireRange("population", population, 2, 100'000);
   requireRange("elites", elites, 1, population);
   if (!(std::isfinite(prior_weight) && prior_weight >= 0.0))
@@ -268,37 +261,85 @@ cv::Mat ToolAcquirer::silhouetteWithin(const camera::CameraModel& camera, double
   return mask;
 }
 
-SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv::Mat& log_odds,
+SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv::Mat& bins,
                                     const geometry::Pose& T_cam_base,
                                     const kinematics::PsmFk& fk) const {
-  return scoreAgainst(camera, monotoneRadius(camera.D), log_odds, largestLogOdds(camera, log_odds),
-                      T_cam_base, fk);
+  checkBins(camera, bins);
+  return scoreAgainst(camera, monotoneRadius(camera.D), bins, binCountOf(bins), {}, T_cam_base, fk);
 }
 
 SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
-                                           double monotone_radius, const cv::Mat& log_odds,
-                                           double largest, const geometry::Pose& T_cam_base,
+                                           double monotone_radius, const cv::Mat& bins,
+                                           int bin_count, std::span<const int> image_histogram,
+                                           const geometry::Pose& T_cam_base,
                                            const kinematics::PsmFk& fk) const {
-  // Counted within the silhouette's bounding rectangle only: the search scores hundreds of
-  // hypotheses, each covering a small part of the image.
+  // Counted within the silhouette's bounding rectangle (and its band) only: the search scores
+  // hundreds of hypotheses, each covering a small part of the image.
   cv::Rect bounds;
   const cv::Mat mask = silhouetteWithin(camera, monotone_radius, T_cam_base, fk, bounds);
   SilhouetteScore s;
-  if (bounds.empty()) return s;
-  const cv::Mat inside = mask(bounds);
-  s.silhouette_px = cv::countNonZero(inside);
-  if (s.silhouette_px == 0) return s;
-  s.score = cv::mean(log_odds(bounds), inside)[0] * s.silhouette_px;
-  if (largest > 0.0) s.normalised = s.score / (largest * s.silhouette_px);
+  if (bounds.empty() || bin_count <= 0) return s;
+  const bool whole_image = !image_histogram.empty();
+  const int r = whole_image ? 0 : options_.band_px;
+  const cv::Rect region =
+      cv::Rect(bounds.x - r, bounds.y - r, bounds.width + 2 * r, bounds.height + 2 * r) &
+      cv::Rect(0, 0, camera.width, camera.height);
+  cv::Mat near;
+  if (!whole_image) {
+    cv::dilate(mask(region), near,
+               cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
+  }
+  std::vector<int> inside(static_cast<std::size_t>(bin_count), 0);
+  std::vector<int> band(static_cast<std::size_t>(bin_count), 0);
+  std::vector<std::uint16_t> occupied;
+  for (int y = 0; y < region.height; ++y) {
+    const auto* in_silhouette = mask.ptr<std::uint8_t>(region.y + y) + region.x;
+    const auto* in_near = whole_image ? in_silhouette : near.ptr<std::uint8_t>(y);
+    const auto* bin = bins.ptr<std::uint16_t>(region.y + y) + region.x;
+    for (int x = 0; x < region.width; ++x) {
+      if (in_near[x] == 0 || bin[x] >= bin_count) continue;  // kIgnoredBin too
+      const auto b = static_cast<std::size_t>(bin[x]);
+      if (inside[b] == 0 && band[b] == 0) occupied.push_back(bin[x]);
+      ++(in_silhouette[x] != 0 ? inside : band)[b];
+    }
+  }
+  // The rest of the image is the band, where it is the whole image: only the bins the
+  // silhouette has count (the others are split the same either way).
+  if (whole_image) {
+    for (const std::uint16_t bin : occupied)
+      band[bin] = image_histogram[bin] - inside[bin];
+  }
+  int n_inside = 0;
+  int n_band = 0;
+  double split = 0.0;  // sum over bins of n log n of each region, less that of both together
+  for (const std::uint16_t bin : occupied) {
+    const auto b = static_cast<std::size_t>(bin);
+    n_inside += inside[b];
+    n_band += band[b];
+    split += nLogN(inside[b]) + nLogN(band[b]) - nLogN(inside[b] + band[b]);
+  }
+  if (whole_image) {
+    n_band = 0;
+    for (const int count : image_histogram)
+      n_band += count;
+    n_band -= n_inside;
+  }
+  s.silhouette_px = n_inside;
+  if (n_inside == 0) return s;
+  // The labelling's entropy times the pixels: what the split gains when the colours explain it
+  // entirely.
+  const double label_entropy = nLogN(n_inside + n_band) - nLogN(n_inside) - nLogN(n_band);
+  s.score = split + label_entropy - 0.5 * static_cast<double>(occupied.size() - 1);
+  if (label_entropy > 0.0) s.normalised = std::max(0.0, s.score) / label_entropy;
   return s;
 }
 
-ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
-                                            const cv::Mat& log_odds,
+ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, const cv::Mat& bins,
                                             const geometry::Pose& T_cam_base_prior,
                                             const kinematics::PsmFk& fk) const {
   using Vec6 = geometry::Vec6;
-  const double largest = largestLogOdds(camera, log_odds);  // checks the image, once
+  checkBins(camera, bins);
+  const int bin_count = binCountOf(bins);
   const double monotone_radius = monotoneRadius(camera.D);
   ToolAcquisitionResult result;
   const auto clamp = [&](Vec6 x) {
@@ -326,14 +367,19 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
   double best_objective = -std::numeric_limits<double>::infinity();
   Vec6 best_x = Vec6::Zero();
   // A batch of hypotheses is drawn first and scored in parallel (the silhouettes are most of the
-  // cost), then taken in the order drawn: the result does not depend on the threads.
+  // cost), then taken in the order drawn: the result does not depend on the threads. Against
+  // the whole image while searching (`image_histogram`), against the band while refining (the
+  // result is the best of these).
+  std::vector<int> image_histogram;
   std::vector<SilhouetteScore> scores;
-  const auto evaluate = [&](const std::vector<Vec6>& batch) {
+  const auto evaluate = [&](const std::vector<Vec6>& batch, bool refining) {
     scores.assign(batch.size(), SilhouetteScore{});
+    const std::span<const int> against =
+        refining ? std::span<const int>() : std::span<const int>(image_histogram);
     cv::parallel_for_(cv::Range(0, static_cast<int>(batch.size())), [&](const cv::Range& r) {
       for (int i = r.start; i < r.end; ++i) {
         const auto k = static_cast<std::size_t>(i);
-        scores[k] = scoreAgainst(camera, monotone_radius, log_odds, largest,
+        scores[k] = scoreAgainst(camera, monotone_radius, bins, bin_count, against,
                                  T_cam_base_prior * geometry::se3Exp(batch[k]), fk);
       }
     });
@@ -341,7 +387,7 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
       ++result.hypotheses;
       const double o = objective(batch[k], scores[k]);
       scored.push_back({batch[k], o});
-      if (o > best_objective) {
+      if (refining && o > best_objective) {
         best_objective = o;
         best_x = batch[k];
         result.best = scores[k];
@@ -350,16 +396,28 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
   };
   std::vector<Vec6> batch{Vec6::Zero()};  // the prior itself first
   std::mt19937_64 rng(options_.seed);
-  // The anchors: the pixels that look like an instrument (the tracked tools' are 0 already).
+  // The anchors: the image's pixels (the ignored ones left out), half drawn uniformly (a tool
+  // near the lens covers much of the image) and half by colour bin: a bin drawn uniformly from
+  // those the image has, then a pixel of it, so that a rare colour's few pixels (a tool's
+  // sliver) are drawn as often as the many of a common one (the board's).
+  std::vector<std::vector<cv::Point>> anchors_by_bin(static_cast<std::size_t>(bin_count));
   std::vector<cv::Point> anchors;
-  for (int y = 0; y < log_odds.rows; ++y) {
-    const auto* row = log_odds.ptr<float>(y);
-    for (int u = 0; u < log_odds.cols; ++u)
-      if (row[u] > 0.0F) anchors.emplace_back(u, y);
+  for (int y = 0; y < bins.rows; ++y) {
+    const auto* row = bins.ptr<std::uint16_t>(y);
+    for (int u = 0; u < bins.cols; ++u) {
+      if (row[u] >= bin_count) continue;
+      anchors_by_bin[row[u]].emplace_back(u, y);
+      anchors.emplace_back(u, y);
+    }
   }
+  image_histogram.resize(anchors_by_bin.size());
+  for (std::size_t b = 0; b < anchors_by_bin.size(); ++b)
+    image_histogram[b] = static_cast<int>(anchors_by_bin[b].size());
+  std::erase_if(anchors_by_bin, [](const std::vector<cv::Point>& a) { return a.empty(); });
   const int anchored =
-      anchors.empty() ? 0
-                      : static_cast<int>(std::lround(options_.anchored_share * options_.samples));
+      anchors_by_bin.empty()
+          ? 0
+          : static_cast<int>(std::lround(options_.anchored_share * options_.samples));
   const auto pick = [&rng](std::size_t count) {
     return std::uniform_int_distribution<std::size_t>(0, count - 1)(rng);
   };
@@ -373,8 +431,10 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
                                                     : (pick(2) == 0);
       const std::vector<ToolPoint>& points = on_shaft ? shaft_points_ : wrist_points_;
       const ToolPoint& point = points[pick(points.size())];
+      const std::vector<cv::Point>& pixels =
+          pick(2) == 0 ? anchors : anchors_by_bin[pick(anchors_by_bin.size())];
       const auto a = anchoredHypothesis(camera, T_cam_base_prior, fk, rotation, point,
-                                        anchors[pick(anchors.size())]);
+                                        pixels[pick(pixels.size())]);
       if (a) {
         x = *a;
       } else {  // the rotation kept, the translation drawn
@@ -386,18 +446,18 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
     }
     batch.push_back(x);
   }
-  evaluate(batch);
-  result.prior = scores.front();
-  // The cross-entropy method: the elites' mean and spread, sampled again. Not when no
-  // hypothesis covers more of an instrument than of the background: nothing to refine (the
-  // tool is out of view or hidden).
+  evaluate(batch, false);
+  // The cross-entropy method: the elites' mean and spread, sampled again.
   std::normal_distribution<double> normal(0.0, 1.0);
-  const int iterations = result.best.score > 0.0 ? options_.iterations : 0;
-  for (int it = 0; it < iterations; ++it) {
+  const auto sortElites = [&] {
     const std::size_t n_elite = std::min(scored.size(), static_cast<std::size_t>(options_.elites));
     std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(n_elite),
                       scored.end(),
                       [](const Scored& a, const Scored& b) { return a.score > b.score; });
+    return n_elite;
+  };
+  const auto step = [&] {
+    const std::size_t n_elite = sortElites();
     Vec6 mean = Vec6::Zero();
     for (std::size_t e = 0; e < n_elite; ++e)
       mean += scored[e].x;
@@ -413,15 +473,38 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera,
       sigma[k + 3] = std::max(sigma[k + 3], 0.02 * options_.max_rotation_rad);
     }
     scored.resize(n_elite);  // the elites stay candidates for the next iteration
-    batch.clear();
+    std::vector<Vec6> next;
     for (int p = 0; p < options_.population; ++p) {
       Vec6 x;
       for (int k = 0; k < 6; ++k)
         x[k] = mean[k] + sigma[k] * normal(rng);
-      batch.push_back(clamp(x));
+      next.push_back(clamp(x));
     }
-    evaluate(batch);
+    return next;
+  };
+  // Not when no hypothesis's colours stand out from the image's: nothing to refine (the tool
+  // is out of view or hidden). The search's score against the whole image rises as a
+  // silhouette comes to overlap the tool, so the iterations find it from afar; the band's
+  // score peaks where the silhouette's outline lies on the tool's, so it refines and judges.
+  const bool anything = std::any_of(scores.begin(), scores.end(),
+                                    [](const SilhouetteScore& s) { return s.score > 0.0; });
+  const int iterations = anything ? options_.iterations : 0;
+  for (int it = 0; it < iterations; ++it)
+    evaluate(step(), false);
+  // The refinement: the prior and the search's elites scored against their bands, then the
+  // iterations from them.
+  batch.assign(1, Vec6::Zero());
+  if (anything) {
+    const std::size_t n_elite = sortElites();
+    for (std::size_t e = 0; e < n_elite; ++e)
+      batch.push_back(scored[e].x);
   }
+  scored.clear();
+  evaluate(batch, true);
+  result.prior = scores.front();
+  const int refinements = anything ? options_.refine_iterations : 0;
+  for (int it = 0; it < refinements; ++it)
+    evaluate(step(), true);
   result.T_cam_base = T_cam_base_prior * geometry::se3Exp(best_x);
   return result;
 }

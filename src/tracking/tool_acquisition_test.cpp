@@ -2,8 +2,10 @@
 // (tracking_test_scene.hpp): the tool drawn through the true hand-eye, the search started from a
 // calibration 15 mm / 8 degrees off.
 
+#include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -54,41 +56,52 @@ double keypointDistancePx(const Scene& scene, const Pose& A, const Pose& B, int 
   return n > 0 ? sum / n : 1e9;
 }
 
-/// The log-odds of the scene's left image of frame k at the search's scoring size.
-cv::Mat sceneLogOdds(const Scene& scene, const camera::CameraModel& scoring, int k) {
-  const cv::Mat image = scene.image(testRig().left, trueHandEye(), scene.fk(k), k);
+/// The scene's left image of frame k through `T_true` at the search's scoring size, its BGR
+/// channels scaled by `light` (a light of another colour, with no white balance), or grey.
+cv::Mat sceneImage(const Scene& scene, const camera::CameraModel& scoring, int k,
+                   const cv::Scalar& light = {1.0, 1.0, 1.0}, bool grey = false) {
+  cv::Mat image = scene.image(testRig().left, trueHandEye(), scene.fk(k), k);
+  cv::multiply(image, light, image);
+  if (grey) cv::cvtColor(image, image, cv::COLOR_BGR2GRAY);
   cv::Mat small;
   cv::resize(image, small, cv::Size(scoring.width, scoring.height), 0.0, 0.0, cv::INTER_AREA);
-  return instrumentLogOdds(small);
+  return small;
 }
 
-TEST(InstrumentLogOdds, TheColourClasses) {
-  // BGR: the simulator's shaft, its metal wrist, its board, tissue, a ring, a warm grey, black.
-  const std::vector<cv::Vec3b> colours{{31, 31, 31}, {91, 88, 84},    {121, 133, 137}, {41, 44, 75},
-                                       {31, 75, 22}, {100, 104, 108}, {0, 0, 0}};
-  cv::Mat image(1, static_cast<int>(colours.size()), CV_8UC3);
-  for (std::size_t i = 0; i < colours.size(); ++i)
-    image.at<cv::Vec3b>(0, static_cast<int>(i)) = colours[i];
-  const cv::Mat l = instrumentLogOdds(image);
-  ASSERT_EQ(l.type(), CV_32FC1);
-  ASSERT_EQ(l.size(), image.size());
-  const float instrument = std::log(0.85F / 0.15F);
-  const float background = std::log(0.1F / 0.9F);
-  const std::vector<float> expected{instrument, instrument, background, background,
-                                    background, 0.0F,       0.0F};
-  for (std::size_t i = 0; i < expected.size(); ++i)
-    EXPECT_NEAR(l.at<float>(0, static_cast<int>(i)), expected[i], 1e-5) << "colour " << i;
+cv::Mat sceneBins(const Scene& scene, const camera::CameraModel& scoring, int k) {
+  return colourBins(sceneImage(scene, scoring, k));
 }
 
-TEST(InstrumentLogOdds, Checks) {
-  EXPECT_THROW((void)instrumentLogOdds(cv::Mat(4, 4, CV_8UC1, cv::Scalar(0))), Error);
-  EXPECT_THROW((void)instrumentLogOdds(cv::Mat()), Error);
-  ToolColourOptions o;
-  o.ambiguous_warmth = 0.0;  // below max_warmth
-  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("ambiguous_warmth"), std::string::npos);
+TEST(ColourBins, QuantisesEachChannelOrTheGreyLevel) {
+  const ColourBinOptions o;  // 8 levels per channel, 32 grey levels
+  cv::Mat bgr(1, 3, CV_8UC3);
+  bgr.at<cv::Vec3b>(0, 0) = {0, 0, 0};
+  bgr.at<cv::Vec3b>(0, 1) = {255, 255, 255};
+  bgr.at<cv::Vec3b>(0, 2) = {31, 32, 200};  // levels 0, 1, 6
+  const cv::Mat b = colourBins(bgr, o);
+  ASSERT_EQ(b.type(), CV_16UC1);
+  ASSERT_EQ(b.size(), bgr.size());
+  EXPECT_EQ(b.at<std::uint16_t>(0, 0), 0);
+  EXPECT_EQ(b.at<std::uint16_t>(0, 1), 511);
+  EXPECT_EQ(b.at<std::uint16_t>(0, 2), (0 * 8 + 1) * 8 + 6);
+  EXPECT_EQ(colourBinCount(3, o), 512);
+  const cv::Mat grey = (cv::Mat_<std::uint8_t>(1, 3) << 0, 7, 8);
+  const cv::Mat g = colourBins(grey, o);
+  EXPECT_EQ(g.at<std::uint16_t>(0, 0), 0);
+  EXPECT_EQ(g.at<std::uint16_t>(0, 1), 0);
+  EXPECT_EQ(g.at<std::uint16_t>(0, 2), 1);
+  EXPECT_EQ(colourBinCount(1, o), 32);
+}
+
+TEST(ColourBins, Checks) {
+  EXPECT_THROW((void)colourBins(cv::Mat(4, 4, CV_32FC1, cv::Scalar(0))), Error);
+  EXPECT_THROW((void)colourBins(cv::Mat()), Error);
+  ColourBinOptions o;
+  o.levels = 1;
+  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("levels"), std::string::npos);
   o = {};
-  o.instrument_probability = 1.0;
-  EXPECT_THROW(o.validate(), Error);
+  o.grey_levels = 300;
+  EXPECT_NE(testing::errorOf([&] { o.validate(); }).find("grey_levels"), std::string::npos);
 }
 
 TEST(ToolAcquirer, TheSilhouetteCoversTheRasterAndTheShaftBeyondIt) {
@@ -116,7 +129,9 @@ TEST(ToolAcquirer, TheSilhouetteCoversTheRasterAndTheShaftBeyondIt) {
   }
 }
 
-TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
+/// Searches from calibrations 15 mm / 8 degrees off in six frames of the scene, drawn under
+/// `light` (or grey), and checks that the search brings the tool within the keypoints' windows.
+void expectFoundFrom15mmAnd8Degrees(const cv::Scalar& light, bool grey) {
   std::mt19937 rng(11);
   const ToolAcquisitionOptions options;
   const HandEyeTrackerOptions tracker;  // its acceptance of a search's result
@@ -130,25 +145,28 @@ TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
     const ToolAcquirer acquirer(scene.tool().parts, options);
     const camera::CameraModel cam = scoringCamera(testRig().left, options);
     const int k = 20 * trial;
-    const cv::Mat log_odds = sceneLogOdds(scene, cam, k);
+    const cv::Mat bins = colourBins(sceneImage(scene, cam, k, light, grey));
     const kinematics::PsmFk fk = scene.fk(k);
     const auto t0 = std::chrono::steady_clock::now();
-    const ToolAcquisitionResult a = acquirer.acquire(cam, log_odds, calib, fk);
+    const ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const SilhouetteScore truth = acquirer.score(cam, log_odds, trueHandEye(), fk);
+    const SilhouetteScore truth = acquirer.score(cam, bins, trueHandEye(), fk);
     const double before = keypointDistancePx(scene, calib, trueHandEye(), k);
     const double after = keypointDistancePx(scene, a.T_cam_base, trueHandEye(), k);
     std::printf(
-        "trial %d: keypoints %.0f px off -> %.1f px; score %.3f (truth %.3f, "
-        "calibration %.3f), %d hypotheses in %.3f s\n",
-        trial, before, after, a.best.normalised, truth.normalised, a.prior.normalised, a.hypotheses,
-        seconds);
-    EXPECT_EQ(a.hypotheses, options.samples + 1 + options.iterations * options.population);
-    // The search scores nearly what the truth does (it maximises the score, less a small
-    // prior; at the scoring width of 360 px a silhouette a pixel off loses more of its score
-    // than at 180, where this bound was 0.9), and well enough for the tracker to take it.
-    EXPECT_GT(a.best.score, 0.8 * truth.score) << "trial " << trial;
+        "trial %d: keypoints %.0f px off -> %.1f px; score %.0f, normalised %.3f (truth %.0f, "
+        "%.3f; calibration %.3f), %d hypotheses in %.3f s\n",
+        trial, before, after, a.best.score, a.best.normalised, truth.score, truth.normalised,
+        a.prior.normalised, a.hypotheses, seconds);
+    // The search's, then the prior and the elites again against their bands, then the
+    // refinement's.
+    EXPECT_EQ(a.hypotheses, options.samples + 1 + options.iterations * options.population + 1 +
+                                options.elites + options.refine_iterations * options.population);
+    // The search scores near what the truth does (the region score falls off steeply within a
+    // few pixels, so the cross-entropy iterations end 0.75-0.97 of the way; the keypoints
+    // finish from there), and well enough for the tracker to take it.
+    EXPECT_GT(a.best.score, 0.7 * truth.score) << "trial " << trial;
     EXPECT_GE(a.best.normalised, tracker.acquisition.min_score) << "trial " << trial;
     EXPECT_GE(a.best.silhouette_px, tracker.acquisition.min_pixels) << "trial " << trial;
     worst = std::max(worst, after);
@@ -160,23 +178,77 @@ TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
   EXPECT_LT(after_sum, 0.15 * before_sum);
 }
 
-TEST(ToolAcquirer, TheScoreIsTheSumOfTheLogOddsUnderTheSilhouette) {
+TEST(ToolAcquirer, FindsTheToolFrom15mmAnd8Degrees) {
+  expectFoundFrom15mmAnd8Degrees({1.0, 1.0, 1.0}, false);
+}
+
+// No colour is taken to be an instrument's: a warm light on a camera that is not white-balanced
+// (a grey tool then looks as warm as the scene), or a grey camera, changes nothing.
+TEST(ToolAcquirer, FindsTheToolUnderAWarmLightAndInGrey) {
+  expectFoundFrom15mmAnd8Degrees({0.45, 0.93, 1.41}, false);  // BGR: about 3400 K
+  expectFoundFrom15mmAnd8Degrees({1.0, 1.0, 1.0}, true);
+}
+
+TEST(ToolAcquirer, TheScoreIsTheInformationTheSilhouetteGainsOverItsBand) {
   const Scene scene;
   const ToolAcquirer acquirer(scene.tool().parts);
   const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
+  const int r = acquirer.options().band_px;
   std::mt19937 rng(2);
   for (int trial = 0; trial < 12; ++trial) {
     const int k = 10 * trial;
     // Hypotheses up to 20 mm / 10 degrees off: some of them partly out of view.
     const Pose T = offCalibration(rng, 0.02 * (trial % 4) / 3.0, 0.175 * (trial % 3) / 2.0);
-    const cv::Mat log_odds = sceneLogOdds(scene, cam, k);
-    const SilhouetteScore s = acquirer.score(cam, log_odds, T, scene.fk(k));
+    cv::Mat bins = sceneBins(scene, cam, k);
+    bins(cv::Rect(0, 0, 60, cam.height)).setTo(kIgnoredBin);  // a tracked tool, say
+    const SilhouetteScore s = acquirer.score(cam, bins, T, scene.fk(k));
+    // The mutual information of the labelling (silhouette or band) and the colour bin, from
+    // the joint distribution, times the pixels, less (K - 1) / 2.
     const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
-    cv::Mat masked = cv::Mat::zeros(log_odds.size(), CV_32FC1);
-    log_odds.copyTo(masked, inside);
-    EXPECT_EQ(s.silhouette_px, cv::countNonZero(inside)) << "trial " << trial;
-    EXPECT_NEAR(s.score, cv::sum(masked)[0], 1e-3 * (1.0 + std::abs(s.score))) << "trial " << trial;
+    cv::Mat near;
+    cv::dilate(inside, near, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
+    std::vector<std::array<double, 2>> joint(512, {0.0, 0.0});
+    double n = 0.0;
+    for (int y = 0; y < cam.height; ++y)
+      for (int x = 0; x < cam.width; ++x) {
+        const std::uint16_t b = bins.at<std::uint16_t>(y, x);
+        if (near.at<std::uint8_t>(y, x) == 0 || b == kIgnoredBin) continue;
+        joint[b][inside.at<std::uint8_t>(y, x) != 0 ? 0 : 1] += 1.0;
+        n += 1.0;
+      }
+    std::array<double, 2> label{0.0, 0.0};
+    int occupied = 0;
+    for (const auto& j : joint) {
+      label[0] += j[0];
+      label[1] += j[1];
+      occupied += j[0] + j[1] > 0.0 ? 1 : 0;
+    }
+    double mi = 0.0;
+    for (const auto& j : joint)
+      for (int l = 0; l < 2; ++l)
+        if (j[l] > 0.0) mi += j[l] / n * std::log(j[l] * n / (label[l] * (j[0] + j[1])));
+    EXPECT_EQ(s.silhouette_px, static_cast<int>(label[0])) << "trial " << trial;
+    const double expected = n * mi - 0.5 * (occupied - 1);
+    EXPECT_NEAR(s.score, expected, 1e-6 * (1.0 + std::abs(expected))) << "trial " << trial;
+    const double entropy =
+        -n * (label[0] / n * std::log(label[0] / n) + label[1] / n * std::log(label[1] / n));
+    EXPECT_NEAR(s.normalised, std::max(0.0, expected) / entropy, 1e-9) << "trial " << trial;
   }
+}
+
+TEST(ToolAcquirer, TheScoreIsOneWhereTheSilhouetteAndItsBandShareNoColour) {
+  const Scene scene;
+  const ToolAcquirer acquirer(scene.tool().parts);
+  const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
+  const kinematics::PsmFk fk = scene.fk(0);
+  const cv::Mat inside = acquirer.silhouette(cam, trueHandEye(), fk);
+  cv::Mat two(cam.height, cam.width, CV_16UC1, cv::Scalar(7));
+  two.setTo(300, inside);
+  const SilhouetteScore s = acquirer.score(cam, two, trueHandEye(), fk);
+  EXPECT_EQ(s.silhouette_px, cv::countNonZero(inside));
+  EXPECT_NEAR(s.normalised, 1.0, 1e-3);  // less the (2 - 1) / 2 of two bins
+  const cv::Mat one(cam.height, cam.width, CV_16UC1, cv::Scalar(7));
+  EXPECT_NEAR(acquirer.score(cam, one, trueHandEye(), fk).score, 0.0, 1e-9);
 }
 
 /// Intersection over union of two masks.
@@ -187,8 +259,10 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // A tool entering the view: a sliver of it at the border (as the simulator's seed 1 starts,
-// docs/tracking.md), beside grey distractors that look like an instrument (the simulator's
-// pegs). Uniform hypotheses seldom put a silhouette on the sliver; anchored ones do.
+// docs/tracking.md), beside grey distractors of the tool's metal's colour (the simulator's
+// pegs). With the region score the uniform hypotheses find it as well as the anchored ones do
+// (a silhouette partly on the sliver already scores, where the sum of log-odds did not): both
+// are checked.
 TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
   const Scene scene;
   const ToolAcquisitionOptions anchored;
@@ -224,7 +298,7 @@ TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
   }
   cv::Mat small;
   cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
-  const cv::Mat log_odds = instrumentLogOdds(small);
+  const cv::Mat bins = colourBins(small);
   std::mt19937 rng(5);
   const int trials = 6;
   int found_with = 0;
@@ -234,7 +308,7 @@ TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
     x << test::randomUnit(rng) * 0.015, test::randomUnit(rng) * (8.0 * M_PI / 180.0);
     const Pose calib = truth * geometry::se3Exp(x);
     const auto found = [&](const ToolAcquirer& acquirer) {
-      const ToolAcquisitionResult a = acquirer.acquire(cam, log_odds, calib, fk);
+      const ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
       const double overlap = iou(acquirer.silhouette(cam, a.T_cam_base, fk), truth_mask);
       const bool taken = a.best.normalised >= tracker.acquisition.min_score &&
                          a.best.silhouette_px >= tracker.acquisition.min_pixels;
@@ -246,24 +320,25 @@ TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
     found_with += found(with_anchors) ? 1 : 0;
     found_without += found(without) ? 1 : 0;
   }
-  EXPECT_GE(found_with, 4);
-  EXPECT_GE(found_with, found_without + 2);
+  EXPECT_GE(found_with, 5);
+  EXPECT_GE(found_without, 5);
 }
 
 TEST(ToolAcquirer, FindsNothingWhereNoToolIs) {
   const Scene scene;
   const ToolAcquirer acquirer(scene.tool().parts);
   const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
-  // Tissue-red noise, and a black frame (no colour: ambiguous, so no evidence either way).
+  // Tissue-red noise, and a black frame: no silhouette stands out from its band.
   cv::Mat tissue(cam.height, cam.width, CV_8UC3);
   cv::randu(tissue, cv::Scalar(40, 40, 120), cv::Scalar(90, 90, 220));
   const cv::Mat black(cam.height, cam.width, CV_8UC3, cv::Scalar(0, 0, 0));
   const HandEyeTrackerOptions tracker;
   for (const cv::Mat& image : {tissue, black}) {
     const ToolAcquisitionResult a =
-        acquirer.acquire(cam, instrumentLogOdds(image), test::calibratedHandEye(), scene.fk(0));
+        acquirer.acquire(cam, colourBins(image), test::calibratedHandEye(), scene.fk(0));
+    // The best of 1,241 hypotheses on noise gains a little (a tool's silhouette: 0.6-0.95).
+    EXPECT_LT(a.best.normalised, 0.1);
     EXPECT_LT(a.best.normalised, tracker.acquisition.min_score);
-    EXPECT_LE(a.best.score, 0.0);
   }
 }
 
@@ -274,15 +349,15 @@ TEST(ToolAcquirer, DeterministicAndChecked) {
   options.iterations = 2;
   const ToolAcquirer acquirer(scene.tool().parts, options);
   const camera::CameraModel cam = scoringCamera(testRig().left, options);
-  const cv::Mat log_odds = sceneLogOdds(scene, cam, 0);
+  const cv::Mat bins = sceneBins(scene, cam, 0);
   const ToolAcquisitionResult a =
-      acquirer.acquire(cam, log_odds, test::calibratedHandEye(), scene.fk(0));
+      acquirer.acquire(cam, bins, test::calibratedHandEye(), scene.fk(0));
   const ToolAcquisitionResult b =
-      acquirer.acquire(cam, log_odds, test::calibratedHandEye(), scene.fk(0));
+      acquirer.acquire(cam, bins, test::calibratedHandEye(), scene.fk(0));
   EXPECT_EQ(a.T_cam_base.matrix(), b.T_cam_base.matrix());
   EXPECT_EQ(a.best.score, b.best.score);
-  // A log-odds image of another size or type.
-  EXPECT_THROW((void)acquirer.acquire(cam, cv::Mat(10, 10, CV_32FC1, cv::Scalar(0)),
+  // A bin image of another size or type.
+  EXPECT_THROW((void)acquirer.acquire(cam, cv::Mat(10, 10, CV_16UC1, cv::Scalar(0)),
                                       test::calibratedHandEye(), scene.fk(0)),
                Error);
   EXPECT_THROW((void)acquirer.score(cam, cv::Mat(cam.height, cam.width, CV_8UC1, cv::Scalar(0)),

@@ -37,23 +37,20 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
   if (next_acquisition_ns_ && stamp_ns < *next_acquisition_ns_) searching.clear();
   if (searching.empty()) return;
 
-  // The left image at the search's scoring size; the tools being tracked are left out of the
-  // image it scores against (their pixels count nothing), so that one tool's search does not
-  // settle on the other tool.
+  // The left image at the search's scoring size, in colour bins (a grey camera's in grey
+  // levels); the tools being tracked are left out of what it scores (their pixels are ignored),
+  // so that one tool's search does not settle on the other tool.
   const auto search_start = std::chrono::steady_clock::now();
   const camera::CameraModel& cam = scoring_camera_;
   cv::Mat small;
   cv::resize(frame.working[0], small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
-  // A grey camera's image: the colour model sees neutral pixels (docs/tracking.md says what it
-  // can then tell apart).
-  if (small.channels() == 1) cv::cvtColor(small, small, cv::COLOR_GRAY2BGR);
-  cv::Mat log_odds = instrumentLogOdds(small, o.colours);
+  cv::Mat bins = colourBins(small, o.bins);
   for (std::size_t t = 0; t < n; ++t) {
     const ToolState& s = tools_[t];
     if (frame.tools[t].fk == nullptr || s.status != TrackStatus::kTracking) continue;
     cv::Mat other = s.acquirer.silhouette(cam, s.ekf.T_cam_base, *frame.tools[t].fk);
     cv::dilate(other, other, cv::Mat(), cv::Point(-1, -1), 2);
-    log_odds.setTo(0.0F, other);
+    bins.setTo(kIgnoredBin, other);
   }
   std::vector<ToolAcquisitionResult> found(searching.size());
   std::vector<SilhouetteScore> current(searching.size());
@@ -64,8 +61,8 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
     // Around the calibration: the truth is within its error of it, while the estimate may
     // have been taken anywhere by wrong matches.
     const ToolState& s = tools_[t];
-    found[i] = s.acquirer.acquire(cam, log_odds, s.tool.T_cam_base_calib, *frame.tools[t].fk);
-    current[i] = s.acquirer.score(cam, log_odds, s.ekf.T_cam_base, *frame.tools[t].fk);
+    found[i] = s.acquirer.acquire(cam, bins, s.tool.T_cam_base_calib, *frame.tools[t].fk);
+    current[i] = s.acquirer.score(cam, bins, s.ekf.T_cam_base, *frame.tools[t].fk);
   }
   if (o.max_share > 0.0) {
     const double share = o.max_share;

@@ -92,13 +92,13 @@ eyes = {k["eye"] for f in j["per_frame"] for t in f["tools"] for k in t["keypoin
 assert eyes == {"left", "right"}, eyes
 PY
 
-# The calibration 15 mm / 8 deg off (seed 1: PSM1 is predicted off its wrist, PSM2 out of view):
-# the region-based search finds the tools the keypoints' windows miss; without it
-# (--no-acquisition) the tracker stays near the calibration's error. In the nominal world, where
-# the search's mechanics are shown; the realistic world's 15 mm / 8 deg figures, where the search
-# often fails, are docs/metrics.md's.
+# The calibration 15 mm / 8 deg off, in the realistic world (tuning seed 7: PSM2 is predicted off
+# itself, under a light of 3,500 K on a camera that is not white-balanced): the region-based search
+# finds the tool the keypoints' windows miss, by its colours against its surroundings (the colour
+# model it replaced, fitted to the nominal world's palette, saw no instrument pixel here and left
+# the tip 15 mm off); without it (--no-acquisition) the tracker stays near the calibration's error.
 FAR="$WORK/far"
-expect_exit 0 "$SARPD" sim record --out "$FAR" --world nominal --duration 2 --seed 1 \
+expect_exit 0 "$SARPD" sim record --out "$FAR" --duration 2 --seed 7 \
   --handeye-error-mm 15 --handeye-error-deg 8
 expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far.json"
 expect_exit 0 "$SARPD" track "$FAR" --out "$WORK/far-none.json" --no-acquisition
@@ -108,9 +108,9 @@ on, off = (json.load(open(p)) for p in sys.argv[1:3])
 tools = lambda j: [t for f in j["per_frame"] for t in f["tools"]]
 ran = [t for t in tools(on) if t["acquisition_score"] is not None]
 assert ran and any(t["acquired"] for t in ran), "the search never ran or never took a hand-eye"
-# The mean log-odds over the largest: from log(0.1/0.9)/log(0.85/0.15) = -1.27 (every pixel
-# covered is background's, with the default colours) to 1.
-assert all(-1.27 <= t["acquisition_score"] <= 1.0 for t in ran), ran
+# The region score over the labelling's entropy: at most 1 (the silhouette and its band share no
+# colour), 0 where their colours are alike.
+assert all(0.0 <= t["acquisition_score"] <= 1.0 for t in ran), ran
 assert all(t["acquisition_score"] is None and not t["acquired"] for t in tools(off))
 a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
 assert b > 10.0, b  # the windows alone do not find them

@@ -91,7 +91,7 @@ struct TrackerAcquisitionOptions {
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;
   ToolAcquisitionOptions search;
-  ToolColourOptions colours;
+  ColourBinOptions bins;
 };
 
 /// Stage 3, per tool and eye: the raster at (delayed joints, current hand-eye), the points

@@ -9,8 +9,8 @@
 // is, sometimes out of view, and seen from another side than the real one, so no window and no
 // 2D shift, turn or scale of its predicted picture finds it (docs/tracking.md). Here every
 // hypothesis of the hand-eye is drawn as a whole silhouette, so the search needs no predicted
-// picture: a hypothesis scores by how well its silhouette separates pixels that look like an
-// instrument from pixels that do not, over the part of it in view.
+// picture: a hypothesis scores by how well the colours under its silhouette (the part of it in
+// view) separate from the colours around it. No colour is taken to be an instrument's.
 //
 // The search: hypotheses T = T_prior * Exp(x), x = [rho; theta] in the BASE frame (a rotation
 // error about the arm's remote centre, as a hand-eye error is), drawn uniformly within the
@@ -19,9 +19,10 @@
 //
 // Some of the first hypotheses are drawn from the image rather than uniformly (anchored): a
 // rotation drawn uniformly, then the translation that puts a point of the tool (on its shaft's
-// axis or a wrist part) on a pixel that looks like an instrument. A tool of which only a sliver
-// is in view (entering at the border) is covered by a thin set of hypotheses that uniform
-// draws rarely hit; anchored ones land on every instrument-coloured pixel, the sliver's too.
+// axis or a wrist part) on a pixel of the image: one of a colour bin drawn uniformly from those
+// the image has, so that the few pixels of a rare colour (a tool's) are drawn as often as the
+// many of the board's. A tool of which only a sliver is in view (entering at the border) is
+// covered by a thin set of hypotheses that uniform draws rarely hit; anchored ones land on it.
 
 #include <cstdint>
 #include <optional>
@@ -38,34 +39,28 @@
 
 namespace sarpd::tracking {
 
-/// A per-pixel colour model of the instruments: they are grey or black metal and plastic, the
-/// scene (tissue, blood, the simulator's board and rings) is warm or coloured. A pixel is
-/// "instrument" when its chroma is low against its brightness and it is not warm; "ambiguous"
-/// just beyond; "background" otherwise. A lab with a trained classifier (Allan et al. use a
-/// random forest) can pass its own probability image to the search instead.
-struct ToolColourOptions {
-  /// (max - min of B, G, R) / max(V, dark_floor) below which a pixel is achromatic.
-  double max_chroma_ratio = 0.2;
-  /// (R - B) / max(V, dark_floor) below which an achromatic pixel counts as an instrument, and
-  /// up to which it is ambiguous.
-  double max_warmth = 0.06;
-  double ambiguous_warmth = 0.1;
-  /// Brightness (0-255) below which noise dominates the ratios (their denominator is at least
-  /// this), and below which a pixel has no colour to judge (ambiguous: a black frame is not an
-  /// instrument).
-  double dark_floor = 24.0;
-  double min_value = 12.0;
-  /// The probabilities of the three classes.
-  double instrument_probability = 0.85;
-  double ambiguous_probability = 0.5;
-  double background_probability = 0.1;
-  /// Throws sarpd::Error::inOptions("ToolColourOptions", field, ...).
+/// The image quantised into colour bins, for the search's region score. No colour is assumed to
+/// be an instrument's: a hypothesis scores by how well its silhouette's colours separate from the
+/// colours of a band around it (below), so an unbalanced camera, a warm light, a grey image or a
+/// grey bench need no fitted palette.
+struct ColourBinOptions {
+  /// Levels per channel of a BGR image (levels^3 bins).
+  int levels = 8;
+  /// Levels of a single-channel (grey) image.
+  int grey_levels = 32;
+  /// Throws sarpd::Error::inOptions("ColourBinOptions", field, ...).
   void validate() const;
 };
 
-/// The log-odds log(p / (1 - p)) that each pixel shows an instrument: CV_32FC1 of the image's
-/// size. Throws sarpd::Error for an image that is not 8-bit BGR.
-[[nodiscard]] cv::Mat instrumentLogOdds(const cv::Mat& bgr, const ToolColourOptions& options = {});
+/// The bin a pixel left out of every score (a tracked tool's, say) is given.
+inline constexpr std::uint16_t kIgnoredBin = 0xFFFF;
+
+/// Each pixel's bin: CV_16UC1 of the image's size, from an 8-bit BGR or grey image. Throws
+/// sarpd::Error for any other image.
+[[nodiscard]] cv::Mat colourBins(const cv::Mat& image, const ColourBinOptions& options = {});
+
+/// The number of bins colourBins gives an image of `channels` channels.
+[[nodiscard]] int colourBinCount(int channels, const ColourBinOptions& options = {});
 
 struct ToolAcquisitionOptions {
   /// The images are scored at this width (the camera resampled to it): the search needs the
@@ -81,11 +76,18 @@ struct ToolAcquisitionOptions {
   /// Uniform hypotheses first, then the cross-entropy iterations (none when no uniform
   /// hypothesis scores above 0: nothing of an instrument in view).
   int samples = 600;
-  /// The share of the first hypotheses anchored on instrument pixels (see above), in [0, 1].
+  /// The share of the first hypotheses anchored on the image's pixels (see above), in [0, 1].
   double anchored_share = 0.5;
   int iterations = 8;
+  /// Iterations of the refinement against the band (see SilhouetteScore), from the search's
+  /// elites.
+  int refine_iterations = 3;
   int population = 80;
   int elites = 10;
+  /// The width (px at the scoring width) of the band around a silhouette whose colours the
+  /// silhouette's are compared with: the tool's surroundings, not the whole image, so that a
+  /// silhouette lying on one large uniform region (the tissue beside the board) gains nothing.
+  int band_px = 8;
   /// The weight of the prior (a Gaussian of half the largest error as its standard deviation)
   /// against the score: 0 for the best score alone.
   double prior_weight = 20.0;
@@ -98,16 +100,20 @@ struct ToolAcquisitionOptions {
   void validate() const;
 };
 
-/// A hypothesis's score: the sum of the log-odds over its silhouette in view, i.e. the log of
-/// how much likelier the image is with the tool there than with background there (pixels out
-/// of view count nothing; covering background costs what covering an instrument's pixels
-/// gains, so the best silhouette is the one that covers the tool and no more).
+/// A hypothesis's score, a region score after PWP3D's: the silhouette in view and a band of
+/// `band_px` around it each get the histogram of their own colour bins, and the score is how much
+/// likelier their colours are under those two histograms than under the one of both regions
+/// together (the labelling's mutual information with the colour, times the pixels: nats). Less
+/// (K - 1) / 2 with K occupied bins, what a labelling that has nothing to do with the colours
+/// gains on average, so that a small silhouette on noise scores about 0. The best silhouette
+/// covers the tool and no more: covering background mixes it into the tool's histogram, and
+/// missing part of the tool mixes the tool into the band's. Ignored pixels count nothing.
 struct SilhouetteScore {
   double score = 0.0;
-  int silhouette_px = 0;  ///< pixels of the silhouette in view
-  /// score / silhouette_px over the largest log-odds: 1 when every pixel covered is an
-  /// instrument's, negative when most are background's (-1.27 when all are, with the default
-  /// colours: log(0.1 / 0.9) over log(0.85 / 0.15)); 0 with nothing in view.
+  int silhouette_px = 0;  ///< pixels of the silhouette in view, not ignored
+  /// score (0 where negative) over the pixels times the labelling's own entropy: the share of it
+  /// that the colours explain, 1 when the silhouette and its band share no colour, 0 when their
+  /// colours are alike; 0 with nothing in view.
   double normalised = 0.0;
 };
 
@@ -138,15 +144,16 @@ class ToolAcquirer {
                                    const geometry::Pose& T_cam_base,
                                    const kinematics::PsmFk& fk) const;
 
-  /// The score of one hypothesis against a log-odds image of the camera's size.
-  [[nodiscard]] SilhouetteScore score(const camera::CameraModel& camera, const cv::Mat& log_odds,
+  /// The score of one hypothesis against colourBins of the image at the camera's size.
+  [[nodiscard]] SilhouetteScore score(const camera::CameraModel& camera, const cv::Mat& bins,
                                       const geometry::Pose& T_cam_base,
                                       const kinematics::PsmFk& fk) const;
 
-  /// The search around T_cam_base_prior. `log_odds` is instrumentLogOdds of the image at the
-  /// scoring camera's size. Throws sarpd::Error for a log-odds image of the wrong size or type.
+  /// The search around T_cam_base_prior. `bins` is colourBins of the image at the scoring
+  /// camera's size (kIgnoredBin where no score may count). Throws sarpd::Error for a bin image of
+  /// the wrong size or type.
   [[nodiscard]] ToolAcquisitionResult acquire(const camera::CameraModel& camera,
-                                              const cv::Mat& log_odds,
+                                              const cv::Mat& bins,
                                               const geometry::Pose& T_cam_base_prior,
                                               const kinematics::PsmFk& fk) const;
 
@@ -159,14 +166,16 @@ class ToolAcquirer {
                                          const geometry::Pose& T_cam_base,
                                          const kinematics::PsmFk& fk, cv::Rect& bounds) const;
 
-  /// score() with the image's largest log-odds and the camera's monotone radius given (the
-  /// search computes them once).
+  /// score() with the bin count and the camera's monotone radius given (the search computes
+  /// them once). With `image_histogram` (the bins' counts over the image), the silhouette is
+  /// compared with the rest of the image instead of its band.
   [[nodiscard]] SilhouetteScore scoreAgainst(const camera::CameraModel& camera,
-                                             double monotone_radius, const cv::Mat& log_odds,
-                                             double largest, const geometry::Pose& T_cam_base,
+                                             double monotone_radius, const cv::Mat& bins,
+                                             int bin_count, std::span<const int> image_histogram,
+                                             const geometry::Pose& T_cam_base,
                                              const kinematics::PsmFk& fk) const;
 
-  /// A hypothesis that puts a tool point on an instrument pixel, or none when that needs more
+  /// A hypothesis that puts a tool point on a pixel, or none when that needs more
   /// translation than the search allows or the point is behind the camera.
   [[nodiscard]] std::optional<geometry::Vec6> anchoredHypothesis(
       const camera::CameraModel& camera, const geometry::Pose& T_cam_base_prior,
@@ -175,7 +184,7 @@ class ToolAcquirer {
 
   ToolRasterizer wrist_;
   std::vector<render::ToolPartMesh> shafts_;
-  /// The points anchored hypotheses put on instrument pixels: along each shaft's axis, and each
+  /// The points anchored hypotheses put on the image's pixels: along each shaft's axis, and each
   /// wrist part's centroid.
   std::vector<ToolPoint> shaft_points_;
   std::vector<ToolPoint> wrist_points_;
