@@ -289,9 +289,16 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
     cv::dilate(mask(region), near,
                cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
   }
-  std::vector<int> inside(static_cast<std::size_t>(bin_count), 0);
-  std::vector<int> band(static_cast<std::size_t>(bin_count), 0);
-  std::vector<std::uint16_t> occupied;
+  // Per-thread counts, cleared bin by bin after use (the search scores hundreds of silhouettes
+  // on each thread).
+  thread_local std::vector<int> inside;
+  thread_local std::vector<int> band;
+  thread_local std::vector<std::uint16_t> occupied;
+  if (std::cmp_less(inside.size(), bin_count)) {
+    inside.assign(static_cast<std::size_t>(bin_count), 0);
+    band.assign(static_cast<std::size_t>(bin_count), 0);
+  }
+  occupied.clear();
   for (int y = 0; y < region.height; ++y) {
     const auto* in_silhouette = mask.ptr<std::uint8_t>(region.y + y) + region.x;
     const auto* in_near = whole_image ? in_silhouette : near.ptr<std::uint8_t>(y);
@@ -323,6 +330,10 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
     for (const int count : image_histogram)
       n_band += count;
     n_band -= n_inside;
+  }
+  for (const std::uint16_t bin : occupied) {
+    inside[bin] = 0;
+    band[bin] = 0;
   }
   s.silhouette_px = n_inside;
   if (n_inside == 0) return s;
