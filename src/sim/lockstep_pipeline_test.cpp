@@ -298,9 +298,10 @@ TEST(LockstepPipeline, TheDynamicPredictorLearnsTheSlavesLagAndPredictsItsJoints
 // The README's headline, on a held-out seed (never tuned on) and a shorter run: the realistic
 // world with its drawn look, d = 1 s, calibration 8 mm / 4 deg, tracking on, the dynamic
 // predictor. Tolerances: the acceptance bounds for the tracking and the IoU, and status
-// honesty; the prediction's tip error 15 % above the 1.52 mm measured here (10 s weigh the first
-// seconds' convergence three times as much as the 30 s headline, where this seed gives 0.78 mm:
-// docs/metrics.md). scripts/evaluate.sh measures the 30 s figures.
+// honesty; the prediction's tip error 15 % above the 1.52 mm measured here when it was set
+// (1.58 mm since the region search, 2026-12-24; 10 s weigh the first seconds' convergence three
+// times as much as the 30 s headline, where this seed gives 0.76 mm: docs/metrics.md).
+// scripts/evaluate.sh measures the 30 s figures.
 TEST(LockstepPipeline, TheHeadlineHoldsOnAHeldOutSeedInTheRealisticWorld) {
   PipelineOptions o;
   o.delay_s = 1.0;
