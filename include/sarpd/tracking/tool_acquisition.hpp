@@ -19,10 +19,11 @@
 //
 // Some of the first hypotheses are drawn from the image rather than uniformly (anchored): a
 // rotation drawn uniformly, then the translation that puts a point of the tool (on its shaft's
-// axis or a wrist part) on a pixel of the image: one of a colour bin drawn uniformly from those
-// the image has, so that the few pixels of a rare colour (a tool's) are drawn as often as the
-// many of the board's. A tool of which only a sliver is in view (entering at the border) is
-// covered by a thin set of hypotheses that uniform draws rarely hit; anchored ones land on it.
+// axis or a wrist part) on a pixel of the image, half of them drawn uniformly and half from a
+// colour bin drawn uniformly from those the image has, so that the few pixels of a rare colour (a
+// tool's) are drawn as often as the many of the board's. A tool of which only a sliver is in view
+// (entering at the border) is covered by a thin set of hypotheses that uniform draws rarely hit;
+// anchored ones land on it.
 
 #include <cstdint>
 #include <optional>
@@ -73,8 +74,8 @@ struct ToolAcquisitionOptions {
   /// issue allows for.
   double max_translation_m = 0.02;
   double max_rotation_rad = 0.175;
-  /// Uniform hypotheses first, then the cross-entropy iterations (none when no uniform
-  /// hypothesis scores above 0: nothing of an instrument in view).
+  /// Uniform hypotheses first, then the cross-entropy iterations (none when no hypothesis scores
+  /// above 0: no silhouette's colours stand out from the image's).
   int samples = 600;
   /// The share of the first hypotheses anchored on the image's pixels (see above), in [0, 1].
   double anchored_share = 0.5;
