@@ -270,7 +270,7 @@ SilhouetteScore ToolAcquirer::score(const camera::CameraModel& camera, const cv:
 
 SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
                                            double monotone_radius, const cv::Mat& bins,
-                                           int bin_count, std::span<const int> image_histogram,
+                                           int bin_count, const ImageHistogram& image,
                                            const geometry::Pose& T_cam_base,
                                            const kinematics::PsmFk& fk) const {
   // Counted within the silhouette's bounding rectangle (and its band) only: the search scores
@@ -279,7 +279,7 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
   const cv::Mat mask = silhouetteWithin(camera, monotone_radius, T_cam_base, fk, bounds);
   SilhouetteScore s;
   if (bounds.empty() || bin_count <= 0) return s;
-  const bool whole_image = !image_histogram.empty();
+  const bool whole_image = !image.counts.empty();
   const int r = whole_image ? 0 : options_.band_px;
   const cv::Rect region =
       cv::Rect(bounds.x - r, bounds.y - r, bounds.width + 2 * r, bounds.height + 2 * r) &
@@ -314,7 +314,7 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
   // silhouette has count (the others are split the same either way).
   if (whole_image) {
     for (const std::uint16_t bin : occupied)
-      band[bin] = image_histogram[bin] - inside[bin];
+      band[bin] = image.counts[bin] - inside[bin];
   }
   int n_inside = 0;
   int n_band = 0;
@@ -325,12 +325,7 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
     n_band += band[b];
     split += nLogN(inside[b]) + nLogN(band[b]) - nLogN(inside[b] + band[b]);
   }
-  if (whole_image) {
-    n_band = 0;
-    for (const int count : image_histogram)
-      n_band += count;
-    n_band -= n_inside;
-  }
+  if (whole_image) n_band = image.pixels - n_inside;
   for (const std::uint16_t bin : occupied) {
     inside[bin] = 0;
     band[bin] = 0;
@@ -379,14 +374,14 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
   Vec6 best_x = Vec6::Zero();
   // A batch of hypotheses is drawn first and scored in parallel (the silhouettes are most of the
   // cost), then taken in the order drawn: the result does not depend on the threads. Against
-  // the whole image while searching (`image_histogram`), against the band while refining (the
+  // the whole image while searching (`image`), against the band while refining (the
   // result is the best of these).
-  std::vector<int> image_histogram;
+  std::vector<int> image_counts;
+  ImageHistogram image;
   std::vector<SilhouetteScore> scores;
   const auto evaluate = [&](const std::vector<Vec6>& batch, bool refining) {
     scores.assign(batch.size(), SilhouetteScore{});
-    const std::span<const int> against =
-        refining ? std::span<const int>() : std::span<const int>(image_histogram);
+    const ImageHistogram against = refining ? ImageHistogram{} : image;
     cv::parallel_for_(cv::Range(0, static_cast<int>(batch.size())), [&](const cv::Range& r) {
       for (int i = r.start; i < r.end; ++i) {
         const auto k = static_cast<std::size_t>(i);
@@ -421,9 +416,10 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
       anchors.emplace_back(u, y);
     }
   }
-  image_histogram.resize(anchors_by_bin.size());
+  image_counts.resize(anchors_by_bin.size());
   for (std::size_t b = 0; b < anchors_by_bin.size(); ++b)
-    image_histogram[b] = static_cast<int>(anchors_by_bin[b].size());
+    image_counts[b] = static_cast<int>(anchors_by_bin[b].size());
+  image = {.counts = image_counts, .pixels = static_cast<int>(anchors.size())};
   std::erase_if(anchors_by_bin, [](const std::vector<cv::Point>& a) { return a.empty(); });
   const int anchored =
       anchors_by_bin.empty()

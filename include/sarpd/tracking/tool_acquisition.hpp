@@ -167,12 +167,19 @@ class ToolAcquirer {
                                          const geometry::Pose& T_cam_base,
                                          const kinematics::PsmFk& fk, cv::Rect& bounds) const;
 
+  /// The bins' counts over the whole image (not ignored), and their sum: the search computes
+  /// them once.
+  struct ImageHistogram {
+    std::span<const int> counts;  ///< empty: none given
+    int pixels = 0;
+  };
+
   /// score() with the bin count and the camera's monotone radius given (the search computes
-  /// them once). With `image_histogram` (the bins' counts over the image), the silhouette is
-  /// compared with the rest of the image instead of its band.
+  /// them once). With the image's histogram given, the silhouette is compared with the rest of
+  /// the image instead of its band.
   [[nodiscard]] SilhouetteScore scoreAgainst(const camera::CameraModel& camera,
                                              double monotone_radius, const cv::Mat& bins,
-                                             int bin_count, std::span<const int> image_histogram,
+                                             int bin_count, const ImageHistogram& image,
                                              const geometry::Pose& T_cam_base,
                                              const kinematics::PsmFk& fk) const;
 
