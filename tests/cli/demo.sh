@@ -37,7 +37,9 @@ import json, sys
 m = json.load(open(sys.argv[1]))
 assert m["frames"] > 0, m["frames"]
 assert m["render"]["fps_mean"] is None or 0 < m["render"]["fps_mean"] <= 1000
-assert 1.0 < m["kinematics_only"]["tip_error_mm_mean"] < 30.0
+# Over every frame, the warm-up included: on a loaded machine the 2 s run may display only the
+# warm-up's frames, which the main figures leave out.
+assert 1.0 < m["including_warmup"]["kinematics_only"]["tip_error_mm_mean"] < 30.0
 PY
 
 # The HD option: the calibration's lenses on a 960x540 sensor (small, to keep the test short).
