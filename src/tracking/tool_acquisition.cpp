@@ -475,10 +475,9 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
   // Not when no hypothesis's colours stand out from the image's: nothing to refine (the tool
   // is out of view or hidden). The score against the whole image rises as a silhouette comes
   // to overlap the tool, so the iterations find it from afar; the band's score peaks where the
-  // silhouette's outline lies on the tool's, so it refines and judges. (Above a micro-nat: on
-  // one colour the score is 0 but for rounding.)
+  // silhouette's outline lies on the tool's, so it refines and judges.
   const bool anything = std::any_of(scores.begin(), scores.end(),
-                                    [](const SilhouetteScore& s) { return s.score > 1e-6; });
+                                    [](const SilhouetteScore& s) { return s.score > 0.0; });
   // The cross-entropy method: a chain's elites' mean and spread, sampled again.
   std::normal_distribution<double> normal(0.0, 1.0);
   const auto sortElites = [&](std::vector<Scored>& scored) {
