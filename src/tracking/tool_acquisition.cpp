@@ -465,8 +465,8 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
   }
   // Two chains search from the same first hypotheses, one by each image objective: the nats
   // climb to a tool that is large in view, the share to one of which a small part is in view
-  // (a large silhouette half on a big dark region earns more nats than it). Each chain's elites
-  // are then refined against their bands (below).
+  // (a large silhouette half on a big dark region earns more nats than it). Their elites are
+  // pooled for the refinement, which judges them all by the band.
   std::vector<Scored> by_nats;
   std::vector<Scored> by_share;
   evaluate(batch, false);

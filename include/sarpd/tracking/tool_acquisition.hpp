@@ -136,9 +136,8 @@ struct ToolAcquisitionResult {
   geometry::Pose T_cam_base = geometry::Pose::Identity();  ///< the best hypothesis
   SilhouetteScore best;
   /// Each refinement's best, the search's nats chain's first, then its share chain's (see
-  /// ToolAcquisitionOptions::search_scale); one of them is `best`. Only the prior's, once, when
-  /// no hypothesis scored above 0. A caller that takes only a hypothesis passing its own tests
-  /// takes the best of these that passes.
+  /// ToolAcquisitionOptions::search_scale); one of them is `best`. A caller that takes only a
+  /// hypothesis passing its own tests takes the best of these that passes.
   std::vector<ToolAcquisitionCandidate> candidates;
   SilhouetteScore prior;  ///< the prior's own score
   int hypotheses = 0;     ///< scored in all
