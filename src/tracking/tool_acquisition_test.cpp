@@ -159,11 +159,10 @@ void expectFoundFrom15mmAnd8Degrees(const cv::Scalar& light, bool grey) {
         "%.3f; calibration %.3f), %d hypotheses in %.3f s\n",
         trial, before, after, a.best.score, a.best.normalised, truth.score, truth.normalised,
         a.prior.normalised, a.hypotheses, seconds);
-    // The search's (the first hypotheses, then each of its two chains' iterations), then per
-    // chain the prior and its elites again against their bands, then its refinement's.
-    EXPECT_EQ(a.hypotheses,
-              options.samples + 1 + 2 * options.iterations * options.population +
-                  2 * (1 + options.elites + options.refine_iterations * options.population));
+    // The search's, then the prior and the elites again against their bands, then the
+    // refinement's.
+    EXPECT_EQ(a.hypotheses, options.samples + 1 + options.iterations * options.population + 1 +
+                                options.elites + options.refine_iterations * options.population);
     // The search scores near what the truth does (the region score falls off steeply within a
     // few pixels, so the cross-entropy iterations end 0.75-0.97 of the way; the keypoints
     // finish from there), and well enough for the tracker to take it.
@@ -196,29 +195,23 @@ TEST(ToolAcquirer, TheScoreIsTheInformationTheSilhouetteGainsOverItsBand) {
   const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
   const int r = acquirer.options().band_px;
   std::mt19937 rng(2);
-  int ignored_in_all = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int k = 10 * trial;
     // Hypotheses up to 20 mm / 10 degrees off: some of them partly out of view.
     const Pose T = offCalibration(rng, 0.02 * (trial % 4) / 3.0, 0.175 * (trial % 3) / 2.0);
     cv::Mat bins = sceneBins(scene, cam, k);
-    const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
-    // Tracked tools, say: a strip at the border, and the left third of the silhouette's bounds.
-    bins(cv::Rect(0, 0, 60, cam.height)).setTo(kIgnoredBin);
-    const cv::Rect bounds = cv::boundingRect(inside);
-    bins(cv::Rect(bounds.x, bounds.y, bounds.width / 3, bounds.height)).setTo(kIgnoredBin);
+    bins(cv::Rect(0, 0, 60, cam.height)).setTo(kIgnoredBin);  // a tracked tool, say
     const SilhouetteScore s = acquirer.score(cam, bins, T, scene.fk(k));
     // The mutual information of the labelling (silhouette or band) and the colour bin, from
     // the joint distribution, times the pixels, less (K - 1) / 2.
+    const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
     cv::Mat near;
     cv::dilate(inside, near, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
     std::vector<std::array<double, 2>> joint(512, {0.0, 0.0});
     double n = 0.0;
-    int ignored = 0;
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) {
         const std::uint16_t b = bins.at<std::uint16_t>(y, x);
-        if (b == kIgnoredBin && inside.at<std::uint8_t>(y, x) != 0) ++ignored;
         if (near.at<std::uint8_t>(y, x) == 0 || b == kIgnoredBin) continue;
         joint[b][inside.at<std::uint8_t>(y, x) != 0 ? 0 : 1] += 1.0;
         n += 1.0;
@@ -235,15 +228,12 @@ TEST(ToolAcquirer, TheScoreIsTheInformationTheSilhouetteGainsOverItsBand) {
       for (int l = 0; l < 2; ++l)
         if (j[l] > 0.0) mi += j[l] / n * std::log(j[l] * n / (label[l] * (j[0] + j[1])));
     EXPECT_EQ(s.silhouette_px, static_cast<int>(label[0])) << "trial " << trial;
-    EXPECT_EQ(s.ignored_px, ignored) << "trial " << trial;
-    ignored_in_all += ignored;
     const double expected = n * mi - 0.5 * (occupied - 1);
     EXPECT_NEAR(s.score, expected, 1e-6 * (1.0 + std::abs(expected))) << "trial " << trial;
     const double entropy =
         -n * (label[0] / n * std::log(label[0] / n) + label[1] / n * std::log(label[1] / n));
     EXPECT_NEAR(s.normalised, std::max(0.0, expected) / entropy, 1e-9) << "trial " << trial;
   }
-  EXPECT_GT(ignored_in_all, 0);
 }
 
 TEST(ToolAcquirer, TheScoreIsOneWhereTheSilhouetteAndItsBandShareNoColour) {

@@ -74,22 +74,11 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
     ToolTrackResult& r = frame.results[searching[i]];
     const ToolAcquisitionResult& a = found[i];
     s.last_acquisition_ns = stamp_ns;
-    // The best candidate that passes the tests (both refinements' bests, see
-    // ToolAcquisitionResult::candidates).
-    const ToolAcquisitionCandidate* taken = nullptr;
-    for (const ToolAcquisitionCandidate& c : a.candidates) {
-      const SilhouetteScore& b = c.score;
-      const double in_view = b.silhouette_px + b.ignored_px;
-      const bool on_other = b.ignored_px > o.max_ignored_share * in_view;
-      const bool passes =
-          !on_other && b.normalised >= o.min_score && b.silhouette_px >= o.min_pixels &&
-          b.score > std::max(a.prior.score, current[i].score) &&
-          b.normalised >= std::max(a.prior.normalised, current[i].normalised) + o.min_gain;
-      if (passes && (taken == nullptr || c.objective > taken->objective)) taken = &c;
-    }
-    r.acquisition_score = taken != nullptr ? taken->score.normalised : a.best.normalised;
-    if (taken != nullptr) {
-      s.ekf.T_cam_base = taken->T_cam_base;
+    r.acquisition_score = a.best.normalised;
+    if (a.best.normalised >= o.min_score && a.best.silhouette_px >= o.min_pixels &&
+        a.best.score > std::max(a.prior.score, current[i].score) &&
+        a.best.normalised >= std::max(a.prior.normalised, current[i].normalised) + o.min_gain) {
+      s.ekf.T_cam_base = a.T_cam_base;
       s.ekf.P =
           detail::diagonalCovariance(o.acquired_sigma_translation_m, o.acquired_sigma_rotation_rad);
       // A lost tool found elsewhere starts again from there.

@@ -138,10 +138,7 @@ assert min(solved) >= on["per_frame"][0]["stamp_ns"] + 600_000_000, min(solved)
 assert not any(t["window_solved"] for t in tools(off)), "--no-window-solve solved"
 a, b = on["tracking"]["tip_error_mm_mean"], off["tracking"]["tip_error_mm_mean"]
 ha, hb = on["tracking"]["handeye_error_mm_mean"], off["tracking"]["handeye_error_mm_mean"]
-# The solve's hand-eye is nearer the truth. The tip error is reported, not compared: since the
-# search's two chains (docs/tracking.md) this run's EKF alone ends with the better tip (0.50 mm,
-# against 0.67 with the solve, whose hand-eye is 2.09 mm off against 2.34).
-assert ha < hb, (a, b, ha, hb)
+assert ha < hb and a <= b, (a, b, ha, hb)
 print(f"window solve: tip error {a:.2f} mm, hand-eye {ha:.2f} mm with it; {b:.2f} mm, {hb:.2f} mm "
       f"without; {len(solved)} solutions taken")
 PY

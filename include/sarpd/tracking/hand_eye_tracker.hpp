@@ -87,9 +87,6 @@ struct TrackerAcquisitionOptions {
   int min_pixels = 240;
   double min_score = 0.4;
   double min_gain = 0.1;
-  /// Nor when more than this share of its silhouette in view lies on pixels the search ignores
-  /// (a tracked tool's): it would be on the other tool, placed by the other tool's fringe.
-  double max_ignored_share = 0.25;
   /// The covariance after an acquisition, as standard deviations.
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;
