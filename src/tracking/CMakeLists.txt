@@ -5,6 +5,7 @@ sarpd_add_module(tracking
           tool_acquisition.cpp hand_eye_window.cpp
           hand_eye_tracker.cpp tracker_acquisition.cpp tracker_templates.cpp tracker_matching.cpp
           tracker_context.cpp tracker_ekf_update.cpp tracker_window.cpp tracker_status.cpp
+          acquisition_choice.cpp
   PUBLIC_DEPS sarpd::camera sarpd::geometry sarpd::kinematics sarpd::render sarpd::common
               Eigen3::Eigen opencv_core
   PRIVATE_DEPS fmt::fmt opencv_imgproc opencv_calib3d)
@@ -12,7 +13,7 @@ sarpd_add_module(tracking
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(tracking_test
     SOURCES hand_eye_ekf_test.cpp hand_eye_window_test.cpp tool_raster_test.cpp gradient_template_test.cpp
-            tool_acquisition_test.cpp
+            tool_acquisition_test.cpp acquisition_choice_test.cpp
             geometric_context_test.cpp pnp_initializer_test.cpp hand_eye_tracker_test.cpp
     DEPS sarpd::tracking sarpd::testing opencv_imgproc)
   sarpd_gcc_sanitizer_false_positives(pnp_initializer_test.cpp)  # cmake/Sanitizers.cmake

@@ -84,6 +84,12 @@ void HandEyeTrackerOptions::validate() const {
   if (!(acquisition.min_score > -1.0 && acquisition.min_score <= 1.0))
     throw Error::inOptions(kOptions, "acquisition.min_score",
                            fmt::format("must be in (-1, 1], got {}", acquisition.min_score));
+  if (!(acquisition.share_min_score > -1.0 && acquisition.share_min_score <= 1.0))
+    throw Error::inOptions(kOptions, "acquisition.share_min_score",
+                           fmt::format("must be in (-1, 1], got {}", acquisition.share_min_score));
+  if (!(acquisition.max_ignored_share >= 0.0 && acquisition.max_ignored_share <= 1.0))
+    throw Error::inOptions(kOptions, "acquisition.max_ignored_share",
+                           fmt::format("must be in [0, 1], got {}", acquisition.max_ignored_share));
   if (!(std::isfinite(acquisition.min_gain) && acquisition.min_gain >= 0.0))
     throw Error::inOptions(kOptions, "acquisition.min_gain",
                            fmt::format("must be finite and >= 0, got {}", acquisition.min_gain));

@@ -400,6 +400,24 @@ TEST(HandEyeTracker, ConstructionChecks) {
                  "HandEyeTrackerOptions.acquisition.min_pixels: must be in [1, 1000000], got 0");
   }
   options = {};
+  options.acquisition.share_min_score = -1.0;
+  try {
+    options.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "HandEyeTrackerOptions.acquisition.share_min_score: must be in (-1, 1], got -1");
+  }
+  options = {};
+  options.acquisition.max_ignored_share = 1.5;
+  try {
+    options.validate();
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_STREQ(e.what(),
+                 "HandEyeTrackerOptions.acquisition.max_ignored_share: must be in [0, 1], got 1.5");
+  }
+  options = {};
   options.ekf.model.gate_chi2 = -1.0;
   try {
     options.validate();

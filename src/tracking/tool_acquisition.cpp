@@ -139,6 +139,7 @@ void ToolAcquisitionOptions::validate() const {
   if (!(std::isfinite(prior_weight) && prior_weight >= 0.0))
     throw Error::inOptions(kOptions, "prior_weight",
                            fmt::format("must be finite and >= 0, got {}", prior_weight));
+  requirePositive(kOptions, "search_scale", search_scale);
   requirePositive(kOptions, "near_m", near_m);
   requirePositive(kOptions, "shaft_step_m", shaft_step_m);
 }
@@ -304,7 +305,11 @@ SilhouetteScore ToolAcquirer::scoreAgainst(const camera::CameraModel& camera,
     const auto* in_near = whole_image ? in_silhouette : near.ptr<std::uint8_t>(y);
     const auto* bin = bins.ptr<std::uint16_t>(region.y + y) + region.x;
     for (int x = 0; x < region.width; ++x) {
-      if (in_near[x] == 0 || bin[x] >= bin_count) continue;  // kIgnoredBin too
+      if (in_near[x] == 0) continue;
+      if (bin[x] >= bin_count) {  // kIgnoredBin too
+        if (in_silhouette[x] != 0) ++s.ignored_px;
+        continue;
+      }
       const auto b = static_cast<std::size_t>(bin[x]);
       if (inside[b] == 0 && band[b] == 0) occupied.push_back(bin[x]);
       ++(in_silhouette[x] != 0 ? inside : band)[b];
@@ -359,29 +364,30 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
     Vec6 x;
     double score;
   };
-  std::vector<Scored> scored;
-  // The objective: the score less the prior's log-density (up to a constant), so that of the
-  // hypotheses the picture cannot tell apart (a tool partly in view fixes only some of the six
-  // degrees of freedom) the one nearest the calibration wins.
+  // What a hypothesis is judged by: against the whole image while searching, in nats or as the
+  // share of the labelling explained (search_scale times the normalised score), and against its
+  // band while refining, in nats (the result is the best of these).
+  enum class Objective { kImageNats, kImageShare, kBand };
+  // The objective less the prior's log-density (up to a constant), so that of the hypotheses
+  // the picture cannot tell apart (a tool partly in view fixes only some of the six degrees of
+  // freedom) the one nearest the calibration wins.
   const double st = 0.5 * options_.max_translation_m;
   const double sr = 0.5 * options_.max_rotation_rad;
-  const auto objective = [&](const Vec6& x, const SilhouetteScore& s) {
-    return s.score -
+  const auto objective = [&](const Vec6& x, const SilhouetteScore& s, Objective kind) {
+    const double score =
+        kind == Objective::kImageShare ? options_.search_scale * s.normalised : s.score;
+    return score -
            options_.prior_weight * 0.5 *
                (x.head<3>().squaredNorm() / (st * st) + x.tail<3>().squaredNorm() / (sr * sr));
   };
-  double best_objective = -std::numeric_limits<double>::infinity();
-  Vec6 best_x = Vec6::Zero();
   // A batch of hypotheses is drawn first and scored in parallel (the silhouettes are most of the
-  // cost), then taken in the order drawn: the result does not depend on the threads. Against
-  // the whole image while searching (`image`), against the band while refining (the
-  // result is the best of these).
+  // cost), then taken in the order drawn: the result does not depend on the threads.
   std::vector<int> image_counts;
   ImageHistogram image;
   std::vector<SilhouetteScore> scores;
-  const auto evaluate = [&](const std::vector<Vec6>& batch, bool refining) {
+  const auto evaluate = [&](const std::vector<Vec6>& batch, bool against_band) {
     scores.assign(batch.size(), SilhouetteScore{});
-    const ImageHistogram against = refining ? ImageHistogram{} : image;
+    const ImageHistogram against = against_band ? ImageHistogram{} : image;
     cv::parallel_for_(cv::Range(0, static_cast<int>(batch.size())), [&](const cv::Range& r) {
       for (int i = r.start; i < r.end; ++i) {
         const auto k = static_cast<std::size_t>(i);
@@ -389,14 +395,18 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
                                  T_cam_base_prior * geometry::se3Exp(batch[k]), fk);
       }
     });
+    result.hypotheses += static_cast<int>(batch.size());
+  };
+  // The batch's scores (the last evaluated) judged by one objective, into one chain's candidates.
+  const auto record = [&](const std::vector<Vec6>& batch, Objective kind,
+                          std::vector<Scored>& into) {
     for (std::size_t k = 0; k < batch.size(); ++k) {
-      ++result.hypotheses;
-      const double o = objective(batch[k], scores[k]);
-      scored.push_back({batch[k], o});
-      if (refining && o > best_objective) {
-        best_objective = o;
-        best_x = batch[k];
-        result.best = scores[k];
+      const double o = objective(batch[k], scores[k], kind);
+      into.push_back({batch[k], o});
+      if (kind == Objective::kBand && o > result.candidates.back().objective) {
+        result.candidates.back() = {.T_cam_base = T_cam_base_prior * geometry::se3Exp(batch[k]),
+                                    .score = scores[k],
+                                    .objective = o};
       }
     }
   };
@@ -453,18 +463,37 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
     }
     batch.push_back(x);
   }
+  // Two chains search from the same first hypotheses, one by each image objective: the nats
+  // climb to a tool that is large in view, the share to one of which a small part is in view
+  // (a large silhouette half on a big dark region earns more nats than it). Each chain's elites
+  // are then refined against their bands (below).
+  std::vector<Scored> by_nats;
+  std::vector<Scored> by_share;
   evaluate(batch, false);
-  // The cross-entropy method: the elites' mean and spread, sampled again.
-  std::normal_distribution<double> normal(0.0, 1.0);
-  const auto sortElites = [&] {
+  record(batch, Objective::kImageNats, by_nats);
+  record(batch, Objective::kImageShare, by_share);
+  // Not when no hypothesis's colours stand out from the image's: nothing to refine (the tool
+  // is out of view or hidden). The score against the whole image rises as a silhouette comes
+  // to overlap the tool, so the iterations find it from afar; the band's score peaks where the
+  // silhouette's outline lies on the tool's, so it refines and judges. (Above a micro-nat: on
+  // one colour the score is 0 but for rounding.)
+  const bool anything = std::any_of(scores.begin(), scores.end(),
+                                    [](const SilhouetteScore& s) { return s.score > 1e-6; });
+  // The cross-entropy method: a chain's elites' mean and spread, sampled again with the
+  // chain's own generator.
+  struct Sampler {
+    std::mt19937_64 rng;
+    std::normal_distribution<double> normal{0.0, 1.0};
+  };
+  const auto sortElites = [&](std::vector<Scored>& scored) {
     const std::size_t n_elite = std::min(scored.size(), static_cast<std::size_t>(options_.elites));
     std::partial_sort(scored.begin(), scored.begin() + static_cast<std::ptrdiff_t>(n_elite),
                       scored.end(),
                       [](const Scored& a, const Scored& b) { return a.score > b.score; });
     return n_elite;
   };
-  const auto step = [&] {
-    const std::size_t n_elite = sortElites();
+  const auto step = [&](std::vector<Scored>& scored, Sampler& sampler) {
+    const std::size_t n_elite = sortElites(scored);
     Vec6 mean = Vec6::Zero();
     for (std::size_t e = 0; e < n_elite; ++e)
       mean += scored[e].x;
@@ -484,35 +513,49 @@ ToolAcquisitionResult ToolAcquirer::acquire(const camera::CameraModel& camera, c
     for (int p = 0; p < options_.population; ++p) {
       Vec6 x;
       for (int k = 0; k < 6; ++k)
-        x[k] = mean[k] + sigma[k] * normal(rng);
+        x[k] = mean[k] + sigma[k] * sampler.normal(sampler.rng);
       next.push_back(clamp(x));
     }
     return next;
   };
-  // Not when no hypothesis's colours stand out from the image's: nothing to refine (the tool
-  // is out of view or hidden). The search's score against the whole image rises as a
-  // silhouette comes to overlap the tool, so the iterations find it from afar; the band's
-  // score peaks where the silhouette's outline lies on the tool's, so it refines and judges.
-  const bool anything = std::any_of(scores.begin(), scores.end(),
-                                    [](const SilhouetteScore& s) { return s.score > 0.0; });
   const int iterations = anything ? options_.iterations : 0;
-  for (int it = 0; it < iterations; ++it)
-    evaluate(step(), false);
-  // The refinement: the prior and the search's elites scored against their bands, then the
-  // iterations from them.
-  batch.assign(1, Vec6::Zero());
-  if (anything) {
-    const std::size_t n_elite = sortElites();
-    for (std::size_t e = 0; e < n_elite; ++e)
-      batch.push_back(scored[e].x);
-  }
-  scored.clear();
-  evaluate(batch, true);
-  result.prior = scores.front();
   const int refinements = anything ? options_.refine_iterations : 0;
-  for (int it = 0; it < refinements; ++it)
-    evaluate(step(), true);
-  result.T_cam_base = T_cam_base_prior * geometry::se3Exp(best_x);
+  // One chain: its search's iterations by its image objective, then its refinement, from the
+  // prior and its elites scored against their bands, into one candidate.
+  const auto runChain = [&](Objective kind, std::vector<Scored>& chain, Sampler& sampler) {
+    for (int it = 0; it < iterations; ++it) {
+      const std::vector<Vec6> next = step(chain, sampler);
+      evaluate(next, false);
+      record(next, kind, chain);
+    }
+    batch.assign(1, Vec6::Zero());
+    if (anything) {
+      const std::size_t n_elite = sortElites(chain);
+      for (std::size_t e = 0; e < n_elite; ++e)
+        batch.push_back(chain[e].x);
+    }
+    std::vector<Scored> refined;
+    result.candidates.emplace_back();
+    evaluate(batch, true);
+    record(batch, Objective::kBand, refined);
+    if (result.candidates.size() == 1) result.prior = scores.front();
+    for (int it = 0; it < refinements; ++it) {
+      const std::vector<Vec6> next = step(refined, sampler);
+      evaluate(next, true);
+      record(next, Objective::kBand, refined);
+    }
+  };
+  // The nats chain goes on with the generator that drew the first hypotheses, the share chain
+  // has one of its own: the nats chain's candidate does not depend on the share chain's.
+  Sampler share_sampler{.rng = std::mt19937_64(options_.seed ^ 0x9e3779b97f4a7c15ULL)};
+  Sampler nats_sampler{.rng = std::move(rng)};
+  runChain(Objective::kImageNats, by_nats, nats_sampler);
+  if (anything) runChain(Objective::kImageShare, by_share, share_sampler);
+  const auto best =
+      std::max_element(result.candidates.begin(), result.candidates.end(),
+                       [](const auto& a, const auto& b) { return a.objective < b.objective; });
+  result.T_cam_base = best->T_cam_base;
+  result.best = best->score;
   return result;
 }
 

@@ -18,6 +18,7 @@
 #include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
 
+#include "acquisition_choice.hpp"
 #include "tracking_test_scene.hpp"
 #include "tracking_test_util.hpp"
 
@@ -159,13 +160,20 @@ void expectFoundFrom15mmAnd8Degrees(const cv::Scalar& light, bool grey) {
         "%.3f; calibration %.3f), %d hypotheses in %.3f s\n",
         trial, before, after, a.best.score, a.best.normalised, truth.score, truth.normalised,
         a.prior.normalised, a.hypotheses, seconds);
-    // The search's, then the prior and the elites again against their bands, then the
-    // refinement's.
-    EXPECT_EQ(a.hypotheses, options.samples + 1 + options.iterations * options.population + 1 +
-                                options.elites + options.refine_iterations * options.population);
+    // The search's (the first hypotheses, then each of its two chains' iterations), then per
+    // chain the prior and its elites again against their bands, then its refinement's.
+    EXPECT_EQ(a.hypotheses,
+              options.samples + 1 + 2 * options.iterations * options.population +
+                  2 * (1 + options.elites + options.refine_iterations * options.population));
     // The search scores near what the truth does (the region score falls off steeply within a
     // few pixels, so the cross-entropy iterations end 0.75-0.97 of the way; the keypoints
     // finish from there), and well enough for the tracker to take it.
+    // One candidate per chain's refinement; the result is the better one.
+    ASSERT_EQ(a.candidates.size(), 2U);
+    const ToolAcquisitionCandidate& better =
+        a.candidates[0].objective >= a.candidates[1].objective ? a.candidates[0] : a.candidates[1];
+    EXPECT_EQ(a.T_cam_base.matrix(), better.T_cam_base.matrix());
+    EXPECT_EQ(a.best.score, better.score.score);
     EXPECT_GT(a.best.score, 0.7 * truth.score) << "trial " << trial;
     EXPECT_GE(a.best.normalised, tracker.acquisition.min_score) << "trial " << trial;
     EXPECT_GE(a.best.silhouette_px, tracker.acquisition.min_pixels) << "trial " << trial;
@@ -195,23 +203,29 @@ TEST(ToolAcquirer, TheScoreIsTheInformationTheSilhouetteGainsOverItsBand) {
   const camera::CameraModel cam = scoringCamera(testRig().left, acquirer.options());
   const int r = acquirer.options().band_px;
   std::mt19937 rng(2);
+  int ignored_in_all = 0;
   for (int trial = 0; trial < 12; ++trial) {
     const int k = 10 * trial;
     // Hypotheses up to 20 mm / 10 degrees off: some of them partly out of view.
     const Pose T = offCalibration(rng, 0.02 * (trial % 4) / 3.0, 0.175 * (trial % 3) / 2.0);
     cv::Mat bins = sceneBins(scene, cam, k);
-    bins(cv::Rect(0, 0, 60, cam.height)).setTo(kIgnoredBin);  // a tracked tool, say
+    const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
+    // Tracked tools, say: a strip at the border, and the left third of the silhouette's bounds.
+    bins(cv::Rect(0, 0, 60, cam.height)).setTo(kIgnoredBin);
+    const cv::Rect bounds = cv::boundingRect(inside);
+    bins(cv::Rect(bounds.x, bounds.y, bounds.width / 3, bounds.height)).setTo(kIgnoredBin);
     const SilhouetteScore s = acquirer.score(cam, bins, T, scene.fk(k));
     // The mutual information of the labelling (silhouette or band) and the colour bin, from
     // the joint distribution, times the pixels, less (K - 1) / 2.
-    const cv::Mat inside = acquirer.silhouette(cam, T, scene.fk(k));
     cv::Mat near;
     cv::dilate(inside, near, cv::getStructuringElement(cv::MORPH_RECT, {2 * r + 1, 2 * r + 1}));
     std::vector<std::array<double, 2>> joint(512, {0.0, 0.0});
     double n = 0.0;
+    int ignored = 0;
     for (int y = 0; y < cam.height; ++y)
       for (int x = 0; x < cam.width; ++x) {
         const std::uint16_t b = bins.at<std::uint16_t>(y, x);
+        if (b == kIgnoredBin && inside.at<std::uint8_t>(y, x) != 0) ++ignored;
         if (near.at<std::uint8_t>(y, x) == 0 || b == kIgnoredBin) continue;
         joint[b][inside.at<std::uint8_t>(y, x) != 0 ? 0 : 1] += 1.0;
         n += 1.0;
@@ -228,12 +242,15 @@ TEST(ToolAcquirer, TheScoreIsTheInformationTheSilhouetteGainsOverItsBand) {
       for (int l = 0; l < 2; ++l)
         if (j[l] > 0.0) mi += j[l] / n * std::log(j[l] * n / (label[l] * (j[0] + j[1])));
     EXPECT_EQ(s.silhouette_px, static_cast<int>(label[0])) << "trial " << trial;
+    EXPECT_EQ(s.ignored_px, ignored) << "trial " << trial;
+    ignored_in_all += ignored;
     const double expected = n * mi - 0.5 * (occupied - 1);
     EXPECT_NEAR(s.score, expected, 1e-6 * (1.0 + std::abs(expected))) << "trial " << trial;
     const double entropy =
         -n * (label[0] / n * std::log(label[0] / n) + label[1] / n * std::log(label[1] / n));
     EXPECT_NEAR(s.normalised, std::max(0.0, expected) / entropy, 1e-9) << "trial " << trial;
   }
+  EXPECT_GT(ignored_in_all, 0);
 }
 
 TEST(ToolAcquirer, TheScoreIsOneWhereTheSilhouetteAndItsBandShareNoColour) {
@@ -259,10 +276,74 @@ double iou(const cv::Mat& a, const cv::Mat& b) {
 }
 
 // A tool entering the view: a sliver of it at the border (as the simulator's seed 1 starts,
-// docs/tracking.md), beside grey distractors of the tool's metal's colour (the simulator's
-// pegs). With the region score the uniform hypotheses find it as well as the anchored ones do
-// (a silhouette partly on the sliver already scores, where the sum of log-odds did not): both
-// are checked.
+// docs/tracking.md), 120-400 px in view at the scoring size, in the full-size image.
+struct Sliver {
+  Pose truth = Pose::Identity();
+  cv::Mat truth_mask;  ///< at the scoring size
+  cv::Mat image;       ///< full size
+  double side = 1.0;   ///< +1: at the right border, -1: at the left
+};
+
+Sliver sliverAtTheBorder(const Scene& scene, const ToolAcquirer& acquirer,
+                         const camera::CameraModel& cam, const kinematics::PsmFk& fk, int k) {
+  // The tests' hand-eye moved sideways in the camera frame, away from the image's centre,
+  // until 120-400 px of the tool are in view.
+  Sliver out;
+  out.truth = trueHandEye();
+  out.truth_mask = acquirer.silhouette(cam, out.truth, fk);
+  const cv::Moments m = cv::moments(out.truth_mask, true);
+  EXPECT_GT(m.m00, 0.0);
+  out.side = m.m10 / m.m00 > 0.5 * cam.width ? 1.0 : -1.0;
+  for (int step = 0; step < 400 && cv::countNonZero(out.truth_mask) > 400; ++step) {
+    Pose shift = Pose::Identity();
+    shift.translation() = Vec3(out.side * 0.0005, 0.0, 0.0);
+    out.truth = shift * out.truth;
+    out.truth_mask = acquirer.silhouette(cam, out.truth, fk);
+  }
+  const int sliver_px = cv::countNonZero(out.truth_mask);
+  EXPECT_GE(sliver_px, 120);
+  EXPECT_LE(sliver_px, 400);
+  out.image = scene.image(testRig().left, out.truth, fk, k);
+  return out;
+}
+
+/// Of six searches from 15 mm / 8 degrees off the sliver's hand-eye, those whose candidate the
+/// tracker takes (detail::chooseAcquisition) overlapping the truth's silhouette by half or more.
+int sliverFoundIn(const ToolAcquirer& acquirer, const Sliver& sliver, const cv::Mat& image,
+                  const camera::CameraModel& cam, const kinematics::PsmFk& fk, const char* name) {
+  const HandEyeTrackerOptions tracker;  // its acceptance of a search's result
+  cv::Mat small;
+  cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
+  const cv::Mat bins = colourBins(small);
+  std::mt19937 rng(5);
+  int found = 0;
+  for (int trial = 0; trial < 6; ++trial) {
+    Vec6 x;
+    x << test::randomUnit(rng) * 0.015, test::randomUnit(rng) * (8.0 * M_PI / 180.0);
+    const Pose calib = sliver.truth * geometry::se3Exp(x);
+    const ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
+    // What the tracker takes, the calibration its estimate.
+    const ToolAcquisitionCandidate* taken =
+        detail::chooseAcquisition(a, acquirer.score(cam, bins, calib, fk), tracker.acquisition);
+    const double overlap =
+        taken == nullptr ? 0.0
+                         : iou(acquirer.silhouette(cam, taken->T_cam_base, fk), sliver.truth_mask);
+    const SilhouetteScore& shown = taken == nullptr ? a.best : taken->score;
+    std::printf("trial %d, %s: %s, %d px in view (truth %d), score %.2f, IoU with the truth %.2f\n",
+                trial, name,
+                taken == nullptr            ? "none taken"
+                : taken == &a.candidates[0] ? "nats chain's"
+                                            : "share chain's",
+                shown.silhouette_px, cv::countNonZero(sliver.truth_mask), shown.normalised,
+                overlap);
+    found += overlap >= 0.5 ? 1 : 0;
+  }
+  return found;
+}
+
+// The sliver beside grey distractors of the tool's metal's colour (the simulator's pegs). With
+// the region score the uniform hypotheses find it as well as the anchored ones do (a silhouette
+// partly on the sliver already scores, where the sum of log-odds did not): both are checked.
 TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
   const Scene scene;
   const ToolAcquisitionOptions anchored;
@@ -270,58 +351,42 @@ TEST(ToolAcquirer, FindsASliverAtTheBorderWithAnchoredHypotheses) {
   uniform.anchored_share = 0.0;
   const ToolAcquirer with_anchors(scene.tool().parts, anchored);
   const ToolAcquirer without(scene.tool().parts, uniform);
-  const HandEyeTrackerOptions tracker;  // its acceptance of a search's result
-  const camera::CameraModel full = testRig().left;
-  const camera::CameraModel cam = scoringCamera(full, anchored);
-  const int k = 0;
-  const kinematics::PsmFk fk = scene.fk(k);
-  // The truth: the tests' hand-eye moved sideways in the camera frame, away from the image's
-  // centre, until 120-400 px of the tool are in view at the scoring size.
-  Pose truth = trueHandEye();
-  cv::Mat truth_mask = with_anchors.silhouette(cam, truth, fk);
-  const cv::Moments m = cv::moments(truth_mask, true);
-  ASSERT_GT(m.m00, 0.0);
-  const double side = m.m10 / m.m00 > 0.5 * cam.width ? 1.0 : -1.0;
-  for (int step = 0; step < 400 && cv::countNonZero(truth_mask) > 400; ++step) {
-    Pose shift = Pose::Identity();
-    shift.translation() = Vec3(side * 0.0005, 0.0, 0.0);
-    truth = shift * truth;
-    truth_mask = with_anchors.silhouette(cam, truth, fk);
-  }
-  const int sliver_px = cv::countNonZero(truth_mask);
-  ASSERT_GE(sliver_px, 120);
-  ASSERT_LE(sliver_px, 400);
-  cv::Mat image = scene.image(full, truth, fk, k);
+  const camera::CameraModel cam = scoringCamera(testRig().left, anchored);
+  const kinematics::PsmFk fk = scene.fk(0);
+  const Sliver sliver = sliverAtTheBorder(scene, with_anchors, cam, fk, 0);
+  cv::Mat image = sliver.image.clone();
   for (int i = 0; i < 5; ++i) {
     const cv::Point centre(120 + 120 * i, 150 + 60 * (i % 3));
     cv::circle(image, centre, 14, cv::Scalar(112, 110, 108), cv::FILLED);
   }
-  cv::Mat small;
-  cv::resize(image, small, cv::Size(cam.width, cam.height), 0.0, 0.0, cv::INTER_AREA);
-  const cv::Mat bins = colourBins(small);
-  std::mt19937 rng(5);
-  const int trials = 6;
-  int found_with = 0;
-  int found_without = 0;
-  for (int trial = 0; trial < trials; ++trial) {
-    Vec6 x;
-    x << test::randomUnit(rng) * 0.015, test::randomUnit(rng) * (8.0 * M_PI / 180.0);
-    const Pose calib = truth * geometry::se3Exp(x);
-    const auto found = [&](const ToolAcquirer& acquirer) {
-      const ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
-      const double overlap = iou(acquirer.silhouette(cam, a.T_cam_base, fk), truth_mask);
-      const bool taken = a.best.normalised >= tracker.acquisition.min_score &&
-                         a.best.silhouette_px >= tracker.acquisition.min_pixels;
-      std::printf("trial %d, %s: %d px in view (truth %d), score %.2f, IoU with the truth %.2f\n",
-                  trial, &acquirer == &with_anchors ? "anchored" : "uniform ", a.best.silhouette_px,
-                  sliver_px, a.best.normalised, overlap);
-      return taken && overlap >= 0.5;
-    };
-    found_with += found(with_anchors) ? 1 : 0;
-    found_without += found(without) ? 1 : 0;
-  }
-  EXPECT_GE(found_with, 5);
-  EXPECT_GE(found_without, 5);
+  EXPECT_GE(sliverFoundIn(with_anchors, sliver, image, cam, fk, "anchored"), 5);
+  EXPECT_GE(sliverFoundIn(without, sliver, image, cam, fk, "uniform "), 5);
+}
+
+// The sliver beside a large dark region of the shaft's grey (a margin beyond the board, a shaft
+// near the lens): a large silhouette lying half on it earns more nats against the whole image
+// than one on the sliver, so the search by nats alone ends there; the chain by the share of the
+// labelling explained (search_scale) finds the sliver (docs/tracking.md).
+TEST(ToolAcquirer, FindsASliverBesideALargeDarkRegion) {
+  const Scene scene;
+  const ToolAcquisitionOptions options;
+  ToolAcquisitionOptions nats_only = options;
+  nats_only.search_scale = 1e-9;  // the share chain then stays at the prior
+  const ToolAcquirer acquirer(scene.tool().parts, options);
+  const ToolAcquirer by_nats(scene.tool().parts, nats_only);
+  const camera::CameraModel cam = scoringCamera(testRig().left, options);
+  const kinematics::PsmFk fk = scene.fk(0);
+  const Sliver sliver = sliverAtTheBorder(scene, acquirer, cam, fk, 0);
+  // A third of the image on the side away from the sliver, in the shaft's dark grey with noise.
+  cv::Mat image = sliver.image.clone();
+  const int third = image.cols / 3;
+  cv::Mat dark = image(cv::Rect(sliver.side > 0.0 ? 0 : image.cols - third, 0, third, image.rows));
+  cv::randu(dark, cv::Scalar::all(22), cv::Scalar::all(48));
+  const int with_share = sliverFoundIn(acquirer, sliver, image, cam, fk, "both chains");
+  const int nats = sliverFoundIn(by_nats, sliver, image, cam, fk, "nats only  ");
+  std::printf("found in %d of 6 with both chains, %d by nats alone\n", with_share, nats);
+  EXPECT_GE(with_share, 5);
+  EXPECT_LT(nats, with_share);
 }
 
 TEST(ToolAcquirer, FindsNothingWhereNoToolIs) {
@@ -340,6 +405,12 @@ TEST(ToolAcquirer, FindsNothingWhereNoToolIs) {
     EXPECT_LT(a.best.normalised, 0.1);
     EXPECT_LT(a.best.normalised, tracker.acquisition.min_score);
   }
+  // On the black frame no hypothesis scores above 0: no iterations, the prior the one candidate.
+  const ToolAcquisitionResult none =
+      acquirer.acquire(cam, colourBins(black), test::calibratedHandEye(), scene.fk(0));
+  EXPECT_EQ(none.candidates.size(), 1U);
+  EXPECT_EQ(none.hypotheses, acquirer.options().samples + 2);
+  EXPECT_TRUE(none.T_cam_base.isApprox(test::calibratedHandEye()));
 }
 
 TEST(ToolAcquirer, DeterministicAndChecked) {

@@ -10,6 +10,7 @@
 
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
+#include "acquisition_choice.hpp"
 #include "tracker_frame.hpp"
 
 namespace sarpd::tracking {
@@ -74,11 +75,10 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
     ToolTrackResult& r = frame.results[searching[i]];
     const ToolAcquisitionResult& a = found[i];
     s.last_acquisition_ns = stamp_ns;
-    r.acquisition_score = a.best.normalised;
-    if (a.best.normalised >= o.min_score && a.best.silhouette_px >= o.min_pixels &&
-        a.best.score > std::max(a.prior.score, current[i].score) &&
-        a.best.normalised >= std::max(a.prior.normalised, current[i].normalised) + o.min_gain) {
-      s.ekf.T_cam_base = a.T_cam_base;
+    const ToolAcquisitionCandidate* taken = detail::chooseAcquisition(a, current[i], o);
+    r.acquisition_score = taken != nullptr ? taken->score.normalised : a.best.normalised;
+    if (taken != nullptr) {
+      s.ekf.T_cam_base = taken->T_cam_base;
       s.ekf.P =
           detail::diagonalCovariance(o.acquired_sigma_translation_m, o.acquired_sigma_rotation_rad);
       // A lost tool found elsewhere starts again from there.

@@ -81,12 +81,19 @@ struct TrackerAcquisitionOptions {
   /// search's time is frames the keypoints do not see; 0 (off) keeps a run that is not on the
   /// wall clock the same from one machine to another.
   double max_share = 0.0;
-  /// The search's best hypothesis replaces the estimate only when it shows at least min_pixels
-  /// (at the search's scoring size) with a normalised score of at least min_score, and beats
-  /// the estimate's and the calibration's own scores, the normalised ones by min_gain.
+  /// A search's candidate (ToolAcquisitionResult::candidates) replaces the estimate only when
+  /// it shows at least min_pixels (at the search's scoring size) with a normalised score of at
+  /// least min_score, and beats the estimate's and the calibration's own scores, the normalised
+  /// ones by min_gain (detail::chooseAcquisition, src/tracking/acquisition_choice.hpp).
   int min_pixels = 240;
   double min_score = 0.4;
   double min_gain = 0.1;
+  /// Nor when more than this share of its silhouette in view lies on pixels the search ignores
+  /// (a tracked tool's): it would be on the other tool, placed by the other tool's fringe.
+  double max_ignored_share = 0.25;
+  /// The search's share chain's best (ToolAcquisitionResult::candidates) is taken only when its
+  /// nats chain's best fails these tests, and with this min_score instead.
+  double share_min_score = 0.5;
   /// The covariance after an acquisition, as standard deviations.
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;

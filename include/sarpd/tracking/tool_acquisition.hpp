@@ -26,6 +26,7 @@
 // anchored ones land on it.
 
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -92,6 +93,11 @@ struct ToolAcquisitionOptions {
   /// The weight of the prior (a Gaussian of half the largest error as its standard deviation)
   /// against the score: 0 for the best score alone.
   double prior_weight = 20.0;
+  /// While searching (against the whole image), the objective is this many times the normalised
+  /// score, less the prior: the share of the labelling the colours explain, not the nats, which
+  /// grow with the silhouette, so that a large silhouette half on a big dark region outscored a
+  /// tool's small part in view at the border (docs/tracking.md). The refinement keeps the nats.
+  double search_scale = 1000.0;
   /// Triangles and shaft points nearer than this (m) are left out of a silhouette.
   double near_m = 0.005;
   /// Steps (m) between the shaft's sections drawn into a silhouette.
@@ -112,15 +118,28 @@ struct ToolAcquisitionOptions {
 struct SilhouetteScore {
   double score = 0.0;
   int silhouette_px = 0;  ///< pixels of the silhouette in view, not ignored
+  int ignored_px = 0;     ///< pixels of the silhouette in view that are ignored (kIgnoredBin)
   /// score (0 where negative) over the pixels times the labelling's own entropy: the share of it
   /// that the colours explain, 1 when the silhouette and its band share no colour, 0 when their
   /// colours are alike; 0 with nothing in view.
   double normalised = 0.0;
 };
 
+/// One refinement's best hypothesis (its objective: the band's score less the prior).
+struct ToolAcquisitionCandidate {
+  geometry::Pose T_cam_base = geometry::Pose::Identity();
+  SilhouetteScore score;
+  double objective = -std::numeric_limits<double>::infinity();
+};
+
 struct ToolAcquisitionResult {
   geometry::Pose T_cam_base = geometry::Pose::Identity();  ///< the best hypothesis
   SilhouetteScore best;
+  /// Each refinement's best: the search's nats chain's first, then its share chain's (see
+  /// ToolAcquisitionOptions::search_scale); one of them is `best`. Only the prior's, once, when
+  /// no hypothesis scored above 0. A caller with tests of its own can fall back on the second
+  /// when the first fails them.
+  std::vector<ToolAcquisitionCandidate> candidates;
   SilhouetteScore prior;  ///< the prior's own score
   int hypotheses = 0;     ///< scored in all
 };
