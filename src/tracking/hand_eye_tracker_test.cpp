@@ -14,6 +14,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/geometry/se3.hpp>
+#include <sarpd/testing/errors.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
 #include "tracking_test_scene.hpp"
@@ -401,22 +402,12 @@ TEST(HandEyeTracker, ConstructionChecks) {
   }
   options = {};
   options.acquisition.share_min_score = -1.0;
-  try {
-    options.validate();
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(),
-                 "HandEyeTrackerOptions.acquisition.share_min_score: must be in (-1, 1], got -1");
-  }
+  EXPECT_EQ(testing::errorOf([&] { options.validate(); }),
+            "HandEyeTrackerOptions.acquisition.share_min_score: must be in (-1, 1], got -1");
   options = {};
   options.acquisition.max_ignored_share = 1.5;
-  try {
-    options.validate();
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_STREQ(e.what(),
-                 "HandEyeTrackerOptions.acquisition.max_ignored_share: must be in [0, 1], got 1.5");
-  }
+  EXPECT_EQ(testing::errorOf([&] { options.validate(); }),
+            "HandEyeTrackerOptions.acquisition.max_ignored_share: must be in [0, 1], got 1.5");
   options = {};
   options.ekf.model.gate_chi2 = -1.0;
   try {

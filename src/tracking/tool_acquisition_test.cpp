@@ -442,6 +442,9 @@ TEST(ToolAcquirer, DeterministicAndChecked) {
   bad.anchored_share = 1.5;
   EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("anchored_share"), std::string::npos);
   bad = {};
+  bad.search_scale = 0.0;
+  EXPECT_NE(testing::errorOf([&] { bad.validate(); }).find("search_scale"), std::string::npos);
+  bad = {};
   bad.max_rotation_rad = 2.0;
   EXPECT_THROW(ToolAcquirer(scene.tool().parts, bad), Error);
   EXPECT_THROW(ToolAcquirer({}, options), Error);
