@@ -161,6 +161,12 @@ void runTrack(const TrackArgs& args) {
            {"acquisition_score",
             r.acquisition_score ? nlohmann::json(*r.acquisition_score) : nlohmann::json()},
            {"acquired", r.acquired},
+           {"silhouette_score",
+            r.silhouette ? nlohmann::json(r.silhouette->normalised) : nlohmann::json()},
+           {"silhouette_px",
+            r.silhouette ? nlohmann::json(r.silhouette->silhouette_px) : nlohmann::json()},
+           {"silhouette_ignored_px",
+            r.silhouette ? nlohmann::json(r.silhouette->ignored_px) : nlohmann::json()},
            {"window_solved", r.window_solved},
            {"problem", r.problemText()},
            {"keypoints", nlohmann::json::array()}});

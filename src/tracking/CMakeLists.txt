@@ -5,6 +5,7 @@ sarpd_add_module(tracking
           tool_acquisition.cpp hand_eye_window.cpp
           hand_eye_tracker.cpp tracker_acquisition.cpp tracker_templates.cpp tracker_matching.cpp
           tracker_context.cpp tracker_ekf_update.cpp tracker_window.cpp tracker_status.cpp
+          tracker_silhouette_check.cpp
           acquisition_choice.cpp
   PUBLIC_DEPS sarpd::camera sarpd::geometry sarpd::kinematics sarpd::render sarpd::common
               Eigen3::Eigen opencv_core

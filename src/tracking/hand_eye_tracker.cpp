@@ -70,6 +70,10 @@ void HandEyeTrackerOptions::validate() const {
     if (!(std::isfinite(v) && v > 0.0))
       throw Error::inOptions(kOptions, field, fmt::format("must be finite and > 0, got {}", v));
   };
+  const auto share = [](const char* field, double v) {
+    if (!(v >= 0.0 && v <= 1.0))
+      throw Error::inOptions(kOptions, field, fmt::format("must be in [0, 1], got {}", v));
+  };
 
   in_range("images.max_working_width", images.max_working_width, 160, 100000);
 
@@ -87,9 +91,7 @@ void HandEyeTrackerOptions::validate() const {
   if (!(acquisition.share_min_score > -1.0 && acquisition.share_min_score <= 1.0))
     throw Error::inOptions(kOptions, "acquisition.share_min_score",
                            fmt::format("must be in (-1, 1], got {}", acquisition.share_min_score));
-  if (!(acquisition.max_ignored_share >= 0.0 && acquisition.max_ignored_share <= 1.0))
-    throw Error::inOptions(kOptions, "acquisition.max_ignored_share",
-                           fmt::format("must be in [0, 1], got {}", acquisition.max_ignored_share));
+  share("acquisition.max_ignored_share", acquisition.max_ignored_share);
   if (!(std::isfinite(acquisition.min_gain) && acquisition.min_gain >= 0.0))
     throw Error::inOptions(kOptions, "acquisition.min_gain",
                            fmt::format("must be finite and >= 0, got {}", acquisition.min_gain));
@@ -131,6 +133,7 @@ void HandEyeTrackerOptions::validate() const {
 
   positive("status.lost_after_s", status.lost_after_s);
   positive("status.max_tip_sigma_m", status.max_tip_sigma_m);
+  share("status.min_silhouette_score", status.min_silhouette_score);
   in_range("status.confirm_updates", status.confirm_updates, 1, 1000);
   nested("status.reinit", status.reinit);
   nested("status.filter", status.filter);
@@ -242,6 +245,7 @@ std::vector<ToolTrackResult> HandEyeTracker::track(std::int64_t stamp_ns, const 
   updateEkf(frame);                 // EKF update (and the PnP start)
   updateStatus(frame);              // status and re-initialisation, which the window solve reads
   solveWindows(frame);              // window solve
+  checkSilhouettes(frame);          // the silhouette's region score at the estimate
   filterResults(frame);             // eq. 4-6 filter, confidence, results
 
   results_ = frame.results;

@@ -294,6 +294,42 @@ TEST(HandEyeTracker, ALockIsUncertainWhileItsTipIsNotPinnedDown) {
   }
 }
 
+// A lock the image does not bear out is not labelled tracking: when the view goes black, the
+// tracker keeps its status for lost_after_s (the keypoints may be missed for a frame or two), but
+// the silhouette at the estimate stands out from nothing, so the label is uncertain from the
+// first such frame. With the check off, the same frames are labelled tracking.
+TEST(HandEyeTracker, ALockTheImageDoesNotBearOutIsNotTracking) {
+  const Scene scene;
+  HandEyeTrackerOptions options;
+  options.status.max_tip_sigma_m = 1.0;  // the tip's uncertainty is not what is tested here
+  HandEyeTrackerOptions unchecked = options;
+  unchecked.status.min_silhouette_score = 0.0;
+  HandEyeTracker checked_tracker(testRig(), {scene.tool()}, options);
+  HandEyeTracker unchecked_tracker(testRig(), {scene.tool()}, unchecked);
+  for (int k = 0; k < 45; ++k) {
+    cv::theRNG().state = 300 + k;  // the same images' noise for both
+    const ToolTrackResult a = scene.track(checked_tracker, k)[0];
+    cv::theRNG().state = 300 + k;
+    const ToolTrackResult b = scene.track(unchecked_tracker, k)[0];
+    EXPECT_TRUE(a.T_cam_base.isApprox(b.T_cam_base, 1e-12)) << k;  // the label only
+    if (a.status != TrackStatus::kTracking) continue;
+    ASSERT_TRUE(a.silhouette.has_value()) << k;
+    EXPECT_GE(a.silhouette->normalised, options.status.min_silhouette_score) << k;
+  }
+  ASSERT_EQ(checked_tracker.results()[0].status, TrackStatus::kTracking);
+  ASSERT_EQ(unchecked_tracker.results()[0].status, TrackStatus::kTracking);
+  const ToolTrackResult a = scene.track(checked_tracker, 45, true)[0];
+  const ToolTrackResult b = scene.track(unchecked_tracker, 45, true)[0];
+  ASSERT_TRUE(a.silhouette.has_value());
+  EXPECT_LT(a.silhouette->normalised, options.status.min_silhouette_score);
+  EXPECT_EQ(a.status, TrackStatus::kUncertain);
+  EXPECT_EQ(b.status, TrackStatus::kTracking);
+
+  options.status.min_silhouette_score = 1.5;
+  EXPECT_EQ(testing::errorOf([&] { options.validate(); }),
+            "HandEyeTrackerOptions.status.min_silhouette_score: must be in [0, 1], got 1.5");
+}
+
 TEST(HandEyeTracker, NoDriftOnAStaticScene) {
   const Scene scene;
   HandEyeTracker tracker(testRig(), {scene.tool()});

@@ -1,5 +1,6 @@
 // Stage 8 of HandEyeTracker::track: each tool's status (initialising, tracking, lost; reported as
-// uncertain while tracked with a tip uncertainty above the bound) and its
+// uncertain while tracked with a tip uncertainty above the bound, or a silhouette the image does
+// not bear out: tracker_silhouette_check.cpp) and its
 // re-initialisation when the estimate strays from the calibration (run before the window solve
 // of stage 7, which works only while a tool is tracked), then the paper's filter (eq. 4-6) on
 // the EKF's output, the confidence and the results.
@@ -86,6 +87,9 @@ void HandEyeTracker::filterResults(detail::TrackFrame& frame) {
     r.status = s.status;
     if (r.status == TrackStatus::kTracking && r.tip_sigma_m &&
         *r.tip_sigma_m > options_.status.max_tip_sigma_m)
+      r.status = TrackStatus::kUncertain;
+    if (r.status == TrackStatus::kTracking && r.silhouette &&
+        r.silhouette->normalised < options_.status.min_silhouette_score)
       r.status = TrackStatus::kUncertain;
     r.confidence = s.confidence;
     r.T_cam_base_ekf = s.ekf.T_cam_base;

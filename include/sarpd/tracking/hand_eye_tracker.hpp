@@ -208,6 +208,11 @@ struct TrackerStatusOptions {
   /// covariance (ToolTrackResult::tip_sigma_m) is above this: the status is honest about a lock
   /// that its measurements do not pin down yet (docs/tracking.md says what it was tuned on).
   double max_tip_sigma_m = 0.0002;
+  /// A tool the EKF tracks is reported kUncertain while its silhouette's normalised region score
+  /// at the estimate (ToolTrackResult::silhouette) is below this: the image's colours do not
+  /// bear out where the estimate puts the tool (out of view, or on the board), whatever the
+  /// keypoints matched. In [0, 1]; 0 turns the check off (docs/tracking.md: what it was tuned on).
+  double min_silhouette_score = 0.1;
   /// Back to the calibration beyond what the calibration may be off (15 mm / 8 degrees in the
   /// issue's acceptance).
   HandEyeReinitOptions reinit{.max_translation_m = 0.025, .max_angle_rad = 0.21};
@@ -265,6 +270,11 @@ struct ToolTrackResult {
   /// The window's solve replaced the EKF's estimate in this frame.
   bool window_solved = false;
   bool reinitialised = false;
+  /// The region score (tool_acquisition.hpp) of the tool's silhouette at the EKF's estimate in
+  /// the left image, the other tracked tools' pixels left out; computed while the tool is
+  /// tracked (nullopt otherwise). Below TrackerStatusOptions::min_silhouette_score, the lock is
+  /// reported kUncertain.
+  std::optional<SilhouetteScore> silhouette;
   /// Why nothing was measured (or, for a bad right image, only the left image), kNone when
   /// the input was good.
   TrackProblem problem = TrackProblem::kNone;
@@ -373,7 +383,9 @@ class HandEyeTracker {
   void updateStatus(detail::TrackFrame& frame);
   /// 7. The window solve every window.interval_s (tracker_window.cpp).
   void solveWindows(detail::TrackFrame& frame);
-  /// 8. The eq. 4-6 filter, the confidence and the results (tracker_status.cpp).
+  /// 8. The silhouette's region score at the estimate (tracker_silhouette_check.cpp) ...
+  void checkSilhouettes(detail::TrackFrame& frame) const;
+  /// ... the eq. 4-6 filter, the confidence and the results (tracker_status.cpp).
   void filterResults(detail::TrackFrame& frame);
 
   camera::StereoRig rig_;
