@@ -16,7 +16,8 @@
 //  7. window solve: the hand-eye solved again, robustly, over the kept measurements of the last
 //     seconds (hand_eye_window): the EKF's relinearisation;
 //  8. status (initialising, tracking, lost; a tracked tool whose tip the EKF's covariance does
-//     not pin down is reported uncertain), re-initialisation when the estimate strays from
+//     not pin down, or whose silhouette at the estimate the image's colours do not bear out, is
+//     reported uncertain), re-initialisation when the estimate strays from
 //     the calibration, and the paper's filter (eq. 4-6, geometry::HandEyeFilter) on the EKF's
 //     output: what the display draws with. The status is settled before the window solve,
 //     which stores and solves only while the tool is tracked.
