@@ -269,10 +269,7 @@ TEST(HandEyeTracker, ALockIsUncertainWhileItsTipIsNotPinnedDown) {
   HandEyeTracker a(testRig(), {scene.tool()}, options);
   HandEyeTracker b(testRig(), {scene.tool()}, loose);
   for (int k = 0; k < 40; ++k) {
-    cv::theRNG().state = 100 + k;  // the same images' noise for both
-    const ToolTrackResult ra = scene.track(a, k)[0];
-    cv::theRNG().state = 100 + k;
-    const ToolTrackResult rb = scene.track(b, k)[0];
+    const auto [ra, rb] = scene.trackBoth(a, b, k, 100 + k);
     EXPECT_NE(rb.status, TrackStatus::kUncertain);
     EXPECT_TRUE(ra.T_cam_base.isApprox(rb.T_cam_base, 1e-12)) << k;
   }
@@ -307,10 +304,7 @@ TEST(HandEyeTracker, ALockTheImageDoesNotBearOutIsNotTracking) {
   HandEyeTracker checked_tracker(testRig(), {scene.tool()}, options);
   HandEyeTracker unchecked_tracker(testRig(), {scene.tool()}, unchecked);
   for (int k = 0; k < 45; ++k) {
-    cv::theRNG().state = 300 + k;  // the same images' noise for both
-    const ToolTrackResult a = scene.track(checked_tracker, k)[0];
-    cv::theRNG().state = 300 + k;
-    const ToolTrackResult b = scene.track(unchecked_tracker, k)[0];
+    const auto [a, b] = scene.trackBoth(checked_tracker, unchecked_tracker, k, 300 + k);
     EXPECT_TRUE(a.T_cam_base.isApprox(b.T_cam_base, 1e-12)) << k;  // the label only
     if (a.status != TrackStatus::kTracking) continue;
     ASSERT_TRUE(a.silhouette.has_value()) << k;

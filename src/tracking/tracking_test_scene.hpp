@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <random>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -120,6 +121,16 @@ class Scene {
     }
     const std::vector<ToolObservation> obs{{f}};
     return tracker.track(static_cast<std::int64_t>(k) * 33'333'333, left, right, obs);
+  }
+
+  /// Tracks frame k with two trackers on the same images (the same noise, drawn from
+  /// `noise_seed`): for the tests that compare two option sets.
+  std::pair<ToolTrackResult, ToolTrackResult> trackBoth(HandEyeTracker& a, HandEyeTracker& b, int k,
+                                                        std::uint64_t noise_seed) const {
+    cv::theRNG().state = noise_seed;
+    ToolTrackResult ra = track(a, k)[0];
+    cv::theRNG().state = noise_seed;
+    return {std::move(ra), track(b, k)[0]};
   }
 
   /// The tip error (m) of a hand-eye at frame k.
