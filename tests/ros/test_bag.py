@@ -38,7 +38,9 @@ def main():
                           f"{topic} {'is' if present else 'is not'} in the bag", failures)
         started = time.monotonic()
         stack.launch("replay", "replay.launch", f"bag:={bag}", "delay:=1.0", *SIZE)
-        shown = ar.wait_for(30, 60, since=started)
+        # A speed check like the harness's others: 30 frames from a release build, SLOWDOWN times
+        # fewer from a sanitizer's (the bag's 12.6 s bound how many the console can show).
+        shown = ar.wait_for(harness.at_least(30), 60, since=started)
         n = ar.count_since(started)
         print(f"measured: {n} AR frames from the played-back session")
         harness.check(shown, "the console draws the played-back session", failures)
