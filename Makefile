@@ -1,24 +1,29 @@
 # The two entry points of the README. Each does all set-up on a fresh Debian 12 machine.
-#   make test   install dependencies; then the three sanitizer builds (warnings are errors,
-#               docs/hardening.md): every test under AddressSanitizer + UBSan but three ROS launch
-#               tests, which run once, under ThreadSanitizer with the other threaded programs;
-#               each fuzz target over its corpus plus 20 s of new inputs
-#   make test-asan, make test-tsan, make test-fuzz: one of them
-#   make demo   install dependencies, build a release binary, run `sarpd demo` on the simulator
-.PHONY: deps test test-asan test-tsan test-fuzz demo build bench format clean
+#   make demo   install dependencies, build the `sarpd` program (release) and nothing else, run
+#               `sarpd demo` on the simulator
+#   make test   install dependencies, one build (ASan + UBSan, warnings are errors,
+#               docs/hardening.md) and every unit, integration, CLI, ROS and lint test in it
+# And what CI runs (.ci/run):
+#   make ci     make test, then the ThreadSanitizer build with the threaded tests, then each fuzz
+#               target over its corpus plus 20 s of new inputs
+#   make test-tsan, make test-fuzz: one of them
+.PHONY: deps test ci test-tsan test-fuzz demo build build-sarpd bench format clean
 
 deps:
+	@echo "== installing the Debian packages sarpd needs (scripts/install-deps.sh) =="
 	./scripts/install-deps.sh
 
 test: deps
-	$(MAKE) test-asan
+	@echo "== make test: configuring the asan build (build/asan) =="
+	cmake --preset asan
+	@echo "== make test: building every target under ASan + UBSan =="
+	cmake --build --preset asan
+	@echo "== make test: running every test =="
+	ctest --preset asan
+
+ci: test
 	$(MAKE) test-tsan
 	$(MAKE) test-fuzz
-
-test-asan:
-	cmake --preset asan
-	cmake --build --preset asan
-	ctest --preset asan
 
 test-tsan:
 	cmake --preset tsan
@@ -34,8 +39,18 @@ build: deps
 	cmake --preset release
 	cmake --build --preset release
 
-demo: build
+# Only the program the demo runs: no tests, fuzzers or benchmarks.
+build-sarpd: deps
+	@echo "== make demo: configuring the release build (build/release) =="
+	cmake --preset release
+	@echo "== make demo: building the sarpd program =="
+	cmake --build --preset release --target sarpd
+	@echo "== make demo: built build/release/sarpd =="
+
+demo: build-sarpd
+	@echo "== make demo: running sarpd demo (30 s simulated, about 2 min), writing out/demo =="
 	./build/release/sarpd demo --out out/demo
+	@echo "== make demo: done; see out/demo/demo.mp4 and out/demo/report.md =="
 
 bench: build
 	./build/release/sarpd-bench-kinematics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
