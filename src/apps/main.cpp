@@ -20,7 +20,8 @@ int run(int argc, char** argv) {
       "sarpd: stereoscopic augmented-reality predictive display for surgical robots "
       "teleoperated under delay",
       "sarpd"};
-  app.set_version_flag("--version", std::string("sarpd ") + sarpd::apps::kVersion);
+  app.set_version_flag("--version", fmt::format("sarpd {} (commit {})", sarpd::apps::kVersion,
+                                                sarpd::apps::kGitCommit));
   // A usage error is one line, as every other bad input is.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("sarpd: error: {} (see --help)\n", e.what());

@@ -25,6 +25,11 @@ expect_stdout_contains() {
   grep -qF -- "$1" "$WORK/out" || fail "stdout lacks '$1': $(head -c 2000 "$WORK/out")"
 }
 
+# expect_stdout_matches ERE: some line of stdout matches the extended regular expression
+expect_stdout_matches() {
+  grep -qE -- "$1" "$WORK/out" || fail "no line of stdout matches '$1': $(head -c 2000 "$WORK/out")"
+}
+
 # stderr must be exactly one line (the CLI's contract for errors)
 expect_one_line_stderr() {
   local n
