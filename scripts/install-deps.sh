@@ -28,6 +28,7 @@ packages=(
   # tests and benchmarks
   libgtest-dev libgmock-dev libbenchmark-dev
   python3  # the CLI tests check JSON output with an independent Python reference
+  ffmpeg  # ffprobe: the CLI test checks that the demo's video is H.264 with FFmpeg's own reader
   # ROS 1 (src/ros, docs/ros.md): roscpp and the messages through pkg-config, topic_tools'
   # ShapeShifter for the any-type delay relay; roscore, roslaunch, rosbag, and rospy with the
   # messages' Python side for the ROS integration tests; iproute2 for their two-host test

@@ -64,7 +64,9 @@ void runPipelineAndWrite(const sim::PipelineOptions& options, bool realtime, con
   const fs::path video_file = video.close();
   if (!video.fallbackMessage().empty())
     std::fputs(fmt::format("{}: {}\n", command, video.fallbackMessage()).c_str(), stderr);
-  nlohmann::json metrics = sim::metricsJson(result.summary, result.run);
+  sim::RunInfo run = result.run;
+  run.video = sim::VideoFileInfo{video_file.filename().string(), sim::toString(video.codec())};
+  nlohmann::json metrics = sim::metricsJson(result.summary, run);
   if (result.faults) metrics["faults"] = sim::faultsJson(*result.faults);
   {
     sim::MetricsAccumulator every_frame;  // warm-up 0
@@ -75,7 +77,7 @@ void runPipelineAndWrite(const sim::PipelineOptions& options, bool realtime, con
   sim::writeMetricsJson(out / "metrics.json", metrics);
   sim::writeMetricsJson(out / "timing.json",
                         sim::timingJson(result.summary, result.run, result.timing));
-  const sim::ReportFiles report = sim::writeReport(out, result.summary, result.frames, result.run);
+  const sim::ReportFiles report = sim::writeReport(out, result.summary, result.frames, run);
 
   const auto mean = [](const sim::QuantitySummary& q, double scale) {
     return q.all ? fmt::format("{:.3f}", scale * q.all->mean) : std::string("n/a");

@@ -351,6 +351,7 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(render, "fps", summary.display_fps, 1.0, run);
 
   if (run.world) j["world"] = worldJson(*run.world);
+  if (run.video) j["video"] = {{"file", run.video->file}, {"codec", run.video->codec}};
   return j;
 }
 

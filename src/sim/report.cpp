@@ -299,6 +299,8 @@ std::string markdown(const MetricsSummary& m, const RunInfo& run, const ReportFi
   md += fmt::format("- frames: {} ({:.2f} s); summarised: {} from {:.2f} s after the first\n",
                     m.frames, teleop::nsToSeconds(m.last_t - m.first_t), m.frames_summarised,
                     teleop::nsToSeconds(m.summary_from - m.first_t));
+  if (run.video)
+    md += fmt::format("- video: [{0}]({0}), codec {1}\n", run.video->file, run.video->codec);
   md += "\n| quantity | mean | median | p95 | max | samples |\n";
   md += "| --- | ---: | ---: | ---: | ---: | ---: |\n";
   md += row("prediction IoU", m.prediction_iou.all, 1.0, 3);

@@ -24,7 +24,8 @@ fs::path partialName(const fs::path& file) {
 std::unique_ptr<cv::VideoWriter> tryOpen(const fs::path& file, const char (&fourcc)[5], double fps,
                                          cv::Size size) {
   auto w = std::make_unique<cv::VideoWriter>();
-  // Any backend that takes the file: FFmpeg for mp4v/MP4; OpenCV's own MJPG/AVI writer otherwise.
+  // Any backend that takes the file: FFmpeg for avc1 or mp4v in MP4; OpenCV's own MJPG/AVI writer
+  // otherwise.
   if (!w->open(file.string(), cv::VideoWriter::fourcc(fourcc[0], fourcc[1], fourcc[2], fourcc[3]),
                fps, size, true))
     return nullptr;
@@ -32,6 +33,18 @@ std::unique_ptr<cv::VideoWriter> tryOpen(const fs::path& file, const char (&four
 }
 
 }  // namespace
+
+const char* toString(VideoCodec codec) {
+  switch (codec) {
+    case VideoCodec::kH264:
+      return "h264";
+    case VideoCodec::kMpeg4Part2:
+      return "mpeg4";
+    case VideoCodec::kMotionJpeg:
+      return "mjpeg";
+  }
+  return "unknown";
+}
 
 VideoWriter::VideoWriter() = default;
 VideoWriter::~VideoWriter() {
@@ -46,6 +59,7 @@ VideoWriter& VideoWriter::operator=(VideoWriter&& other) noexcept {
     partial_path_ = std::move(other.partial_path_);
     fallback_message_ = std::move(other.fallback_message_);
     size_ = other.size_;
+    codec_ = other.codec_;
     frames_written_ = other.frames_written_;
   }
   return *this;
@@ -72,8 +86,20 @@ void VideoWriter::open(const fs::path& path, double fps, cv::Size size) {
   fallback_message_.clear();
   fs::path target = path;
   fs::path partial = partialName(target);
-  auto writer = tryOpen(partial, "mp4v", fps, size);
+  VideoCodec codec = VideoCodec::kH264;
+  auto writer = tryOpen(partial, "avc1", fps, size);
   if (!writer) {
+    fs::remove(partial, ec);  // a backend may have created it before giving up
+    codec = VideoCodec::kMpeg4Part2;
+    writer = tryOpen(partial, "mp4v", fps, size);
+    if (writer)
+      fallback_message_ = fmt::format(
+          "{}: cannot write H.264 (avc1) video, has this FFmpeg no H.264 encoder? Writing "
+          "MPEG-4 Part 2 (mp4v) instead, which browsers may not play",
+          name);
+  }
+  if (!writer) {
+    codec = VideoCodec::kMotionJpeg;
     target.replace_extension(".avi");
     const fs::path mjpg_partial = partialName(target);
     writer = tryOpen(mjpg_partial, "MJPG", fps, size);
@@ -81,21 +107,22 @@ void VideoWriter::open(const fs::path& path, double fps, cv::Size size) {
       fs::remove(partial, ec);
       fs::remove(mjpg_partial, ec);
       throw Error::inFile(name, "",
-                          "cannot open video for writing (tried mp4v in MP4 and MJPG in AVI): "
-                          "is the folder writable?");
+                          "cannot open video for writing (tried H.264 and mp4v in MP4, and MJPG "
+                          "in AVI): is the folder writable?");
     }
-    fs::remove(partial, ec);  // a backend may have created it before giving up
+    fs::remove(partial, ec);
     partial = mjpg_partial;
     fallback_message_ = fmt::format(
-        "{}: cannot write MPEG-4 (mp4v) video, is OpenCV built without FFmpeg? Writing "
-        "Motion-JPEG to {} instead",
+        "{}: cannot write H.264 or MPEG-4 (mp4v) video, is OpenCV built without FFmpeg? "
+        "Writing Motion-JPEG to {} instead",
         name, target.string());
-    spdlog::warn("{}", fallback_message_);
   }
+  if (!fallback_message_.empty()) spdlog::warn("{}", fallback_message_);
   writer_ = std::move(writer);
   final_path_ = target;
   partial_path_ = partial;
   size_ = size;
+  codec_ = codec;
   frames_written_ = 0;
 }
 

@@ -23,14 +23,16 @@ cv::Mat frameAt(int i, cv::Size size) {
   return f;
 }
 
-TEST(VideoWriter, WritesMp4ThatReadsBack) {
+TEST(VideoWriter, WritesH264Mp4ThatReadsBack) {
   const fs::path tmp = sarpd::testing::testDirectory();
   const cv::Size size(320, 240);
   const fs::path path = tmp / "demo.mp4";
   VideoWriter w;
   w.open(path, 30.0, size);
   ASSERT_TRUE(w.isOpen());
-  EXPECT_TRUE(w.fallbackMessage().empty()) << w.fallbackMessage();  // Debian's OpenCV has FFmpeg
+  // Debian's OpenCV has FFmpeg, and Debian's FFmpeg has libx264.
+  EXPECT_TRUE(w.fallbackMessage().empty()) << w.fallbackMessage();
+  EXPECT_EQ(w.codec(), sarpd::sim::VideoCodec::kH264);
   for (int i = 0; i < 30; ++i)
     w.write(frameAt(i, size));
   // Nothing named demo.mp4 until it is finished.

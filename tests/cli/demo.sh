@@ -16,6 +16,13 @@ grep -q '"iou_mean"' "$OUT/metrics.json" || fail "metrics.json lacks prediction.
 grep -q '"fps_mean": 30.0' "$OUT/metrics.json" || fail "render.fps_mean is not the 30 Hz display rate"
 grep -q 'latency' "$OUT/metrics.json" && fail "metrics.json has a wall-clock key"
 grep -q '"mode": "lockstep"' "$OUT/timing.json" || fail "timing.json lacks the mode"
+# The video is H.264, as ffprobe (FFmpeg's, not OpenCV's reader) sees it, and the report says so.
+codec=$(ffprobe -v error -select_streams v:0 -show_entries stream=codec_name -of csv=p=0 \
+  "$OUT/demo.mp4") || fail "ffprobe cannot read demo.mp4"
+[ "$codec" = "h264" ] || fail "demo.mp4's codec is '$codec', expected h264"
+grep -q '"codec": "h264"' "$OUT/metrics.json" || fail "metrics.json does not say the video is h264"
+grep -qF -- '- video: [demo.mp4](demo.mp4), codec h264' "$OUT/report.md" ||
+  fail "report.md does not name the video's codec: $(head -c 600 "$OUT/report.md")"
 grep -q '"wall_s"' "$OUT/timing.json" || fail "timing.json lacks wall_s"
 
 # The recorded da Vinci motion through the same pipeline.

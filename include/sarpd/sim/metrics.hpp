@@ -133,6 +133,12 @@ struct PredictorToolInfo {
   std::optional<double> lag_ms;   ///< the model's lag behind the setpoint, at the end
 };
 
+/// The video a run wrote (sarpd demo's demo.mp4), as metrics.json's "video" and the report give it.
+struct VideoFileInfo {
+  std::string file;   ///< its name in the output folder
+  std::string codec;  ///< ffprobe's name: "h264", or a fallback's ("mpeg4", "mjpeg")
+};
+
 struct RunInfo {
   std::string scenario;
   std::uint64_t seed = 0;
@@ -144,6 +150,7 @@ struct RunInfo {
   std::string predictor = "setpoint";   ///< --predictor
   /// Per tool, with the dynamic predictor (empty otherwise).
   std::vector<PredictorToolInfo> predictor_fit;
+  std::optional<VideoFileInfo> video;  ///< when the run wrote one
 };
 
 /// Statistics of one quantity over the summarised frames (all tools pooled, or one tool).

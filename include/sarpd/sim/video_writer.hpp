@@ -4,9 +4,11 @@
 // complete: frames go to "<stem>.partial<ext>" and close() renames it to the final name. A writer
 // destroyed without close() (an exception, a cancelled run) removes its partial file.
 //
-// Codec: MPEG-4 part 2 ("mp4v") in an .mp4 container through OpenCV's FFmpeg backend; when that
-// cannot be opened (an OpenCV without FFmpeg), Motion-JPEG in an .avi next to it, with a warning
-// (logged, and in fallbackMessage()) that says so and names the file actually written.
+// Codec: H.264 ("avc1") in an .mp4 container through OpenCV's FFmpeg back-end, which browsers and
+// slide software play. When that cannot be opened (an FFmpeg without an H.264 encoder), MPEG-4
+// Part 2 ("mp4v") in the same .mp4; when neither can (an OpenCV without FFmpeg), Motion-JPEG in an
+// .avi next to it. A fallback comes with a warning (logged, and in fallbackMessage()) that says
+// which codec was written and why; codec() says which in every case.
 
 #include <cstddef>
 #include <filesystem>
@@ -20,6 +22,15 @@ class VideoWriter;
 }
 
 namespace sarpd::sim {
+
+enum class VideoCodec {
+  kH264,        ///< "avc1" in .mp4: the first choice
+  kMpeg4Part2,  ///< "mp4v" in .mp4: when FFmpeg has no H.264 encoder
+  kMotionJpeg,  ///< "MJPG" in .avi: when OpenCV has no FFmpeg
+};
+
+/// ffprobe's name of the codec ("h264", "mpeg4", "mjpeg"), as the report and metrics.json give it.
+[[nodiscard]] const char* toString(VideoCodec codec);
 
 class VideoWriter {
  public:
@@ -46,7 +57,9 @@ class VideoWriter {
   [[nodiscard]] bool isOpen() const;
   /// The name the finished video gets (set by open()).
   [[nodiscard]] const std::filesystem::path& path() const { return final_path_; }
-  /// Empty, or why the MJPG/AVI fallback is in use.
+  /// The codec open() chose (H.264 unless a fallback message says otherwise).
+  [[nodiscard]] VideoCodec codec() const { return codec_; }
+  /// Empty, or why a fallback codec is in use.
   [[nodiscard]] const std::string& fallbackMessage() const { return fallback_message_; }
   [[nodiscard]] std::size_t framesWritten() const { return frames_written_; }
 
@@ -58,6 +71,7 @@ class VideoWriter {
   std::filesystem::path partial_path_;
   std::string fallback_message_;
   cv::Size size_;
+  VideoCodec codec_ = VideoCodec::kH264;
   std::size_t frames_written_ = 0;
 };
 
