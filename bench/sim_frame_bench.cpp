@@ -1,4 +1,4 @@
-// The simulator's frame (what sarpd_sim and `sarpd demo` pay per camera frame, DESIGN §6):
+// The simulator's frame (what sarpd_sim and `sarpd demo` pay per camera frame, docs/world.md):
 // SimulatedRobot::capture on the peg-transfer world, at 360 x 288 and at the calibration's
 // 720 x 576, with and without the tools' true silhouettes (which only the metrics read), in the
 // nominal world and in the realistic one (its slave dynamics and its look: smoke, exposure

@@ -7,7 +7,7 @@
 #include <sarpd/kinematics/builtin.hpp>
 
 // Values of dVRK's share/kinematic/psm.json, PSM_Si.json and share/tool/*.json, with the joint
-// limits of DESIGN.md §5 for the arms.
+// limits of docs/kinematics.md for the arms.
 
 namespace sarpd::kinematics {
 

@@ -16,7 +16,8 @@ namespace {
 constexpr double kPi = std::numbers::pi;
 constexpr double kStructureTol = 1e-9;
 
-// The PSM structure ik() relies on (DESIGN.md §5): alpha of joints 1-6 and which lengths vanish.
+// The PSM structure ik() relies on (docs/kinematics.md): alpha of joints 1-6 and which lengths
+// vanish.
 constexpr std::array<double, 6> kAlpha = {kPi / 2, -kPi / 2, kPi / 2, 0.0, -kPi / 2, -kPi / 2};
 constexpr std::array<JointType, 6> kType = {JointType::kRevolute,  JointType::kRevolute,
                                             JointType::kPrismatic, JointType::kRevolute,

@@ -35,8 +35,8 @@ Mat3 rows(double a, double b, double c, double d, double e, double f, double g, 
   return R;
 }
 
-// Hand derivation for q1 = q2 = 0 (DESIGN.md §5 table, T = RotX(alpha) TransX(a) RotZ(theta)
-// TransZ(d)):
+// Hand derivation for q1 = q2 = 0 (docs/kinematics.md's table, T = RotX(alpha) TransX(a)
+// RotZ(theta) TransZ(d)):
 //   R_01 = RotX(pi/2) RotZ(pi/2)   = [0 -1 0; 0 0 -1; 1 0 0]
 //   R_12 = RotX(-pi/2) RotZ(-pi/2) = [0 1 0; 0 0 1; 1 0 0]
 //   R_02 = R_01 R_12               = [0 0 -1; -1 0 0; 0 1 0]

@@ -1,4 +1,4 @@
-# ros: the ROS 1 adapter (DESIGN §2, docs/ros.md). Debian's ROS packages through pkg-config and
+# ros: the ROS 1 adapter (docs/architecture.md, docs/ros.md). Debian's ROS packages through pkg-config and
 # plain CMake, no catkin: the nodes are put, with the launch files and a package.xml, into
 # ${PROJECT_BINARY_DIR}/ros/sarpd, a ROS package that roslaunch finds through ROS_PACKAGE_PATH.
 find_package(PkgConfig REQUIRED)

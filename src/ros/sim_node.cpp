@@ -1,7 +1,7 @@
-// sarpd_sim: the simulator as a dVRK stand-in on ROS (docs/ros.md, DESIGN §5-6). The robot side
-// of the simulated world (SimulatedRobot: the PSMs servoing to what arrives on servo_cp and
-// jaw/servo_jp, the endoscope drawing the TRUE scene) and, as the dVRK console would, the scripted
-// surgeon's masters. Publishes with dVRK 2.3's CRTK names:
+// sarpd_sim: the simulator as a dVRK stand-in on ROS (docs/ros.md, docs/kinematics.md,
+// docs/world.md). The robot side of the simulated world (SimulatedRobot: the PSMs servoing to what
+// arrives on servo_cp and jaw/servo_jp, the endoscope drawing the TRUE scene) and, as the dVRK
+// console would, the scripted surgeon's masters. Publishes with dVRK 2.3's CRTK names:
 //   /<arm>/measured_js, /<arm>/setpoint_js, /<arm>/jaw/measured_js, /<arm>/measured_cp,
 //   /<arm>/local/measured_cp,
 //   /<arm>/setpoint_cp, /<arm>/operating_state                                         (per frame)

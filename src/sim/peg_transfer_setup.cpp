@@ -138,7 +138,7 @@ Pose baseFrameAimedAt(const Vec3& p_rcm_cam, const Vec3& shaft_cam) {
   if (yaw.norm() < 1e-6) yaw = Vec3::UnitX() - Vec3::UnitX().dot(d) * d;
   yaw.normalize();
   // dVRK's PSM base: at q1 = q2 = 0 the shaft runs along -z_base, the outer-yaw axis is -y_base
-  // and the outer-pitch axis -x_base (modified DH of DESIGN §5).
+  // and the outer-pitch axis -x_base (modified DH of docs/kinematics.md).
   Mat3 R_cam_base;
   R_cam_base.col(2) = -d;
   R_cam_base.col(1) = -yaw;

@@ -1,5 +1,5 @@
 # `sarpd kinematics`: list, fk and ik against numbers computed here independently (a small
-# modified-DH implementation in Python written from DESIGN.md §5), and every error path.
+# modified-DH implementation in Python written from docs/kinematics.md), and every error path.
 source "$(dirname "$0")/../lib/assert.sh"
 
 command -v python3 >/dev/null || fail "python3 is needed to check the JSON output"

@@ -1,6 +1,7 @@
 #pragma once
 
-// Hand-eye calibration with a checkerboard on the tool (DESIGN §4, paper §III-A, eq. 9-10).
+// Hand-eye calibration with a checkerboard on the tool (docs/architecture.md, paper §III-A, eq.
+// 9-10).
 //
 // Each image's corners z(i, j) and the FK of its joints give, through eq. 9,
 //   p_c(i, j) = project(T_cam_base * T_base_link(j) * T_link_board * (s * c_i)),

@@ -1,8 +1,8 @@
 #pragma once
 
 // The same data through OpenCV's cv::calibrateHandEye (Tsai, Park, Horaud, Andreff,
-// Daniilidis), for the comparison table of `sarpd calibrate handeye` (DESIGN §4: dVRK's own
-// registration uses Horaud's method).
+// Daniilidis), for the comparison table of `sarpd calibrate handeye` (docs/architecture.md: dVRK's
+// own registration uses Horaud's method).
 //
 // With the camera fixed and the board on the tool (eye-to-hand), AX = XB is solved with the
 // link's inverse FK as OpenCV's "gripper to base" motions and PnP's board poses as "target to

@@ -1,7 +1,7 @@
 #pragma once
 
-// Stereo calibration of the endoscope from checkerboard views (DESIGN §4's front end over
-// OpenCV): each camera by cv::calibrateCamera, then both with their relative pose by
+// Stereo calibration of the endoscope from checkerboard views (docs/architecture.md's front end
+// over OpenCV): each camera by cv::calibrateCamera, then both with their relative pose by
 // cv::stereoCalibrate, views far off the fit rejected with a reason and the fit rerun. The
 // result is a StereoRig, written as ROS camera_info YAMLs (camera::cameraInfosFromStereoRig:
 // what ROS camera_calibration writes) and as OpenCV's stereo file.

@@ -1,9 +1,9 @@
 #pragma once
 
-// One arm's master side of the console (DESIGN §1, §4), without GL: its master's mapping to slave
-// targets (eq. 1-2), the predictor on the targets sent (the slave's own servo step), the checks on
-// what comes in, and the predicted tips of the last seconds, to compare with the joints the
-// robot measured once the commands have arrived. The Console holds one per arm; a recorder that
+// One arm's master side of the console (docs/architecture.md), without GL: its master's mapping to
+// slave targets (eq. 1-2), the predictor on the targets sent (the slave's own servo step), the
+// checks on what comes in, and the predicted tips of the last seconds, to compare with the joints
+// the robot measured once the commands have arrived. The Console holds one per arm; a recorder that
 // drives the robot without a console (sim::driveWithoutDelay) uses the same class, so that
 // there is one mapping of the masters to the robot in sarpd.
 //

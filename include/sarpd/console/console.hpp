@@ -1,7 +1,7 @@
 #pragma once
 
-// The console (DESIGN §1): the one class a surgeon's side of sarpd is, whoever drives it (the
-// lock-step and real-time pipelines, `sarpd view`, `sarpd replay`, every ROS node). In:
+// The console (docs/architecture.md): the one class a surgeon's side of sarpd is, whoever drives it
+// (the lock-step and real-time pipelines, `sarpd view`, `sarpd replay`, every ROS node). In:
 // timestamped master samples (pose, gripper, clutch, operator presence) or slave targets, the
 // robot's state of each arm, and the delayed frames of joints and images. Out: the commands to
 // send, the display (both eyes with the HUD, and a record of what each arm's overlay showed), and

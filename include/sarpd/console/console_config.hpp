@@ -1,9 +1,10 @@
 #pragma once
 
-// What a console knows before the first message (DESIGN §1): the arms with their kinematics,
-// calibrated hand-eyes and teleop mappings, the stereo rig, and the options. Nothing in it is
-// something a real console could not know: no true hand-eye, no true lens, no scene. A simulator
-// builds one from its world (sim::consoleConfig); sarpd_console from its parameters and files.
+// What a console knows before the first message (docs/architecture.md): the arms with their
+// kinematics, calibrated hand-eyes and teleop mappings, the stereo rig, and the options. Nothing in
+// it is something a real console could not know: no true hand-eye, no true lens, no scene. A
+// simulator builds one from its world (sim::consoleConfig); sarpd_console from its parameters and
+// files.
 
 #include <optional>
 #include <string>

@@ -1,8 +1,8 @@
 #pragma once
 
 // A frame from the robot side as the console receives it, d/2 after it was taken: the stereo
-// images and the joints measured with them, stamped together (DESIGN §1). It carries nothing
-// else: whatever a simulator knows of the scene stays on its own side of the link.
+// images and the joints measured with them, stamped together (docs/architecture.md). It carries
+// nothing else: whatever a simulator knows of the scene stays on its own side of the link.
 
 #include <cstdint>
 #include <vector>

@@ -1,8 +1,8 @@
 #pragma once
 
-// The console's tracker stage (DESIGN §1): each delayed frame that arrives is handed to the
-// tracker; the display draws with the latest hand-eye it has. In lock-step the frame is tracked at
-// once on the calling thread (deterministic per seed); in real time a worker thread tracks the
+// The console's tracker stage (docs/architecture.md): each delayed frame that arrives is handed to
+// the tracker; the display draws with the latest hand-eye it has. In lock-step the frame is tracked
+// at once on the calling thread (deterministic per seed); in real time a worker thread tracks the
 // newest frame handed to it and drops the ones it had no time for, so tracking never holds the
 // display back (a "latest value" slot each way).
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// Arms and tools that need no files, with the values of dVRK's share/ files and DESIGN.md §5.
+// Arms and tools that need no files, with the values of dVRK's share/ files and docs/kinematics.md.
 
 #include <string>
 #include <string_view>

@@ -1,8 +1,8 @@
 #pragma once
 
-// The stereo AR compositor (paper §II-B, DESIGN.md §4): the predicted tools drawn, lens-distorted,
-// over both endoscope images. Per eye and frame: the image (uploaded through pixel buffer
-// objects) is copied into the eye's target; where the tools are is found as rectangles (each
+// The stereo AR compositor (paper §II-B, docs/architecture.md): the predicted tools drawn,
+// lens-distorted, over both endoscope images. Per eye and frame: the image (uploaded through pixel
+// buffer objects) is copied into the eye's target; where the tools are is found as rectangles (each
 // part's bounding box, in slices, projected into the pinhole canvas and mapped to the display);
 // then the tools are drawn with the chosen DistortionMethod (render_options.hpp):
 //  * kVertexWarp (default): each vertex distorted in the vertex shader, the tools depth-tested

@@ -1,9 +1,9 @@
 #pragma once
 
-// sarpd's value types to and from the ROS messages of the dVRK's CRTK topics (DESIGN §5). Every
-// reader checks what a sender can get wrong (lengths, encodings, sizes, NaN, a non-unit
+// sarpd's value types to and from the ROS messages of the dVRK's CRTK topics (docs/kinematics.md).
+// Every reader checks what a sender can get wrong (lengths, encodings, sizes, NaN, a non-unit
 // quaternion) and says what, in words a log line can carry: a bad message is dropped, never
-// trusted, never a crash (DESIGN §3).
+// trusted, never a crash (docs/architecture.md).
 
 #include <optional>
 #include <string>

@@ -1,9 +1,9 @@
 #pragma once
 
-// sarpd_delay's relay (DESIGN §1, eq. 3): every message on each input topic is republished on its
-// output topic `delay` later, plus optional jitter and loss, whatever its type, byte for byte (so
-// header stamps are kept). The schedule is teleop::DelayChannel's, per topic: the same seed gives
-// the same losses and jitter as in the simulator's link.
+// sarpd_delay's relay (docs/architecture.md, eq. 3): every message on each input topic is
+// republished on its output topic `delay` later, plus optional jitter and loss, whatever its type,
+// byte for byte (so header stamps are kept). The schedule is teleop::DelayChannel's, per topic: the
+// same seed gives the same losses and jitter as in the simulator's link.
 //
 // Messages are held as topic_tools::ShapeShifter (the serialised bytes and the type); an output
 // is advertised with its input's type when the first message comes. One worker thread publishes

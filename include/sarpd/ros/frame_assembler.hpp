@@ -1,9 +1,9 @@
 #pragma once
 
-// Puts the robot side's messages back together into the frames the console draws over (DESIGN
-// §1: the tracker and the display need the images and the joints that belong together). The
-// robot side publishes the left and right images and each arm's joints and jaw as separate
-// messages; they arrive in any order, over a relay or a network.
+// Puts the robot side's messages back together into the frames the console draws over
+// (docs/architecture.md, data flow: the tracker and the display need the images and the joints that
+// belong together). The robot side publishes the left and right images and each arm's joints and
+// jaw as separate messages; they arrive in any order, over a relay or a network.
 //
 // A stereo pair is the left and right image whose stamps are within stereo_tolerance (equal for
 // the simulator; two frame grabbers on a real endoscope are not). Each arm's joints and jaw are

@@ -1,8 +1,8 @@
 #pragma once
 
 // What every sarpd node's main() does: ros::init, the node's body, and the project's error rule
-// (DESIGN §3): a configuration error (sarpd::Error) is one line on stderr ("[FATAL] node: what")
-// and exit code 2.
+// (docs/architecture.md): a configuration error (sarpd::Error) is one line on stderr ("[FATAL]
+// node: what") and exit code 2.
 
 #include <cstdio>
 #include <functional>
@@ -35,8 +35,8 @@ inline void sayAfterShutdown(const std::string& line) {
   std::fflush(stdout);
 }
 
-/// A per-message problem (DESIGN §3): logged the first time this kind comes on this topic,
-/// counted always; the caller drops the message.
+/// A per-message problem (docs/architecture.md): logged the first time this kind comes on this
+/// topic, counted always; the caller drops the message.
 inline void warnOnce(ProblemLog& log, const char* node, const std::string& topic,
                      const std::string& problem) {
   if (log.first(topic + ": " + problem))

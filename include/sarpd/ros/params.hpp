@@ -1,8 +1,8 @@
 #pragma once
 
-// Reading a node's private parameters (~name) with the project's error rule (DESIGN §3): a
-// parameter of the wrong type is a configuration error that names it, thrown as sarpd::Error;
-// a missing one takes its default.
+// Reading a node's private parameters (~name) with the project's error rule (docs/architecture.md):
+// a parameter of the wrong type is a configuration error that names it, thrown as sarpd::Error; a
+// missing one takes its default.
 
 #include <cstdint>
 #include <optional>

@@ -1,8 +1,8 @@
 #pragma once
 
 // Per-message problems (a malformed image, a JointState of the wrong length, a NaN) are logged once
-// per kind and topic, then only counted (DESIGN §3: never a crash, never silent, never a flood at
-// 30 Hz). The node asks first(); a true answer means "log it now". ROS-free.
+// per kind and topic, then only counted (docs/architecture.md: never a crash, never silent, never a
+// flood at 30 Hz). The node asks first(); a true answer means "log it now". ROS-free.
 
 #include <cstdint>
 #include <map>

@@ -2,7 +2,7 @@
 
 // The simulated stereo endoscope: renders what the real camera would give for a scene state, with
 // the TRUE camera and hand-eye, then lens distortion, blur, vignetting and noise, plus each tool's
-// visible silhouette (ground truth for the prediction IoU, DESIGN §7).
+// visible silhouette (ground truth for the prediction IoU, docs/metrics.md).
 //
 // Pipeline per eye: draw the scene into an ideal pinhole canvas covering the camera
 // (camera::pinholeCanvasCovering) with a depth test, writing colour and a tool id; read both back;

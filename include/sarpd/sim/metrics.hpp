@@ -1,8 +1,8 @@
 #pragma once
 
-// The demo's per-frame measurements and their summary (DESIGN §7), as plain data: the simulator
-// fills one FrameMetrics per displayed frame; MetricsAccumulator keeps them and computes mean,
-// median, p95, min and max per quantity; metricsJson() turns the summary into metrics.json.
+// The demo's per-frame measurements and their summary (docs/metrics.md), as plain data: the
+// simulator fills one FrameMetrics per displayed frame; MetricsAccumulator keeps them and computes
+// mean, median, p95, min and max per quantity; metricsJson() turns the summary into metrics.json.
 // Nothing here knows the simulator: the same code serves `sarpd demo` and `sarpd replay`.
 //
 // Every measurement is optional: a quantity that was not measured in a frame (tracking off, the

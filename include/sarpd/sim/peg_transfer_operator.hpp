@@ -33,7 +33,7 @@ struct PegTransferOperatorOptions {
   double grip_depth = 0.005;
   double approach_height = 0.012;  ///< above a grasp or place point before descending (m)
   double lift_clearance = 0.006;   ///< a lifted ring's centre clears the peg top by this (m)
-  double sample_rate_hz = 100.0;   ///< the rate samples() produces (>= 100 Hz, DESIGN §6)
+  double sample_rate_hz = 100.0;   ///< the rate samples() produces (>= 100 Hz, docs/world.md)
 
   /// Throws sarpd::Error::inOptions("PegTransferOperatorOptions", field, ...).
   void validate() const;

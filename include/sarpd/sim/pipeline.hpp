@@ -1,7 +1,7 @@
 #pragma once
 
-// The predictive-display loop end to end (DESIGN §6-7, issue 5), for `sarpd demo` and
-// `sarpd replay`:
+// The predictive-display loop end to end (docs/world.md, docs/metrics.md, issue 5), for `sarpd
+// demo` and `sarpd replay`:
 //
 //   console: commands (scripted operator -> TeleopMapping, recorded targets, or a dataset's)
 //            -> Predictor per arm -> DelayChannel d/2 ->

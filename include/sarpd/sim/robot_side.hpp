@@ -1,9 +1,10 @@
 #pragma once
 
-// The seam between the console and whatever stands for the robot (DESIGN §1: the simulator or a
-// recorded dataset; ROS later). The console sends slave targets through the delay; the robot side
-// servos to them and, at each camera frame, gives back the stereo images and the joints measured
-// with them, stamped together. The lock-step and real-time pipelines drive it the same way.
+// The seam between the console and whatever stands for the robot (docs/architecture.md: the
+// simulator or a recorded dataset; ROS later). The console sends slave targets through the delay;
+// the robot side servos to them and, at each camera frame, gives back the stereo images and the
+// joints measured with them, stamped together. The lock-step and real-time pipelines drive it the
+// same way.
 //
 // Each frame also carries the ground truth the metrics need (true silhouettes, true tips, the
 // scene the camera saw). The console never reads it (it takes a console::DelayedFrame); only the

@@ -1,6 +1,6 @@
 #pragma once
 
-// The simulator's judge of a run (DESIGN §7): an observer of what the console displayed
+// The simulator's judge of a run (docs/metrics.md): an observer of what the console displayed
 // (console::DisplayRecord) and of the truth of each frame, which reaches it on a channel of its
 // own, never through the console. Per display it gives the frame's metrics: the tracker's tip
 // and hand-eye errors against the true joints and hand-eye, the kinematics-only tip error, the

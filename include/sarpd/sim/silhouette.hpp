@@ -1,8 +1,8 @@
 #pragma once
 
-// Comparing tool silhouettes (DESIGN §7, prediction): the predicted silhouette the display drew at
-// master time t against the true silhouette the camera shows once those commands have executed.
-// Masks are CV_8UC1 images in which any non-zero pixel belongs to the silhouette.
+// Comparing tool silhouettes (docs/metrics.md, prediction): the predicted silhouette the display
+// drew at master time t against the true silhouette the camera shows once those commands have
+// executed. Masks are CV_8UC1 images in which any non-zero pixel belongs to the silhouette.
 
 #include <cstddef>
 #include <optional>

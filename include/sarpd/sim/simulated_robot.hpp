@@ -1,6 +1,6 @@
 #pragma once
 
-// The simulator's robot side (DESIGN §6): one SimulatedPsm per arm servoing to the targets as
+// The simulator's robot side (docs/world.md): one SimulatedPsm per arm servoing to the targets as
 // they arrive, and the stereo endoscope drawing the TRUE scene at each frame (the robot's FK, the
 // TRUE hand-eye, the rings: a ring follows the jaws between the operator's grasp and release, which
 // happen on the robot d/2 after the operator's time of the event). In the realistic world the

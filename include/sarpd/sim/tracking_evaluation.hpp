@@ -1,9 +1,10 @@
 #pragma once
 
-// The tracker's figures against the simulator's truth (DESIGN §7, tracking): the tool tip from the
-// corrected kinematics (the tracked hand-eye and the measured joints) against the true tip, the
-// same with the calibrated hand-eye (kinematics only), the keypoints' reprojection error and the
-// hand-eye error. Shared by `sarpd demo` (the console's tracker) and `sarpd track` (offline).
+// The tracker's figures against the simulator's truth (docs/metrics.md, tracking): the tool tip
+// from the corrected kinematics (the tracked hand-eye and the measured joints) against the true
+// tip, the same with the calibrated hand-eye (kinematics only), the keypoints' reprojection error
+// and the hand-eye error. Shared by `sarpd demo` (the console's tracker) and `sarpd track`
+// (offline).
 
 #include <optional>
 #include <span>

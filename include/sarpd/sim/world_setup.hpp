@@ -1,7 +1,7 @@
 #pragma once
 
-// The world of a run (DESIGN §6): the arms with their calibrated and true hand-eyes, their start
-// joints and, in the realistic world, their true kinematics and dynamics; the stereo rig the
+// The world of a run (docs/world.md): the arms with their calibrated and true hand-eyes, their
+// start joints and, in the realistic world, their true kinematics and dynamics; the stereo rig the
 // camera has and the one it was calibrated as; the scene. A scenario (scenario.hpp) builds it
 // from the simulator's options; a dataset (dataset.hpp) from its files. The console is given
 // only what a console knows of it (console_setup.hpp: the calibrated hand-eyes, the calibrated

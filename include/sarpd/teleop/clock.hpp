@@ -1,8 +1,8 @@
 #pragma once
 
-// Time in sarpd: every stamp is a signed 64-bit count of nanoseconds (DESIGN §3), so that delays
-// and steps add up exactly, with no floating-point drift over a long run. Seconds (double) appear
-// only in options and at file boundaries, converted with secondsToNs / nsToSeconds.
+// Time in sarpd: every stamp is a signed 64-bit count of nanoseconds (docs/architecture.md), so
+// that delays and steps add up exactly, with no floating-point drift over a long run. Seconds
+// (double) appear only in options and at file boundaries, converted with secondsToNs / nsToSeconds.
 //
 // A Clock says what time it is now. The simulator and the tests use SimulatedClock (lock-step:
 // time moves only when told to, so a run is deterministic); the real-time pipeline uses WallClock.

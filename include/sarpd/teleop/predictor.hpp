@@ -1,9 +1,9 @@
 #pragma once
 
 // The predictor of the predictive display: j_hat[n] = IK(s_m[n]) seeded with j_hat[n-1]
-// (DESIGN §4), through the same servo step (IK, joint limits, velocity limit) as the slave, so the
-// overlay shows where the slave will really be d/2 after the command leaves, and says when that is
-// not where the operator asked it to go.
+// (docs/architecture.md), through the same servo step (IK, joint limits, velocity limit) as the
+// slave, so the overlay shows where the slave will really be d/2 after the command leaves, and says
+// when that is not where the operator asked it to go.
 
 #include <optional>
 

@@ -2,8 +2,8 @@
 
 // One servo step of the slave arm: the target pose through IK, joint limits and an optional joint
 // velocity limit. The simulated slave and the predictor both call this one function, so the
-// overlay shows what the slave will really do, including when it cannot follow (DESIGN §4,
-// "Prediction").
+// overlay shows what the slave will really do, including when it cannot follow
+// (docs/architecture.md, "Prediction").
 
 #include <array>
 #include <string_view>

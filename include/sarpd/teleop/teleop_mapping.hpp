@@ -1,6 +1,6 @@
 #pragma once
 
-// Master -> slave mapping with dVRK semantics (paper eq. 1-2, DESIGN §4):
+// Master -> slave mapping with dVRK semantics (paper eq. 1-2, docs/architecture.md):
 //   at engage:   m0 = master pose, s0 = slave target, R_align = (R_base_display R_m0)^T R_s0
 //   following:   p_sm = p_s0 + scale * R_base_display (p_m - p_m0)              (eq. 1)
 //                R_sm = R_base_display R_m R_align                               (eq. 2)

@@ -1,7 +1,8 @@
 #pragma once
 
-// The tracker's geometric context (DESIGN.md §4 step 3, after Ye et al. 2016): of the template
-// matches of one tool, keep those whose configuration agrees with the projected keypoints.
+// The tracker's geometric context (docs/architecture.md, tracking step 3, after Ye et al. 2016): of
+// the template matches of one tool, keep those whose configuration agrees with the projected
+// keypoints.
 //
 // Each detection i has the keypoint's predicted pixel p_i (its projection through the current
 // hand-eye estimate) and the detected pixel d_i. A hand-eye error moves the whole configuration

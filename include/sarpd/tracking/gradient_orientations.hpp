@@ -2,8 +2,8 @@
 
 // Quantised gradient orientations and their response maps, LINE-2D style (Hinterstoisser et al.,
 // "Gradient Response Maps for Real-Time Detection of Texture-Less Objects", PAMI 2012): the image
-// half of the tracker's template matching (DESIGN.md §4, step 2; the templates are in
-// gradient_template.hpp, the search in template_match.hpp).
+// half of the tracker's template matching (docs/architecture.md, tracking step 2; the templates are
+// in gradient_template.hpp, the search in template_match.hpp).
 //
 // Per pixel: Sobel 3x3 of a (blurred) BGR or grey image, taking the colour channel of largest
 // magnitude; the orientation folded to [0, 180 deg) (the polarity of an edge differs between the

@@ -1,9 +1,9 @@
 #pragma once
 
-// A LINE-2D template of one keypoint (DESIGN.md §4, step 1): the tracker renders the tool at its
-// predicted pose and cuts a patch around each projected keypoint; the template keeps a scattered
-// set of that patch's strong-gradient pixels as features (offset from the keypoint, quantised
-// orientation). It is matched in the endoscope image by template_match.hpp.
+// A LINE-2D template of one keypoint (docs/architecture.md, tracking step 1): the tracker renders
+// the tool at its predicted pose and cuts a patch around each projected keypoint; the template
+// keeps a scattered set of that patch's strong-gradient pixels as features (offset from the
+// keypoint, quantised orientation). It is matched in the endoscope image by template_match.hpp.
 
 #include <cstdint>
 #include <string_view>

@@ -1,9 +1,9 @@
 #pragma once
 
-// The tracker's filter on the hand-eye (DESIGN.md §4, paper §II-A after Ye et al. 2016): the state
-// is a 6-DoF correction x with T_cam_base = exp(x) * T_cam_base_calib (tangent [rho; theta],
-// geometry/se3.hpp), a random walk, updated with the 2D keypoints the template matching kept:
-// h(x) = project(camera, exp(x) * T_cam_base_calib * p_base) with p_base = FK(j) * keypoint.
+// The tracker's filter on the hand-eye (docs/architecture.md, paper §II-A after Ye et al. 2016):
+// the state is a 6-DoF correction x with T_cam_base = exp(x) * T_cam_base_calib (tangent [rho;
+// theta], geometry/se3.hpp), a random walk, updated with the 2D keypoints the template matching
+// kept: h(x) = project(camera, exp(x) * T_cam_base_calib * p_base) with p_base = FK(j) * keypoint.
 //
 // As an error-state filter: the estimate is the pose T_cam_base itself and the covariance is that
 // of a LEFT perturbation, T = Exp(delta) * T_cam_base, which is exactly the perturbation

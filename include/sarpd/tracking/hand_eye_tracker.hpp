@@ -1,7 +1,8 @@
 #pragma once
 
-// The tracker of DESIGN §4 (paper §II-A, after Ye et al. 2016). One frame, per tool, runs these
-// stages in order (HandEyeTracker::track; each has its options struct in HandEyeTrackerOptions):
+// The tracker of docs/architecture.md (paper §II-A, after Ye et al. 2016). One frame, per tool,
+// runs these stages in order (HandEyeTracker::track; each has its options struct in
+// HandEyeTrackerOptions):
 //  1. images: the frame's problem (TrackProblem) and the images at the working size;
 //  2. acquisition: for a tool not tracked, a region-based search over the hand-eye itself
 //     (tool_acquisition), which finds tools the keypoints' windows cannot reach;
@@ -25,7 +26,7 @@
 // eyes; the others in order.
 //
 // The tracker works on the delayed joints and the images that came with them (same stamp), so
-// the correction matches the picture it is drawn over (DESIGN §1).
+// the correction matches the picture it is drawn over (docs/architecture.md).
 
 #include <cstddef>
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 
-// (Re)initialisation of the hand-eye by PnP (DESIGN.md §4): from detected keypoints and their
-// positions in the robot base frame (FK), possibly collected over several frames (the same
+// (Re)initialisation of the hand-eye by PnP (docs/architecture.md): from detected keypoints and
+// their positions in the robot base frame (FK), possibly collected over several frames (the same
 // hand-eye, different joint configurations, so the points spread in 3D), estimate T_cam_base.
 //
 // estimateHandEyePnp undistorts the detections exactly (camera::undistortToNormalized, not

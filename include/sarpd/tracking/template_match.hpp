@@ -2,9 +2,9 @@
 
 // Matching a keypoint's GradientTemplate in the response maps of the endoscope image, within a
 // search window around where the kinematics and the current hand-eye project the keypoint
-// (DESIGN.md §4, step 2). The score at an anchor position is LINE-MOD's: the sum over the
-// features of the response of their orientation at their offset, divided by kMaxSimilarity times
-// the number of features, so in [0, 1].
+// (docs/architecture.md, tracking step 2). The score at an anchor position is LINE-MOD's: the sum
+// over the features of the response of their orientation at their offset, divided by kMaxSimilarity
+// times the number of features, so in [0, 1].
 //
 // Coarse to fine: the spread score on a grid of step T over the window (spreading by T makes a
 // peak at least T wide, so the grid cannot step over it), the best few grid maxima refined at

@@ -1,9 +1,9 @@
 #pragma once
 
-// The tracker's template images (DESIGN §4, step 1): a tool drawn at (joints, hand-eye) through
-// the camera's own lens model, on the CPU. Each vertex goes through camera::project (so the
-// picture has the image's barrel distortion, as the display's vertex warp does), triangles are
-// filled with a z-buffer and Gouraud-shaded by a headlight.
+// The tracker's template images (docs/architecture.md, tracking step 1): a tool drawn at (joints,
+// hand-eye) through the camera's own lens model, on the CPU. Each vertex goes through
+// camera::project (so the picture has the image's barrel distortion, as the display's vertex warp
+// does), triangles are filled with a z-buffer and Gouraud-shaded by a headlight.
 //
 // Why the CPU and not GL: the templates are small (the tool's bounding box at the working size),
 // a few thousand triangles, and they are needed on the tracker's worker threads. A GL context
