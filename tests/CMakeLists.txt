@@ -20,6 +20,9 @@ set_tests_properties(lint.clang_format PROPERTIES LABELS lint)
 add_test(NAME lint.module_rule COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/lint/module_rule.sh"
                                        "${PROJECT_SOURCE_DIR}")
 set_tests_properties(lint.module_rule PROPERTIES LABELS lint)
+add_test(NAME lint.docs_stand_alone
+         COMMAND python3 "${CMAKE_CURRENT_SOURCE_DIR}/lint/docs_stand_alone.py" "${PROJECT_SOURCE_DIR}")
+set_tests_properties(lint.docs_stand_alone PROPERTIES LABELS lint)
 
 # The viewer in a real window under Xvfb, driven by X key events from xdotool (issue 9). Both
 # come from scripts/install-deps.sh; the test fails, never skips, where they are missing.
