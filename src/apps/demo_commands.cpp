@@ -63,8 +63,8 @@ void addDemoCommands(CLI::App& app) {
       "demo",
       "simulated teleoperation under delay with the predictive display: video, metrics, "
       "report");
-  sub->add_option("--out", args->out, "output folder (default demo-out)");
-  sub->add_option("--delay", args->delay_s, "round-trip delay d in seconds (default 1.0)");
+  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_option("--delay", args->delay_s, "round-trip delay d in seconds")->capture_default_str();
   addWorldOptions(*sub, args->world);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->tracking);
@@ -73,11 +73,12 @@ void addDemoCommands(CLI::App& app) {
                   "hide an arm's tool behind a flap of tissue: ARM:START:DURATION in seconds of "
                   "robot time, e.g. PSM1:4:2 (repeatable)");
   sub->add_option("--faults", args->faults,
-                  fmt::format("inject a fault schedule ({}; default none): storm is a bad link, "
+                  fmt::format("inject a fault schedule ({}): storm is a bad link, "
                               "3 s outages each way, frozen, black and dropped frames, NaN "
                               "joints and commands, an occluded tool (docs/faults.md); needs "
                               "--duration of at least 27 s + d/2 + 1.5 s",
-                              fmt::join(sim::faultScheduleNames(), ", ")));
+                              fmt::join(sim::faultScheduleNames(), ", ")))
+      ->capture_default_str();
   sub->add_flag("--realtime", args->realtime,
                 "real time: robot and console on their own threads on the wall clock");
   sub->callback([args] { runDemo(*args); });

@@ -39,7 +39,8 @@ struct PsmSource {
 };
 
 void addPsmOptions(CLI::App& sub, PsmSource& s) {
-  sub.add_option("--arm", s.arm, "built-in arm: PSM-Classic (default) or PSM-Si");
+  sub.add_option("--arm", s.arm,
+                 "built-in arm: PSM-Classic or PSM-Si (without it and --arm-file: PSM-Classic)");
   sub.add_option("--tool", s.tool, "built-in tool, e.g. LND400006 (default: the arm's usual tool)");
   sub.add_option("--arm-file", s.arm_file, "dVRK arm file (share/kinematic/*.json) instead");
   sub.add_option("--tool-file", s.tool_file, "dVRK tool file (share/tool/*.json) instead");
@@ -275,7 +276,7 @@ void addKinematicsCommands(CLI::App& app) {
   auto fk_args = std::make_shared<FkArgs>();
   addPsmOptions(*fk, fk_args->psm);
   fk->add_option("--joints", fk_args->joints, "q1,...,q6 (rad; q3 in m)")->required();
-  fk->add_option("--jaw", fk_args->jaw, "jaw opening (rad), default 0");
+  fk->add_option("--jaw", fk_args->jaw, "jaw opening (rad)")->capture_default_str();
   fk->callback([fk_args] { runFk(*fk_args); });
 
   CLI::App* ik = kinematics->add_subcommand("ik", "joints for a tip pose (closed form)");
@@ -283,8 +284,8 @@ void addKinematicsCommands(CLI::App& app) {
   addPsmOptions(*ik, ik_args->psm);
   ik->add_option("--pose", ik_args->pose, "x,y,z,qx,qy,qz,qw: tip position (m) and quaternion")
       ->required();
-  ik->add_option("--seed", ik_args->seed,
-                 "q1,...,q6: the solution closest to these joints wins (default 0)");
+  ik->add_option("--seed", ik_args->seed, "q1,...,q6: the solution closest to these joints wins")
+      ->capture_default_str();
   ik->callback([ik_args] { runIk(*ik_args); });
 }
 

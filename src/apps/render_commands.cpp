@@ -198,15 +198,17 @@ void addRenderCommands(CLI::App& app) {
   auto args = std::make_shared<BenchRenderArgs>();
   CLI::App* sub = bench->add_subcommand(
       "render", "stereo AR compositor frame rate against a plain image pass-through (headless)");
-  sub->add_option("--size", args->size, "per-eye image size WIDTHxHEIGHT (default 1920x1080)");
-  sub->add_option("--frames", args->frames, "timed frames per mode (default 200)");
-  sub->add_option("--warmup", args->warmup, "untimed frames first (default 10)");
+  sub->add_option("--size", args->size, "per-eye image size WIDTHxHEIGHT")->capture_default_str();
+  sub->add_option("--frames", args->frames, "timed frames per mode")->capture_default_str();
+  sub->add_option("--warmup", args->warmup, "untimed frames first")->capture_default_str();
   sub->add_option("--calibration", args->calibration,
                   "OpenCV stereo calibration, T in mm (default: the recorded da Vinci rig)");
   sub->add_option("--canvas-scale", args->canvas_scale,
-                  "map composite: pinhole pass resolution relative to the display (default 1)");
+                  "map composite: pinhole pass resolution relative to the display")
+      ->capture_default_str();
   sub->add_option("--distortion", args->distortion,
-                  "vertex-warp (default) or map-composite (the paper's pinhole pass + map)");
+                  "vertex-warp or map-composite (the paper's pinhole pass + map)")
+      ->capture_default_str();
   sub->add_flag("--json", args->json, "print one JSON object on one line");
   sub->callback([args] { benchRender(*args); });
 }

@@ -52,8 +52,9 @@ void addReplayCommands(CLI::App& app) {
       "the console side of the predictive display on a recorded dataset (sarpd sim record): "
       "video, metrics, report");
   sub->add_option("dataset", args->dataset, "dataset folder (docs/datasets.md)")->required();
-  sub->add_option("--out", args->out, "output folder (default replay-out)");
-  sub->add_option("--delay", args->delay_s, "round-trip delay d applied on replay (default 1.0)");
+  sub->add_option("--out", args->out, "output folder")->capture_default_str();
+  sub->add_option("--delay", args->delay_s, "round-trip delay d applied on replay")
+      ->capture_default_str();
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--no-prediction", args->no_prediction, "show the delayed images only");
   addTrackingOptions(*sub, args->tracking);

@@ -16,8 +16,8 @@ CLI::Option* addSeedOption(CLI::App& command, std::uint64_t& seed, const std::st
             std::all_of(text.begin(), text.end(), [](char c) { return c >= '0' && c <= '9'; });
         return digits ? "" : fmt::format("must be a whole number >= 0, got '{}'", text);
       },
-      "UINT");
-  return command.add_option("--seed", seed, help)->check(whole_number);
+      "");
+  return command.add_option("--seed", seed, help)->check(whole_number)->capture_default_str();
 }
 
 }  // namespace sarpd::apps

@@ -81,19 +81,25 @@ void addSimCommands(CLI::App& app) {
       "record", "record a simulated run's robot side as a dataset (docs/datasets.md)");
   record->add_option("--out", args->out, "dataset folder to create (must not exist)")->required();
   addWorldOptions(*record, args->world);
-  record->add_option("--image-format", args->image_format,
-                     "png (lossless, default) or jpg (about 8x smaller, lossy)");
-  record->add_option("--jpeg-quality", args->jpeg_quality, "1-100 for jpg (default 95)");
-  record->add_option("--arm", args->arm,
-                     "--scenario handeye-calibration: the arm with the board (default PSM1)");
-  record->add_option("--captures", args->captures,
-                     "--scenario handeye-calibration: images (default 20, a tenth with a glare)");
-  record->add_option(
-      "--corner-noise-px", args->corner_noise_px,
-      "--scenario handeye-calibration: RMS of the corners' displacement (default 0.3)");
-  record->add_option(
-      "--mount-tilt-deg", args->mount_tilt_deg,
-      "--scenario handeye-calibration: the board's tilt on its bracket (default 30)");
+  record
+      ->add_option("--image-format", args->image_format,
+                   "png (lossless) or jpg (about 8x smaller, lossy)")
+      ->capture_default_str();
+  record->add_option("--jpeg-quality", args->jpeg_quality, "1-100 for jpg")->capture_default_str();
+  record->add_option("--arm", args->arm, "--scenario handeye-calibration: the arm with the board")
+      ->capture_default_str();
+  record
+      ->add_option("--captures", args->captures,
+                   "--scenario handeye-calibration: images (a tenth with a glare)")
+      ->capture_default_str();
+  record
+      ->add_option("--corner-noise-px", args->corner_noise_px,
+                   "--scenario handeye-calibration: RMS of the corners' displacement")
+      ->capture_default_str();
+  record
+      ->add_option("--mount-tilt-deg", args->mount_tilt_deg,
+                   "--scenario handeye-calibration: the board's tilt on its bracket")
+      ->capture_default_str();
   record->callback([args] { runRecord(*args); });
 }
 

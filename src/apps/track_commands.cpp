@@ -335,9 +335,10 @@ void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
   command.add_flag("--no-tracking", args.no_tracking,
                    "no hand-eye correction: the console draws with the calibrated hand-eye");
   addTrackerSwitches(command, args.no_acquisition, args.no_window_solve);
-  command.add_option("--tracking-eyes", args.eyes,
-                     "stereo (default: keypoints in both images) or mono (the left image, as the "
-                     "paper)");
+  command
+      .add_option("--tracking-eyes", args.eyes,
+                  "stereo (keypoints in both images) or mono (the left image, as the paper)")
+      ->capture_default_str();
 }
 
 void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
@@ -357,11 +358,11 @@ void addTrackCommands(CLI::App& app) {
     auto args = std::make_shared<BenchTrackArgs>();
     CLI::App* sub =
         bench->add_subcommand("track", "tracker rate on simulated peg-transfer frames (two tools)");
-    sub->add_option("--size", args->size, "image size WIDTHxHEIGHT (default 720x576)");
-    sub->add_option("--frames", args->frames, "timed frames (default 300)");
-    sub->add_option("--distinct", args->distinct,
-                    "frames simulated and played back and forth (default 90)");
-    sub->add_option("--eyes", args->eyes, "stereo (default) or mono");
+    sub->add_option("--size", args->size, "image size WIDTHxHEIGHT")->capture_default_str();
+    sub->add_option("--frames", args->frames, "timed frames")->capture_default_str();
+    sub->add_option("--distinct", args->distinct, "frames simulated and played back and forth")
+        ->capture_default_str();
+    sub->add_option("--eyes", args->eyes, "stereo or mono")->capture_default_str();
     sub->add_flag("--json", args->json, "print one JSON object on one line");
     sub->callback([args] { benchTrack(*args); });
   }
@@ -374,13 +375,14 @@ void addTrackCommands(CLI::App& app) {
   sub->add_option("--out", args->out, "JSON file to write: summary and per-frame results")
       ->required();
   sub->add_option("--eyes", args->eyes,
-                  "stereo (default: keypoints in both images) or mono (the left image only)");
+                  "stereo (keypoints in both images) or mono (the left image only)")
+      ->capture_default_str();
   addHandEyeOption(*sub, args->handeye_files);
   sub->add_flag("--pnp", args->pnp,
                 "start with PnP over a few frames (default: the EKF from the calibration)");
   addTrackerSwitches(*sub, args->no_acquisition, args->no_window_solve);
-  sub->add_option("--warmup", args->warmup_s,
-                  "seconds left out of the summary at the start (default 1)");
+  sub->add_option("--warmup", args->warmup_s, "seconds left out of the summary at the start")
+      ->capture_default_str();
   sub->add_option("--max-frames", args->max_frames, "track at most this many frames (0: all)");
   sub->callback([args] { runTrack(*args); });
 }

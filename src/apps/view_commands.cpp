@@ -55,28 +55,32 @@ void addViewCommands(CLI::App& app) {
       "view",
       "drive the simulated peg transfer yourself under delay, with the stereo AR predictive "
       "display, an ImGui panel and study trials (docs/viewer.md)");
-  sub->add_option("--delay", args->app.session.delay_s,
-                  "round-trip delay d in seconds (default 1)");
+  sub->add_option("--delay", args->app.session.delay_s, "round-trip delay d in seconds")
+      ->capture_default_str();
   sub->add_flag("--no-prediction", args->no_prediction, "start with the prediction off");
   sub->add_flag("--no-tracking", args->no_tracking,
                 "start with the tracker off (the calibrated hand-eye)");
-  sub->add_option("--layout", args->layout, "side-by-side (default), anaglyph or left");
-  sub->add_option("--image-size", args->image_size,
-                  "the endoscope's image size WIDTHxHEIGHT (default 360x288)");
-  sub->add_option("--window-scale", args->app.window_scale,
-                  "window size over the display's (default 2)");
+  sub->add_option("--layout", args->layout, "side-by-side, anaglyph or left")
+      ->capture_default_str();
+  sub->add_option("--image-size", args->image_size, "the endoscope's image size WIDTHxHEIGHT")
+      ->capture_default_str();
+  sub->add_option("--window-scale", args->app.window_scale, "window size over the display's")
+      ->capture_default_str();
   sub->add_option("--calibration", args->calibration,
                   "OpenCV stereo calibration (default: the recorded da Vinci rig)");
-  addSeedOption(*sub, args->app.session.seed, "hand-eye error directions, noise (default 1)");
+  addSeedOption(*sub, args->app.session.seed, "hand-eye error directions, noise");
   sub->add_option("--handeye-error-mm", args->app.session.handeye_error_mm,
-                  "calibration error, translation (default 8)");
+                  "calibration error, translation")
+      ->capture_default_str();
   sub->add_option("--handeye-error-deg", args->app.session.handeye_error_deg,
-                  "calibration error, rotation (default 4)");
-  sub->add_option("--l-thresh-mm", args->l_thresh_mm, "opacity threshold of eq. 8 (default 5.3)");
-  sub->add_option("--alpha-max", args->app.session.opacity.alpha_max,
-                  "largest opacity of eq. 8 (default 0.8)");
-  sub->add_option("--r", args->app.session.opacity.r_per_m,
-                  "opacity slope of eq. 8, 1/m (default 100)");
+                  "calibration error, rotation")
+      ->capture_default_str();
+  sub->add_option("--l-thresh-mm", args->l_thresh_mm, "opacity threshold of eq. 8")
+      ->capture_default_str();
+  sub->add_option("--alpha-max", args->app.session.opacity.alpha_max, "largest opacity of eq. 8")
+      ->capture_default_str();
+  sub->add_option("--r", args->app.session.opacity.r_per_m, "opacity slope of eq. 8, 1/m")
+      ->capture_default_str();
   sub->add_option("--trials", args->app.session.trials_csv,
                   "trials CSV the panel's trials are appended to (docs/study.md)");
   sub->add_option("--participant", args->app.participant, "the trial panel's participant");

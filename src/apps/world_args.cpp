@@ -114,17 +114,22 @@ namespace {
 void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
   const std::string group = "Realistic world (--world realistic; docs/world.md)";
   const auto option = [&](const char* name, double& value, double lo, double hi, const char* help) {
-    command.add_option(name, value, help)->check(CLI::Range(lo, hi))->group(group);
+    command.add_option(name, value, help)
+        ->check(CLI::Range(lo, hi))
+        ->capture_default_str()
+        ->group(group);
   };
   command
       .add_option("--world", args.world_name,
-                  "realistic (effects the console does not model, drawn from the seed; the "
-                  "default) or nominal (the console's own parts: timing and identity checks)")
+                  "realistic (effects the console does not model, drawn from the seed) or "
+                  "nominal (the console's own parts: timing and identity checks)")
+      ->capture_default_str()
       ->group(group);
   command
       .add_option("--image-mode", args.image_mode,
-                  "colour (default) or grey: the cameras send single-channel images, as a "
-                  "rectified mono pipeline does (either world)")
+                  "colour or grey: the cameras send single-channel images, as a rectified "
+                  "mono pipeline does (either world)")
+      ->capture_default_str()
       ->group(group);
   command
       .add_flag("--no-slave-dynamics", args.no_slave_dynamics,
@@ -140,7 +145,8 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
   command
       .add_option("--background", args.background,
                   "what lies behind the board: tissue, bench (a plain white or grey lab bench) "
-                  "or per-seed (default: drawn, half of the seeds each)")
+                  "or per-seed (drawn, half of the seeds each)")
+      ->capture_default_str()
       ->group(group);
   command
       .add_flag("--no-look", args.no_look,
@@ -156,51 +162,58 @@ void addRealisticWorldOptions(CLI::App& command, WorldArgs& args) {
       ->group(group);
   command
       .add_option("--instruments", args.instruments,
-                  "how the world draws the tools: console (the console's own parametric model; "
-                  "default) or dvrk (dVRK's meshes, which the console does not have)")
+                  "how the world draws the tools: console (the console's own parametric "
+                  "model) or dvrk (dVRK's meshes, which the console does not have)")
+      ->capture_default_str()
       ->group(group);
   command
       .add_flag("--no-motion-blur", args.no_motion_blur,
                 "the sensor's exposure is instantaneous: moving tools are not smeared")
       ->group(group);
   option("--joint-offset-max-deg", args.joint_offset_max_deg, 0.0, 11.0,
-         "each joint's zero off by up to this (default 1)");
+         "each joint's zero off by up to this");
   option("--link-error-max-mm", args.link_error_max_mm, 0.0, 10.0,
-         "each length of the chain off by up to this (default 0.5)");
+         "each length of the chain off by up to this");
   option("--insertion-scale-max-pct", args.insertion_scale_max_pct, 0.0, 10.0,
-         "the insertion's scale off by up to this (default 0.5)");
+         "the insertion's scale off by up to this");
   option("--wrist-coupling-max", args.wrist_coupling_max, 0.0, 0.2,
-         "the wrist joints' cross-coupling, each term up to this (default 0.02)");
+         "the wrist joints' cross-coupling, each term up to this");
   option("--wrist-backlash-deg", args.wrist_backlash_deg, 0.0, 11.0,
-         "the wrist's play in pitch and yaw (default 0.5)");
+         "the wrist's play in pitch and yaw");
   option("--dynamics-spread", args.dynamics_spread, 0.0, 0.9,
-         "each arm's inertias, friction and encoder noise scaled by 1 +- up to this (default "
-         "0.3)");
+         "each arm's inertias, friction and encoder noise scaled by 1 +- up to this");
   option("--focal-error-pct", args.focal_error_pct, 0.0, 20.0,
-         "the true focal lengths off the calibration's by up to this (default 1)");
-  option("--k1-error", args.k1_error, 0.0, 0.5,
-         "the true k1 off the calibration's by up to this (default 0.02)");
+         "the true focal lengths off the calibration's by up to this");
+  option("--k1-error", args.k1_error, 0.0, 0.5, "the true k1 off the calibration's by up to this");
   option("--baseline-error-mm", args.baseline_error_mm, 0.0, 2.0,
-         "the true baseline off the calibration's by up to this (default 0.2)");
+         "the true baseline off the calibration's by up to this");
 }
 
 }  // namespace
 
 void addWorldOptions(CLI::App& command, WorldArgs& args) {
-  command.add_option(
-      "--scenario", args.scenario,
-      "peg-transfer (default), davinci-replay (the recorded da Vinci motion); sim record "
-      "also handeye-calibration (a checkerboard capture set, docs/calibration.md)");
-  command.add_option(
-      "--duration", args.duration_s,
-      "simulated seconds (default 30; davinci-replay: at most the recording's 12.4)");
-  addSeedOption(command, args.seed, "seed of the run (default 1)");
-  command.add_option("--handeye-error-mm", args.handeye_error_mm,
-                     "calibrated vs true hand-eye translation (default 8)");
-  command.add_option("--handeye-error-deg", args.handeye_error_deg,
-                     "calibrated vs true hand-eye rotation (default 4)");
-  command.add_option("--wrist-offset-deg", args.wrist_offset_deg,
-                     "true vs measured wrist joints, at most this much each (default 0.5)");
+  command
+      .add_option("--scenario", args.scenario,
+                  "peg-transfer, davinci-replay (the recorded da Vinci motion); sim record also "
+                  "handeye-calibration (a checkerboard capture set, docs/calibration.md)")
+      ->capture_default_str();
+  command
+      .add_option("--duration", args.duration_s,
+                  "simulated seconds (davinci-replay: at most the recording's 12.4)")
+      ->capture_default_str();
+  addSeedOption(command, args.seed, "seed of the run");
+  command
+      .add_option("--handeye-error-mm", args.handeye_error_mm,
+                  "calibrated vs true hand-eye translation")
+      ->capture_default_str();
+  command
+      .add_option("--handeye-error-deg", args.handeye_error_deg,
+                  "calibrated vs true hand-eye rotation")
+      ->capture_default_str();
+  command
+      .add_option("--wrist-offset-deg", args.wrist_offset_deg,
+                  "true vs measured wrist joints, at most this much each")
+      ->capture_default_str();
   command.add_option("--image-size", args.image_size,
                      "the endoscope's images, e.g. 1920x1080 for an HD rig: the calibration's "
                      "lenses on a resampled sensor (default: the calibration's size)");
