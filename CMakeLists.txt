@@ -15,6 +15,7 @@ option(SARPD_WITH_ROS "Build the ROS 1 nodes of src/ros (Debian's ROS packages, 
 option(SARPD_BUILD_FUZZERS "Build the libFuzzer targets of fuzz/ (needs SARPD_SANITIZE=fuzz)" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${PROJECT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
 include(SarpdTargets)
 include(CompilerCache)
 include(Sanitizers)
@@ -71,3 +72,7 @@ endif()
 if(SARPD_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
+
+# cmake --install and the Debian package of `make package` (CPack): programs, libraries, headers,
+# the shipped data and the licences.
+include(Install)

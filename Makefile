@@ -7,7 +7,8 @@
 #   make ci     make test, then the ThreadSanitizer build with the threaded tests, then each fuzz
 #               target over its corpus plus 20 s of new inputs
 #   make test-tsan, make test-fuzz: one of them
-.PHONY: deps test ci test-tsan test-fuzz demo build build-sarpd bench format clean
+# And: make package, a Debian package of the release build (build/release/sarpd_*.deb).
+.PHONY: deps test ci test-tsan test-fuzz demo build build-sarpd package bench format clean
 
 deps:
 	@echo "== installing the Debian packages sarpd needs (scripts/install-deps.sh) =="
@@ -51,6 +52,10 @@ demo: build-sarpd
 	@echo "== make demo: running sarpd demo (30 s simulated, about 2 min), writing out/demo =="
 	./build/release/sarpd demo --out out/demo
 	@echo "== make demo: done; see out/demo/demo.mp4 and out/demo/report.md =="
+
+# A Debian package of the release build (CPack, cmake/Install.cmake): build/release/sarpd_*.deb.
+package: build
+	cd build/release && cpack -G DEB
 
 bench: build
 	./build/release/sarpd-bench-kinematics --benchmark_repetitions=5 --benchmark_report_aggregates_only=true

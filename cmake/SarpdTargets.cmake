@@ -18,10 +18,13 @@ function(sarpd_add_module name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
   add_library(sarpd_${name} ${ARG_SOURCES})
   add_library(sarpd::${name} ALIAS sarpd_${name})
-  target_include_directories(sarpd_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+  target_include_directories(sarpd_${name} PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
   target_link_libraries(sarpd_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_features(sarpd_${name} PUBLIC cxx_std_20)
   sarpd_set_warnings(sarpd_${name})
+  # The library installs with its headers (cmake/Install.cmake): lib/libsarpd_<name>.a.
+  install(TARGETS sarpd_${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sarpd)
 endfunction()
 
 function(sarpd_add_test name)

@@ -10,6 +10,12 @@ foreach(script IN LISTS SARPD_CLI_TESTS)
   set_tests_properties(cli.${test_name} PROPERTIES LABELS integration COST 1000)
 endforeach()
 
+# cmake --install and the Debian package (make package), run as a user would.
+add_test(NAME install.install_and_package
+         COMMAND bash "${CMAKE_CURRENT_SOURCE_DIR}/install/install_and_package.sh"
+                 "${PROJECT_BINARY_DIR}")
+set_tests_properties(install.install_and_package PROPERTIES LABELS integration COST 500)
+
 # The sanitizer set-up's own checks (asan build only).
 add_subdirectory(sanitizers)
 

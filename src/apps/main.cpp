@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 
 #include "commands.hpp"
@@ -20,8 +21,10 @@ int run(int argc, char** argv) {
       "sarpd: stereoscopic augmented-reality predictive display for surgical robots "
       "teleoperated under delay",
       "sarpd"};
-  app.set_version_flag("--version", fmt::format("sarpd {} (commit {})", sarpd::apps::kVersion,
-                                                sarpd::apps::kGitCommit));
+  // The version, the commit and where the shipped data is read from (installed or the source's).
+  app.set_version_flag("--version",
+                       fmt::format("sarpd {} (commit {})\ndata: {}", sarpd::apps::kVersion,
+                                   sarpd::apps::kGitCommit, sarpd::shippedDataDir().string()));
   // A usage error is one line, as every other bad input is.
   app.failure_message([](const CLI::App*, const CLI::Error& e) {
     return fmt::format("sarpd: error: {} (see --help)\n", e.what());

@@ -7,7 +7,8 @@ set_source_files_properties(data_dir.cpp PROPERTIES
                             COMPILE_DEFINITIONS "SARPD_DATA_DIR=\"${SARPD_DATA_DIR}\"")
 
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(common_test SOURCES error_test.cpp inside_folder_test.cpp DEPS sarpd::common)
+  sarpd_add_test(common_test SOURCES error_test.cpp inside_folder_test.cpp data_dir_test.cpp
+                 DEPS sarpd::common)
 endif()
 
 # OpenCV FileStorage opening, apart from sarpd::common so that only its users link OpenCV.

@@ -71,6 +71,16 @@ foreach(launch IN LISTS SARPD_LAUNCH_FILES)
   configure_file("${launch}" "${SARPD_ROS_PACKAGE_DIR}/launch/${name}" COPYONLY)
 endforeach()
 
+# Installed as the build tree has it: with ROS_PACKAGE_PATH=PREFIX/share/sarpd/ros, roslaunch
+# finds sarpd's nodes and launch files (cmake/Install.cmake).
+set(SARPD_ROS_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/sarpd/ros/sarpd")
+foreach(node console delay sim tracker record_dataset bag_to_dataset capture)
+  install(TARGETS ros_${node} RUNTIME DESTINATION "${SARPD_ROS_INSTALL_DIR}/bin" COMPONENT sarpd)
+endforeach()
+install(FILES "${SARPD_ROS_PACKAGE_DIR}/package.xml" DESTINATION "${SARPD_ROS_INSTALL_DIR}"
+        COMPONENT sarpd)
+install(FILES ${SARPD_LAUNCH_FILES} DESTINATION "${SARPD_ROS_INSTALL_DIR}/launch" COMPONENT sarpd)
+
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(ros_test
     SOURCES frame_assembler_test.cpp link_monitor_test.cpp conversions_test.cpp params_test.cpp
