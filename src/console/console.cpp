@@ -337,7 +337,9 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     hud.alerts.push_back(alert);
   const auto render_start = std::chrono::steady_clock::now();
   renderer_.setImages(frame.left, frame.right);
-  renderer_.setHud(render::renderHud(render::hudLines(hud)));
+  // Sized to the eye's image, and never more than a tenth of it.
+  renderer_.setHud(
+      render::renderHudWithin(render::hudLines(hud), cv::Size(frame.left.cols, frame.left.rows)));
   (void)renderer_.render(inputs);
   render::StereoArRenderer::finish();
   rec.render_time_s =

@@ -92,4 +92,38 @@ cv::Mat renderHud(const std::vector<HudLine>& lines, const HudOptions& options) 
   return bgra;
 }
 
+HudOptions hudOptionsFor(cv::Size display) {
+  constexpr double kReferenceRows = 576.0;  // HudOptions' defaults are sized for this display
+  const double s = display.height / kReferenceRows;
+  HudOptions o;
+  o.font_scale = HudOptions{}.font_scale * s;
+  o.thickness = std::max(1, static_cast<int>(std::lround(s)));
+  o.padding_px = std::max(2, static_cast<int>(std::lround(HudOptions{}.padding_px * s)));
+  return o;
+}
+
+cv::Mat renderHudWithin(const std::vector<HudLine>& lines, cv::Size display, double max_share) {
+  if (display.width <= 0 || display.height <= 0)
+    throw Error(fmt::format("renderHudWithin: the display must be non-empty, got {}x{}",
+                            display.width, display.height));
+  if (!(max_share > 0.0 && max_share <= 1.0))
+    throw Error(fmt::format("renderHudWithin: max_share must be in (0, 1], got {}", max_share));
+  HudOptions options = hudOptionsFor(display);
+  cv::Mat hud = renderHud(lines, options);
+  const double budget = max_share * display.area();
+  // The text's area goes with the square of its scale: shrink by the root of the excess, a little
+  // more each time (the padding and thickness round), until it fits.
+  for (int i = 0; i < 8 && !hud.empty(); ++i) {
+    const double area_share = budget / static_cast<double>(hud.total());
+    const double width_share = static_cast<double>(display.width) / hud.cols;
+    const double shrink = std::min(std::sqrt(area_share), width_share);
+    if (shrink >= 1.0) break;
+    options.font_scale *= 0.97 * shrink;
+    options.padding_px = std::max(1, static_cast<int>(options.padding_px * shrink));
+    options.thickness = std::max(1, static_cast<int>(std::lround(options.thickness * shrink)));
+    hud = renderHud(lines, options);
+  }
+  return hud;
+}
+
 }  // namespace sarpd::render

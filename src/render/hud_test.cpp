@@ -76,5 +76,47 @@ TEST(Hud, ImageIsPremultipliedWithTextAndBox) {
   EXPECT_THROW((void)renderHud({{"x"}}, HudOptions{.font_scale = 0.0}), Error);
 }
 
+// A busy HUD: two tools, one uncertain, and two alerts, as the storm of faults shows it.
+std::vector<HudLine> busyHud() {
+  HudInfo info;
+  info.delay_s = 1.0;
+  info.fps = 30.0;
+  info.tools = {{"PSM1", "tracking 92%, clutch", 0.8F, ""}, {"PSM2", "tracking 53%", 0.2F, "lost"}};
+  info.alerts = {"VIDEO STALE 1.2 s", "PSM2 NOT READY: fault: no commands sent"};
+  return hudLines(info);
+}
+
+TEST(Hud, TextIsSizedToTheDisplay) {
+  const std::vector<HudLine> lines = hudLines({.delay_s = 1.0, .fps = 30.0, .tools = {}});
+  const cv::Mat sd = renderHudWithin(lines, {720, 576});
+  const cv::Mat hd = renderHudWithin(lines, {1920, 1080});
+  // Same text, 1080 / 576 = 1.875 times the rows: the HUD grows with the display.
+  EXPECT_EQ(sd.size(), renderHud(lines).size());  // the defaults are the 576-row display's
+  EXPECT_GT(hd.rows, 1.6 * sd.rows);
+  EXPECT_LT(hd.rows, 2.2 * sd.rows);
+  EXPECT_DOUBLE_EQ(hudOptionsFor({1920, 1080}).font_scale, 0.5 * 1080.0 / 576.0);
+}
+
+TEST(Hud, CoversAtMostATenthOfTheDisplay) {
+  const std::vector<HudLine> lines = busyHud();
+  for (const cv::Size display : {cv::Size(360, 288), cv::Size(640, 480), cv::Size(720, 576),
+                                 cv::Size(1280, 720), cv::Size(1920, 1080)}) {
+    const cv::Mat hud = renderHudWithin(lines, display);
+    ASSERT_FALSE(hud.empty());
+    EXPECT_LE(static_cast<double>(hud.total()), 0.10 * display.area())
+        << display.width << "x" << display.height << ": HUD " << hud.cols << "x" << hud.rows;
+    EXPECT_LE(hud.cols, display.width);
+  }
+  // Left to the defaults at 360x288, the same lines would cover far more.
+  EXPECT_GT(static_cast<double>(renderHud(lines).total()), 0.10 * 360 * 288);
+}
+
+TEST(Hud, WithinRefusesAnEmptyDisplayOrShare) {
+  const std::vector<HudLine> lines = busyHud();
+  EXPECT_THROW((void)renderHudWithin(lines, {0, 576}), Error);
+  EXPECT_THROW((void)renderHudWithin(lines, {720, 576}, 0.0), Error);
+  EXPECT_THROW((void)renderHudWithin(lines, {720, 576}, 1.5), Error);
+}
+
 }  // namespace
 }  // namespace sarpd::render

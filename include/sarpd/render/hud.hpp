@@ -52,4 +52,14 @@ struct HudOptions {
 /// translucent box), rows top-down. No lines give an empty image.
 [[nodiscard]] cv::Mat renderHud(const std::vector<HudLine>& lines, const HudOptions& options = {});
 
+/// The HUD's text sized to the display it is drawn on: HudOptions' defaults at 576 rows, scaled
+/// in proportion to `display.height` (font, thickness and padding).
+[[nodiscard]] HudOptions hudOptionsFor(cv::Size display);
+
+/// renderHud with hudOptionsFor(display), shrunk where needed so that the HUD covers at most
+/// `max_share` of the display's area and fits its width. Throws sarpd::Error unless the display
+/// is non-empty and 0 < max_share <= 1.
+[[nodiscard]] cv::Mat renderHudWithin(const std::vector<HudLine>& lines, cv::Size display,
+                                      double max_share = 0.10);
+
 }  // namespace sarpd::render
