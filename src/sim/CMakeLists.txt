@@ -93,10 +93,11 @@ if(SARPD_BUILD_TESTS)
     # Whole pipelines, minutes under ASan: started first, beside the CLI tests, so that no long
     # one is left at the end with the other core idle (docs/hardening.md, "CI's time").
     PROPERTIES COST 500)
-  # The fault schedule's pieces (issue 10) and the world meter (issue 29), without GL.
+  # The fault schedule's pieces (issue 10), the world meter (issue 29) and the demo video's
+  # frames (issue 33), without GL.
   sarpd_add_test(sim_faults_test
     SOURCES fault_schedule_test.cpp fault_metrics_test.cpp display_pacer_test.cpp
-            world_meter_test.cpp
+            world_meter_test.cpp demo_video_test.cpp
     DEPS sarpd::sim_pipeline sarpd::camera opencv_core nlohmann_json::nlohmann_json)
   # The real-time pipeline's threads, a binary of their own so that the tsan preset builds only
   # what it runs (docs/hardening.md). Serial: on the wall clock, a test run beside another gets

@@ -35,6 +35,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   const std::unique_ptr<CommandSource> commands = parts.make_commands();
   sarpd::console::Console console(consoleConfig(parts, options, false));
   RunScorer scorer(parts.world, options.delay_s);
+  DemoVideo video(teleop::secondsToNs(0.5 * options.delay_s), parts.end, sink);
 
   // The link, one channel per direction (eq. 3), with the schedule's windows; the ground truth
   // the metrics score with travels beside it on a faultless channel (a lost or faulted frame must
@@ -92,8 +93,10 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
     // 4. Console: the truth of the frames taken d/2 ago scores earlier predictions; the frames
     // that arrive are checked, and the newest good one is displayed with the current prediction
     // over it when the display is due (display_pacer.hpp); with none, the last one again.
-    for (const auto& envelope : truth_to_console.receive(clock))
+    for (const auto& envelope : truth_to_console.receive(clock)) {
       scorer.score(envelope.payload);
+      video.taken(envelope.payload.stamp, envelope.payload.left, envelope.payload.right);
+    }
     for (const auto& envelope : to_console.receive(clock)) {
       if (console.receive(envelope.payload, t) == sarpd::console::FrameRejection::kNone)
         scorer.accepted(envelope.payload.truth);
@@ -104,16 +107,18 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
       pacer.displayed(t, fresh);
       if (sink) {
         const sarpd::console::DelayedFrame& shown = console.shownFrame();
-        sink(composeDemoFrame(console.readSideBySide(), shown.left, shown.right),
-             std::min(1.0, teleop::nsToSeconds(t) / teleop::nsToSeconds(parts.end)));
+        video.displayed(t, console.readSideBySide(), shown.left, shown.right);
       }
     }
     (void)console.takeEvents();  // what a log would say; the metrics have it all
   }
   // Frames the robot took before the end but the console never displayed still tell what the
   // predictions shown before the end turned into.
-  for (const auto& envelope : truth_to_console.receive(never))
+  for (const auto& envelope : truth_to_console.receive(never)) {
     scorer.score(envelope.payload);
+    video.taken(envelope.payload.stamp, envelope.payload.left, envelope.payload.right);
+  }
+  video.finish();
 
   PipelineResult result;
   MetricsAccumulator accumulator(MetricsOptions{.warmup_s = options.warmup_s});

@@ -166,6 +166,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           DisplayPacer pacer(teleop::secondsToNs(1.0 / parts.frame_rate_hz));
           TimeNs next_master = 0;
           TimeNs arrived_at = 0;  ///< when the newest good frame arrived (its display latency)
+          DemoVideo video(teleop::secondsToNs(0.5 * options.delay_s), end, sink);
           while (!shared.stop) {
             const TimeNs now = clock.now();
             if (now > end) break;
@@ -176,8 +177,10 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
               (void)shared.to_robot.send(std::move(command.targets), now, now);
               next_master = (now / period + 1) * period;  // samples missed while busy are skipped
             }
-            for (const auto& envelope : shared.truth_to_console.receive(now))
+            for (const auto& envelope : shared.truth_to_console.receive(now)) {
               scorer.score(envelope.payload);
+              video.taken(envelope.payload.stamp, envelope.payload.left, envelope.payload.right);
+            }
             // Every frame is checked; only the newest good one is worth showing.
             for (const auto& envelope : shared.to_console.receive(now)) {
               if (console.receive(envelope.payload, now) == sarpd::console::FrameRejection::kNone) {
@@ -192,8 +195,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
               if (fresh) shown.display_latency = teleop::nsToSeconds(clock.now() - arrived_at);
               if (sink) {
                 const sarpd::console::DelayedFrame& frame = console.shownFrame();
-                sink(composeDemoFrame(console.readSideBySide(), frame.left, frame.right),
-                     std::min(1.0, teleop::nsToSeconds(now) / teleop::nsToSeconds(end)));
+                video.displayed(now, console.readSideBySide(), frame.left, frame.right);
               }
             }
             (void)console.takeEvents();  // what a log would say; the metrics have it all
@@ -207,8 +209,11 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           // What the robot sent before the end still scores the predictions shown before it.
           while (!shared.robot_done && !shared.stop)
             std::this_thread::sleep_for(std::chrono::milliseconds(1));
-          for (const auto& envelope : shared.truth_to_console.receive(kNever))
+          for (const auto& envelope : shared.truth_to_console.receive(kNever)) {
             scorer.score(envelope.payload);
+            video.taken(envelope.payload.stamp, envelope.payload.left, envelope.payload.right);
+          }
+          video.finish();
           rejected = console.rejections();
           frames = scorer.takeFrames();
           world = scorer.world(parts.run.seed);
