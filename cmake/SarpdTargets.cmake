@@ -23,8 +23,10 @@ function(sarpd_add_module name)
   target_link_libraries(sarpd_${name} PUBLIC ${ARG_PUBLIC_DEPS} PRIVATE ${ARG_PRIVATE_DEPS})
   target_compile_features(sarpd_${name} PUBLIC cxx_std_20)
   sarpd_set_warnings(sarpd_${name})
-  # The library installs with its headers (cmake/Install.cmake): lib/libsarpd_<name>.a.
-  install(TARGETS sarpd_${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sarpd)
+  # The library installs with its headers (cmake/Install.cmake): lib/libsarpd_<name>.a, when it
+  # was built (`make demo` builds only the program: its tree installs without the libraries).
+  install(TARGETS sarpd_${name} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT sarpd
+          OPTIONAL)
 endfunction()
 
 function(sarpd_add_test name)

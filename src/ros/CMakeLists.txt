@@ -72,10 +72,11 @@ foreach(launch IN LISTS SARPD_LAUNCH_FILES)
 endforeach()
 
 # Installed as the build tree has it: with ROS_PACKAGE_PATH=PREFIX/share/sarpd/ros, roslaunch
-# finds sarpd's nodes and launch files (cmake/Install.cmake).
+# finds sarpd's nodes and launch files (cmake/Install.cmake); the nodes when they were built.
 set(SARPD_ROS_INSTALL_DIR "${CMAKE_INSTALL_DATADIR}/sarpd/ros/sarpd")
 foreach(node console delay sim tracker record_dataset bag_to_dataset capture)
-  install(TARGETS ros_${node} RUNTIME DESTINATION "${SARPD_ROS_INSTALL_DIR}/bin" COMPONENT sarpd)
+  install(TARGETS ros_${node} RUNTIME DESTINATION "${SARPD_ROS_INSTALL_DIR}/bin" COMPONENT sarpd
+          OPTIONAL)
 endforeach()
 install(FILES "${SARPD_ROS_PACKAGE_DIR}/package.xml" DESTINATION "${SARPD_ROS_INSTALL_DIR}"
         COMPONENT sarpd)
