@@ -61,6 +61,22 @@ std::optional<std::string> crashesOpenCvParser(std::string_view text) {
       return fmt::format(
           "malformed XML: a carriage return without a line feed after the '=' at offset {}", eq);
   }
+  // A tag on a line of its own at the top level ('!m' in column 0): OpenCV writes tags only after
+  // a key ("K: !!opencv-matrix"), and on some files that follow one ("!m\n a: d\nD: -x") its YAML
+  // parser loops for ever (fuzz/opencv_calibration, in CI's 20 s).
+  for (std::size_t at = 0; at < text.size();) {
+    if (text[at] == '!') {
+      const std::size_t line =
+          static_cast<std::size_t>(
+              std::count(text.begin(), text.begin() + static_cast<std::ptrdiff_t>(at), '\n')) +
+          1;
+      return fmt::format("malformed YAML: a tag ('!') at the start of line {}, outside any key",
+                         line);
+    }
+    const std::size_t eol = text.find('\n', at);
+    if (eol == std::string_view::npos) break;
+    at = eol + 1;
+  }
   return std::nullopt;
 }
 

@@ -95,6 +95,11 @@ TEST(FileStorage, RefusesWhatCrashesOpenCvsParserWithTheReason) {
        "malformed XML: a carriage return without a line feed after the '=' at offset 7"},
       {"<?xml version=\"1.0\"?>\n<opencv_storage>\n<a type_id= \r\"x\">1</a></opencv_storage>",
        "malformed XML: a carriage return without a line feed after the '=' at offset 49"},
+      // fuzz/opencv_calibration (a CI run's 20 s): OpenCV's YAML parser never returned.
+      {"%YAML:1.0\n---\n!m\n   owt: d\nD1:-'!op8.62\n",
+       "malformed YAML: a tag ('!') at the start of line 3, outside any key"},
+      {"%YAML:1.0\n---\n!m\n a: d\nD: -x\n",
+       "malformed YAML: a tag ('!') at the start of line 3, outside any key"},
   };
   const fs::path dir = sarpd::testing::testDirectory();
   for (const auto& [text, reason] : cases) {
@@ -109,6 +114,8 @@ TEST(FileStorage, AnEqualsSignOutsideATagIsNotRefused) {
   EXPECT_EQ(crashesOpenCvParser(kValidXml), std::nullopt);
   EXPECT_EQ(crashesOpenCvParser(kValidYaml), std::nullopt);
   EXPECT_EQ(crashesOpenCvParser("%YAML:1.0\n---\nbase64: YWJjZA=="), std::nullopt);
+  // Tags after a key, as OpenCV writes them, are not refused.
+  EXPECT_EQ(crashesOpenCvParser("%YAML:1.0\n---\nM: !!opencv-matrix\n   rows: 1\n"), std::nullopt);
   EXPECT_EQ(crashesOpenCvParser("<?xml version=\"1.0\"?>\n<a>x</a> y="), std::nullopt);
   // CRLF line ends, and an '=' before a CRLF, are a file from Windows, not a crash.
   EXPECT_EQ(crashesOpenCvParser("<?xml version=\"1.0\"?>\r\n<a b=\r\n\"x\">1</a>\r\n"),
