@@ -54,12 +54,16 @@ std::optional<std::string> crashesOpenCvParser(std::string_view text) {
   // between): the XML parser takes it for the end of the line and, on the file's last line, reads
   // a next line that is not there (fuzz/opencv_calibration, in CI's 20 s: "<?xml v=\r\"op0e").
   // Lone carriage returns elsewhere, and CRLF line ends, parse or fail cleanly.
+  // The same after line breaks: "<?xml v=\r\n\r\r..." crashed it too (CI's 20 s, 2026-12-24), so
+  // every space, tab and line break after an '=' is looked at.
   for (std::size_t eq = text.find('='); eq != std::string_view::npos; eq = text.find('=', eq + 1)) {
-    const std::size_t next = text.find_first_not_of(" \t", eq + 1);
-    if (next != std::string_view::npos && text[next] == '\r' &&
-        (next + 1 == text.size() || text[next + 1] != '\n'))
-      return fmt::format(
-          "malformed XML: a carriage return without a line feed after the '=' at offset {}", eq);
+    for (std::size_t at = eq + 1;
+         at < text.size() && std::string_view(" \t\r\n").find(text[at]) != std::string_view::npos;
+         ++at) {
+      if (text[at] == '\r' && (at + 1 == text.size() || text[at + 1] != '\n'))
+        return fmt::format(
+            "malformed XML: a carriage return without a line feed after the '=' at offset {}", eq);
+    }
   }
   // A tag on a line of its own at the top level ('!m' in column 0): OpenCV writes tags only after
   // a key ("K: !!opencv-matrix"), and on some files that follow one ("!m\n a: d\nD: -x") its YAML

@@ -95,6 +95,9 @@ TEST(FileStorage, RefusesWhatCrashesOpenCvsParserWithTheReason) {
        "malformed XML: a carriage return without a line feed after the '=' at offset 7"},
       {"<?xml version=\"1.0\"?>\n<opencv_storage>\n<a type_id= \r\"x\">1</a></opencv_storage>",
        "malformed XML: a carriage return without a line feed after the '=' at offset 49"},
+      // fuzz/opencv_calibration (CI's 20 s, 2026-12-24): the same after a CRLF.
+      {std::string("<?xml v=\r\n\r\r\r\rc\r l\r\r"),
+       "malformed XML: a carriage return without a line feed after the '=' at offset 7"},
       // fuzz/opencv_calibration (a CI run's 20 s): OpenCV's YAML parser never returned.
       {"%YAML:1.0\n---\n!m\n   owt: d\nD1:-'!op8.62\n",
        "malformed YAML: a tag ('!') at the start of line 3, outside any key"},
