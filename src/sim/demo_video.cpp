@@ -6,13 +6,14 @@
 #include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
+#include <sarpd/render/hud.hpp>
 #include <sarpd/sim/demo_video.hpp>
 
 namespace sarpd::sim {
 namespace {
 
-// The labels' text is sized to the frame: 0.6 of Hershey's scale at a 576-row display.
-constexpr double kLabelScaleAt576 = 0.6;
+// The labels' text is the HUD's, sized to the display as the HUD is, and a fifth larger.
+constexpr double kLabelOverHud = 1.2;
 
 cv::Mat asBgr(const cv::Mat& image) {
   if (image.channels() == 3) return image;
@@ -30,8 +31,9 @@ void drawEyesAtHalfSize(const cv::Mat& left, const cv::Mat& right, cv::Mat targe
 
 // A label on a dark box, at `origin` (its top left), sized for a display `display_rows` high.
 void drawLabel(cv::Mat& frame, const std::string& text, cv::Point origin, int display_rows) {
-  const double scale = kLabelScaleAt576 * display_rows / 576.0;
-  const int thickness = std::max(1, static_cast<int>(std::lround(display_rows / 576.0)));
+  const render::HudOptions hud = render::hudOptionsFor(cv::Size(1, display_rows));
+  const double scale = kLabelOverHud * hud.font_scale;
+  const int thickness = hud.thickness;
   int baseline = 0;
   const cv::Size size =
       cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, scale, thickness, &baseline);
