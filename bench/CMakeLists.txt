@@ -60,3 +60,12 @@ target_link_libraries(sarpd-bench-sim PRIVATE sarpd::sim_pipeline sarpd::sim sar
                                               benchmark::benchmark_main)
 set_target_properties(sarpd-bench-sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}")
 sarpd_set_warnings(sarpd-bench-sim)
+
+#   build/release/sarpd-bench-file-storage  opening an OpenCV file with its trial parse, and without
+add_executable(sarpd-bench-file-storage file_storage_bench.cpp)
+target_link_libraries(sarpd-bench-file-storage PRIVATE sarpd::file_storage sarpd::common
+                                                       opencv_core benchmark::benchmark
+                                                       benchmark::benchmark_main)
+set_target_properties(sarpd-bench-file-storage PROPERTIES RUNTIME_OUTPUT_DIRECTORY
+                                                          "${PROJECT_BINARY_DIR}")
+sarpd_set_warnings(sarpd-bench-file-storage)

@@ -41,7 +41,10 @@ rm -rf "$build/logs"
 mkdir -p "$build/artifacts" "$build/logs"
 # LeakSanitizer on: a parser that leaks on bad input fails. The suppression files hold only
 # what docs/hardening.md gives a reason for.
-export ASAN_OPTIONS="detect_leaks=1:suppressions=$PWD/tests/sanitizers/asan.supp"
+# A 16 MB quarantine, not ASan's 256 MB: every OpenCV file is parsed once in a forked child
+# (openFileStorageForReading), fork's cost grows with the process's memory, and the default
+# quarantine's 400 MB made opencv_calibration 2.4 times slower (docs/hardening.md).
+export ASAN_OPTIONS="detect_leaks=1:quarantine_size_mb=16:suppressions=$PWD/tests/sanitizers/asan.supp"
 export LSAN_OPTIONS="suppressions=$PWD/tests/sanitizers/lsan.supp"
 export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$PWD/tests/sanitizers/ubsan.supp"
 

@@ -1,5 +1,5 @@
 sarpd_add_module(common
-  SOURCES error.cpp inside_folder.cpp data_dir.cpp
+  SOURCES error.cpp inside_folder.cpp data_dir.cpp child_process_call.cpp
   PUBLIC_DEPS Eigen3::Eigen
   PRIVATE_DEPS fmt::fmt)
 # The source tree's data/ folder, in this one file only (common/data_dir.hpp says why).
@@ -8,6 +8,7 @@ set_source_files_properties(data_dir.cpp PROPERTIES
 
 if(SARPD_BUILD_TESTS)
   sarpd_add_test(common_test SOURCES error_test.cpp inside_folder_test.cpp data_dir_test.cpp
+                                     child_process_call_test.cpp
                  DEPS sarpd::common)
 endif()
 
@@ -17,7 +18,7 @@ sarpd_add_module(file_storage
   PUBLIC_DEPS sarpd::common opencv_core
   PRIVATE_DEPS fmt::fmt)
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS sarpd::file_storage)
+  sarpd_add_test(file_storage_test SOURCES file_storage_test.cpp DEPS sarpd::file_storage fmt::fmt)
 endif()
 
 # The JSON vocabulary of sarpd's files (poses, joints, stamps; errors naming file and field).

@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <sarpd/common/child_process_call.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/common/file_storage.hpp>
 
@@ -84,21 +85,10 @@ std::optional<std::string> crashesOpenCvParser(std::string_view text) {
   return std::nullopt;
 }
 
-cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
-  const std::string file = path.string();
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw Error::inFile(file, "", "cannot open file (no such file)");
-  }
-  if (std::filesystem::file_size(path, ec) == 0 && !ec) throw Error::inFile(file, "", "empty file");
-  // OpenCV 4.6's XML parser dereferences a null pointer on some malformed files (found by
-  // fuzz/tooltrack_files), so those are refused before it sees them.
-  {
-    std::ifstream in(path, std::ios::binary);
-    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-    if (const std::optional<std::string> why = crashesOpenCvParser(text))
-      throw Error::inFile(file, "", *why);
-  }
+namespace {
+
+// OpenCV's parse of the file, with its exceptions turned into the file's sarpd::Error.
+cv::FileStorage parseFileStorage(const std::string& file) {
   cv::FileStorage fs;
   try {
     if (!fs.open(file, cv::FileStorage::READ)) {
@@ -115,6 +105,60 @@ cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
     throw Error::inFile(file, "", fmt::format("malformed OpenCV FileStorage file: {}", e.what()));
   }
   return fs;
+}
+
+// OpenCV 4.6's parsers crash or loop for ever on some malformed files, and the fuzz targets find
+// new shapes of both faster than rules can name them. So the file is parsed once in a child
+// process first: a crash or an endless loop there becomes the file's sarpd::Error here.
+void trialParseInChildProcess(const std::string& file, double time_limit_s) {
+  const ChildCallResult trial =
+      callInChildProcess([&] { (void)parseFileStorage(file); }, time_limit_s);
+  switch (trial.status) {
+    case ChildCallStatus::kReturned:
+      return;
+    case ChildCallStatus::kThrew:
+      throw Error(trial.message);  // parseFileStorage's own "<file>: ..." message
+    case ChildCallStatus::kCrashed:
+      throw Error::inFile(
+          file, "",
+          fmt::format("malformed OpenCV FileStorage file: OpenCV's parser crashed on it ({})",
+                      trial.message));
+    case ChildCallStatus::kTimedOut:
+      throw Error::inFile(file, "",
+                          fmt::format("malformed OpenCV FileStorage file: OpenCV's parser did not "
+                                      "finish on it ({}); it loops for ever on some malformed "
+                                      "files",
+                                      trial.message));
+  }
+}
+
+}  // namespace
+
+double fileStorageParseTimeLimit(std::uintmax_t file_bytes) {
+  // docs/hardening.md: the largest file sarpd ships (a recording's 490 kB of kinematics, 3 s
+  // here) parses in under 0.1 s in the fuzz build, and a calibration in about a millisecond;
+  // libFuzzer's inputs (at most 64 kB, 1.3 s) stay well inside its 10 s timeout.
+  return 1.0 + 4.0 * static_cast<double>(file_bytes) / 1e6;
+}
+
+cv::FileStorage openFileStorageForReading(const std::filesystem::path& path) {
+  const std::string file = path.string();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error::inFile(file, "", "cannot open file (no such file)");
+  }
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (bytes == 0 && !ec) throw Error::inFile(file, "", "empty file");
+  // The shapes known to crash or hang OpenCV 4.6's parsers are refused with their reason; the
+  // trial parse in a child process catches the shapes nobody has named yet.
+  {
+    std::ifstream in(path, std::ios::binary);
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    if (const std::optional<std::string> why = crashesOpenCvParser(text))
+      throw Error::inFile(file, "", *why);
+  }
+  trialParseInChildProcess(file, fileStorageParseTimeLimit(ec ? 0 : bytes));
+  return parseFileStorage(file);
 }
 
 }  // namespace sarpd

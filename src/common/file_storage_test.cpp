@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <sarpd/common/error.hpp>
@@ -123,6 +124,35 @@ TEST(FileStorage, AnEqualsSignOutsideATagIsNotRefused) {
   // CRLF line ends, and an '=' before a CRLF, are a file from Windows, not a crash.
   EXPECT_EQ(crashesOpenCvParser("<?xml version=\"1.0\"?>\r\n<a b=\r\n\"x\">1</a>\r\n"),
             std::nullopt);
+}
+
+TEST(FileStorage, AParserHangNoRuleNamesIsAnErrorAfterTheTimeLimit) {
+  // fuzz/opencv_calibration (make test-fuzz on a fresh clone, 2026-12-24): OpenCV 4.6's YAML
+  // parser never returned on this file, which no rule of crashesOpenCvParser names ('---' and a
+  // key on one line, bytes above 0x7f after 'dt:'). The trial parse in a child process ends it.
+  const std::string text =
+      std::string(
+          "%YAML:1.0\n"
+          "---h: 4\n"
+          "boa-d_Height: 11\n"
+          "square_Size: 1.5000000000000000e+00\n"
+          "FixAspectRatio: 1.\n"
+          "flagValue: 6\n"
+          "M1: !!opencv-matrix\n"
+          "   rows: 3\n"
+          "   cols: 3\n"
+          "   dt: ") +
+      std::string(9, '\x89') +
+      "96877184e-01, ,3.31674532868, -4.7201323534539453e+03, 0., 8.6240215746974980e+02, "
+      "2.701231460571280. ]\n";
+  ASSERT_EQ(crashesOpenCvParser(text), std::nullopt);
+  const fs::path file = writeText(sarpd::testing::testDirectory() / "hang.yaml", text);
+  EXPECT_EQ(errorOf([&] { (void)openFileStorageForReading(file); }),
+            file.string() +
+                ": malformed OpenCV FileStorage file: OpenCV's parser did not finish on it (ran "
+                "past " +
+                fmt::format("{:g}", fileStorageParseTimeLimit(text.size())) +
+                " s); it loops for ever on some malformed files");
 }
 
 // A file cut short anywhere (a copy that stopped, a full disk) must give an error, not a crash:
