@@ -63,6 +63,7 @@ bench: build
 	./build/release/sarpd-bench-camera --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./build/release/sarpd-bench-window --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 	./build/release/sarpd-bench-acquisition --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
+	./build/release/sarpd-bench-file-storage --benchmark_repetitions=3 --benchmark_report_aggregates_only=true
 
 format:
 	git ls-files '*.hpp' '*.cpp' | xargs clang-format -i
