@@ -1,5 +1,6 @@
 #include <random>
 #include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -133,7 +134,11 @@ TEST(CameraInfo, BadInfosNameTheCameraAndField) {
   expectError([&] { (void)stereoRigFromCameraInfos(mono, mono); },
               "CameraInfo[right].projection_matrix: ");
 
-  auto [left, right] = cameraInfosFromStereoRig(testing::daVinciRig(), "l", "r");
+  // Named copies, not a structured binding: clang 14 cannot capture a binding in a lambda.
+  const std::pair<CameraInfo, CameraInfo> infos =
+      cameraInfosFromStereoRig(testing::daVinciRig(), "l", "r");
+  const CameraInfo& left = infos.first;
+  const CameraInfo& right = infos.second;
   CameraInfo skewed = left;
   skewed.camera_matrix(0, 1) = 0.5;
   expectError([&] { (void)cameraModelFromInfo(skewed); },

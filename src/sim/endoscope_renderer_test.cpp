@@ -474,7 +474,7 @@ TEST_F(EndoscopeRendererTest, EmptyToolMeshIsAnErrorNamingThePart) {
     EXPECT_NE(std::string(e.what()).find("tool 0 part 'marker'"), std::string::npos) << e.what();
   }
   // Empty scene meshes are allowed: that object is not drawn.
-  EXPECT_NO_THROW(EndoscopeRenderer(rig_, {}, SceneMeshes{}, cleanLook()).render(scene_));
+  EXPECT_NO_THROW((void)EndoscopeRenderer(rig_, {}, SceneMeshes{}, cleanLook()).render(scene_));
 }
 
 TEST_F(EndoscopeRendererTest, MonoCameraRendersTheLeftOnly) {
