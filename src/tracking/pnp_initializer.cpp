@@ -110,6 +110,55 @@ Pose poseFromRvecTvec(const cv::Mat& rvec, const cv::Mat& tvec) {
   return geometry::makePose(R, Vec3(tvec.at<double>(0), tvec.at<double>(1), tvec.at<double>(2)));
 }
 
+// rvec and tvec (CV_64F) of a pose, for OpenCV's extrinsic guess.
+void rvecTvecFromPose(const Pose& T, cv::Mat& rvec, cv::Mat& tvec) {
+  cv::Mat R_cv(3, 3, CV_64F);
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c)
+      R_cv.at<double>(r, c) = T.linear()(r, c);
+  cv::Rodrigues(R_cv, rvec);
+  tvec = (cv::Mat_<double>(3, 1) << T.translation().x(), T.translation().y(), T.translation().z());
+}
+
+// One RANSAC of OpenCV on normalised coordinates (K = I, no distortion; the threshold in those
+// units). With `guess`, each minimal set's iterative solve starts from it (useExtrinsicGuess).
+// The pose, or nothing; the inliers' indices into `object`.
+std::optional<Pose> ransacPose(const std::vector<cv::Point3d>& object,
+                               const std::vector<cv::Point2d>& normalised, double threshold,
+                               const PnpOptions& options, const Pose* guess,
+                               std::vector<int>& inliers, std::string& error) {
+  cv::Mat rvec;
+  cv::Mat tvec;
+  if (guess != nullptr) rvecTvecFromPose(*guess, rvec, tvec);
+  inliers.clear();
+  bool found = false;
+  try {
+    found = cv::solvePnPRansac(object, normalised, cv::Mat::eye(3, 3, CV_64F), cv::noArray(), rvec,
+                               tvec, guess != nullptr, options.ransac_iterations,
+                               static_cast<float>(threshold), options.ransac_confidence, inliers,
+                               cv::SOLVEPNP_ITERATIVE);
+  } catch (const cv::Exception& e) {
+    error = fmt::format("cv::solvePnPRansac: {}", e.what());
+    return std::nullopt;
+  }
+  if (!found || rvec.empty() || tvec.empty()) {
+    inliers.clear();
+    return std::nullopt;
+  }
+  rvec.convertTo(rvec, CV_64F);
+  tvec.convertTo(tvec, CV_64F);
+  return poseFromRvecTvec(rvec, tvec);
+}
+
+// The first of `set` that T puts behind the camera (z <= 0), if any.
+std::optional<std::size_t> firstBehindCamera(const Pose& T,
+                                             std::span<const KeypointMeasurement> keypoints,
+                                             const std::vector<std::size_t>& set) {
+  for (std::size_t i : set)
+    if ((T * keypoints[i].p_base).z() <= 0.0) return i;
+  return std::nullopt;
+}
+
 double rotationFromPrior(const Pose& T, const Pose& prior) {
   return geometry::rotationAngle(T.linear() * prior.linear().transpose());
 }
@@ -210,40 +259,47 @@ PnpResult estimateHandEyePnp(const camera::CameraModel& camera,
                                1e3 * spread, 1e3 * options.min_spread_m),
                    T_cam_base_prior, n);
 
-  // RANSAC on normalised coordinates (K = I, no distortion): the threshold in those units.
+  // RANSAC on normalised coordinates: the threshold in those units.
   const double f = std::sqrt(camera.K.fx * camera.K.fy);
-  cv::Mat rvec;
-  cv::Mat tvec;
+  const double threshold = options.ransac_threshold_px / f;
   std::vector<int> ransac_inliers;
-  bool found = false;
-  try {
-    found = cv::solvePnPRansac(object, normalised, cv::Mat::eye(3, 3, CV_64F), cv::noArray(), rvec,
-                               tvec, false, options.ransac_iterations,
-                               static_cast<float>(options.ransac_threshold_px / f),
-                               options.ransac_confidence, ransac_inliers, cv::SOLVEPNP_ITERATIVE);
-  } catch (const cv::Exception& e) {
-    return failure(PnpStatus::kRansacFailed, fmt::format("cv::solvePnPRansac: {}", e.what()),
-                   T_cam_base_prior, n);
+  std::string ransac_error;
+  std::optional<Pose> ransac =
+      ransacPose(object, normalised, threshold, options, nullptr, ransac_inliers, ransac_error);
+  const auto setOf = [&](const std::vector<int>& inliers) {
+    std::vector<std::size_t> out;
+    for (int j : inliers)
+      out.push_back(used[static_cast<std::size_t>(j)]);
+    return out;
+  };
+  // A minimal set's iterative solve can settle on the mirror pose, with the tool behind the
+  // camera (tracking_test's PnP trials met one in 100). From the prior it settles near the prior:
+  // RANSAC runs again from there, and only then is the pose refused.
+  if (ransac && ransac_inliers.size() >= options.min_inliers &&
+      firstBehindCamera(*ransac, keypoints, setOf(ransac_inliers))) {
+    std::vector<int> retry_inliers;
+    std::optional<Pose> retry = ransacPose(object, normalised, threshold, options,
+                                           &T_cam_base_prior, retry_inliers, ransac_error);
+    if (retry && retry_inliers.size() >= options.min_inliers &&
+        !firstBehindCamera(*retry, keypoints, setOf(retry_inliers))) {
+      ransac = retry;
+      ransac_inliers = std::move(retry_inliers);
+    }
   }
-  if (!found || rvec.empty() || tvec.empty() || ransac_inliers.size() < options.min_inliers)
+  if (!ransac_error.empty() && !ransac)
+    return failure(PnpStatus::kRansacFailed, ransac_error, T_cam_base_prior, n);
+  if (!ransac || ransac_inliers.size() < options.min_inliers)
     return failure(PnpStatus::kRansacFailed,
                    fmt::format("RANSAC found {} inliers of {} (threshold {} px), need {}",
-                               found ? ransac_inliers.size() : 0U, used.size(),
-                               options.ransac_threshold_px, options.min_inliers),
+                               ransac_inliers.size(), used.size(), options.ransac_threshold_px,
+                               options.min_inliers),
                    T_cam_base_prior, n);
-  rvec.convertTo(rvec, CV_64F);
-  tvec.convertTo(tvec, CV_64F);
-  Pose T = poseFromRvecTvec(rvec, tvec);
-
-  std::vector<std::size_t> set;
-  for (int j : ransac_inliers)
-    set.push_back(used[static_cast<std::size_t>(j)]);
-  for (std::size_t i : set) {
-    if ((T * keypoints[i].p_base).z() <= 0.0)
-      return failure(PnpStatus::kBehindCamera,
-                     fmt::format("the RANSAC pose puts keypoint {} behind the camera", i),
-                     T_cam_base_prior, n);
-  }
+  Pose T = *ransac;
+  std::vector<std::size_t> set = setOf(ransac_inliers);
+  if (const std::optional<std::size_t> i = firstBehindCamera(T, keypoints, set))
+    return failure(PnpStatus::kBehindCamera,
+                   fmt::format("the RANSAC pose puts keypoint {} behind the camera", *i),
+                   T_cam_base_prior, n);
 
   // Refine on the inliers in distorted pixels; re-select the inliers with the refined pose.
   const double threshold_sq = options.ransac_threshold_px * options.ransac_threshold_px;
