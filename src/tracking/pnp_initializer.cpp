@@ -273,8 +273,8 @@ PnpResult estimateHandEyePnp(const camera::CameraModel& camera,
     return out;
   };
   // A minimal set's iterative solve can settle on the mirror pose, with the tool behind the
-  // camera (tracking_test's PnP trials met one in 100). From the prior it settles near the prior:
-  // RANSAC runs again from there, and only then is the pose refused.
+  // camera (a clang build of tracking_test met one in its 100 PnP trials). From the prior it
+  // settles near the prior: RANSAC runs again from there, and only then is the pose refused.
   if (ransac && ransac_inliers.size() >= options.min_inliers &&
       firstBehindCamera(*ransac, keypoints, setOf(ransac_inliers))) {
     std::vector<int> retry_inliers;
