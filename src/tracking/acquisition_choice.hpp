@@ -6,6 +6,7 @@
 
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 #include <sarpd/tracking/tool_acquisition.hpp>
+#include <sarpd/tracking/track_status.hpp>
 
 namespace sarpd::tracking::detail {
 
@@ -17,12 +18,20 @@ bool passesAcquisitionTests(const ToolAcquisitionCandidate& candidate,
                             const ToolAcquisitionResult& found, const SilhouetteScore& current,
                             const TrackerAcquisitionOptions& options, double min_score);
 
+/// Whether `candidate` shows at least lost_min_view_share of the pixels (silhouette and
+/// ignored) that the estimate (`current`) puts in view, where the tool's `status` is kLost and
+/// the estimate is its last lock; true for any other status.
+bool showsAsMuchAsTheLostLock(const ToolAcquisitionCandidate& candidate,
+                              const SilhouetteScore& current, TrackStatus status,
+                              const TrackerAcquisitionOptions& options);
+
 /// The nats chain's best when it passes the tests with min_score, else the share chain's when
-/// it passes them with share_min_score, else none (nullptr). The share chain finds a tool of
-/// which a small part is in view, but takes a wrong lock more often (docs/tracking.md). The
-/// pointer is into `found`.
+/// it passes them with share_min_score and shows as much of a lost tool as its lock, else none
+/// (nullptr). The share chain finds a tool of which a small part is in view, but takes a wrong
+/// lock more often (docs/tracking.md). The pointer is into `found`.
 const ToolAcquisitionCandidate* chooseAcquisition(const ToolAcquisitionResult& found,
                                                   const SilhouetteScore& current,
+                                                  TrackStatus status,
                                                   const TrackerAcquisitionOptions& options);
 
 }  // namespace sarpd::tracking::detail

@@ -92,6 +92,7 @@ void HandEyeTrackerOptions::validate() const {
     throw Error::inOptions(kOptions, "acquisition.share_min_score",
                            fmt::format("must be in (-1, 1], got {}", acquisition.share_min_score));
   share("acquisition.max_ignored_share", acquisition.max_ignored_share);
+  share("acquisition.lost_min_view_share", acquisition.lost_min_view_share);
   if (!(std::isfinite(acquisition.min_gain) && acquisition.min_gain >= 0.0))
     throw Error::inOptions(kOptions, "acquisition.min_gain",
                            fmt::format("must be finite and >= 0, got {}", acquisition.min_gain));

@@ -439,6 +439,10 @@ TEST(HandEyeTracker, ConstructionChecks) {
   EXPECT_EQ(testing::errorOf([&] { options.validate(); }),
             "HandEyeTrackerOptions.acquisition.max_ignored_share: must be in [0, 1], got 1.5");
   options = {};
+  options.acquisition.lost_min_view_share = -0.1;
+  EXPECT_EQ(testing::errorOf([&] { options.validate(); }),
+            "HandEyeTrackerOptions.acquisition.lost_min_view_share: must be in [0, 1], got -0.1");
+  options = {};
   options.ekf.model.gate_chi2 = -1.0;
   try {
     options.validate();

@@ -323,8 +323,8 @@ int sliverFoundIn(const ToolAcquirer& acquirer, const Sliver& sliver, const cv::
     const Pose calib = sliver.truth * geometry::se3Exp(x);
     const ToolAcquisitionResult a = acquirer.acquire(cam, bins, calib, fk);
     // What the tracker takes, the calibration its estimate.
-    const ToolAcquisitionCandidate* taken =
-        detail::chooseAcquisition(a, acquirer.score(cam, bins, calib, fk), tracker.acquisition);
+    const ToolAcquisitionCandidate* taken = detail::chooseAcquisition(
+        a, acquirer.score(cam, bins, calib, fk), TrackStatus::kInitialising, tracker.acquisition);
     const double overlap =
         taken == nullptr ? 0.0
                          : iou(acquirer.silhouette(cam, taken->T_cam_base, fk), sliver.truth_mask);

@@ -75,7 +75,7 @@ void HandEyeTracker::acquireTools(detail::TrackFrame& frame) {
     ToolTrackResult& r = frame.results[searching[i]];
     const ToolAcquisitionResult& a = found[i];
     s.last_acquisition_ns = stamp_ns;
-    const ToolAcquisitionCandidate* taken = detail::chooseAcquisition(a, current[i], o);
+    const ToolAcquisitionCandidate* taken = detail::chooseAcquisition(a, current[i], s.status, o);
     r.acquisition_score = taken != nullptr ? taken->score.normalised : a.best.normalised;
     if (taken != nullptr) {
       s.ekf.T_cam_base = taken->T_cam_base;

@@ -96,6 +96,13 @@ struct TrackerAcquisitionOptions {
   /// The search's share chain's best (ToolAcquisitionResult::candidates) is taken only when its
   /// nats chain's best fails these tests, and with this min_score instead.
   double share_min_score = 0.5;
+  /// A lost tool's estimate is its last lock, moved by the joints: the share chain's best is
+  /// taken for it only when it shows at least this share of the pixels the lock puts in view
+  /// (silhouette and ignored). A tool hidden where its lock puts it (tissue, a flap) is
+  /// otherwise "found" on a patch elsewhere that shows a part of a tool. Not for a tool
+  /// initialising, whose estimate is the calibration or an unconfirmed candidate, nor for the
+  /// nats chain, whose score grows with what it shows. 0: off.
+  double lost_min_view_share = 0.8;
   /// The covariance after an acquisition, as standard deviations.
   double acquired_sigma_translation_m = 0.004;
   double acquired_sigma_rotation_rad = 0.035;
