@@ -69,6 +69,10 @@ TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
   o.duration_s = 6.5;
   o.calibration = sarpd::davinciCalibrationFile();
   o.occlusions.push_back(parseOcclusion("PSM1:2.5:2"));
+  // Seed 2: while PSM1 is hidden, its region searches find tool-like patches elsewhere (the
+  // share chain's best at 0.44-0.54, half the pixels of the lock in view), which a lost tool
+  // must refuse (acquisition.lost_min_view_share; 8.9 mm mean without it, docs/tracking.md).
+  o.seed = 2;
   const PipelineResult r = runLockstep(o);
   ASSERT_EQ(r.summary.occlusions.size(), 1U);
   const OcclusionSummary& occ = r.summary.occlusions[0];
