@@ -7,7 +7,7 @@ Run under an X server (CTest runs it through `xvfb-run -a`):
 For each case it starts the viewer with a JSON-lines log, waits until delayed frames are shown,
 holds a movement key down for a while with xdotool (XTest: the events a keyboard gives), and reads
 the log: the key must reach the viewer, the predicted tool must move at once (by the next
-displayed frames) and the shown (delayed) tool one round trip later. Exit 0 when every case
+displayed frames) and the shown (delayed) tool one round trip after the key. Exit 0 when every case
 passes, 1 with the reasons otherwise.
 """
 
@@ -92,23 +92,43 @@ def run_case(sarpd, delay_s, layout, key, held_name, workdir):
     arm = before[-1]["selected"]
     pred0 = before[-1]["predicted"][arm]
     shown0 = before[-1]["shown"][arm]
-    t_pred = next((e["t"] for e in after if distance(e["predicted"][arm], pred0) > MOVED_M), None)
-    t_shown = next((e["t"] for e in after if distance(e["shown"][arm], shown0) > MOVED_M), None)
-    if t_pred is None or t_shown is None:
-        return [f"{layout} d={delay_s}: the tool did not move (predicted {t_pred}, shown {t_shown})"]
+    moved_pred = [distance(e["predicted"][arm], pred0) > MOVED_M for e in after]
+    moved_shown = [distance(e["shown"][arm], shown0) > MOVED_M for e in after]
+    if True not in moved_pred or True not in moved_shown:
+        return [f"{layout} d={delay_s}: the tool did not move (predicted {True in moved_pred}, "
+                f"shown {True in moved_shown})"]
+    i_pred = moved_pred.index(True)
+    i_shown = moved_shown.index(True)
+    t_pred = after[i_pred]["t"]
+    t_shown = after[i_shown]["t"]
     intervals = [b["t"] - a["t"] for a, b in zip(frames, frames[1:])]
     frame_s = sorted(intervals)[len(intervals) // 2]
     print(f"{layout} d={delay_s}: key at {t_key:.3f} s, prediction moved {t_pred - t_key:.3f} s "
-          f"later, the delayed tool {t_shown - t_pred:.3f} s after the prediction "
-          f"(display frame {1000 * frame_s:.0f} ms, {len(frames)} frames)")
-    # At once: within two displayed frames of the key (plus a control period).
-    if t_pred - t_key > 2 * frame_s + 0.02:
-        problems.append(f"{layout} d={delay_s}: the prediction moved {t_pred - t_key:.3f} s after "
-                        f"the key (frames every {frame_s:.3f} s)")
-    # After the round trip: d, give or take two displayed frames each way.
-    if abs((t_shown - t_pred) - delay_s) > 2 * frame_s + 0.05:
-        problems.append(f"{layout} d={delay_s}: the tool moved {t_shown - t_pred:.3f} s after the "
-                        f"prediction, not {delay_s} s")
+          f"later (displayed frame {i_pred + 1} after the key), the delayed tool "
+          f"{t_shown - t_key:.3f} s after the key (display frame {1000 * frame_s:.0f} ms, "
+          f"{len(frames)} frames)")
+    # Each bound is on the frames still showing the old position, not on the frame that shows the
+    # new one, so a stall of the loaded machine between two frames (CI runs tests side by side)
+    # makes the moving frame late without failing the case.
+    # At once: no frame later than two displayed frames after the key (plus a control period)
+    # still shows the prediction where it was.
+    late_pred = [e["t"] - t_key for e in after[:i_pred] if e["t"] - t_key > 2 * frame_s + 0.02]
+    if late_pred:
+        shown_at = ", ".join(f"{e['t'] - t_key:.3f}" for e in after[:i_pred + 1])
+        problems.append(f"{layout} d={delay_s}: {late_pred[-1]:.3f} s after the key the prediction "
+                        f"had not moved (frames every {frame_s:.3f} s; frames after the key at "
+                        f"{shown_at} s)")
+    # After the round trip: the delayed tool moves no earlier than d after the key, and no frame
+    # later than d after it (give or take two displayed frames) still shows it where it was.
+    tolerance_s = 2 * frame_s + 0.05
+    if t_shown - t_key < delay_s - tolerance_s:
+        problems.append(f"{layout} d={delay_s}: the delayed tool moved {t_shown - t_key:.3f} s "
+                        f"after the key, before the round trip of {delay_s} s")
+    late_shown = [e["t"] - t_key for e in after[:i_shown]
+                  if e["t"] - t_key > delay_s + tolerance_s]
+    if late_shown:
+        problems.append(f"{layout} d={delay_s}: {late_shown[-1]:.3f} s after the key the delayed "
+                        f"tool had not moved, not {delay_s} s")
     return problems
 
 
