@@ -218,6 +218,8 @@ TEST(LockstepPipeline, WristOffsetsMoveTheTrueToolsSlightly) {
 TEST(LockstepPipeline, TheRealisticWorldIsNotTheConsolesTwin) {
   PipelineOptions o = shortRun();
   o.duration_s = 4.0;
+  o.image_width = 360;  // half the calibration's: the world's figures, faster under ASan
+  o.image_height = 288;
   o.world.kind = WorldKind::kRealistic;
   const PipelineResult r = runLockstep(o);
   ASSERT_TRUE(r.run.world.has_value());
@@ -237,6 +239,8 @@ TEST(LockstepPipeline, TheRealisticWorldIsNotTheConsolesTwin) {
   EXPECT_GT(r.summary.kinematics_only_tip_error.all->mean, 0.2e-3);
   ASSERT_TRUE(r.summary.prediction_iou.all.has_value());
   EXPECT_GT(r.summary.prediction_iou.all->mean, 0.7);
+  std::printf("realistic: lens shift %.3f px, prediction IoU %.3f\n", *w.lens_reprojection_shift_px,
+              r.summary.prediction_iou.all->mean);
 
   o.world.kind = WorldKind::kNominal;
   const PipelineResult n = runLockstep(o);
@@ -260,6 +264,9 @@ TEST(LockstepPipeline, TheDynamicPredictorLearnsTheSlavesLagAndPredictsItsJoints
   PipelineOptions o = shortRun();
   o.duration_s = 8.0;
   o.warmup_s = 4.0;  // after the fit is usable
+  // What is checked here is the joints' (no tracker): small images give the same figures faster.
+  o.image_width = 180;
+  o.image_height = 144;
   o.world.kind = WorldKind::kRealistic;
   o.seed = 7;
   const PipelineResult setpoint = runLockstep(o);
@@ -337,6 +344,9 @@ TEST(LockstepPipeline, SameSeedSameMetricsJsonOtherSeedDiffers) {
   o.warmup_s = 0.0;
   o.handeye_error_mm = 8.0;
   o.handeye_error_deg = 4.0;
+  // Sameness does not need the full image, and three runs take long under ASan.
+  o.image_width = 180;
+  o.image_height = 144;
   const auto text = [](const PipelineResult& r) { return metricsJson(r.summary, r.run).dump(2); };
   const PipelineResult a = runLockstep(o);
   const PipelineResult b = runLockstep(o);

@@ -90,13 +90,16 @@ expect_stderr_contains "18 rows of joints for the 20 images"
 degenerate few 'import json, sys; p = sys.argv[1] + "/captures.json"; j = json.load(open(p)); j["images"] = j["images"][:2]; json.dump(j, open(p, "w"))
 q = sys.argv[1] + "/joints.csv"; l = open(q).read().splitlines(); open(q, "w").write("\n".join(l[:3]) + "\n")'
 expect_stderr_contains "only 2 usable images of 2"
+# Four captures (three are enough to calibrate), all of the first pose.
 degenerate onepose 'import json, sys, shutil; d = sys.argv[1]; j = json.load(open(d + "/captures.json"))
+j["images"] = j["images"][:4]; json.dump(j, open(d + "/captures.json", "w"))
 for im in j["images"][1:]: shutil.copy(d + "/images/000_left.png", d + "/" + im["left"])
-l = open(d + "/joints.csv").read().splitlines(); open(d + "/joints.csv", "w").write("\n".join([l[0]] + [l[1]] * 20) + "\n")'
-expect_stderr_contains "in one pose"
-expect_exit 2 "$SARPD" calibrate handeye "$SET" --out "$WORK/x.yaml" --board 7x4
+l = open(d + "/joints.csv").read().splitlines(); open(d + "/joints.csv", "w").write("\n".join([l[0]] + [l[1]] * 4) + "\n")'
+expect_stderr_contains "the 4 usable captures hold the tool in one pose"
+# The wrong board, on the two-image copy: each image is searched in vain, which takes long.
+expect_exit 2 "$SARPD" calibrate handeye "$WORK/few" --out "$WORK/x.yaml" --board 7x4
 expect_one_error_line
-expect_stderr_contains "was not found in any of the 20 images"
+expect_stderr_contains "was not found in any of the 2 images"
 expect_exit 2 "$SARPD" calibrate handeye "$WORK/none" --out "$WORK/x.yaml"
 expect_one_line_stderr
 echo "calibrate: ok"
