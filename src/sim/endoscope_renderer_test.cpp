@@ -1,5 +1,6 @@
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <epoxy/gl.h>
 #include <filesystem>
@@ -321,6 +322,19 @@ TEST_F(EndoscopeRendererTest, SameSeedAndFrameGiveTheSameImages) {
   EndoscopeRenderer c(rig_, tools, meshes_, other);
   EXPECT_GT(cv::norm(a.tissueTexture(), c.tissueTexture(), cv::NORM_L1), 0.0);
   EXPECT_EQ(cv::norm(a.tissueTexture(), makeTissueTexture(look), cv::NORM_INF), 0.0);
+}
+
+// A seed draws the same tissue whatever compiles it: each random draw is its own statement, since
+// the order in which a call's arguments are evaluated is the compiler's (GCC's last first,
+// clang's first first), and the address build is clang's. The sums were GCC 12's, release and
+// address builds alike, when the draws were made one per statement (2026-12-25).
+TEST(TissueTexture, ASeedDrawsTheSameVesselsWithEveryCompiler) {
+  EndoscopeLookOptions look;
+  look.tissue_texture_px = 256;
+  look.seed = 1;
+  const cv::Scalar sum = cv::sum(makeTissueTexture(look));
+  std::printf("tissue texture sums (B, G, R): %.0f %.0f %.0f\n", sum[0], sum[1], sum[2]);
+  EXPECT_EQ(sum, cv::Scalar(4805457.0, 5164313.0, 12056147.0, 0.0));
 }
 
 TEST_F(EndoscopeRendererTest, OutputsLeftOutStayEmptyAndTheRestIsUnchanged) {

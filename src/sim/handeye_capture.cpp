@@ -197,7 +197,10 @@ HandEyeCaptureResult recordHandEyeCaptures(const HandEyeCaptureOptions& options,
       geometry::Mat23 J_uv_p;
       (void)camera::project(world.rig.left, T_cam_board * p, &J_uv_p);
       const Eigen::Matrix2d J_uv_board = J_uv_p * T_cam_board.linear().leftCols<2>();
-      const Vec2 offset_px = options.corner_noise_px / std::sqrt(2.0) * Vec2(unit(rng), unit(rng));
+      // One draw per statement (argument order is the compiler's), v first as GCC drew them.
+      const double v = unit(rng);
+      const double u = unit(rng);
+      const Vec2 offset_px = options.corner_noise_px / std::sqrt(2.0) * Vec2(u, v);
       offsets.push_back(J_uv_board.inverse() * offset_px);
     }
     std::vector<Vec2> corners_px;

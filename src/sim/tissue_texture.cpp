@@ -49,8 +49,10 @@ void drawVessel(cv::Mat& mask, cv::RNG& rng, cv::Point2d p, double heading, doub
     width *= 0.995;
     if (depth < 2 && rng.uniform(0.0, 1.0) < 0.03) {
       const double side = rng.uniform(0.0, 1.0) < 0.5 ? -1.0 : 1.0;
-      drawVessel(mask, rng, p, heading + side * rng.uniform(0.4, 1.1), 0.6 * width,
-                 0.5 * length * rng.uniform(0.3, 1.0), depth + 1);
+      // One draw per statement, the last argument first as GCC drew them (see below).
+      const double branch_length = 0.5 * length * rng.uniform(0.3, 1.0);
+      const double branch_turn = side * rng.uniform(0.4, 1.1);
+      drawVessel(mask, rng, p, heading + branch_turn, 0.6 * width, branch_length, depth + 1);
     }
   }
 }
@@ -65,11 +67,14 @@ cv::Mat makeTissueTexture(const EndoscopeLookOptions& look) {
   const cv::Mat hue = fractalNoise(rng, n, 3, 5);
   cv::Mat vessels = cv::Mat::zeros(n, n, CV_32F);
   for (int v = 0; v < look.tissue_veins; ++v) {
-    const cv::Point2d start(rng.uniform(0.0, static_cast<double>(n)),
-                            rng.uniform(0.0, static_cast<double>(n)));
+    // One draw per statement, in the order GCC drew them as arguments (the last first), so that
+    // a seed gives the same texture with every compiler and the same as before.
+    const double start_y = rng.uniform(0.0, static_cast<double>(n));
+    const double start_x = rng.uniform(0.0, static_cast<double>(n));
     const double width = rng.uniform(0.8, 3.5) * n / 1024.0 + 0.8;
-    drawVessel(vessels, rng, start, rng.uniform(0.0, 2.0 * std::numbers::pi), width,
-               rng.uniform(0.15, 0.6) * n, 0);
+    const double length = rng.uniform(0.15, 0.6) * n;
+    const double heading = rng.uniform(0.0, 2.0 * std::numbers::pi);
+    drawVessel(vessels, rng, cv::Point2d(start_x, start_y), heading, width, length, 0);
   }
   // Vessels under a wet surface: soft edges.
   cv::GaussianBlur(vessels, vessels, cv::Size(0, 0), std::max(0.5, 1.2 * n / 1024.0));
