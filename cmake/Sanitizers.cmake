@@ -31,6 +31,15 @@ function(sarpd_tsan_serial_opencv target)
   endif()
 endfunction()
 
+# In the address build a test program's own sources compile at -O0: their work is in the
+# libraries, which stay at -O1, and test sources were 37 % of that build's compile time, which
+# -O0 about halves (docs/hardening.md). Other builds compile them as everything else.
+function(sarpd_sanitizer_test_sources target)
+  if(SARPD_SANITIZE STREQUAL "address")
+    target_compile_options(${target} PRIVATE -O0)
+  endif()
+endfunction()
+
 if(SARPD_SANITIZE STREQUAL "")
   return()
 endif()
