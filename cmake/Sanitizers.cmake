@@ -33,7 +33,8 @@ endfunction()
 
 # In the address build a test program's own sources compile at -O0: their work is in the
 # libraries, which stay at -O1, and test sources were 37 % of that build's compile time, which
-# -O0 about halves (docs/hardening.md). Other builds compile them as everything else.
+# -O0 about halves (docs/hardening.md). A test marked HEAVY (sarpd_add_test) keeps -O1: its own
+# sources draw images or run Eigen's solvers. Other builds compile them as everything else.
 function(sarpd_sanitizer_test_sources target)
   if(SARPD_SANITIZE STREQUAL "address")
     target_compile_options(${target} PRIVATE -O0)

@@ -1,7 +1,9 @@
 # Helpers that give every sarpd target the same shape:
 #   sarpd_add_module(NAME SOURCES ... PUBLIC_DEPS ... PRIVATE_DEPS ...)  -> sarpd_<name>, alias sarpd::<name>
-#   sarpd_add_test(NAME SOURCES ... DEPS ... [PROPERTIES ...])           -> a GoogleTest binary in CTest,
+#   sarpd_add_test(NAME [HEAVY] SOURCES ... DEPS ... [PROPERTIES ...])   -> a GoogleTest binary in CTest,
 #                                                                           one test per suite
+#     HEAVY: the test's own sources do heavy work (draw images, run Eigen's solvers), so they keep
+#     the libraries' optimisation in the address build (sarpd_sanitizer_test_sources)
 # Public headers live in include/sarpd/<module>/, sources and their *_test.cpp in src/<module>/.
 
 function(sarpd_set_warnings target)
@@ -30,13 +32,15 @@ function(sarpd_add_module name)
 endfunction()
 
 function(sarpd_add_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
+  cmake_parse_arguments(ARG "HEAVY" "" "SOURCES;DEPS;PROPERTIES" ${ARGN})
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_DEPS} sarpd::testing GTest::gtest GTest::gmock
                                         sarpd::test_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/tests")
   sarpd_set_warnings(${name})
   sarpd_tsan_serial_opencv(${name})
-  sarpd_sanitizer_test_sources(${name})
+  if(NOT ARG_HEAVY)
+    sarpd_sanitizer_test_sources(${name})
+  endif()
   sarpd_discover_test_suites(${name} PREFIX "${name}." PROPERTIES ${ARG_PROPERTIES})
 endfunction()

@@ -7,7 +7,7 @@ sarpd_add_module(kinematics
   PRIVATE_DEPS sarpd::file_storage nlohmann_json::nlohmann_json fmt::fmt opencv_core)
 
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(kinematics_test
+  sarpd_add_test(kinematics_test HEAVY
     SOURCES dh_test.cpp psm_test.cpp builtin_test.cpp ik_test.cpp dvrk_json_test.cpp
             tool_geometry_test.cpp tool_track_config_test.cpp tool_placement_test.cpp
     DEPS sarpd::kinematics sarpd::geometry opencv_core fmt::fmt)

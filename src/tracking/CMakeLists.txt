@@ -12,7 +12,7 @@ sarpd_add_module(tracking
   PRIVATE_DEPS fmt::fmt opencv_imgproc opencv_calib3d)
 
 if(SARPD_BUILD_TESTS)
-  sarpd_add_test(tracking_test
+  sarpd_add_test(tracking_test HEAVY
     SOURCES hand_eye_ekf_test.cpp hand_eye_window_test.cpp tool_raster_test.cpp gradient_template_test.cpp
             tool_acquisition_test.cpp acquisition_choice_test.cpp
             geometric_context_test.cpp pnp_initializer_test.cpp hand_eye_tracker_test.cpp
