@@ -1,7 +1,7 @@
 # The two entry points of the README. Each does all set-up on a fresh Debian 12 machine.
 #   make demo   install dependencies, build the `sarpd` program (release) and nothing else, run
 #               `sarpd demo` on the simulator
-#   make test   install dependencies, one build (ASan + UBSan, warnings are errors,
+#   make test   install dependencies, one build (clang, ASan + UBSan, warnings are errors,
 #               docs/hardening.md) and every unit, integration, CLI, ROS and lint test in it
 # And what CI runs (.ci/run):
 #   make ci     make test, then the ThreadSanitizer build with the threaded tests, then each fuzz
