@@ -5,6 +5,7 @@
 // - arm (share/kinematic/psm.json):   "DH": {"convention": "modified", "joints": [3 joints]}
 // - tool (share/tool/*.json):          "DH" with 3 joints, "jaw": {"qmin", "qmax"},
 //                                      "tooltip-offset" or "tooltip_offset" (4x4)
+// - ECM (share/arm/ECM.json):         "DH": {"convention": "modified", "links": [4 links]}
 // - older one-file-per-arm (share/psm-large-needle-driver.json): "DH": {"links": [6 or 7 links]}
 //   with "convention" in each link, "tooltip-offset", and limits only in "tool-joint-limit"
 //   (7 values, degrees and mm; the 7th is the jaw) if at all. A 7th link is the jaw's and is not
@@ -17,6 +18,7 @@
 
 #include <filesystem>
 
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/kinematics/psm.hpp>
 
 namespace sarpd::kinematics {
@@ -30,6 +32,10 @@ struct DvrkPsmDefinition {
 };
 /// The older one-file-per-arm format, giving both the arm and the tool.
 [[nodiscard]] DvrkPsmDefinition readDvrkPsmJson(const std::filesystem::path& file);
+
+/// The ECM's 4 joints (yaw, pitch, insertion, roll); unnamed joints get those names. The
+/// structure is Ecm's to check.
+[[nodiscard]] EcmDefinition readDvrkEcmJson(const std::filesystem::path& file);
 
 /// dVRK's pi/4 snapping: v itself unless it is within 1e-4 of k * pi/4.
 [[nodiscard]] double snapToQuarterPi(double v);
