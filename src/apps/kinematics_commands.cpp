@@ -1,4 +1,5 @@
-// `sarpd kinematics {list,fk,ik}`: forward and inverse kinematics of a PSM from the command line.
+// `sarpd kinematics {list,fk,ik,ecm}`: forward and inverse kinematics of a PSM, and the
+// endoscope arm's (ECM's) forward kinematics, from the command line.
 
 #include <charconv>
 #include <cmath>
@@ -16,6 +17,7 @@
 #include <sarpd/geometry/se3.hpp>
 #include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/kinematics/dvrk_json.hpp>
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/kinematics/ik.hpp>
 #include <sarpd/kinematics/psm.hpp>
 
@@ -157,7 +159,8 @@ void runList(bool as_json) {
     for (const std::string& t : kin::builtinToolNames()) {
       tools.push_back({{"name", t}, {"aliases", kin::builtinToolAliases(t)}});
     }
-    std::cout << json{{"arms", arms}, {"tools", tools}}.dump(2) << "\n";
+    std::cout << json{{"arms", arms}, {"tools", tools}, {"ecms", kin::builtinEcmNames()}}.dump(2)
+              << "\n";
     return;
   }
   fmt::print("arms:\n");
@@ -169,6 +172,9 @@ void runList(bool as_json) {
     const std::vector<std::string> aliases = kin::builtinToolAliases(t);
     fmt::print("  {:<12} (also {})\n", t, fmt::join(aliases, ", "));
   }
+  fmt::print("endoscope arms (kinematics ecm):\n");
+  for (const std::string& e : kin::builtinEcmNames())
+    fmt::print("  {}\n", e);
 }
 
 struct FkArgs {
@@ -260,11 +266,51 @@ void runIk(const IkArgs& a) {
              r.rotation_error_rad);
 }
 
+struct EcmArgs {
+  std::string ecm;
+  std::string ecm_file;
+  std::string joints;
+  bool json = false;
+};
+
+void runEcm(const EcmArgs& a) {
+  if (!a.ecm.empty() && !a.ecm_file.empty()) throw Error("give --ecm or --ecm-file, not both");
+  const kin::Ecm ecm(a.ecm_file.empty() ? kin::builtinEcm(a.ecm.empty() ? "ECM-Classic" : a.ecm)
+                                        : kin::readDvrkEcmJson(a.ecm_file));
+  const std::vector<double> q = parseNumbers("--joints", a.joints, 4);
+  const kin::EcmJoints q4{q[0], q[1], q[2], q[3]};
+  const kin::ChainFk fk = kin::forwardKinematics(ecm.chain(), q);
+  std::vector<std::string> outside;
+  for (std::size_t i = 0; i < 4; ++i)
+    if (q[i] < ecm.lowerLimits()[i] || q[i] > ecm.upperLimits()[i])
+      outside.push_back(ecm.chain().joints[i].name);
+  const kin::Pose T_base_tip = ecm.tipPose(q4);
+  if (a.json) {
+    json links = json::object();
+    for (std::size_t i = 0; i < 4; ++i)
+      links[ecm.chain().joints[i].name] = json_fields::fromPose(fk.T_base_link[i]);
+    const json out = {{"ecm", ecm.definition().name},
+                      {"joints", q},
+                      {"outside_limits", outside},
+                      {"tip_distance_m", ecm.tipDistance(q[2])},
+                      {"T_base_tip", json_fields::fromPose(T_base_tip)},
+                      {"links", links}};
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+  fmt::print("{}, joints {}\n", ecm.definition().name, jointsText(q));
+  if (!outside.empty()) fmt::print("note: outside the limits: {}\n", fmt::join(outside, ", "));
+  fmt::print("T_base_tip (the endoscope's tip in the RCM frame, {:.6f} m along the shaft):\n",
+             ecm.tipDistance(q[2]));
+  printPoseText(T_base_tip);
+}
+
 }  // namespace
 
 void addKinematicsCommands(CLI::App& app) {
-  CLI::App* kinematics =
-      app.add_subcommand("kinematics", "PSM forward and inverse kinematics (dVRK arms and tools)");
+  CLI::App* kinematics = app.add_subcommand(
+      "kinematics",
+      "PSM forward and inverse kinematics (dVRK arms and tools), the ECM's forward kinematics");
   kinematics->require_subcommand(1);
 
   CLI::App* list = kinematics->add_subcommand("list", "print the built-in arms and tools");
@@ -287,6 +333,16 @@ void addKinematicsCommands(CLI::App& app) {
   ik->add_option("--seed", ik_args->seed, "q1,...,q6: the solution closest to these joints wins")
       ->capture_default_str();
   ik->callback([ik_args] { runIk(*ik_args); });
+
+  CLI::App* ecm =
+      kinematics->add_subcommand("ecm", "the endoscope arm's (ECM's) tip pose for 4 joints");
+  auto ecm_args = std::make_shared<EcmArgs>();
+  ecm->add_option("--ecm", ecm_args->ecm, "built-in ECM: ECM-Classic (the default)");
+  ecm->add_option("--ecm-file", ecm_args->ecm_file, "dVRK ECM file (share/arm/ECM.json) instead");
+  ecm->add_option("--joints", ecm_args->joints, "yaw,pitch,insertion,roll (rad; insertion in m)")
+      ->required();
+  ecm->add_flag("--json", ecm_args->json, "print one JSON object");
+  ecm->callback([ecm_args] { runEcm(*ecm_args); });
 }
 
 }  // namespace sarpd::apps

@@ -6,7 +6,7 @@ command -v python3 >/dev/null || fail "python3 is needed to check the JSON outpu
 
 # Reference FK: T_{i-1,i} = RotX(alpha) TransX(a) RotZ(theta) TransZ(d), Classic arm + LND400006.
 cat >"$WORK/ref.py" <<'PY'
-import json, math, sys
+import json, math, re, sys
 
 def dh(alpha, a, theta, d):
     ca, sa, ct, st = math.cos(alpha), math.sin(alpha), math.cos(theta), math.sin(theta)
@@ -82,8 +82,32 @@ elif cmd == "status":
 elif cmd == "same":  # T_base_tip equal to the one in file argv[2]
     other = json.load(open(sys.argv[2]))
     assert close(out["T_base_tip"], other["T_base_tip"], 0.0), (out["T_base_tip"], other["T_base_tip"])
+elif cmd == "ecm":  # the ECM's tip and links against a chain built here from dVRK's ECM.json
+    q = [float(v) for v in sys.argv[2].split(",")]
+    text = re.sub(r"//[^\n]*", "", re.sub(r"/\*.*?\*/", "", open(sys.argv[3]).read(), flags=re.S))
+    def snap(v):  # dVRK's parser: within 1e-4 of a multiple of pi/4 is that multiple
+        k = round(v / (math.pi / 4)) * (math.pi / 4)
+        return k if abs(v - k) <= 1e-4 else v
+    T = [[1 if i == j else 0 for j in range(4)] for i in range(4)]
+    names = []
+    for link, qi in zip(json.loads(text)["DH"]["links"], q):
+        if link["type"] == "revolute":
+            theta, d = snap(link["theta"]) + snap(link["offset"]) + qi, link["D"]
+        else:
+            theta, d = snap(link["theta"]), link["D"] + link["offset"] + qi
+        T = mul(T, dh(snap(link["alpha"]), link["A"], theta, d))
+        names.append(link["name"])
+        assert close(out["links"][link["name"]], T, 1e-12), link["name"]
+    assert close(out["T_base_tip"], T, 1e-12), (out["T_base_tip"], T)
+    assert sorted(out["links"]) == sorted(names), sorted(out["links"])
+    # the shaft passes through the RCM: the tip is q3 + 0.0007 m from it, along the tip's z
+    p = [T[i][3] for i in range(3)]
+    assert abs(math.sqrt(sum(v * v for v in p)) - (q[2] + 0.0007)) < 1e-12, p
+    assert abs(out["tip_distance_m"] - (q[2] + 0.0007)) < 1e-12, out["tip_distance_m"]
+    assert out["outside_limits"] == sys.argv[4:], out["outside_limits"]
 elif cmd == "list":
     assert [a["name"] for a in out["arms"]] == ["PSM-Classic", "PSM-Si"], out
+    assert out["ecms"] == ["ECM-Classic"], out
     tools = [t["name"] for t in out["tools"]]
     assert "LND400006" in tools and "LND420006" in tools, tools
     assert "LARGE_NEEDLE_DRIVER_400006" in out["tools"][tools.index("LND400006")]["aliases"]
@@ -143,6 +167,20 @@ expect_stdout_contains "status: ok"
 expect_exit 0 "$SARPD" kinematics ik --pose 0,0,-0.5,0.7071068,0.7071068,0,0 --json
 ref status clamped
 
+# --- ecm: the endoscope arm
+ECM_JSON="$DATA/dvrk-kinematics/ECM.json"
+expect_exit 0 "$SARPD" kinematics ecm --joints 0.3,-0.2,0.05,0.4 --json
+ref ecm 0.3,-0.2,0.05,0.4 "$ECM_JSON"
+expect_exit 0 "$SARPD" kinematics ecm --ecm-file "$ECM_JSON" --joints -1.2,0.9,0.2,-1.5 --json
+ref ecm -1.2,0.9,0.2,-1.5 "$ECM_JSON"
+expect_exit 0 "$SARPD" kinematics ecm --joints 0,1.3,0.3,0 --json
+ref ecm 0,1.3,0.3,0 "$ECM_JSON" pitch insertion
+expect_exit 0 "$SARPD" kinematics ecm --joints 0,0,0.1,0
+expect_stdout_contains "ECM-Classic, joints 0.000000 0.000000 0.100000 0.000000"
+expect_stdout_contains "0.100700 m along the shaft"
+expect_exit 0 "$SARPD" kinematics list
+expect_stdout_contains "ECM-Classic"
+
 # --- errors: exit 2 and one line on stderr naming the problem
 expect_error() {
   local want="$1"; shift
@@ -171,6 +209,12 @@ sed 's/"jaw"/"claw"/' "$DATA/dvrk/tool/LARGE_NEEDLE_DRIVER_400006.json" >"$WORK/
 expect_error "tool.json: jaw: missing" kinematics fk --tool-file "$WORK/tool.json" --joints "$Q"
 expect_error "give --arm or --arm-file, not both" kinematics fk --arm PSM-Si --arm-file "$WORK/PSM.json" --joints "$Q"
 expect_error "--arm-file needs --tool or --tool-file" kinematics fk --arm-file "$DATA/dvrk/kinematic/psm-classic.json" --joints "$Q"
+expect_error "unknown ECM 'ECM-Si'; built-in ECMs: ECM-Classic" kinematics ecm --ecm ECM-Si --joints 0,0,0.1,0
+expect_error "--joints: expected 4 comma-separated numbers, got 6" kinematics ecm --joints "$Q"
+expect_error "give --ecm or --ecm-file, not both" kinematics ecm --ecm ECM-Classic --ecm-file "$ECM_JSON" --joints 0,0,0.1,0
+sed 's/"prismatic"/"revolute"/' "$ECM_JSON" >"$WORK/ECM.json"
+expect_error "joint 3 (insertion): expected a prismatic joint, got revolute" kinematics ecm --ecm-file "$WORK/ECM.json" --joints 0,0,0.1,0
+expect_error "DH.links: expected 4 joints (yaw, pitch, insertion, roll), got 6" kinematics ecm --ecm-file "$DATA/dvrk/arm/psm-large-needle-driver.json" --joints 0,0,0.1,0
 # usage errors are CLI11's: exit 2
 expect_exit 2 "$SARPD" kinematics fk --arm PSM-Classic
 expect_exit 2 "$SARPD" kinematics
