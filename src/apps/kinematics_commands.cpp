@@ -267,15 +267,16 @@ void runIk(const IkArgs& a) {
 }
 
 struct EcmArgs {
-  std::string ecm;
+  std::string ecm = "ECM-Classic";
+  bool ecm_given = false;  ///< --ecm was on the command line (it conflicts with --ecm-file)
   std::string ecm_file;
   std::string joints;
   bool json = false;
 };
 
 void runEcm(const EcmArgs& a) {
-  if (!a.ecm.empty() && !a.ecm_file.empty()) throw Error("give --ecm or --ecm-file, not both");
-  const kin::Ecm ecm(a.ecm_file.empty() ? kin::builtinEcm(a.ecm.empty() ? "ECM-Classic" : a.ecm)
+  if (a.ecm_given && !a.ecm_file.empty()) throw Error("give --ecm or --ecm-file, not both");
+  const kin::Ecm ecm(a.ecm_file.empty() ? kin::builtinEcm(a.ecm)
                                         : kin::readDvrkEcmJson(a.ecm_file));
   const std::vector<double> q = parseNumbers("--joints", a.joints, 4);
   const kin::EcmJoints q4{q[0], q[1], q[2], q[3]};
@@ -337,12 +338,16 @@ void addKinematicsCommands(CLI::App& app) {
   CLI::App* ecm =
       kinematics->add_subcommand("ecm", "the endoscope arm's (ECM's) tip pose for 4 joints");
   auto ecm_args = std::make_shared<EcmArgs>();
-  ecm->add_option("--ecm", ecm_args->ecm, "built-in ECM: ECM-Classic (the default)");
+  CLI::Option* ecm_name =
+      ecm->add_option("--ecm", ecm_args->ecm, "built-in ECM")->capture_default_str();
   ecm->add_option("--ecm-file", ecm_args->ecm_file, "dVRK ECM file (share/arm/ECM.json) instead");
   ecm->add_option("--joints", ecm_args->joints, "yaw,pitch,insertion,roll (rad; insertion in m)")
       ->required();
   ecm->add_flag("--json", ecm_args->json, "print one JSON object");
-  ecm->callback([ecm_args] { runEcm(*ecm_args); });
+  ecm->callback([ecm_args, ecm_name] {
+    ecm_args->ecm_given = ecm_name->count() > 0;
+    runEcm(*ecm_args);
+  });
 }
 
 }  // namespace sarpd::apps
