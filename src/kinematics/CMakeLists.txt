@@ -1,7 +1,7 @@
 # Modified-DH chains, dVRK arm and tool definitions (built in, or read from dVRK's JSON), PSM
 # forward and inverse kinematics, tool geometry and keypoints.
 sarpd_add_module(kinematics
-  SOURCES dh.cpp psm_frames.cpp psm.cpp ecm.cpp builtin.cpp ik.cpp dvrk_json.cpp tool_geometry.cpp
+  SOURCES dh.cpp psm_frames.cpp psm.cpp ecm.cpp joint_check.cpp builtin.cpp ik.cpp dvrk_json.cpp tool_geometry.cpp
           tool_track_config.cpp tool_placement.cpp
   PUBLIC_DEPS sarpd::geometry sarpd::common
   PRIVATE_DEPS sarpd::file_storage nlohmann_json::nlohmann_json fmt::fmt opencv_core)

@@ -9,13 +9,13 @@
 #include <sarpd/kinematics/ecm.hpp>
 
 #include "chain_fk.hpp"
+#include "joint_check.hpp"
 
 namespace sarpd::kinematics {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kStructureTol = 1e-9;
 
 // The ECM's structure (dVRK's ECM.json): an RCM mechanism like the PSM's first four joints.
 constexpr std::array<double, 4> kAlpha = {kPi / 2, -kPi / 2, kPi / 2, 0.0};
@@ -24,28 +24,15 @@ constexpr std::array<JointType, 4> kType = {JointType::kRevolute, JointType::kRe
 constexpr std::array<std::string_view, 4> kNames = {"yaw", "pitch", "insertion", "roll"};
 
 void checkJoint(const DhJoint& j, std::size_t index, const std::string& owner) {
-  const auto fail = [&](const std::string& problem) {
-    throw Error(fmt::format("{}: joint {} ({}): {}", owner, index + 1, j.name, problem));
-  };
-  if (j.type != kType[index]) {
-    fail(fmt::format("expected a {} joint, got {}", jointTypeName(kType[index]),
-                     jointTypeName(j.type)));
-  }
-  for (const double v : {j.alpha, j.a, j.theta, j.d, j.offset}) {
-    if (!std::isfinite(v)) fail("DH values must be finite");
-  }
-  if (std::isnan(j.q_min) || std::isnan(j.q_max) || !(j.q_min <= j.q_max)) {
-    fail(fmt::format("limits [{}, {}] are not an interval", j.q_min, j.q_max));
-  }
-  if (std::abs(j.alpha - kAlpha[index]) > kStructureTol) {
-    fail(fmt::format("alpha = {}, expected {} for the ECM's structure", j.alpha, kAlpha[index]));
-  }
-  if (std::abs(j.a) > kStructureTol) {
-    fail(fmt::format("A = {}, expected 0: the shaft must pass through the RCM", j.a));
+  detail::checkJointBasics(j, index, owner, kType[index], kAlpha[index], "for the ECM's structure");
+  if (std::abs(j.a) > detail::kStructureTol) {
+    detail::failJoint(j, index, owner,
+                      fmt::format("A = {}, expected 0: the shaft must pass through the RCM", j.a));
   }
   // Joint 3's D is its insertion, joint 4's the endoscope's length.
-  if (index < 2 && std::abs(j.d) > kStructureTol) {
-    fail(fmt::format("D = {}, expected 0: the shaft must pass through the RCM", j.d));
+  if (index < 2 && std::abs(j.d) > detail::kStructureTol) {
+    detail::failJoint(j, index, owner,
+                      fmt::format("D = {}, expected 0: the shaft must pass through the RCM", j.d));
   }
 }
 

@@ -8,13 +8,13 @@
 #include <sarpd/kinematics/psm.hpp>
 
 #include "chain_fk.hpp"
+#include "joint_check.hpp"
 
 namespace sarpd::kinematics {
 
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-constexpr double kStructureTol = 1e-9;
 
 // The PSM structure ik() relies on (docs/kinematics.md): alpha of joints 1-6 and which lengths
 // vanish.
@@ -31,30 +31,18 @@ std::string describe(const std::string& what, const std::string& name, const std
 }
 
 void checkJoint(const DhJoint& j, std::size_t index, const std::string& owner) {
-  const auto fail = [&](const std::string& problem) {
-    throw Error(fmt::format("{}: joint {} ({}): {}", owner, index + 1, j.name, problem));
-  };
-  if (j.type != kType[index]) {
-    fail(fmt::format("expected a {} joint, got {}", jointTypeName(kType[index]),
-                     jointTypeName(j.type)));
-  }
-  for (const double v : {j.alpha, j.a, j.theta, j.d, j.offset}) {
-    if (!std::isfinite(v)) fail("DH values must be finite");
-  }
-  if (std::isnan(j.q_min) || std::isnan(j.q_max) || !(j.q_min <= j.q_max)) {
-    fail(fmt::format("limits [{}, {}] are not an interval", j.q_min, j.q_max));
-  }
-  if (std::abs(j.alpha - kAlpha[index]) > kStructureTol) {
-    fail(fmt::format("alpha = {}, expected {} for the PSM structure that ik() solves", j.alpha,
-                     kAlpha[index]));
-  }
+  detail::checkJointBasics(j, index, owner, kType[index], kAlpha[index],
+                           "for the PSM structure that ik() solves");
   // Only the wrist yaw has a link length (a6), only the roll a fixed d (the shaft, d4); joint 3's
   // d is its insertion.
-  if (index != 5 && std::abs(j.a) > kStructureTol) {
-    fail(fmt::format("A = {}, expected 0 for the PSM structure", j.a));
+  if (index != 5 && std::abs(j.a) > detail::kStructureTol) {
+    detail::failJoint(j, index, owner,
+                      fmt::format("A = {}, expected 0 for the PSM structure", j.a));
   }
-  if ((index == 0 || index == 1 || index == 4 || index == 5) && std::abs(j.d) > kStructureTol) {
-    fail(fmt::format("D = {}, expected 0 for the PSM structure", j.d));
+  if ((index == 0 || index == 1 || index == 4 || index == 5) &&
+      std::abs(j.d) > detail::kStructureTol) {
+    detail::failJoint(j, index, owner,
+                      fmt::format("D = {}, expected 0 for the PSM structure", j.d));
   }
 }
 
