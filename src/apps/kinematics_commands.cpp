@@ -279,13 +279,12 @@ void runEcm(const EcmArgs& a) {
   const kin::Ecm ecm(a.ecm_file.empty() ? kin::builtinEcm(a.ecm)
                                         : kin::readDvrkEcmJson(a.ecm_file));
   const std::vector<double> q = parseNumbers("--joints", a.joints, 4);
-  const kin::EcmJoints q4{q[0], q[1], q[2], q[3]};
   const kin::ChainFk fk = kin::forwardKinematics(ecm.chain(), q);
   std::vector<std::string> outside;
   for (std::size_t i = 0; i < 4; ++i)
     if (q[i] < ecm.lowerLimits()[i] || q[i] > ecm.upperLimits()[i])
       outside.push_back(ecm.chain().joints[i].name);
-  const kin::Pose T_base_tip = ecm.tipPose(q4);
+  const kin::Pose& T_base_tip = fk.T_base_tip;
   if (a.json) {
     json links = json::object();
     for (std::size_t i = 0; i < 4; ++i)
