@@ -305,13 +305,12 @@ EcmDefinition readDvrkEcmJson(const std::filesystem::path& file) {
   const Reader r(file);
   const DhList dh = readDh(r);
   requireCount(r, dh, 4, 4, "yaw, pitch, insertion, roll");
-  constexpr std::array<std::string_view, 4> kEcmNames = {"yaw", "pitch", "insertion", "roll"};
   EcmDefinition ecm;
   ecm.name = stemOf(file);
   ecm.source = r.file();
   for (std::size_t i = 0; i < 4; ++i) {
     ecm.joints[i] = dh.joints[i];
-    if (ecm.joints[i].name.empty()) ecm.joints[i].name = std::string(kEcmNames[i]);
+    if (ecm.joints[i].name.empty()) ecm.joints[i].name = std::string(kEcmJointNames[i]);
   }
   return ecm;
 }

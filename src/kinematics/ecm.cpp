@@ -21,7 +21,6 @@ constexpr double kPi = std::numbers::pi;
 constexpr std::array<double, 4> kAlpha = {kPi / 2, -kPi / 2, kPi / 2, 0.0};
 constexpr std::array<JointType, 4> kType = {JointType::kRevolute, JointType::kRevolute,
                                             JointType::kPrismatic, JointType::kRevolute};
-constexpr std::array<std::string_view, 4> kNames = {"yaw", "pitch", "insertion", "roll"};
 
 void checkJoint(const DhJoint& j, std::size_t index, const std::string& owner) {
   detail::checkJointBasics(j, index, owner, kType[index], kAlpha[index], "for the ECM's structure");
@@ -84,10 +83,12 @@ EcmDefinition builtinEcm(std::string_view name) {
   EcmDefinition e;
   e.name = "ECM-Classic";
   e.source = "built-in";
-  e.joints[0] = joint(kNames[0], JointType::kRevolute, kPi / 2, 0.0, kPi / 2, -1.5708, 1.5708);
-  e.joints[1] = joint(kNames[1], JointType::kRevolute, -kPi / 2, 0.0, -kPi / 2, -0.76794, 1.1344);
-  e.joints[2] = joint(kNames[2], JointType::kPrismatic, kPi / 2, 0.0, -0.3822, 0.0, 0.255);
-  e.joints[3] = joint(kNames[3], JointType::kRevolute, 0.0, 0.3829, 0.0, -1.552, 1.552);
+  e.joints[0] =
+      joint(kEcmJointNames[0], JointType::kRevolute, kPi / 2, 0.0, kPi / 2, -1.5708, 1.5708);
+  e.joints[1] =
+      joint(kEcmJointNames[1], JointType::kRevolute, -kPi / 2, 0.0, -kPi / 2, -0.76794, 1.1344);
+  e.joints[2] = joint(kEcmJointNames[2], JointType::kPrismatic, kPi / 2, 0.0, -0.3822, 0.0, 0.255);
+  e.joints[3] = joint(kEcmJointNames[3], JointType::kRevolute, 0.0, 0.3829, 0.0, -1.552, 1.552);
   return e;
 }
 

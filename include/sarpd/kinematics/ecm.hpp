@@ -28,6 +28,10 @@ struct EcmDefinition {
 /// q1 outer yaw (rad), q2 outer pitch (rad), q3 insertion (m), q4 roll (rad).
 using EcmJoints = std::array<double, 4>;
 
+/// The joints' names, as dVRK's ECM.json gives them (and given to a file's unnamed joints).
+inline constexpr std::array<std::string_view, 4> kEcmJointNames = {"yaw", "pitch", "insertion",
+                                                                   "roll"};
+
 /// J_tip_q of the ECM: the tip's local tangent [rho; theta] per joint velocity.
 using EcmTipJacobian = Eigen::Matrix<double, 6, 4>;
 
