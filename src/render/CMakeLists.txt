@@ -9,7 +9,7 @@ set(SARPD_RENDER_SHADERS
     shaders/fullscreen.vert.glsl shaders/tool.vert.glsl
     shaders/tool.frag.glsl shaders/composite.frag.glsl shaders/hud.frag.glsl
     shaders/present.frag.glsl shaders/tool_warp.vert.glsl shaders/tool_warp.frag.glsl
-    shaders/outline.vert.glsl shaders/outline.frag.glsl)
+    shaders/outline.vert.glsl shaders/outline.frag.glsl shaders/occluder.frag.glsl)
 list(TRANSFORM SARPD_RENDER_SHADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(SARPD_RENDER_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/embedded_shaders.hpp")
 sarpd_embed_shaders(OUTPUT "${SARPD_RENDER_SHADER_HEADER}" NAMESPACE sarpd::render::shaders
@@ -22,7 +22,7 @@ set(SARPD_RENDER_GL_SOURCES
     gl_check.cpp gl_context.cpp gl_objects.cpp gl_mesh.cpp gl_camera.cpp render_options.cpp
     hud.cpp tool_footprint.cpp vertex_warp.cpp silhouette_edges.cpp view_aligned_cylinder.cpp
     display_window.cpp
-    vertex_warp_pass.cpp map_composite_pass.cpp stereo_ar_renderer.cpp)
+    occluder_shader.cpp vertex_warp_pass.cpp map_composite_pass.cpp stereo_ar_renderer.cpp)
 
 sarpd_add_module(render
   SOURCES ${SARPD_RENDER_MESH_SOURCES} ${SARPD_RENDER_GL_SOURCES} "${SARPD_RENDER_SHADER_HEADER}"

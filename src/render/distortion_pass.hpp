@@ -26,6 +26,7 @@
 #include <sarpd/render/render_options.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 
+#include "occluder_shader.hpp"
 #include "tool_footprint.hpp"
 
 namespace sarpd::render::detail {
@@ -69,6 +70,8 @@ struct PassFrame {
   std::span<const Rect> canvas_rects;   ///< where in_view's tools are, merged, canvas pixels
   std::span<const Rect> display_rects;  ///< disjoint display rectangles that sample them
   bool outline = false;                 ///< a tool in view has its outline on
+  /// What the left camera sees in front of the tools (setOccluderDepth); null: drawn on top.
+  const OccluderGl* occluder = nullptr;
 };
 
 class DistortionPass {

@@ -21,6 +21,8 @@ MapCompositePass::MapCompositePass(const StereoArRendererOptions& options)
     : options_(options),
       empty_vao_(GlVertexArray::create()),
       tool_program_(GlProgram::build(shaders::kToolVert, shaders::kToolFrag, "tool")),
+      tool_occluded_program_(GlProgram::build(
+          shaders::kToolVert, withOccluderTest(shaders::kToolFrag), "tool, occluded")),
       composite_program_(
           GlProgram::build(shaders::kFullscreenVert, shaders::kCompositeFrag, "composite")) {}
 
@@ -117,11 +119,15 @@ long long MapCompositePass::draw(const PassEye& eye, const PassFrame& frame) {
   }
   state.dirty.assign(frame.canvas_rects.begin(), frame.canvas_rects.end());
   glEnable(GL_DEPTH_TEST);
-  tool_program_.use();
-  tool_program_.set("u_projection", eye.projection);
-  tool_program_.set("u_ambient", options_.ambient);
-  tool_program_.set("u_specular", options_.specular);
-  tool_program_.set("u_shininess", options_.shininess);
+  const GlProgram& tool_program = frame.occluder ? tool_occluded_program_ : tool_program_;
+  tool_program.use();
+  tool_program.set("u_projection", eye.projection);
+  tool_program.set("u_ambient", options_.ambient);
+  tool_program.set("u_specular", options_.specular);
+  tool_program.set("u_shininess", options_.shininess);
+  tool_program.set("u_left_from_eye",
+                   Eigen::Matrix4f(eye.T_eye_left.inverse().matrix().cast<float>()));
+  if (frame.occluder) setOccluderUniforms(tool_program, *frame.occluder, 3);
   // Each part once, scissored to the bounding rectangle of all: the rectangles cover every
   // part's projection, so nothing lands outside what was cleared (drawing every tool in every
   // rectangle would repeat the vertex work once per rectangle).
@@ -131,12 +137,11 @@ long long MapCompositePass::draw(const PassEye& eye, const PassFrame& frame) {
   scissor(all);
   for (const std::size_t t : frame.in_view) {
     const ToolFrameInput& input = frame.inputs[t];
-    tool_program_.set("u_colour", input.colour_rgb);
-    tool_program_.set("u_tool_code", static_cast<float>(t + 1) / 255.0F);
+    tool_program.set("u_colour", input.colour_rgb);
+    tool_program.set("u_tool_code", static_cast<float>(t + 1) / 255.0F);
     const geometry::Pose T_eye_base = eye.T_eye_left * input.T_cam_base;
     for (const ToolPartGl& part : frame.tools[t].parts) {
-      tool_program_.set("u_model_view",
-                        glViewFromVisionPose(T_eye_base * input.fk.link(part.link)));
+      tool_program.set("u_model_view", glViewFromVisionPose(T_eye_base * input.fk.link(part.link)));
       part.mesh.draw();
     }
   }
@@ -150,15 +155,21 @@ long long MapCompositePass::draw(const PassEye& eye, const PassFrame& frame) {
   composite_program_.set("u_image", 0);
   composite_program_.set("u_map", 1);
   composite_program_.set("u_canvas", 2);
-  // Per tool code (0: no tool): opacity and outline flag, looked up per canvas texel.
-  std::array<float, kMaxTools + 1> tool_alpha{};
-  std::array<float, kMaxTools + 1> tool_outline{};
+  // Per tool code (0: no tool; + 16: behind the occluder): opacity and outline flag, looked up
+  // per canvas texel.
+  constexpr std::size_t kCodes = 2 * (kMaxTools + 1);
+  constexpr std::size_t kOccluded = kMaxTools + 1;
+  std::array<float, kCodes> tool_alpha{};
+  std::array<float, kCodes> tool_outline{};
   for (const std::size_t t : frame.in_view) {
-    tool_alpha[t + 1] = std::clamp(frame.inputs[t].alpha, 0.0F, 1.0F);
+    const float alpha = std::clamp(frame.inputs[t].alpha, 0.0F, 1.0F);
+    tool_alpha[t + 1] = alpha;
+    tool_alpha[t + 1 + kOccluded] = frame.occluder ? alpha * frame.occluder->occluded_alpha : alpha;
     tool_outline[t + 1] = frame.inputs[t].outline ? 1.0F : 0.0F;
+    tool_outline[t + 1 + kOccluded] = tool_outline[t + 1];
   }
-  glUniform1fv(composite_program_.location("u_tool_alpha"), kMaxTools + 1, tool_alpha.data());
-  glUniform1fv(composite_program_.location("u_tool_outline"), kMaxTools + 1, tool_outline.data());
+  glUniform1fv(composite_program_.location("u_tool_alpha"), kCodes, tool_alpha.data());
+  glUniform1fv(composite_program_.location("u_tool_outline"), kCodes, tool_outline.data());
   composite_program_.set("u_canvas_size", Eigen::Vector2f(static_cast<float>(eye.canvas.width),
                                                           static_cast<float>(eye.canvas.height)));
   composite_program_.set("u_map_scale", state.map_scale);

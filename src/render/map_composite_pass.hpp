@@ -52,6 +52,7 @@ class MapCompositePass final : public DistortionPass {
   StereoArRendererOptions options_;
   GlVertexArray empty_vao_;
   GlProgram tool_program_;
+  GlProgram tool_occluded_program_;  ///< with the occluder test (occluder_shader.hpp)
   GlProgram composite_program_;
   std::vector<Eye> eyes_;
 };

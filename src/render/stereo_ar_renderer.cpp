@@ -3,9 +3,12 @@
 #include <cmath>
 #include <cstring>
 #include <epoxy/gl.h>
+#include <limits>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include <fmt/format.h>
 #include <opencv2/core.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -21,6 +24,7 @@
 #include "embedded_shaders.hpp"
 #include "map_composite_pass.hpp"
 #include "tool_footprint.hpp"
+#include "vertex_warp.hpp"
 #include "vertex_warp_pass.hpp"
 
 namespace sarpd::render {
@@ -61,6 +65,7 @@ struct StereoArRenderer::Impl {
   GlTexture hud;
   GlTexture layout_texture;
   GlFramebuffer layout_fbo;
+  std::optional<detail::OccluderGl> occluder;  ///< setOccluderDepth's
 
   void init(std::vector<camera::CameraModel> cameras, std::vector<geometry::Pose> T_eye_left,
             const StereoArRendererOptions& opts) {
@@ -199,7 +204,8 @@ struct StereoArRenderer::Impl {
                             .in_view = in_view,
                             .canvas_rects = canvas_rects,
                             .display_rects = display_rects,
-                            .outline = outline});
+                            .outline = outline,
+                            .occluder = occluder ? &*occluder : nullptr});
   }
 
   void drawHud(EyeGl& eye) {
@@ -307,6 +313,49 @@ void StereoArRenderer::setHud(const cv::Mat& bgra) {
   glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, bgra.cols, bgra.rows, GL_BGRA, GL_UNSIGNED_BYTE,
                   continuous.data);
   checkGl("StereoArRenderer::setHud");
+}
+
+void StereoArRenderer::setOccluderDepth(const OccluderDepth& depth) {
+  if (depth.z_left_m.empty()) {
+    impl_->occluder.reset();
+    return;
+  }
+  const camera::CameraModel& left = impl_->eyes[0].camera;
+  const cv::Mat& z = depth.z_left_m;
+  if (z.type() != CV_32FC1)
+    throw Error("StereoArRenderer::setOccluderDepth: the depth must be CV_32FC1");
+  // The same field of view: the left image resampled, to within a pixel of rounding.
+  const double expected_rows = static_cast<double>(z.cols) * left.height / left.width;
+  if (std::abs(z.rows - expected_rows) > 1.0)
+    throw Error(
+        fmt::format("StereoArRenderer::setOccluderDepth: a {}x{} depth is not the "
+                    "{}x{} left image resampled",
+                    z.cols, z.rows, left.width, left.height));
+  if (!std::isfinite(depth.margin_m) || depth.margin_m < 0.0)
+    throw Error::inOptions("OccluderDepth", "margin_m",
+                           fmt::format("must be finite and >= 0, got {}", depth.margin_m));
+  if (!(depth.occluded_alpha >= 0.0 && depth.occluded_alpha <= 1.0))
+    throw Error::inOptions("OccluderDepth", "occluded_alpha",
+                           fmt::format("must be in [0, 1], got {}", depth.occluded_alpha));
+  if (!impl_->occluder || impl_->occluder->depth.width() != z.cols ||
+      impl_->occluder->depth.height() != z.rows) {
+    impl_->occluder.emplace();
+    impl_->occluder->depth = GlTexture::create2d(z.cols, z.rows, GL_R32F, GL_NEAREST);
+  }
+  detail::OccluderGl& o = *impl_->occluder;
+  o.left = left;
+  o.left_r_max = detail::warpClampRadius(left, impl_->eyes[0].canvas);
+  o.margin_m = static_cast<float>(depth.margin_m);
+  o.occluded_alpha = static_cast<float>(depth.occluded_alpha);
+  // Not finite is unknown, as 0 is.
+  cv::Mat upload;
+  cv::patchNaNs(upload = z.clone(), 0.0);
+  upload.setTo(0.0F, upload == std::numeric_limits<float>::infinity());
+  o.depth.bind(0);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
+  glPixelStorei(GL_UNPACK_ROW_LENGTH, 0);
+  glTexSubImage2D(GL_TEXTURE_2D, 0, 0, 0, z.cols, z.rows, GL_RED, GL_FLOAT, upload.data);
+  checkGl("StereoArRenderer::setOccluderDepth");
 }
 
 FrameReport StereoArRenderer::render(std::span<const ToolFrameInput> inputs) {

@@ -434,6 +434,85 @@ TEST_P(RendererTest, BadMeshesFailAtLoadTime) {
   EXPECT_NO_THROW(checkGl("after bad meshes"));
 }
 
+/// The sum of an image's levels over a rectangle.
+double levelSum(const cv::Mat& image, const cv::Rect& r = cv::Rect()) {
+  const cv::Scalar s = cv::sum(r.empty() ? image : image(r));
+  return s[0] + s[1] + s[2];
+}
+
+// Issue 31's occluded overlay: a tool behind what the left camera sees keeps a quarter of its
+// opacity; behind nothing (or with the depth removed) it is drawn as before, bit for bit.
+TEST_P(RendererTest, AToolBehindTheOccluderDepthIsFaded) {
+  const auto tools = addTwoTools(1.0F, false);
+  const cv::Mat black_left = cv::Mat::zeros(rig_.left.height, rig_.left.width, CV_8UC3);
+  const cv::Mat black_right = cv::Mat::zeros(rig_.right.height, rig_.right.width, CV_8UC3);
+  renderer_.setImages(black_left, black_right);
+  renderer_.render(tools);
+  const cv::Mat plain_left = renderer_.readEye(Eye::kLeft);
+  const cv::Mat plain_right = renderer_.readEye(Eye::kRight);
+  ASSERT_GT(levelSum(plain_left), 1e6);
+
+  // The map at half the image's size, as the console's depth is.
+  const cv::Size half(rig_.left.width / 2, rig_.left.height / 2);
+  OccluderDepth depth{.z_left_m = cv::Mat(half, CV_32FC1, cv::Scalar(0.9)),
+                      .margin_m = 0.003,
+                      .occluded_alpha = 0.25};
+  renderer_.setOccluderDepth(depth);  // everything 0.9 m away: behind the tools
+  renderer_.render(tools);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), plain_left, cv::NORM_INF), 0.0);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kRight), plain_right, cv::NORM_INF), 0.0);
+
+  depth.z_left_m.setTo(0.02);  // tissue 2 cm from the lens: in front of both tools
+  renderer_.setOccluderDepth(depth);
+  renderer_.render(tools);
+  for (const Eye eye : {Eye::kLeft, Eye::kRight}) {
+    const double ratio =
+        levelSum(renderer_.readEye(eye)) / levelSum(eye == Eye::kLeft ? plain_left : plain_right);
+    EXPECT_NEAR(ratio, 0.25, 0.03) << "eye " << static_cast<int>(eye);
+  }
+
+  // In front over the left half of the left image only: tool 1 (left of the centre) fades,
+  // tool 0 (right of it) does not.
+  depth.z_left_m.setTo(0.0);  // 0: unknown, never in front
+  depth.z_left_m(cv::Rect(0, 0, half.width / 2, half.height)).setTo(0.02);
+  renderer_.setOccluderDepth(depth);
+  renderer_.render(tools);
+  const cv::Mat split = renderer_.readEye(Eye::kLeft);
+  const cv::Rect left_half(0, 0, rig_.left.width / 2, rig_.left.height);
+  const cv::Rect right_half(rig_.left.width / 2, 0, rig_.left.width / 2, rig_.left.height);
+  ASSERT_GT(levelSum(plain_left, left_half), 1e5);
+  ASSERT_GT(levelSum(plain_left, right_half), 1e5);
+  EXPECT_NEAR(levelSum(split, left_half) / levelSum(plain_left, left_half), 0.25, 0.05);
+  EXPECT_NEAR(levelSum(split, right_half) / levelSum(plain_left, right_half), 1.0, 0.02);
+
+  // A NaN is unknown too; an empty map draws on top again.
+  depth.z_left_m.setTo(std::numeric_limits<float>::quiet_NaN());
+  renderer_.setOccluderDepth(depth);
+  renderer_.render(tools);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), plain_left, cv::NORM_INF), 0.0);
+  renderer_.setOccluderDepth({});
+  renderer_.render(tools);
+  EXPECT_EQ(cv::norm(renderer_.readEye(Eye::kLeft), plain_left, cv::NORM_INF), 0.0);
+}
+
+TEST_P(RendererTest, ABadOccluderDepthIsRefused) {
+  const cv::Size half(rig_.left.width / 2, rig_.left.height / 2);
+  EXPECT_THROW(renderer_.setOccluderDepth({.z_left_m = cv::Mat(half, CV_8UC1, cv::Scalar(0))}),
+               Error);
+  EXPECT_THROW(renderer_.setOccluderDepth({.z_left_m = cv::Mat(100, 300, CV_32FC1, cv::Scalar(0))}),
+               Error);
+  try {
+    renderer_.setOccluderDepth(
+        {.z_left_m = cv::Mat(half, CV_32FC1, cv::Scalar(0)), .margin_m = -1.0});
+    FAIL() << "accepted a negative margin";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("OccluderDepth.margin_m"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW(renderer_.setOccluderDepth(
+                   {.z_left_m = cv::Mat(half, CV_32FC1, cv::Scalar(0)), .occluded_alpha = 1.5}),
+               Error);
+}
+
 INSTANTIATE_TEST_SUITE_P(Methods, RendererTest,
                          ::testing::Values(DistortionMethod::kVertexWarp,
                                            DistortionMethod::kMapComposite),

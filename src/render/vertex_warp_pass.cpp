@@ -42,6 +42,8 @@ bool inFrontOf(const std::pair<Eigen::Vector3f, Eigen::Vector3f>& bounds,
 VertexWarpPass::VertexWarpPass(const StereoArRendererOptions& options)
     : options_(options),
       warp_program_(GlProgram::build(shaders::kToolWarpVert, shaders::kToolWarpFrag, "tool warp")),
+      warp_occluded_program_(GlProgram::build(
+          shaders::kToolWarpVert, withOccluderTest(shaders::kToolWarpFrag), "tool warp, occluded")),
       outline_program_(GlProgram::build(shaders::kOutlineVert, shaders::kOutlineFrag, "outline")) {}
 
 void VertexWarpPass::addEye(PassEye& eye, const camera::DistortionMaps& /*maps*/) {
@@ -153,18 +155,22 @@ long long VertexWarpPass::draw(const PassEye& eye, const PassFrame& frame) {
   // outward, counter-clockwise face arrives clockwise.
   glFrontFace(GL_CW);
   glCullFace(GL_BACK);
-  warp_program_.use();
-  setWarpUniformsFromVisionCamera(eye);
-  warp_program_.set("u_ambient", options_.ambient);
-  warp_program_.set("u_specular", options_.specular);
-  warp_program_.set("u_shininess", options_.shininess);
+  const GlProgram& program = frame.occluder ? warp_occluded_program_ : warp_program_;
+  program.use();
+  setWarpUniformsFromVisionCamera(program, eye);
+  program.set("u_ambient", options_.ambient);
+  program.set("u_specular", options_.specular);
+  program.set("u_shininess", options_.shininess);
+  // The fragments' points in the left camera, for the occluder test.
+  program.set("u_left_from_eye", Eigen::Matrix4f(eye.T_eye_left.inverse().matrix().cast<float>()));
+  if (frame.occluder) setOccluderUniforms(program, *frame.occluder, 3);
   for (const Item& item : items) {
     const ToolFrameInput& input = frame.inputs[item.tool];
     const float alpha = std::clamp(input.alpha, 0.0F, 1.0F);
     // Nothing to blend: skipping keeps alpha = 0 bit-exact.
     if (alpha <= 0.0F) continue;
-    warp_program_.set("u_colour", input.colour_rgb);
-    warp_program_.set("u_alpha", alpha);
+    program.set("u_colour", input.colour_rgb);
+    program.set("u_alpha", alpha);
     glStencilFunc(GL_NOTEQUAL, static_cast<GLint>((item.tool + 1) | (slice << 4)), 0xFF);
     if (item.warp->cull) {
       glEnable(GL_CULL_FACE);
@@ -173,7 +179,7 @@ long long VertexWarpPass::draw(const PassEye& eye, const PassFrame& frame) {
     }
     // The vision pose as is: the shader projects vision camera-frame points itself.
     const Eigen::Matrix4f model_view = item.T_eye_link.matrix().cast<float>();
-    glUniformMatrix4fv(warp_program_.location("u_model_view"), 1, GL_FALSE, model_view.data());
+    glUniformMatrix4fv(program.location("u_model_view"), 1, GL_FALSE, model_view.data());
     if (item.warp->cylinder) {
       GlMesh& mesh = item.warp->eye_meshes[eye.index];
       mesh.updateVertices(item.view_mesh);
@@ -252,9 +258,9 @@ long long VertexWarpPass::draw(const PassEye& eye, const PassFrame& frame) {
   return pixels;
 }
 
-void VertexWarpPass::setWarpUniformsFromVisionCamera(const PassEye& eye) const {
+void VertexWarpPass::setWarpUniformsFromVisionCamera(const GlProgram& program,
+                                                     const PassEye& eye) const {
   const camera::CameraModel& c = eye.camera;
-  const GlProgram& program = warp_program_;
   glUniform4f(program.location("u_intrinsics"), static_cast<float>(c.K.fx),
               static_cast<float>(c.K.fy), static_cast<float>(c.K.cx), static_cast<float>(c.K.cy));
   std::array<float, 8> k{};

@@ -63,10 +63,11 @@ class VertexWarpPass final : public DistortionPass {
 
   /// tool_warp.vert.glsl's camera uniforms from the eye's vision camera model: the shader
   /// projects vision camera-frame points with the lens model itself (no GL projection matrix).
-  void setWarpUniformsFromVisionCamera(const PassEye& eye) const;
+  void setWarpUniformsFromVisionCamera(const GlProgram& program, const PassEye& eye) const;
 
   StereoArRendererOptions options_;
   GlProgram warp_program_;
+  GlProgram warp_occluded_program_;  ///< with the occluder test (occluder_shader.hpp)
   GlProgram outline_program_;
   std::vector<Eye> eyes_;
   std::vector<std::vector<Part>> tools_;

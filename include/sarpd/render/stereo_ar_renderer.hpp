@@ -41,6 +41,17 @@ struct FrameReport {
   long long composited_pixels = 0;
 };
 
+/// What the left camera sees in front of the tools (issue 31's occluded overlay): a tool's point
+/// that lies more than margin_m behind it is drawn with occluded_alpha of its opacity (its
+/// outline stays), in both eyes (the right eye's points are looked up in the left camera).
+struct OccluderDepth {
+  /// CV_32FC1, the left image resampled to any size (camera::DepthMap's z_left_m): z (m, along
+  /// the left camera's axis) of what is seen at each pixel, 0 (or not finite) where unknown.
+  cv::Mat z_left_m;
+  double margin_m = 0.003;
+  double occluded_alpha = 0.25;  ///< in [0, 1]
+};
+
 class StereoArRenderer {
  public:
   /// A stereo endoscope: both images must have the calibration's size.
@@ -74,6 +85,11 @@ class StereoArRenderer {
   /// The HUD image (premultiplied BGRA, hud.hpp's renderHud) drawn at the top-left corner of each
   /// eye from now on; an empty image removes it. Uploaded only here.
   void setHud(const cv::Mat& bgra_premultiplied);
+
+  /// The depth the next renders test the tools against (uploaded here); an empty z_left_m draws
+  /// them on top again. Throws sarpd::Error for a map that is not CV_32FC1 or has another aspect
+  /// than the left image (by more than a pixel), or a margin or opacity out of range.
+  void setOccluderDepth(const OccluderDepth& depth);
 
   /// Draws both eyes into their offscreen targets. No glFinish: call finish() to wait.
   FrameReport render(std::span<const ToolFrameInput> tools);

@@ -8,7 +8,7 @@ uniform sampler2D u_map;     // RGBA8: (canvas pixel - display pixel), 16-bit fi
 uniform float u_map_scale;   // fixed-point units per pixel
 uniform float u_map_offset;  // the code of a zero offset; 65535: no canvas pixel
 uniform sampler2D u_canvas;  // lit tool colour (rgb), tool code (a * 255; 0: no tool)
-const int kCodes = 16;       // kMaxTools + 1 (distortion_pass.hpp)
+const int kCodes = 32;  // 2 (kMaxTools + 1) (distortion_pass.hpp): + 16 behind an occluder
 uniform float u_tool_alpha[kCodes];    // opacity per code (0 for code 0)
 uniform float u_tool_outline[kCodes];  // 1: the tool gets the outline
 uniform vec2 u_canvas_size;

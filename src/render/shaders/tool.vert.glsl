@@ -6,13 +6,16 @@ layout(location = 0) in vec3 a_position;  // link frame, metres
 layout(location = 1) in vec3 a_normal;
 uniform mat4 u_model_view;  // link -> GL eye
 uniform mat4 u_projection;  // glProjectionFromVisionIntrinsics of the pinhole canvas
+uniform mat4 u_left_from_eye;  // this eye's camera -> the left camera, vision frames
 uniform vec3 u_colour;      // linear RGB of the tool
 uniform float u_ambient;
 uniform float u_specular;
 uniform float u_shininess;
 out vec3 v_colour;
+out vec3 v_p_left;  // for the occluded overlay (occluder.frag.glsl)
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
+  v_p_left = (u_left_from_eye * vec4(p.x, -p.y, -p.z, 1.0)).xyz;  // GL eye -> vision
   // Rigid model-view: the rotation part transforms normals.
   vec3 n = normalize(mat3(u_model_view) * a_normal);
   vec3 v = normalize(-p.xyz);

@@ -5,6 +5,7 @@
 layout(location = 0) in vec3 a_position;  // link frame, metres
 layout(location = 1) in vec3 a_normal;
 uniform mat4 u_model_view;   // link -> this eye's camera, vision frame (x right, y down, z ahead)
+uniform mat4 u_left_from_eye;  // this eye's camera -> the left camera, vision frames
 uniform vec4 u_intrinsics;   // fx, fy, cx, cy of the display image
 uniform float u_k[8];        // k1 k2 p1 p2 k3 k4 k5 k6, OpenCV's order (unused ones are 0)
 uniform float u_r_max;       // clamp radius of the normalised coordinates (vertex_warp.hpp)
@@ -15,8 +16,10 @@ uniform float u_ambient;
 uniform float u_specular;
 uniform float u_shininess;
 out vec3 v_colour;
+out vec3 v_p_left;  // for the occluded overlay (occluder.frag.glsl)
 void main() {
   vec4 p = u_model_view * vec4(a_position, 1.0);
+  v_p_left = (u_left_from_eye * p).xyz;
   vec3 n = normalize(mat3(u_model_view) * a_normal);
   vec3 v = normalize(-p.xyz);
   if (dot(n, v) < 0.0) n = -n;  // unculled (open) meshes: light both faces
