@@ -13,3 +13,11 @@ target_link_libraries(sarpd_test_main PUBLIC GTest::gtest opencv_core)
 sarpd_set_warnings(sarpd_test_main)
 
 sarpd_add_test(testing_test SOURCES src/jacobian_check_test.cpp DEPS sarpd::testing)
+
+# A stereo pair of textured planes for the depth tests (camera's and console's).
+add_library(sarpd_testing_stereo STATIC src/stereo_scene.cpp)
+add_library(sarpd::testing_stereo ALIAS sarpd_testing_stereo)
+target_include_directories(sarpd_testing_stereo PUBLIC include)
+target_link_libraries(sarpd_testing_stereo PUBLIC sarpd::camera opencv_core opencv_imgproc
+                                                  opencv_calib3d)
+sarpd_set_warnings(sarpd_testing_stereo)

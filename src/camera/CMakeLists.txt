@@ -9,5 +9,6 @@ if(SARPD_BUILD_TESTS)
     SOURCES camera_model_test.cpp stereo_rig_test.cpp distortion_maps_test.cpp
             camera_info_test.cpp camera_info_yaml_test.cpp opencv_stereo_file_test.cpp
             stereo_depth_test.cpp
-    DEPS sarpd::camera sarpd::geometry opencv_core opencv_imgproc opencv_calib3d)
+    DEPS sarpd::camera sarpd::geometry sarpd::testing_stereo opencv_core opencv_imgproc
+         opencv_calib3d)
 endif()

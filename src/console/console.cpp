@@ -37,14 +37,18 @@ std::string armStateText(const ArmState& s) {
 Console::Console(ConsoleConfig config)
     : config_(validated(std::move(config))), renderer_(config_.rig) {
   std::vector<tracking::TrackerTool> tools;
+  std::vector<std::vector<render::ToolPartMesh>> tool_parts;
   for (const ConsoleArm& arm : config_.arms) {
     arms_.push_back(Arm{ArmTeleop(arm, config_.options.predictor, tipHistory()),
                         arm.T_cam_base_calibrated, std::nullopt, "", 0.0, std::nullopt});
     const kinematics::Psm& psm = arms_.back().teleop.psm();
-    renderer_.addTool(render::buildToolMeshes(psm.tool().geometry));
+    tool_parts.push_back(render::buildToolMeshes(psm.tool().geometry));
+    renderer_.addTool(tool_parts.back());
     tools.push_back(
         tracking::makeTrackerTool(arm.name, psm.tool().geometry, arm.T_cam_base_calibrated));
   }
+  if (config_.options.tissue.enabled)
+    tissue_.emplace(config_.rig, std::move(tool_parts), config_.options.tissue);
   if (config_.options.tracking) {
     tracker_ = std::make_unique<TrackerRunner>(
         tracking::HandEyeTracker(config_.rig, std::move(tools), config_.options.trackerOptions()),
@@ -335,6 +339,7 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     hud.alerts.emplace_back("NO OPERATOR: the arms hold");
   for (const std::string& alert : alerts)
     hud.alerts.push_back(alert);
+  if (tissue_) coverByTissue(frame, inputs, fk_measured, rec, hud);
   const auto render_start = std::chrono::steady_clock::now();
   renderer_.setImages(frame.left, frame.right);
   // Sized to the eye's image, and never more than a tenth of it.
@@ -345,6 +350,46 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
   rec.render_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
   return rec;
+}
+
+void Console::coverByTissue(const DelayedFrame& frame,
+                            std::span<const render::ToolFrameInput> inputs,
+                            std::span<const kinematics::PsmFk> fk_measured, DisplayRecord& rec,
+                            render::HudInfo& hud) {
+  const TissueOcclusionOptions& o = tissue_->options();
+  std::vector<ToolPlacement> predicted;
+  std::vector<ToolPlacement> measured;
+  for (std::size_t a = 0; a < inputs.size(); ++a) {
+    predicted.push_back({inputs[a].fk, inputs[a].T_cam_base, inputs[a].visible});
+    measured.push_back({fk_measured[a], rec.tools[a].T_cam_base, true});
+  }
+  const auto start = std::chrono::steady_clock::now();
+  TissueCover cover = tissue_->measure(frame.left, frame.right, predicted, measured);
+  rec.tissue_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rec.tissue_depth = cover.status;
+  rec.tissue_valid_share = cover.valid_share;
+  rec.tissue_scale = cover.scale;
+  if (cover.status == TissueDepthStatus::kNoValidPixels ||
+      cover.status == TissueDepthStatus::kMonoCamera)
+    hud.alerts.push_back(
+        fmt::format("TISSUE DEPTH: {}: tools drawn on top", toString(cover.status)));
+  for (std::size_t a = 0; a < cover.tools.size() && a < rec.tools.size(); ++a) {
+    if (!cover.tools[a]) continue;
+    ToolShown& shown = rec.tools[a];
+    shown.behind_tissue_share = cover.tools[a]->share();
+    shown.behind_tissue_mask = std::move(cover.tools[a]->occluded_mask);
+    if (*shown.behind_tissue_share >= o.behind_tissue_share && a < hud.tools.size())
+      hud.tools[a].tracking +=
+          fmt::format(", behind tissue {:.0f}%", 100.0 * *shown.behind_tissue_share);
+  }
+  if (cover.status == TissueDepthStatus::kMeasured) {
+    renderer_.setOccluderDepth({.z_left_m = std::move(cover.z_left_m),
+                                .margin_m = o.margin_m,
+                                .occluded_alpha = o.occluded_alpha});
+  } else {
+    renderer_.setOccluderDepth({});
+  }
 }
 
 cv::Mat Console::readEye(render::Eye eye) {

@@ -35,6 +35,7 @@ void ConsoleOptions::validate() const {
   predictor.validate();
   opacity.validate();
   frame_check.validate();
+  tissue.validate();
   requirePositive(stale_after_s, "stale_after_s");
   requirePositive(follow_tolerance_m, "follow_tolerance_m");
   requirePositive(alert_hold_s, "alert_hold_s");

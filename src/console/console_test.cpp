@@ -16,6 +16,7 @@
 #include <sarpd/common/error.hpp>
 #include <sarpd/console/console.hpp>
 #include <sarpd/render/gl_context.hpp>
+#include <sarpd/testing/stereo_scene.hpp>
 
 namespace sarpd::console {
 namespace {
@@ -264,6 +265,51 @@ TEST_F(ConsoleTest, ThePredictionOffShowsTheImagesOnly) {
   EXPECT_THROW(c.setDelay(-1.0), Error);
   EXPECT_NO_THROW(c.setDelay(0.4));
   EXPECT_DOUBLE_EQ(c.options().delay_s, 0.4);
+}
+
+}  // namespace
+}  // namespace sarpd::console
+
+namespace sarpd::console {
+namespace {
+
+// Issue 31: with ConsoleOptions::tissue on, each display measures the delayed pair's depth where
+// the predicted tools are and says how much of each is behind tissue.
+TEST_F(ConsoleTest, ItSaysWhichPredictedToolIsBehindTissue) {
+  ConsoleConfig c = config(true);
+  c.options.tissue.enabled = true;
+  Console console(c);
+  // A board 12 cm away and tissue 5 cm away over the left half of the view: PSM2's tip
+  // (x = -1 cm at 8 cm) is under it, PSM1's (x = +1 cm) is not.
+  const sarpd::testing::StereoScene stereo(davinciRig());
+  auto [left, right] = stereo.images({{0.12}, {0.05, 0.0}});
+  DelayedFrame f = frame(1, 0, kQ1, kQ2);
+  f.left = left;
+  f.right = right;
+  ASSERT_EQ(console.receive(f, 500 * kMs), FrameRejection::kNone);
+  const DisplayRecord& r = console.display(510 * kMs);
+  EXPECT_EQ(r.tissue_depth, TissueDepthStatus::kMeasured);
+  EXPECT_GT(r.tissue_valid_share, 0.5);
+  EXPECT_DOUBLE_EQ(r.tissue_scale, 0.5);
+  ASSERT_TRUE(r.tools[0].behind_tissue_share);
+  ASSERT_TRUE(r.tools[1].behind_tissue_share);
+  EXPECT_GT(*r.tools[1].behind_tissue_share, 0.1);
+  EXPECT_GT(*r.tools[1].behind_tissue_share, *r.tools[0].behind_tissue_share + 0.1);
+  EXPECT_EQ(r.tools[1].behind_tissue_mask.size(), cv::Size(360, 288));
+
+  // A pair with nothing to match: a status, the tools drawn on top.
+  ASSERT_EQ(console.receive(frame(2, 40 * kMs, kQ1, kQ2), 540 * kMs), FrameRejection::kNone);
+  const DisplayRecord& flat = console.display(550 * kMs);
+  EXPECT_EQ(flat.tissue_depth, TissueDepthStatus::kNoValidPixels);
+  EXPECT_FALSE(flat.tools[0].behind_tissue_share);
+}
+
+TEST_F(ConsoleTest, WithoutTissueDepthNothingIsJudged) {
+  Console console(config(true));
+  ASSERT_EQ(console.receive(frame(1, 0, kQ1, kQ2), 500 * kMs), FrameRejection::kNone);
+  const DisplayRecord& r = console.display(510 * kMs);
+  EXPECT_EQ(r.tissue_depth, TissueDepthStatus::kOff);
+  EXPECT_FALSE(r.tools[0].behind_tissue_share);
 }
 
 }  // namespace

@@ -36,7 +36,9 @@
 #include <sarpd/console/delayed_frame.hpp>
 #include <sarpd/console/display_record.hpp>
 #include <sarpd/console/frame_check.hpp>
+#include <sarpd/console/tissue_occlusion.hpp>
 #include <sarpd/console/tracker_runner.hpp>
+#include <sarpd/render/hud.hpp>
 #include <sarpd/render/stereo_ar_renderer.hpp>
 
 namespace sarpd::console {
@@ -143,6 +145,11 @@ class Console {
   /// The new frame to the tracker, when tracking is on and its rate allows; the latest results.
   std::optional<TrackerSnapshot> track(const DelayedFrame& frame, bool fresh,
                                        const std::vector<kinematics::PsmFk>& fk_measured);
+  /// The predicted tools against the frame's depth (ConsoleOptions::tissue): the record's
+  /// tissue fields, each tool's HUD line and alerts, and the renderer's occluder depth.
+  void coverByTissue(const DelayedFrame& frame, std::span<const render::ToolFrameInput> inputs,
+                     std::span<const kinematics::PsmFk> fk_measured, DisplayRecord& rec,
+                     render::HudInfo& hud);
   [[nodiscard]] TimeNs halfDelay() const;
   [[nodiscard]] TimeNs tipHistory() const;
 
@@ -152,6 +159,7 @@ class Console {
   std::deque<ConsoleEvent> events_;
   render::StereoArRenderer renderer_;
   std::unique_ptr<TrackerRunner> tracker_;  ///< null when the console does not track
+  std::optional<TissueOcclusion> tissue_;   ///< when ConsoleOptions::tissue is enabled
   bool tracking_on_ = true;
   std::optional<TimeNs> last_tracked_stamp_;  ///< the last frame given to the tracker
   bool tracker_failure_said_ = false;

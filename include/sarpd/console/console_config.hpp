@@ -12,6 +12,7 @@
 
 #include <sarpd/camera/stereo_rig.hpp>
 #include <sarpd/console/frame_check.hpp>
+#include <sarpd/console/tissue_occlusion.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/teleop/opacity.hpp>
 #include <sarpd/teleop/predictor.hpp>
@@ -65,6 +66,8 @@ struct ConsoleOptions {
   teleop::PredictorOptions predictor;
   teleop::OpacityOptions opacity;  ///< eq. 7-8
   FrameCheckOptions frame_check;
+  /// Tissue in front of the predicted tools, from the delayed stereo pair (issue 31).
+  TissueOcclusionOptions tissue;
   /// The HUD marks the video stale, and every overlay uncertain, when the frame shown is older
   /// than d/2 + this: three frame periods at 30 Hz, above the jitter of a healthy link.
   double stale_after_s = 0.1;

@@ -9,7 +9,10 @@
 #include <optional>
 #include <vector>
 
+#include <opencv2/core.hpp>
+
 #include <sarpd/console/console_status.hpp>
+#include <sarpd/console/tissue_occlusion.hpp>
 #include <sarpd/geometry/types.hpp>
 #include <sarpd/kinematics/psm_frames.hpp>
 #include <sarpd/teleop/clock.hpp>
@@ -39,6 +42,11 @@ struct ToolShown {
   teleop::PredictorModel predictor_model = teleop::PredictorModel::kSetpoint;
   /// The dynamic model's fit; nullopt with the setpoint predictor.
   std::optional<teleop::SlaveResponseState> response;
+  /// The share of the predicted tool's pixels judged behind tissue, and where (CV_8UC1 at
+  /// DisplayRecord::tissue_scale, 255 = behind); nullopt when the depth was not measured or the
+  /// tool was not tested (tissue_occlusion.hpp).
+  std::optional<double> behind_tissue_share;
+  cv::Mat behind_tissue_mask;
 };
 
 struct DisplayRecord {
@@ -53,6 +61,12 @@ struct DisplayRecord {
   /// The prediction was drawn (ConsoleOptions::prediction at the time).
   bool prediction = true;
   std::vector<ToolShown> tools;  ///< one per arm, in the config's order
+  /// Tissue in front of the tools (ConsoleOptions::tissue): what the depth gave, the share of
+  /// its region with a depth, the scale of its pixels, and its cost (wall clock).
+  TissueDepthStatus tissue_depth = TissueDepthStatus::kOff;
+  double tissue_valid_share = 0.0;
+  double tissue_scale = 1.0;
+  double tissue_time_s = 0.0;
 };
 
 }  // namespace sarpd::console
