@@ -20,6 +20,9 @@ namespace sarpd::camera {
 namespace {
 
 constexpr const char* kOptions = "StereoDepthOptions";
+/// The rectified canvas's size over the working size's (alpha = 1 shrinks the centre by about
+/// this much for an endoscope's barrel distortion).
+constexpr double kRectifiedUpscale = 1.25;
 
 cv::Mat toCv(const Eigen::MatrixXd& M) {
   cv::Mat m;
@@ -95,12 +98,15 @@ StereoDepth::StereoDepth(const StereoRig& rig, const StereoDepthOptions& options
   const cv::Mat R = toCv(scaled.T_right_left.linear());
   const cv::Mat T = toCv(scaled.T_right_left.translation());
   cv::Mat R1, R2, P1, P2, Q;
-  // alpha = 0: every rectified pixel has data. The image's far corners, which barrel
-  // distortion pulls in, get no depth (0): a tool there is drawn as it is today.
+  // alpha = 1: the rectified images hold every pixel of the distorted ones, corners included
+  // (where the tools' shafts often are), on a canvas kRectifiedUpscale times the size so that
+  // the centre keeps about its resolution.
+  rect_size_ = cv::Size(static_cast<int>(std::lround(size_scaled_.width * kRectifiedUpscale)),
+                        static_cast<int>(std::lround(size_scaled_.height * kRectifiedUpscale)));
   cv::stereoRectify(K1, D1, K2, D2, size_scaled_, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
-                    0.0, size_scaled_);
-  cv::initUndistortRectifyMap(K1, D1, R1, P1, size_scaled_, CV_32FC1, map_left_x_, map_left_y_);
-  cv::initUndistortRectifyMap(K2, D2, R2, P2, size_scaled_, CV_32FC1, map_right_x_, map_right_y_);
+                    1.0, rect_size_);
+  cv::initUndistortRectifyMap(K1, D1, R1, P1, rect_size_, CV_32FC1, map_left_x_, map_left_y_);
+  cv::initUndistortRectifyMap(K2, D2, R2, P2, rect_size_, CV_32FC1, map_right_x_, map_right_y_);
 
   // The inverse of the left map: where each distorted left pixel lies in the rectified image.
   std::vector<cv::Point2f> pixels;
@@ -172,10 +178,11 @@ DepthMap StereoDepth::compute(const cv::Mat& left, const cv::Mat& right,
   const cv::Mat grey_right = greyAt(right, size_scaled_);
   cv::Mat rect_left;
   cv::Mat rect_right;
+  // Replicated beyond the images' edges: a constant border would be an edge to match.
   cv::remap(grey_left, rect_left, map_left_x_(rect_roi), map_left_y_(rect_roi), cv::INTER_LINEAR,
-            cv::BORDER_CONSTANT, cv::Scalar(0));
+            cv::BORDER_REPLICATE);
   cv::remap(grey_right, rect_right, map_right_x_(rect_roi), map_right_y_(rect_roi),
-            cv::INTER_LINEAR, cv::BORDER_CONSTANT, cv::Scalar(0));
+            cv::INTER_LINEAR, cv::BORDER_REPLICATE);
 
   const int b = options_.block_size;
   const cv::Ptr<cv::StereoSGBM> sgbm = cv::StereoSGBM::create(
@@ -190,12 +197,23 @@ DepthMap StereoDepth::compute(const cv::Mat& left, const cv::Mat& right,
   const double cx = K_rect_(0, 2);
   const double cy = K_rect_(1, 2);
   const double fB = f * baseline_m_;
+  // A block that reaches past the left image's edge matches the replicated border: no depth.
+  const cv::Mat map_x = map_left_x_(rect_roi);
+  const cv::Mat map_y = map_left_y_(rect_roi);
+  const auto edge = static_cast<float>(b);
+  const auto x_max = static_cast<float>(size_scaled_.width - 1 - b);
+  const auto y_max = static_cast<float>(size_scaled_.height - 1 - b);
+  const auto inside = [&](int r, int c) {
+    const float x = map_x.at<float>(r, c);
+    const float y = map_y.at<float>(r, c);
+    return x >= edge && y >= edge && x <= x_max && y <= y_max;
+  };
   for (int r = 0; r < disparity16.rows; ++r) {
     const auto* d16 = disparity16.ptr<std::int16_t>(r);
     auto* z = z_rect.ptr<float>(r);
     for (int c = 0; c < disparity16.cols; ++c) {
       const double d = d16[c] / 16.0;
-      if (d16[c] < min_disparity_ * 16 || d <= 0.0) continue;
+      if (d16[c] < min_disparity_ * 16 || d <= 0.0 || !inside(r, c)) continue;
       const double Z = fB / d;
       if (Z < options_.min_depth_m || Z > options_.max_depth_m) continue;
       const double X = (rect_roi.x + c - cx) * Z / f;
@@ -205,10 +223,10 @@ DepthMap StereoDepth::compute(const cv::Mat& left, const cv::Mat& right,
     }
   }
   // Back to the left image's own pixels (nearest: a depth is never blended across an edge).
-  cv::Mat map_x = rect_of_left_x_(roi) - static_cast<float>(rect_roi.x);
-  cv::Mat map_y = rect_of_left_y_(roi) - static_cast<float>(rect_roi.y);
+  const cv::Mat back_x = rect_of_left_x_(roi) - static_cast<float>(rect_roi.x);
+  const cv::Mat back_y = rect_of_left_y_(roi) - static_cast<float>(rect_roi.y);
   cv::Mat z_roi = out.z_left_m(roi);
-  cv::remap(z_rect, z_roi, map_x, map_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
+  cv::remap(z_rect, z_roi, back_x, back_y, cv::INTER_NEAREST, cv::BORDER_CONSTANT, cv::Scalar(0));
   out.valid_pixels = static_cast<std::size_t>(cv::countNonZero(z_roi));
   return out;
 }

@@ -74,10 +74,12 @@ TEST_F(TissueOcclusionTest, ThePartOfAToolUnderTissueIsJudgedBehindIt) {
   EXPECT_LT(tool.share(), 0.8);
   EXPECT_GT(cover.valid_share, 0.7);
   // Every pixel judged behind lies under the tissue: left of the left camera's centre line
-  // (its principal point, at the depth's scale), give or take the block.
+  // (its principal point, at the depth's scale), give or take the block by which the matcher
+  // fattens the nearer surface.
   const double cx = o.options().depth.scale * stereo_.rig().left.K.cx;
   cv::Mat occluded_right_of_centre = tool.occluded_mask.clone();
-  occluded_right_of_centre.colRange(0, static_cast<int>(cx) + 4).setTo(0);
+  occluded_right_of_centre.colRange(0, static_cast<int>(cx) + o.options().depth.block_size + 3)
+      .setTo(0);
   EXPECT_EQ(cv::countNonZero(occluded_right_of_centre), 0);
   EXPECT_EQ(static_cast<std::size_t>(cv::countNonZero(tool.occluded_mask)), tool.occluded_pixels);
   EXPECT_EQ(cover.z_left_m.type(), CV_32FC1);

@@ -66,6 +66,7 @@ class StereoDepth {
   CameraModel left_scaled_;
   cv::Size size_scaled_;
   cv::Size size_full_;
+  cv::Size rect_size_;                       ///< the rectified images'
   cv::Mat map_left_x_, map_left_y_;          ///< rectified -> distorted left (scaled pixels)
   cv::Mat map_right_x_, map_right_y_;        ///< rectified -> distorted right
   cv::Mat rect_of_left_x_, rect_of_left_y_;  ///< distorted left -> rectified (the inverse)
