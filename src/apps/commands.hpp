@@ -43,14 +43,17 @@ CLI::Option* addPredictorOption(CLI::App& command, std::string& predictor);
 /// "setpoint" or "dynamic"; sarpd::Error naming --predictor otherwise.
 [[nodiscard]] teleop::PredictorModel parsePredictorModel(const std::string& name);
 
-/// The tracker's switches of `sarpd demo` and `sarpd replay`: --no-tracking, --no-acquisition,
-/// --no-window-solve and --tracking-eyes (mono|stereo).
+/// What the console makes of the delayed images in `sarpd demo` and `sarpd replay`: the
+/// tracker's switches --no-tracking, --no-acquisition, --no-window-solve and --tracking-eyes
+/// (mono|stereo), and --tissue-depth (tissue in front of the predicted tools, issue 31).
 struct TrackingArgs {
   bool no_tracking = false;
   bool no_acquisition = false;
   bool no_window_solve = false;
   std::string eyes = "stereo";
-  /// Sets the pipeline's tracking fields; sarpd::Error naming --tracking-eyes for a bad value.
+  bool tissue_depth = false;
+  /// Sets the pipeline's tracking and tissue fields; sarpd::Error naming --tracking-eyes for a
+  /// bad value.
   void applyTo(sim::PipelineOptions& options) const;
 };
 void addTrackingOptions(CLI::App& command, TrackingArgs& args);

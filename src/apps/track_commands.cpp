@@ -339,6 +339,9 @@ void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
       .add_option("--tracking-eyes", args.eyes,
                   "stereo (keypoints in both images) or mono (the left image, as the paper)")
       ->capture_default_str();
+  command.add_flag("--tissue-depth", args.tissue_depth,
+                   "the console measures what lies in front of the predicted tools in the delayed "
+                   "stereo pair and fades the tools behind it (docs/tissue.md)");
 }
 
 void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
@@ -346,6 +349,7 @@ void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
   options.tracking_eyes = parseTrackingEyes(eyes);
   options.tracking_acquisition = !no_acquisition;
   options.tracking_window_solve = !no_window_solve;
+  options.tissue.enabled = tissue_depth;
 }
 
 tracking::TrackingEyes parseTrackingEyes(const std::string& eyes) {

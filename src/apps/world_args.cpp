@@ -73,6 +73,7 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
   o.calibration = calibration;
   o.calibrated_handeyes = readArmHandEyes(handeye_files);
   o.world = worldOptions();
+  if (tissue_fold) o.tissue_fold = sim::TissueFoldShape{};
   return o;
 }
 
@@ -221,6 +222,9 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
                      "OpenCV stereo calibration of the endoscope, T in mm (default: the recorded "
                      "da Vinci rig)");
   addHandEyeOption(command, args.handeye_files);
+  command.add_flag("--tissue-fold", args.tissue_fold,
+                   "a fold of tissue over the right-hand pegs, which the tools go under at times "
+                   "(peg-transfer; docs/tissue.md)");
   addRealisticWorldOptions(command, args);
 }
 

@@ -48,6 +48,7 @@ struct WorldArgs {
   double focal_error_pct = 1.0;
   double k1_error = 0.02;
   double baseline_error_mm = 0.2;
+  bool tissue_fold = false;  ///< --tissue-fold
 
   /// The checks a CLI user gets as "--option: ..." (sarpd::Error); the rest is the options
   /// structs' validate().
@@ -72,6 +73,7 @@ struct WorldArgs {
     options.calibration = world.calibration;
     options.calibrated_handeyes = world.calibrated_handeyes;
     options.world = world.world;
+    options.tissue_fold = world.tissue_fold;
   }
 };
 

@@ -24,7 +24,8 @@ list(TRANSFORM SARPD_SIM_SHADERS PREPEND "${CMAKE_CURRENT_SOURCE_DIR}/")
 set(SARPD_SIM_SHADER_HEADER "${CMAKE_CURRENT_BINARY_DIR}/generated/sim_embedded_shaders.hpp")
 sarpd_embed_shaders(OUTPUT "${SARPD_SIM_SHADER_HEADER}" NAMESPACE sarpd::sim::shaders
                     SOURCES ${SARPD_SIM_SHADERS})
-target_sources(sarpd_sim PRIVATE scene_state.cpp occlusion.cpp image_effects.cpp tissue_texture.cpp
+target_sources(sarpd_sim PRIVATE scene_state.cpp occlusion.cpp tissue_fold.cpp image_effects.cpp
+                                 tissue_texture.cpp
                                  endoscope_renderer.cpp camera_electronics.cpp
                                  "${SARPD_SIM_SHADER_HEADER}")
 target_link_libraries(sarpd_sim PUBLIC sarpd::render sarpd::camera opencv_core

@@ -43,6 +43,7 @@ RecordResult recordDataset(const RecordOptions& options, const std::filesystem::
   so.calibration = options.calibration;
   so.calibrated_handeyes = options.calibrated_handeyes;
   so.world = options.world;
+  so.tissue_fold = options.tissue_fold;
   const Scenario scenario = makeScenario(so);  // validates
   TimeNs end = teleop::secondsToNs(options.duration_s);
   if (!scenario.davinci.empty()) end = std::min(end, scenario.length);

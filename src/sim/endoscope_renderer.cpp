@@ -176,6 +176,7 @@ struct EndoscopeRenderer::Impl {
   std::optional<render::GlMesh> peg;
   std::optional<render::GlMesh> ring;
   std::optional<render::GlMesh> occluder;
+  std::optional<render::GlMesh> fold;
   std::optional<render::GlMesh> tissue;
   cv::Mat tissue_bgr;
   render::GlTexture tissue_texture;
@@ -206,6 +207,7 @@ struct EndoscopeRenderer::Impl {
     peg = optionalMesh(scene.peg, "EndoscopeRenderer peg");
     ring = optionalMesh(scene.ring, "EndoscopeRenderer ring");
     occluder = optionalMesh(scene.occluder, "EndoscopeRenderer occluder");
+    fold = optionalMesh(scene.fold, "EndoscopeRenderer tissue fold");
     tissue.emplace(render::rectangleMesh(look.tissue_size_m, look.tissue_size_m),
                    "EndoscopeRenderer tissue");
 
@@ -323,6 +325,12 @@ struct EndoscopeRenderer::Impl {
       for (const Pose& T : scene.T_cam_occluder)
         if (finitePose(T))
           draw(*occluder, view, T,
+               {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
+    // A fold of tissue over the board: the same, wherever a tool goes under it.
+    if (fold)
+      for (const Pose& T : scene.T_cam_fold)
+        if (finitePose(T))
+          draw(*fold, view, T,
                {look.tissue_colour, look.tissue_specular, look.tissue_shininess, true}, 0.0F);
 
     const Material shaft{look.shaft_colour, look.shaft_specular, look.shaft_shininess, false};

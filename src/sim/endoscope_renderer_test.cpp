@@ -27,6 +27,7 @@
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/endoscope_renderer.hpp>
 #include <sarpd/sim/peg_transfer_setup.hpp>
+#include <sarpd/sim/tissue_fold.hpp>
 
 namespace sarpd::sim {
 namespace {
@@ -238,6 +239,40 @@ TEST_F(EndoscopeRendererTest, ToolBehindAPegIsHiddenOrPartial) {
     EXPECT_EQ(cv::countNonZero(a.tool_masks_left[t] & ~b.tool_masks_left[t]), 0);
     EXPECT_LE(cv::countNonZero(a.tool_masks_right[t]), cv::countNonZero(b.tool_masks_right[t]));
   }
+}
+
+// Issue 31: a fold of tissue over the board, its crest in front of the tool's wrist, hides the
+// part of the tool under it from the camera (its silhouette and its image), and not the rest.
+TEST_F(EndoscopeRendererTest, AToolUnderATissueFoldLosesThePartItCovers) {
+  TissueFoldShape fold;
+  // Under the wrist (board x is the camera's x, board y its -y), the crest 4.5 cm above the
+  // board: 7.5 cm from the lens, the wrist is at 9.
+  fold.centre_x_m = 0.005;
+  fold.centre_y_m = -0.002;
+  fold.height_m = 0.045;
+  SceneMeshes meshes = meshes_;
+  meshes.fold = tissueFoldMesh(fold);
+  EndoscopeRenderer renderer(rig_, {render::buildToolMeshes(psm_.tool().geometry)}, meshes,
+                             cleanLook());
+  SceneState scene = sceneWithOneTool();
+  const SimFrame open = renderer.render(scene);
+  scene.T_cam_fold = {scene.T_cam_board * boardFromFold(fold)};
+  const SimFrame covered = renderer.render(scene);
+  const int open_px = cv::countNonZero(open.tool_masks_left[0]);
+  const int covered_px = cv::countNonZero(covered.tool_masks_left[0]);
+  ASSERT_GT(open_px, 2000);
+  EXPECT_GT(covered_px, 0);              // the shaft above the fold is seen
+  EXPECT_LT(covered_px, 0.8 * open_px);  // the wrist under it is not
+  EXPECT_EQ(cv::countNonZero(covered.tool_masks_left[0] & ~open.tool_masks_left[0]), 0);
+  // Where the tool was hidden, the image changed (tissue, not the tool).
+  const cv::Mat hidden = open.tool_masks_left[0] & ~covered.tool_masks_left[0];
+  cv::Mat differ;
+  cv::cvtColor(cv::Mat(open.left != covered.left), differ, cv::COLOR_BGR2GRAY);
+  EXPECT_GT(cv::countNonZero(differ & hidden), cv::countNonZero(hidden) / 2);
+
+  TissueFoldShape bad = fold;
+  bad.height_m = 0.0;
+  EXPECT_THROW((void)tissueFoldMesh(bad), Error);
 }
 
 TEST_F(EndoscopeRendererTest, OutOfViewAndInvisibleToolsHaveEmptyMasks) {

@@ -192,6 +192,71 @@ void MetricsAccumulator::add(FrameMetrics frame) {
   frames_.push_back(std::move(frame));
 }
 
+namespace {
+
+/// The tissue figures of issue 31 (MetricsSummary::visible_iou_covered and the rest).
+void summariseTissue(const std::vector<const FrameMetrics*>& used, MetricsSummary& out) {
+  const auto covered = [](const ToolFrameMetrics& t) {
+    return t.tissue_cover_true && *t.tissue_cover_true >= kCoveredShare;
+  };
+  const auto summarise = [&](auto value, auto keep) {
+    Samples all;
+    std::vector<Samples> each(out.tools);
+    for (const FrameMetrics* f : used)
+      for (std::size_t i = 0; i < f->tools.size(); ++i) {
+        if (!keep(f->tools[i])) continue;
+        const std::optional<double> v = value(f->tools[i]);
+        all.add(v);
+        each[i].add(v);
+      }
+    QuantitySummary q;
+    q.non_finite = all.non_finite;
+    q.all = statisticsOf(std::move(all));
+    for (Samples& s : each)
+      q.per_tool.push_back(statisticsOf(std::move(s)));
+    return q;
+  };
+  const auto both = [](const ToolFrameMetrics& t) {
+    return t.tissue_cover_true.has_value() && t.tissue_cover_judged.has_value();
+  };
+  out.visible_iou_covered =
+      summarise([](const ToolFrameMetrics& t) { return t.visible_iou; }, covered);
+  out.on_top_iou_covered =
+      summarise([](const ToolFrameMetrics& t) { return t.prediction_iou; }, covered);
+  out.tissue_cover_true =
+      summarise([](const ToolFrameMetrics& t) { return t.tissue_cover_true; }, both);
+  out.tissue_cover_judged =
+      summarise([](const ToolFrameMetrics& t) { return t.tissue_cover_judged; }, both);
+  out.tissue_cover_error = summarise(
+      [](const ToolFrameMetrics& t) {
+        return std::optional<double>(std::abs(*t.tissue_cover_judged - *t.tissue_cover_true));
+      },
+      both);
+  std::size_t covered_judged = 0;
+  std::size_t missed = 0;
+  std::size_t uncovered = 0;
+  std::size_t false_said = 0;
+  for (const FrameMetrics* f : used)
+    for (const ToolFrameMetrics& t : f->tools) {
+      if (covered(t)) ++out.covered_tool_frames;
+      if (!both(t)) continue;
+      const bool said = *t.tissue_cover_judged >= kSaidBehindShare;
+      if (*t.tissue_cover_true >= kCoveredShare) {
+        ++covered_judged;
+        if (!said) ++missed;
+      } else if (*t.tissue_cover_true < kUncoveredShare) {
+        ++uncovered;
+        if (said) ++false_said;
+      }
+    }
+  if (covered_judged > 0)
+    out.tissue_missed_share = static_cast<double>(missed) / static_cast<double>(covered_judged);
+  if (uncovered > 0)
+    out.tissue_false_share = static_cast<double>(false_said) / static_cast<double>(uncovered);
+}
+
+}  // namespace
+
 MetricsSummary MetricsAccumulator::summary() const {
   MetricsSummary out;
   out.frames = frames_.size();
@@ -270,6 +335,7 @@ MetricsSummary MetricsAccumulator::summary() const {
     out.wrong_lock_share =
         static_cast<double>(wrong_locks) / static_cast<double>(out.tracking_frames_scored);
   out.occlusions = occlusionSummaries(frames_, out.tools);
+  summariseTissue(used, out);
   return out;
 }
 
@@ -301,6 +367,9 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(prediction, "tip_error_mm", summary.prediction_tip_error, kMm, run);
   putQuantity(prediction, "joint_tip_error_mm", summary.prediction_joint_tip_error, kMm, run);
   putQuantity(prediction, "opacity", summary.opacity, 1.0, run);
+  // Over the tool-frames the tissue covers by at least kCoveredShare (docs/tissue.md).
+  putQuantity(prediction, "visible_iou", summary.visible_iou_covered, 1.0, run);
+  putQuantity(prediction, "on_top_iou", summary.on_top_iou_covered, 1.0, run);
   prediction["predictor"] = run.predictor;
   if (!run.predictor_fit.empty()) {
     json& dynamic = prediction["dynamic"];
@@ -341,6 +410,18 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
          {"lost_after_s", optional_s(o.lost_after_s)},
          {"reacquired_after_s", optional_s(o.reacquired_after_s)}});
   }
+
+  json& occlusion = j["occlusion"];
+  occlusion["per_tool"] = json::object();
+  occlusion["covered_share"] = kCoveredShare;
+  occlusion["covered_tool_frames"] = summary.covered_tool_frames;
+  putQuantity(occlusion, "true_share", summary.tissue_cover_true, 1.0, run);
+  putQuantity(occlusion, "judged_share", summary.tissue_cover_judged, 1.0, run);
+  putQuantity(occlusion, "share_error", summary.tissue_cover_error, 1.0, run);
+  occlusion["missed_share"] =
+      summary.tissue_missed_share ? json(rounded(*summary.tissue_missed_share)) : json(nullptr);
+  occlusion["false_share"] =
+      summary.tissue_false_share ? json(rounded(*summary.tissue_false_share)) : json(nullptr);
 
   json& kinematics_only = j["kinematics_only"];
   kinematics_only["per_tool"] = json::object();

@@ -207,6 +207,64 @@ TEST(MetricsAccumulator, OcclusionsLostAndReacquired) {
   EXPECT_TRUE(j["tracking"]["occlusions"][1]["reacquired_after_s"].is_null());
 }
 
+// Issue 31: the visible-part IoU and the on-top IoU over the covered tool-frames only, the
+// judged share against the true one, the misses and the false alarms.
+TEST(MetricsAccumulator, TissueFiguresOverTheCoveredFrames) {
+  MetricsAccumulator acc;
+  // Tool 0: covered (true 0.5) in frames 0-3, judged 0.45, visible IoU 0.9, on top 0.6; then
+  // uncovered (true 0) in frames 4-7, judged 0 except frame 7 (0.2: a false alarm).
+  // Tool 1: covered (true 0.4) in frames 0-1 and missed (judged 0.02).
+  for (int i = 0; i < 8; ++i) {
+    FrameMetrics f;
+    f.t = i * 100 * kMs;
+    f.frame = i;
+    f.tools.resize(2);
+    ToolFrameMetrics& t0 = f.tools[0];
+    t0.prediction_iou = i < 4 ? 0.6 : 0.8;
+    t0.tissue_cover_true = i < 4 ? 0.5 : 0.0;
+    t0.tissue_cover_judged = i < 4 ? 0.45 : (i == 7 ? 0.2 : 0.0);
+    t0.visible_iou = i < 4 ? 0.9 : 0.8;
+    ToolFrameMetrics& t1 = f.tools[1];
+    t1.prediction_iou = 0.7;
+    if (i < 2) {
+      t1.tissue_cover_true = 0.4;
+      t1.tissue_cover_judged = 0.02;
+      t1.visible_iou = 0.5;
+    }
+    acc.add(f);
+  }
+  const MetricsSummary s = acc.summary();
+  EXPECT_EQ(s.covered_tool_frames, 6U);
+  ASSERT_TRUE(s.visible_iou_covered.all);
+  EXPECT_EQ(s.visible_iou_covered.all->count, 6U);
+  EXPECT_NEAR(s.visible_iou_covered.all->mean, (4 * 0.9 + 2 * 0.5) / 6.0, 1e-12);
+  ASSERT_TRUE(s.on_top_iou_covered.all);
+  EXPECT_NEAR(s.on_top_iou_covered.all->mean, (4 * 0.6 + 2 * 0.7) / 6.0, 1e-12);
+  ASSERT_TRUE(s.tissue_cover_error.all);
+  EXPECT_EQ(s.tissue_cover_error.all->count, 10U);
+  EXPECT_NEAR(s.tissue_cover_error.all->mean, (4 * 0.05 + 0.2 + 2 * 0.38) / 10.0, 1e-12);
+  ASSERT_TRUE(s.tissue_missed_share);
+  EXPECT_NEAR(*s.tissue_missed_share, 2.0 / 6.0, 1e-12);
+  ASSERT_TRUE(s.tissue_false_share);
+  EXPECT_NEAR(*s.tissue_false_share, 1.0 / 4.0, 1e-12);
+
+  const json j = metricsJson(s, run());
+  EXPECT_NEAR(j["prediction"]["visible_iou_mean"].get<double>(), (4 * 0.9 + 2 * 0.5) / 6.0, 1e-6);
+  EXPECT_NEAR(j["prediction"]["on_top_iou_mean"].get<double>(), (4 * 0.6 + 2 * 0.7) / 6.0, 1e-6);
+  EXPECT_EQ(j["occlusion"]["covered_tool_frames"], 6);
+  EXPECT_DOUBLE_EQ(j["occlusion"]["covered_share"].get<double>(), kCoveredShare);
+  EXPECT_NEAR(j["occlusion"]["per_tool"]["PSM2"]["judged_share_mean"].get<double>(), 0.02, 1e-6);
+  EXPECT_NEAR(j["occlusion"]["false_share"].get<double>(), 0.25, 1e-6);
+}
+
+TEST(MetricsJson, TissueFiguresAreNullWithoutTissue) {
+  const json j = metricsJson(sampleSummary(), run());
+  EXPECT_TRUE(j["prediction"]["visible_iou_mean"].is_null());
+  EXPECT_TRUE(j["occlusion"]["true_share_mean"].is_null());
+  EXPECT_TRUE(j["occlusion"]["missed_share"].is_null());
+  EXPECT_EQ(j["occlusion"]["covered_tool_frames"], 0);
+}
+
 TEST(MetricsJson, StableKeysUnitsAndNulls) {
   const json j = metricsJson(sampleSummary(), run());
   for (const char* key :

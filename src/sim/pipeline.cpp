@@ -50,6 +50,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.calibration = o.calibration;
   so.calibrated_handeyes = o.calibrated_handeyes;
   so.world = o.world;
+  so.tissue_fold = o.tissue_fold;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
   parts.world = scenario->world;

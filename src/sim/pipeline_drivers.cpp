@@ -34,6 +34,7 @@ console::ConsoleConfig consoleConfig(const PipelineParts& parts, const PipelineO
   c.tracking_eyes = options.tracking_eyes;
   c.tracking_acquisition = options.tracking_acquisition;
   c.tracking_window_solve = options.tracking_window_solve;
+  c.tissue = options.tissue;
   c.asynchronous_tracking = asynchronous_tracking;
   return config;
 }

@@ -1,6 +1,7 @@
 #include <algorithm>
 
 #include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/sim/run_scorer.hpp>
@@ -93,7 +94,7 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
   fm.display_fps = shown.display_fps;
   fm.render_time = shown.render_time_s;
   if (shown.render_time_s > 0.0) fm.render_fps = 1.0 / shown.render_time_s;
-  Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}};
+  Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}, .behind_tissue = {}};
   for (std::size_t a = 0; a < arms; ++a) {
     const ArmSetup& arm = world_.arms[a];
     const console::ToolShown& tool = shown.tools[a];
@@ -120,6 +121,8 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     m.uncertain = tool.uncertainty != console::Uncertainty::kNone;
     wait.T_cam_base.push_back(tool.T_cam_base);
     wait.fk.push_back(tool.fk_predicted);
+    wait.behind_tissue.push_back(tool.behind_tissue_mask);
+    m.tissue_cover_judged = tool.behind_tissue_share;
   }
   if (shown.prediction) pending_.emplace(shown.t + half_delay_, std::move(wait));
   frames_.push_back(std::move(fm));
@@ -152,22 +155,70 @@ void RunScorer::score(const RobotFrame& frame) {
     throw Error(fmt::format("scorer: frame {} has ground truth for {}, {} and {} arms, not {}",
                             frame.index, truth.tool_masks_left.size(), truth.p_tip_cam.size(),
                             truth.scene.tools.size(), arms));
-  for (auto it = pending_.begin(); it != last; ++it) {
-    SceneState predicted = truth.scene;  // the rings as they are now: occlusions agree
-    for (std::size_t a = 0; a < arms; ++a) {
-      predicted.tools[a].fk = it->second.fk[a];
-      predicted.tools[a].T_cam_base = it->second.T_cam_base[a];
-    }
-    const SimFrame masks = mask_camera_.render(predicted, EndoscopeOutputs::kSilhouettes);
-    FrameMetrics& fm = frames_[it->second.frame];
-    for (std::size_t a = 0; a < arms; ++a) {
-      fm.tools[a].prediction_iou = maskIoU(masks.tool_masks_left[a], truth.tool_masks_left[a]);
-      const Vec3 p_pred_cam =
-          it->second.T_cam_base[a] * it->second.fk[a].T_base_tip().translation();
-      fm.tools[a].prediction_tip_error = (p_pred_cam - truth.p_tip_cam[a]).norm();
-    }
+  if (pending_.begin() != last) {
+    const std::vector<std::optional<double>> true_cover = trueTissueCover(truth);
+    for (auto it = pending_.begin(); it != last; ++it)
+      scorePrediction(it->second, truth, true_cover);
   }
   pending_.erase(pending_.begin(), last);
+}
+
+std::vector<std::optional<double>> RunScorer::trueTissueCover(const FrameTruth& truth) {
+  const std::size_t arms = psms_.size();
+  std::vector<std::optional<double>> cover(arms);
+  // A flap follows the true tool and is not in the scorer's scene: no figures.
+  if (!truth.scene.T_cam_occluder.empty()) return cover;
+  // The true tools through the console's camera (as the console's judgement is), with the
+  // tissue and without it.
+  SceneState open = truth.scene;
+  open.T_cam_fold.clear();
+  const SimFrame full = mask_camera_.render(open, EndoscopeOutputs::kSilhouettes);
+  std::optional<SimFrame> seen;
+  if (!truth.scene.T_cam_fold.empty())
+    seen = mask_camera_.render(truth.scene, EndoscopeOutputs::kSilhouettes);
+  for (std::size_t a = 0; a < arms; ++a) {
+    const auto full_px = static_cast<double>(cv::countNonZero(full.tool_masks_left[a]));
+    if (full_px == 0.0) continue;
+    const double seen_px =
+        seen ? static_cast<double>(cv::countNonZero(seen->tool_masks_left[a])) : full_px;
+    cover[a] = 1.0 - seen_px / full_px;
+  }
+  return cover;
+}
+
+void RunScorer::scorePrediction(const Pending& pending, const FrameTruth& truth,
+                                const std::vector<std::optional<double>>& true_cover) {
+  const std::size_t arms = psms_.size();
+  SceneState predicted = truth.scene;  // the rings as they are now: occlusions agree
+  for (std::size_t a = 0; a < arms; ++a) {
+    predicted.tools[a].fk = pending.fk[a];
+    predicted.tools[a].T_cam_base = pending.T_cam_base[a];
+  }
+  // Drawn on top of the tissue, as the paper's display draws every tool.
+  SceneState on_top = predicted;
+  on_top.T_cam_fold.clear();
+  const SimFrame masks = mask_camera_.render(on_top, EndoscopeOutputs::kSilhouettes);
+  FrameMetrics& fm = frames_[pending.frame];
+  for (std::size_t a = 0; a < arms; ++a) {
+    fm.tools[a].prediction_iou = maskIoU(masks.tool_masks_left[a], truth.tool_masks_left[a]);
+    const Vec3 p_pred_cam = pending.T_cam_base[a] * pending.fk[a].T_base_tip().translation();
+    fm.tools[a].prediction_tip_error = (p_pred_cam - truth.p_tip_cam[a]).norm();
+  }
+  // The tissue in front of the tool (issue 31): how much of the true tool it hides, and what
+  // the console drew as visible against what is.
+  for (std::size_t a = 0; a < arms; ++a) {
+    ToolFrameMetrics& m = fm.tools[a];
+    m.tissue_cover_true = true_cover[a];
+    const cv::Mat& full = masks.tool_masks_left[a];
+    const cv::Mat& judged = pending.behind_tissue[a];
+    if (judged.empty()) continue;
+    // What the console drew as visible: its silhouette less what it judged behind (judged at
+    // the depth's scale, so resampled to the image's pixels).
+    cv::Mat judged_full;
+    cv::resize(judged, judged_full, full.size(), 0.0, 0.0, cv::INTER_NEAREST);
+    const cv::Mat visible = full & ~judged_full;
+    m.visible_iou = maskIoU(visible, truth.tool_masks_left[a]);
+  }
 }
 
 }  // namespace sarpd::sim

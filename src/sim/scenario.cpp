@@ -47,6 +47,10 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
   s.world.rig_calibrated = rig;
   s.world.scene_meshes = sceneMeshesForLayout(setup.layout);
   s.world.scene = sceneStateForLayout(setup.layout);
+  if (o.tissue_fold) {
+    s.world.scene_meshes.fold = tissueFoldMesh(*o.tissue_fold);
+    s.world.scene.T_cam_fold.push_back(s.world.scene.T_cam_board * boardFromFold(*o.tissue_fold));
+  }
   s.world.peg_transfer = setup.layout;
   s.events = op.events();
   s.length = op.duration();
@@ -151,6 +155,14 @@ void ScenarioOptions::validate() const {
   if (!std::isfinite(wrist_offset_deg) || wrist_offset_deg < 0.0 || wrist_offset_deg > 10.0)
     throw Error::inOptions(kOptions, "wrist_offset_deg",
                            fmt::format("must be in [0, 10] deg, got {}", wrist_offset_deg));
+  if (tissue_fold) {
+    tissue_fold->validate();
+    if (name != "peg-transfer")
+      throw Error::inOptions(kOptions, "tissue_fold",
+                             fmt::format("the fold lies over the peg board: scenario peg-transfer "
+                                         "only, not '{}'",
+                                         name));
+  }
   if (!std::isfinite(handeye_error_deg) || handeye_error_deg < 0.0 || handeye_error_deg > 90.0)
     throw Error::inOptions(kOptions, "handeye_error_deg",
                            fmt::format("must be in [0, 90] deg, got {}", handeye_error_deg));

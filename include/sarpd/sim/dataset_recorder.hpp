@@ -11,6 +11,7 @@
 #include <string>
 
 #include <sarpd/sim/dataset.hpp>
+#include <sarpd/sim/tissue_fold.hpp>
 
 namespace sarpd::sim {
 
@@ -28,6 +29,7 @@ struct RecordOptions {
   std::filesystem::path calibration;            ///< OpenCV stereo calibration (T in mm)
   std::vector<ArmHandEye> calibrated_handeyes;  ///< ScenarioOptions::calibrated_handeyes
   WorldOptions world;                           ///< ScenarioOptions::world
+  std::optional<TissueFoldShape> tissue_fold;   ///< ScenarioOptions::tissue_fold
   DatasetWriterOptions writer;
 
   /// Throws sarpd::Error::inOptions("RecordOptions", field, ...).

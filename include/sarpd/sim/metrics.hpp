@@ -53,6 +53,17 @@ struct ToolFrameMetrics {
   std::optional<tracking::TrackStatus> tracking_status;
   /// Simulator ground truth: a flap of tissue hides the tool (sim/occlusion.hpp).
   std::optional<bool> occluded;
+  /// Tissue in front of the tool (issue 31, docs/tissue.md). The share of the true tool's
+  /// silhouette that the scene's tissue (a fold over the board) hides once the commands behind
+  /// the prediction have executed; nullopt when not scored (no truth, the tool out of view, or
+  /// a flap, which the scorer does not draw).
+  std::optional<double> tissue_cover_true;
+  /// The share the console judged behind tissue (console::ToolShown::behind_tissue_share).
+  std::optional<double> tissue_cover_judged;
+  /// IoU of what the console drew as the tool's visible part (its predicted silhouette less
+  /// what it judged behind tissue) with the true visible silhouette; nullopt when the console
+  /// judged nothing.
+  std::optional<double> visible_iou;
   /// The HUD marked this tool's overlay uncertain: the video is stale, the tracker is not
   /// tracking, or the frame's joints put the tip off where the prediction said
   /// (console::Uncertainty).
@@ -222,7 +233,31 @@ struct MetricsSummary {
   std::size_t tracking_frames_scored = 0;  ///< the tool-frames wrong_lock_share is over
   /// Every occlusion of the run, warm-up included, in the order they started.
   std::vector<OcclusionSummary> occlusions;
+  /// Tissue in front of the prediction (issue 31), over the summarised tool-frames whose
+  /// predicted tool the tissue truly covers by at least kCoveredShare: the console's visible-part
+  /// IoU, and the prediction IoU of the same frames (the tool drawn on top of the tissue).
+  QuantitySummary visible_iou_covered;
+  QuantitySummary on_top_iou_covered;
+  std::size_t covered_tool_frames = 0;
+  /// Over the tool-frames with both: the true and judged shares and |judged - true|.
+  QuantitySummary tissue_cover_true;
+  QuantitySummary tissue_cover_judged;
+  QuantitySummary tissue_cover_error;
+  /// Of the covered tool-frames with a judgement, the share judged below kSaidBehindShare (the
+  /// HUD did not say "behind tissue"); of those truly uncovered (below kUncoveredShare), the
+  /// share judged at or above it (it said so wrongly). Empty when there are none.
+  std::optional<double> tissue_missed_share;
+  std::optional<double> tissue_false_share;
 };
+
+/// A predicted tool truly behind tissue by this share of its silhouette is "covered" (issue 31's
+/// acceptance: at least 30 %).
+inline constexpr double kCoveredShare = 0.3;
+/// The console's HUD says "behind tissue" from this judged share
+/// (console::TissueOcclusionOptions::behind_tissue_share's default).
+inline constexpr double kSaidBehindShare = 0.1;
+/// Below this true share a tool is not behind tissue.
+inline constexpr double kUncoveredShare = 0.05;
 
 /// A tracked tip further than this from the truth is a wrong lock (issue 29's honesty bound).
 inline constexpr double kWrongLockTipError = 3e-3;  // m

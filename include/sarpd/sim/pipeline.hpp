@@ -33,6 +33,7 @@
 #include <sarpd/sim/metrics.hpp>
 #include <sarpd/sim/occlusion.hpp>
 #include <sarpd/sim/robot_side.hpp>
+#include <sarpd/sim/tissue_fold.hpp>
 #include <sarpd/sim/world_setup.hpp>
 #include <sarpd/tracking/hand_eye_tracker.hpp>
 
@@ -66,6 +67,10 @@ struct PipelineOptions {
   bool tracking_acquisition = true;
   /// The tracker's solve over the last seconds' keypoints (HandEyeTrackerOptions::window).
   bool tracking_window_solve = true;
+  /// The console's depth of what lies in front of the predicted tools (issue 31).
+  console::TissueOcclusionOptions tissue;
+  /// A fold of tissue over part of the board (ScenarioOptions::tissue_fold).
+  std::optional<TissueFoldShape> tissue_fold;
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;
   /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.

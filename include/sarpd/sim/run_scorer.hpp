@@ -59,7 +59,18 @@ class RunScorer {
     std::size_t frame = 0;  ///< index into frames_
     std::vector<kinematics::PsmFk> fk;
     std::vector<Pose> T_cam_base;  ///< the hand-eye each tool was drawn with
+    /// What the console judged behind tissue, per tool (ToolShown::behind_tissue_mask; empty:
+    /// nothing judged).
+    std::vector<cv::Mat> behind_tissue;
   };
+  /// Per arm, the share of the true tool's silhouette the scene's tissue hides (0 without
+  /// tissue); nullopt for a tool out of view, and for every tool when the scene has a flap (the
+  /// scorer does not draw it).
+  [[nodiscard]] std::vector<std::optional<double>> trueTissueCover(const FrameTruth& truth);
+  /// Scores one prediction against a frame's truth: the IoU drawn on top, and the tissue's true
+  /// cover and the visible-part IoU (docs/tissue.md).
+  void scorePrediction(const Pending& pending, const FrameTruth& truth,
+                       const std::vector<std::optional<double>>& true_cover);
 
   WorldSetup world_;
   TimeNs half_delay_ = 0;

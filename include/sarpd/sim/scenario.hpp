@@ -21,6 +21,7 @@
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/davinci_replay.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
+#include <sarpd/sim/tissue_fold.hpp>
 #include <sarpd/sim/world_setup.hpp>
 
 namespace sarpd::sim {
@@ -53,6 +54,8 @@ struct ScenarioOptions {
   /// The nominal world (the console's own parts) or the realistic one, its effects drawn from
   /// the seed (world_options.hpp).
   WorldOptions world;
+  /// A fold of tissue over part of the board (tissue_fold.hpp; issue 31): the peg transfer only.
+  std::optional<TissueFoldShape> tissue_fold;
 
   /// Throws sarpd::Error::inOptions("ScenarioOptions", field, ...).
   void validate() const;

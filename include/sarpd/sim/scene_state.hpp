@@ -35,6 +35,8 @@ struct SceneState {
   std::vector<Pose> T_cam_ring;  ///< each ring's centre, z along its axis
   /// Flaps of tissue in front of a tool (occlusion.hpp), each drawn with SceneMeshes::occluder.
   std::vector<Pose> T_cam_occluder;
+  /// Folds of tissue over the board (tissue_fold.hpp), each drawn with SceneMeshes::fold.
+  std::vector<Pose> T_cam_fold;
 };
 
 /// The meshes of the scene objects, each in its own frame (scene_meshes.hpp).
@@ -43,6 +45,7 @@ struct SceneMeshes {
   render::Mesh peg;       ///< peg frame; may be empty
   render::Mesh ring;      ///< ring frame; may be empty
   render::Mesh occluder;  ///< occluder frame (occluderMesh); may be empty (none drawn)
+  render::Mesh fold;      ///< fold frame (tissueFoldMesh); may be empty (none drawn)
 };
 
 /// Board, peg and ring meshes matching a peg-transfer layout (its peg and ring sizes).
