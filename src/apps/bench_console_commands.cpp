@@ -24,6 +24,7 @@ struct BenchConsoleArgs {
   double tracking_rate_hz = 10.0;
   bool no_tracking = false;
   bool readback = false;
+  bool tissue_depth = false;
   std::string eyes = "stereo";
   bool json = false;
 };
@@ -40,6 +41,7 @@ void benchConsole(const BenchConsoleArgs& args) {
   options.tracking_rate_hz = args.tracking_rate_hz;
   options.tracking = !args.no_tracking;
   options.readback = args.readback;
+  options.tissue_depth = args.tissue_depth;
   options.eyes = parseTrackingEyes(args.eyes);
   const sim::Dataset dataset = sim::readDataset(args.dataset);
   const sim::ConsoleBenchResult r = sim::benchConsole(dataset, options);
@@ -64,6 +66,17 @@ void benchConsole(const BenchConsoleArgs& args) {
   out["latency_ratio_p50"] = r.passthrough.latency_ms_p50 > 0.0
                                  ? r.console.latency_ms_p50 / r.passthrough.latency_ms_p50
                                  : 0.0;
+  if (r.with_tissue) {
+    // The same replay with the console's tissue depth on, against the run without it above.
+    out["tissue_display_fps"] = r.with_tissue->display_fps;
+    out["tissue_arrival_to_display_ms_p50"] = r.with_tissue->latency_ms_p50;
+    out["tissue_arrival_to_display_ms_p95"] = r.with_tissue->latency_ms_p95;
+    out["tissue_frames_skipped"] = r.with_tissue->skipped;
+    out["tissue_ms_p50"] = r.with_tissue->tissue_ms_p50;
+    out["tissue_ms_p95"] = r.with_tissue->tissue_ms_p95;
+    out["tissue_fps_ratio"] =
+        r.console.display_fps > 0.0 ? r.with_tissue->display_fps / r.console.display_fps : 0.0;
+  }
   std::cout << (args.json ? out.dump() : out.dump(2)) << '\n';
 }
 
@@ -85,6 +98,9 @@ void addBenchConsoleCommands(CLI::App& app) {
   sub->add_flag("--no-tracking", args->no_tracking, "the console does not track");
   sub->add_flag("--readback", args->readback,
                 "also read both eyes back at each display (sarpd_console's image_ar topics)");
+  sub->add_flag("--tissue-depth", args->tissue_depth,
+                "also replay with the console's tissue depth on (docs/tissue.md), against the "
+                "run without it");
   sub->add_option("--eyes", args->eyes, "the tracker's eyes: stereo or mono")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print one JSON object on one line");

@@ -37,6 +37,7 @@ struct BenchRenderArgs {
   std::string calibration = davinciCalibrationFile();
   double canvas_scale = 1.0;
   std::string distortion = "vertex-warp";
+  bool occluder_depth = false;
   bool json = false;
 };
 
@@ -153,6 +154,31 @@ void benchRender(const BenchRenderArgs& args) {
       });
 
   nlohmann::json out;
+  if (args.occluder_depth) {
+    // Issue 31's occluded overlay: the same AR frames with a depth to test against (tissue 5 cm
+    // away over the left half of the left image, at half size as the console's), uploaded each
+    // frame as the console does, alternated with the frames without it.
+    cv::Mat z(size.height / 2, size.width / 2, CV_32FC1, cv::Scalar(0.0));
+    z.colRange(0, z.cols / 2).setTo(0.05);
+    const auto [plain, occluded] = timeAlternating(
+        args.warmup, args.frames,
+        [&](int i) {
+          upload(i);
+          renderer.setOccluderDepth({});
+          (void)renderer.render(tools);
+          display();
+        },
+        [&](int i) {
+          upload(i);
+          renderer.setOccluderDepth({.z_left_m = z});
+          (void)renderer.render(tools);
+          display();
+        });
+    out["occluder_plain_ar_fps"] = plain.fps;
+    out["occluder_ar_fps"] = occluded.fps;
+    out["occluder_ratio"] = plain.fps / occluded.fps;
+    renderer.setOccluderDepth({});
+  }
   out["passthrough_fps"] = passthrough.fps;
   out["ar_fps"] = ar.fps;
   out["ratio"] = passthrough.fps / ar.fps;
@@ -209,6 +235,9 @@ void addRenderCommands(CLI::App& app) {
   sub->add_option("--distortion", args->distortion,
                   "vertex-warp or map-composite (the paper's pinhole pass + map)")
       ->capture_default_str();
+  sub->add_flag("--occluder-depth", args->occluder_depth,
+                "also time the AR frames with a tissue depth to fade the tools behind "
+                "(docs/tissue.md), against the same frames without");
   sub->add_flag("--json", args->json, "print one JSON object on one line");
   sub->callback([args] { benchRender(*args); });
 }

@@ -68,6 +68,31 @@ void clearMeasuredTools(cv::Mat& z, std::span<const std::optional<tracking::Tool
   z.setTo(0.0F, z >= threshold);
 }
 
+/// Holes in the depth (no match, or a delayed tool's own pixels) up to max_px from a measured
+/// pixel take the nearest one's depth: a surface goes on behind what hides it from one eye, and a
+/// predicted tool moving under it is behind it there too.
+void fillHoles(cv::Mat& z, const cv::Rect& roi, int max_px) {
+  if (max_px <= 0 || roi.empty()) return;
+  cv::Mat z_roi = z(roi);
+  const cv::Mat holes = z_roi == 0.0F;
+  if (cv::countNonZero(holes) == 0 || cv::countNonZero(~holes) == 0) return;
+  cv::Mat distance;
+  cv::Mat labels;
+  cv::distanceTransform(holes, distance, labels, cv::DIST_L2, cv::DIST_MASK_5,
+                        cv::DIST_LABEL_PIXEL);
+  // Each measured pixel's label is its own: its depth, by label.
+  std::vector<float> depth_of(static_cast<std::size_t>(roi.area()) + 1, 0.0F);
+  for (int y = 0; y < z_roi.rows; ++y)
+    for (int x = 0; x < z_roi.cols; ++x)
+      if (z_roi.at<float>(y, x) > 0.0F)
+        depth_of[static_cast<std::size_t>(labels.at<int>(y, x))] = z_roi.at<float>(y, x);
+  const auto max_distance = static_cast<float>(max_px);
+  for (int y = 0; y < z_roi.rows; ++y)
+    for (int x = 0; x < z_roi.cols; ++x)
+      if (z_roi.at<float>(y, x) == 0.0F && distance.at<float>(y, x) <= max_distance)
+        z_roi.at<float>(y, x) = depth_of[static_cast<std::size_t>(labels.at<int>(y, x))];
+}
+
 /// A predicted tool's pixels behind a surface of the depth nearer than the tool by margin_m.
 ToolCover coverOf(const tracking::ToolRaster& raster, const cv::Mat& z, double margin_m) {
   ToolCover cover;
@@ -121,6 +146,12 @@ void TissueOcclusionOptions::validate() const {
   if (roi_margin_px < 0)
     throw Error::inOptions(kOptions, "roi_margin_px",
                            fmt::format("must be >= 0, got {}", roi_margin_px));
+  if (fill_holes_px < 0)
+    throw Error::inOptions(kOptions, "fill_holes_px",
+                           fmt::format("must be >= 0, got {}", fill_holes_px));
+  if (!std::isfinite(measured_tool_margin_m) || measured_tool_margin_m < 0.0)
+    throw Error::inOptions(kOptions, "measured_tool_margin_m",
+                           fmt::format("must be finite and >= 0, got {}", measured_tool_margin_m));
   if (measured_tool_clearance_px < 0)
     throw Error::inOptions(kOptions, "measured_tool_clearance_px",
                            fmt::format("must be >= 0, got {}", measured_tool_clearance_px));
@@ -166,8 +197,10 @@ TissueCover TissueOcclusion::measure(const cv::Mat& left, const cv::Mat& right,
   clearMeasuredTools(
       depth.z_left_m, rastersOf(measured),
       static_cast<int>(std::lround(options_.measured_tool_clearance_px * options_.depth.scale)),
-      options_.margin_m);
+      options_.measured_tool_margin_m);
   const std::size_t valid = static_cast<std::size_t>(cv::countNonZero(depth.z_left_m(depth.roi)));
+  fillHoles(depth.z_left_m, depth.roi,
+            static_cast<int>(std::lround(options_.fill_holes_px * options_.depth.scale)));
   out.valid_share =
       depth.roi.empty() ? 0.0 : static_cast<double>(valid) / static_cast<double>(depth.roi.area());
   if (valid == 0) {

@@ -101,7 +101,9 @@ TEST_F(TissueOcclusionTest, TheDelayedToolItselfIsNotTissue) {
   // tissue: what the pair sees there is the delayed tool's, never in front of the prediction.
   const auto [left, right] = stereo_.images(scene(true));
   const std::vector<ToolPlacement> predicted{toolAt(Vec3(-0.006, 0.0, 0.09))};
-  const TissueOcclusion o = occlusion();
+  TissueOcclusionOptions no_fill;
+  no_fill.fill_holes_px = 0;  // what the clearing leaves, not what the fill makes of it
+  const TissueOcclusion o = occlusion(no_fill);
   const double behind_nothing =
       o.measure(left, right, predicted, std::vector<ToolPlacement>{toolAt(Vec3(0.03, 0.03, 0.09))})
           .tools[0]
@@ -118,6 +120,17 @@ TEST_F(TissueOcclusionTest, TheDelayedToolItselfIsNotTissue) {
           .tools[0]
           ->share();
   EXPECT_NEAR(delayed_behind, behind_nothing, 0.1 * behind_nothing);
+
+  // The fill carries the tissue on behind the delayed tool that hides it (here 2 cm across, so
+  // the fill reaches far): the prediction, behind both, is behind the tissue there too.
+  TissueOcclusionOptions far_fill;
+  far_fill.fill_holes_px = 200;
+  const double filled = occlusion(far_fill)
+                            .measure(left, right, predicted,
+                                     std::vector<ToolPlacement>{toolAt(Vec3(-0.003, 0.0, 0.045))})
+                            .tools[0]
+                            ->share();
+  EXPECT_GT(filled, delayed_in_front + 0.05);
 }
 
 TEST_F(TissueOcclusionTest, BadInputsAreStatuses) {
@@ -162,6 +175,9 @@ TEST_F(TissueOcclusionTest, OptionsAreValidatedByName) {
   o = {};
   o.behind_tissue_share = 0.0;
   EXPECT_NE(message(o).find("TissueOcclusionOptions.behind_tissue_share"), std::string::npos);
+  o = {};
+  o.fill_holes_px = -1;
+  EXPECT_NE(message(o).find("TissueOcclusionOptions.fill_holes_px"), std::string::npos);
   o = {};
   o.depth.scale = 2.0;
   EXPECT_NE(message(o).find("StereoDepthOptions.scale"), std::string::npos);

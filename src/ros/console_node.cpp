@@ -64,6 +64,9 @@ console::ConsoleOptions consoleOptions(const ::ros::NodeHandle& pnh, const std::
   o.tracking_eyes = trackingEyes(pnh);
   o.asynchronous_tracking = true;
   o.stale_after_s = param<double>(pnh, "stale_after_s", o.stale_after_s);
+  // ~tissue_depth: what lies in front of the predicted tools, from the delayed stereo pair
+  // (docs/tissue.md).
+  o.tissue.enabled = param<bool>(pnh, "tissue_depth", o.tissue.enabled);
   // ~predictor: setpoint (the paper's) or dynamic (the joints the slave will measure, learnt
   // from the delayed setpoint_js / measured_js pairs; docs/prediction.md).
   const std::string predictor = param<std::string>(pnh, "predictor", "setpoint");

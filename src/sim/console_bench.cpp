@@ -70,7 +70,8 @@ struct Replay {
   const Dataset& dataset;
   const std::vector<RobotFrame>& frames;  ///< loaded, stamps from 0
   const ConsoleBenchOptions& options;
-  bool full = true;  ///< false: the pass-through console
+  bool full = true;     ///< false: the pass-through console
+  bool tissue = false;  ///< the console's tissue depth on
 };
 
 console::ConsoleConfig benchConsoleConfig(const Replay& r) {
@@ -84,6 +85,7 @@ console::ConsoleConfig benchConsoleConfig(const Replay& r) {
   o.tracking_eyes = r.options.eyes;
   o.asynchronous_tracking = true;
   o.tracking_rate_hz = r.options.tracking_rate_hz;
+  o.tissue.enabled = r.tissue;
   return config;
 }
 
@@ -110,6 +112,7 @@ ConsoleReplayTiming replay(const Replay& r) {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - start).count();
   };
   std::vector<double> latency_ms;
+  std::vector<double> tissue_ms;
   std::vector<bool> displayed(r.frames.size(), false);
   std::optional<std::uint64_t> tracked_at_warmup;
   TimeNs next_command = 0;
@@ -126,7 +129,8 @@ ConsoleReplayTiming replay(const Replay& r) {
       const auto [i, at] = *arrived;
       const TimeNs t = since_start();
       if (console.receive(r.frames[i], t) != console::FrameRejection::kNone) continue;
-      (void)console.display(t);
+      const double tissue_s = console.display(t).tissue_time_s;
+      if (r.tissue && r.frames[i].stamp >= warmup) tissue_ms.push_back(1e3 * tissue_s);
       // On the surgeon's displays: both eyes side by side into a window's framebuffer (rows
       // bottom-up), as sarpd_console's windows show them; then, for the ROS topics, read back.
       console.renderer().present(render::OutputLayout::kSideBySide, context.defaultFramebuffer(),
@@ -164,6 +168,8 @@ ConsoleReplayTiming replay(const Replay& r) {
   out.display_fps = static_cast<double>(out.displayed) / timed_s;
   out.latency_ms_p50 = percentile(latency_ms, 0.5);
   out.latency_ms_p95 = percentile(latency_ms, 0.95);
+  out.tissue_ms_p50 = percentile(tissue_ms, 0.5);
+  out.tissue_ms_p95 = percentile(tissue_ms, 0.95);
   if (const auto snapshot = console.tracker(); snapshot && tracked_at_warmup)
     out.track_hz = static_cast<double>(snapshot->frames_tracked - *tracked_at_warmup) / timed_s;
   return out;
@@ -212,6 +218,7 @@ ConsoleBenchResult benchConsole(const Dataset& dataset, const ConsoleBenchOption
   out.duration_s = teleop::nsToSeconds(frames.back().stamp);
   out.passthrough = replay({dataset, frames, options, false});
   out.console = replay({dataset, frames, options, true});
+  if (options.tissue_depth) out.with_tissue = replay({dataset, frames, options, true, true});
   return out;
 }
 

@@ -260,6 +260,26 @@ Dataset readDataset(const fs::path& dir) {
     for (std::size_t r = 0; r < rings.size(); ++r)
       d.world.scene.T_cam_ring.push_back(pose(rings[r], (gt / "scene.T_cam_ring")[r]));
     ring_count = d.world.scene.T_cam_ring.size();
+    if (scene.contains("tissue_fold")) {
+      // A fold of tissue over the board (tissue_fold.hpp): its shape, on the board.
+      const json& fold = scene["tissue_fold"];
+      const Place f = gt / "scene.tissue_fold";
+      TissueFoldShape shape;
+      shape.centre_x_m = finiteNumber(member(fold, "centre_x_m", f), f / "centre_x_m");
+      shape.centre_y_m = finiteNumber(member(fold, "centre_y_m", f), f / "centre_y_m");
+      shape.width_m = finiteNumber(member(fold, "width_m", f), f / "width_m");
+      shape.length_m = finiteNumber(member(fold, "length_m", f), f / "length_m");
+      shape.height_m = finiteNumber(member(fold, "height_m", f), f / "height_m");
+      shape.yaw_rad = finiteNumber(member(fold, "yaw_rad", f), f / "yaw_rad");
+      shape.segments = static_cast<int>(finiteNumber(member(fold, "segments", f), f / "segments"));
+      try {
+        d.world.scene_meshes.fold = tissueFoldMesh(shape);
+      } catch (const Error& e) {
+        throw Error::inFile(truth_file.string(), "scene.tissue_fold", e.what());
+      }
+      d.world.tissue_fold = shape;
+      d.world.scene.T_cam_fold = {d.world.scene.T_cam_board * boardFromFold(shape)};
+    }
   } else {
     if (d.scenario != kRecordedScenario)
       throw Error::inFile(index_name, "ground_truth",

@@ -1,5 +1,6 @@
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 #include <unistd.h>
 
@@ -258,6 +259,41 @@ TEST_F(RecordedDataset, AGreyCamerasImagesStayGreyFromRecordToReplay) {
   ASSERT_TRUE(r.summary.prediction_iou.all && r.summary.tracking_share);
   EXPECT_GT(r.summary.prediction_iou.all->mean, 0.5);
   EXPECT_GT(*r.summary.tracking_share, 0.0) << "the tracker measured nothing in grey images";
+}
+
+// Issue 31: a recording with the tissue fold keeps its shape in the ground truth, so that a
+// replay draws it again for the tissue's scores; a damaged shape names the field.
+TEST_F(RecordedDataset, ATissueFoldIsRecordedAndReadBack) {
+  RecordOptions rec = shortRecording();
+  rec.duration_s = 0.3;
+  rec.image_width = 360;
+  rec.image_height = 288;
+  TissueFoldShape fold;
+  fold.centre_x_m = 0.03;
+  fold.height_m = 0.035;
+  rec.tissue_fold = fold;
+  const fs::path out = *dir_ / "fold";
+  (void)recordDataset(rec, out);
+  const Dataset ds = readDataset(out);
+  ASSERT_TRUE(ds.world.tissue_fold);
+  EXPECT_DOUBLE_EQ(ds.world.tissue_fold->centre_x_m, 0.03);
+  EXPECT_DOUBLE_EQ(ds.world.tissue_fold->height_m, 0.035);
+  EXPECT_EQ(ds.world.tissue_fold->segments, fold.segments);
+  ASSERT_EQ(ds.world.scene.T_cam_fold.size(), 1U);
+  EXPECT_FALSE(ds.world.scene_meshes.fold.empty());
+  const geometry::Pose expected = ds.world.scene.T_cam_board * boardFromFold(fold);
+  EXPECT_LT((ds.world.scene.T_cam_fold[0].matrix() - expected.matrix()).norm(), 1e-12);
+  EXPECT_FALSE(readDataset(*dir_ / "peg").world.tissue_fold);
+
+  // A fold of no height is refused, naming the file and the field.
+  const fs::path bad = *dir_ / "fold-bad";
+  fs::copy(out, bad, fs::copy_options::recursive);
+  nlohmann::json truth = nlohmann::json::parse(std::ifstream(bad / "ground_truth.json"));
+  truth["scene"]["tissue_fold"]["height_m"] = 0.0;
+  std::ofstream(bad / "ground_truth.json") << truth.dump();
+  const std::string message = testing::errorOf([&] { (void)readDataset(bad); });
+  EXPECT_NE(message.find("tissue_fold"), std::string::npos) << message;
+  EXPECT_NE(message.find("height_m"), std::string::npos) << message;
 }
 
 TEST_F(RecordedDataset, WithoutGroundTruthReplaysWithoutAccuracyMetrics) {

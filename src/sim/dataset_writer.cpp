@@ -213,6 +213,13 @@ fs::path DatasetWriter::finish(TimeNs duration) {
     truth["scene"]["T_cam_peg"] = json::array();
     for (const Pose& T : world_.scene.T_cam_peg)
       truth["scene"]["T_cam_peg"].push_back(fromPose(T));
+    if (world_.tissue_fold) {
+      const TissueFoldShape& f = *world_.tissue_fold;
+      truth["scene"]["tissue_fold"] = {{"centre_x_m", f.centre_x_m}, {"centre_y_m", f.centre_y_m},
+                                       {"width_m", f.width_m},       {"length_m", f.length_m},
+                                       {"height_m", f.height_m},     {"yaw_rad", f.yaw_rad},
+                                       {"segments", f.segments}};
+    }
     truth["scene"]["T_cam_ring"] = json::array();
     for (const Pose& T : world_.scene.T_cam_ring)
       truth["scene"]["T_cam_ring"].push_back(fromPose(T));

@@ -104,6 +104,52 @@ TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
   EXPECT_NE(testing::errorOf([&] { replay.validate(); }).find("occlusions"), std::string::npos);
 }
 
+// Issue 31: a fold of tissue over the right half of the board, where PSM1 starts. The console's
+// depth from the delayed pair finds the tissue in front of the predicted PSM1 (its judged share
+// near the true one, no covered frame missed), and PSM2, in the open, is not judged behind
+// anything.
+TEST(LockstepPipeline, TissueInFrontOfAToolIsFoundInTheDelayedPair) {
+  PipelineOptions o = shortRun();
+  o.duration_s = 2.0;
+  o.delay_s = 0.2;  // the predictions are scored from the start, while PSM1 is near its rest
+  o.warmup_s = 0.3;
+  o.image_width = 360;  // half the calibration's: faster under ASan
+  o.image_height = 288;
+  TissueFoldShape fold;
+  // Over the right half of the board: PSM1 rests 4 cm right of its centre, 2.5 cm above it.
+  fold.centre_x_m = 0.04;
+  fold.width_m = 0.06;
+  fold.length_m = 0.08;
+  fold.height_m = 0.05;
+  o.tissue_fold = fold;
+  o.tissue.enabled = true;
+  const PipelineResult r = runLockstep(o);
+  const MetricsSummary& s = r.summary;
+  ASSERT_GE(s.covered_tool_frames, 10U);
+  ASSERT_TRUE(s.visible_iou_covered.all && s.on_top_iou_covered.all);
+  // Mostly hidden here (the 30 s figures of docs/tissue.md have partly hidden tools): the
+  // visible part is small, and what the console drew of it is no worse than the tool on top.
+  EXPECT_GE(s.visible_iou_covered.all->mean, s.on_top_iou_covered.all->mean);
+  ASSERT_TRUE(s.tissue_missed_share);
+  EXPECT_LT(*s.tissue_missed_share, 0.2);
+  const std::size_t psm1 = r.run.tool_names[0] == "PSM1" ? 0 : 1;
+  ASSERT_TRUE(s.tissue_cover_judged.per_tool[1 - psm1]);
+  EXPECT_LT(s.tissue_cover_judged.per_tool[1 - psm1]->mean, 0.02);
+  ASSERT_TRUE(s.tissue_cover_error.all);
+  EXPECT_LT(s.tissue_cover_error.all->mean, 0.1);
+  std::printf(
+      "covered %zu tool-frames: visible IoU %.3f, on top %.3f; missed %.2f, share error "
+      "%.3f\n",
+      s.covered_tool_frames, s.visible_iou_covered.all->mean, s.on_top_iou_covered.all->mean,
+      *s.tissue_missed_share, s.tissue_cover_error.all->mean);
+  // Without the console's depth, the same run judges nothing and draws on top.
+  o.tissue.enabled = false;
+  const PipelineResult on_top = runLockstep(o);
+  EXPECT_FALSE(on_top.summary.visible_iou_covered.all);
+  EXPECT_FALSE(on_top.summary.tissue_cover_judged.all);
+  EXPECT_EQ(on_top.summary.covered_tool_frames, s.covered_tool_frames);
+}
+
 TEST(PipelineOptions, ValidateNamesTheField) {
   const auto message = [](const PipelineOptions& o) {
     return testing::errorOf([&] { o.validate(); });

@@ -48,6 +48,7 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
   s.world.scene_meshes = sceneMeshesForLayout(setup.layout);
   s.world.scene = sceneStateForLayout(setup.layout);
   if (o.tissue_fold) {
+    s.world.tissue_fold = o.tissue_fold;
     s.world.scene_meshes.fold = tissueFoldMesh(*o.tissue_fold);
     s.world.scene.T_cam_fold.push_back(s.world.scene.T_cam_board * boardFromFold(*o.tissue_fold));
   }

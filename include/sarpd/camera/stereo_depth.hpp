@@ -24,10 +24,10 @@ struct StereoDepthOptions {
   /// centimetres to a few decimetres.
   double min_depth_m = 0.04;
   double max_depth_m = 0.25;
-  int block_size = 5;          ///< SGBM's matched block, odd, pixels at the working scale
-  int uniqueness_ratio = 10;   ///< percent by which the best match must win
-  int speckle_window_px = 40;  ///< disparity blobs smaller than this are dropped (0: keep all)
-  int speckle_range = 2;       ///< disparity step (pixels) inside one blob
+  int block_size = 5;           ///< SGBM's matched block, odd, pixels at the working scale
+  int uniqueness_ratio = 15;    ///< percent by which the best match must win
+  int speckle_window_px = 100;  ///< disparity blobs smaller than this are dropped (0: keep all)
+  int speckle_range = 2;        ///< disparity step (pixels) inside one blob
 
   /// Throws sarpd::Error::inOptions("StereoDepthOptions", field, ...).
   void validate() const;

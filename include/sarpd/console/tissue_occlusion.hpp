@@ -41,6 +41,13 @@ struct TissueOcclusionOptions {
   /// the delayed tool is the tool's own: the hand-eye's error and the matcher's fattening of
   /// edges.
   int measured_tool_clearance_px = 10;
+  /// There, only a surface nearer than the delayed tool by this much is in front of it: the
+  /// delayed tool's depth from its FK is off by the hand-eye's error along the view, and its own
+  /// pixels must not pass for tissue in front of the prediction.
+  double measured_tool_margin_m = 0.01;
+  /// Holes in the depth up to this far (image pixels) from a measured pixel take its depth: a
+  /// surface goes on behind a delayed tool and across a patch the matcher could not match.
+  int fill_holes_px = 8;
   /// The HUD says a tool is behind tissue from this share of its pixels.
   double behind_tissue_share = 0.1;
 
@@ -84,7 +91,7 @@ struct TissueCover {
   /// empty unless kMeasured.
   cv::Mat z_left_m;
   double scale = 1.0;
-  double valid_share = 0.0;  ///< of the region's pixels with a depth
+  double valid_share = 0.0;  ///< of the region's pixels with a measured depth (before the fill)
   /// One per predicted tool; nullopt for a tool not tested (hidden, or not in view).
   std::vector<std::optional<ToolCover>> tools;
 };

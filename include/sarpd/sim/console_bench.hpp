@@ -12,6 +12,7 @@
 // tracking) is the pass-through it is compared with, in the same run.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 
 #include <sarpd/sim/dataset.hpp>
@@ -31,6 +32,9 @@ struct ConsoleBenchOptions {
   double tracking_rate_hz = 10.0;
   /// Each display also read back, both eyes (the ROS topics' cost), not only presented.
   bool readback = false;
+  /// Also replays the console with its tissue depth on (ConsoleOptions::tissue, issue 31), to
+  /// compare with the run without it.
+  bool tissue_depth = false;
   /// Throws sarpd::Error::inOptions("ConsoleBenchOptions", field, ...).
   void validate() const;
 };
@@ -44,12 +48,16 @@ struct ConsoleReplayTiming {
   double latency_ms_p50 = 0.0;  ///< a frame's arrival to its display and readback
   double latency_ms_p95 = 0.0;
   double track_hz = 0.0;  ///< frames tracked a second (0 without tracking)
+  /// The tissue depth's own cost per display (DisplayRecord::tissue_time_s); 0 when off.
+  double tissue_ms_p50 = 0.0;
+  double tissue_ms_p95 = 0.0;
 };
 
 struct ConsoleBenchResult {
   ConsoleReplayTiming console;
   ConsoleReplayTiming passthrough;
-  int width = 0;  ///< per eye
+  std::optional<ConsoleReplayTiming> with_tissue;  ///< ConsoleBenchOptions::tissue_depth
+  int width = 0;                                   ///< per eye
   int height = 0;
   double frame_rate_hz = 0.0;  ///< the dataset's
   double duration_s = 0.0;     ///< replayed

@@ -16,6 +16,7 @@
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/tool_mesh.hpp>
 #include <sarpd/sim/scene_state.hpp>
+#include <sarpd/sim/tissue_fold.hpp>
 #include <sarpd/sim/world_look.hpp>
 #include <sarpd/sim/world_options.hpp>
 #include <sarpd/tracking/tracker_tool.hpp>
@@ -63,6 +64,9 @@ struct WorldSetup {
   /// The realistic world's drawn look (light, materials, background, camera electronics); none:
   /// the nominal look.
   std::optional<WorldLook> look;
+  /// A fold of tissue over the board (issue 31): drawn with scene_meshes.fold at
+  /// scene.T_cam_fold; its shape is kept for a dataset's ground truth.
+  std::optional<TissueFoldShape> tissue_fold;
   /// The static scene at the start: board, pegs, rings where they begin; no tools.
   SceneState scene;
   /// The peg-transfer layout the scene was built from (scenario "peg-transfer"; none for the
