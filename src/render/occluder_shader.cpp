@@ -22,19 +22,25 @@ std::string withOccluderTest(std::string_view fragment) {
   return out;
 }
 
+void setLensUniformsFromVisionCamera(const GlProgram& program, const camera::CameraModel& camera,
+                                     const char* intrinsics, const char* k, const char* size) {
+  glUniform4f(program.location(intrinsics), static_cast<float>(camera.K.fx),
+              static_cast<float>(camera.K.fy), static_cast<float>(camera.K.cx),
+              static_cast<float>(camera.K.cy));
+  std::array<float, 8> coefficients{};
+  for (std::size_t i = 0; i < coefficients.size(); ++i)
+    coefficients[i] = static_cast<float>(camera.D.k[i]);
+  glUniform1fv(program.location(k), static_cast<GLsizei>(coefficients.size()), coefficients.data());
+  program.set(size,
+              Eigen::Vector2f(static_cast<float>(camera.width), static_cast<float>(camera.height)));
+}
+
 void setOccluderUniforms(const GlProgram& program, const OccluderGl& occluder, int unit) {
   occluder.depth.bind(unit);
   program.set("u_occluder", unit);
-  const camera::CameraModel& c = occluder.left;
-  glUniform4f(program.location("u_left_intrinsics"), static_cast<float>(c.K.fx),
-              static_cast<float>(c.K.fy), static_cast<float>(c.K.cx), static_cast<float>(c.K.cy));
-  std::array<float, 8> k{};
-  for (std::size_t i = 0; i < k.size(); ++i)
-    k[i] = static_cast<float>(c.D.k[i]);
-  glUniform1fv(program.location("u_left_k"), static_cast<GLsizei>(k.size()), k.data());
+  setLensUniformsFromVisionCamera(program, occluder.left, "u_left_intrinsics", "u_left_k",
+                                  "u_left_size");
   program.set("u_left_r_max", static_cast<float>(occluder.left_r_max));
-  program.set("u_left_size",
-              Eigen::Vector2f(static_cast<float>(c.width), static_cast<float>(c.height)));
   program.set("u_occluder_margin_m", occluder.margin_m);
   program.set("u_occluded_alpha", occluder.occluded_alpha);
   glActiveTexture(GL_TEXTURE0);

@@ -22,6 +22,12 @@ struct OccluderGl {
   float occluded_alpha = 0.25F;
 };
 
+/// A vision camera's lens as a shader's uniforms: fx, fy, cx, cy into the vec4 `intrinsics`, the
+/// 8 distortion coefficients (OpenCV's order) into the float[8] `k`, the image's width and
+/// height into the vec2 `size`. The program must be in use.
+void setLensUniformsFromVisionCamera(const GlProgram& program, const camera::CameraModel& camera,
+                                     const char* intrinsics, const char* k, const char* size);
+
 /// `fragment` (a shader whose first line is its #version) with SARPD_OCCLUDER defined and
 /// occluder.frag.glsl's uniforms and behindOccluder() inserted after that line.
 [[nodiscard]] std::string withOccluderTest(std::string_view fragment);

@@ -260,15 +260,8 @@ long long VertexWarpPass::draw(const PassEye& eye, const PassFrame& frame) {
 
 void VertexWarpPass::setWarpUniformsFromVisionCamera(const GlProgram& program,
                                                      const PassEye& eye) const {
-  const camera::CameraModel& c = eye.camera;
-  glUniform4f(program.location("u_intrinsics"), static_cast<float>(c.K.fx),
-              static_cast<float>(c.K.fy), static_cast<float>(c.K.cx), static_cast<float>(c.K.cy));
-  std::array<float, 8> k{};
-  for (std::size_t i = 0; i < k.size(); ++i)
-    k[i] = static_cast<float>(c.D.k[i]);
-  glUniform1fv(program.location("u_k"), static_cast<GLsizei>(k.size()), k.data());
+  setLensUniformsFromVisionCamera(program, eye.camera, "u_intrinsics", "u_k", "u_size");
   program.set("u_r_max", static_cast<float>(eyes_[eye.index].r_max));
-  program.set("u_size", Eigen::Vector2f(static_cast<float>(c.width), static_cast<float>(c.height)));
   program.set("u_depth_range", Eigen::Vector2f(static_cast<float>(options_.near_m),
                                                static_cast<float>(options_.far_m)));
 }

@@ -194,27 +194,35 @@ void MetricsAccumulator::add(FrameMetrics frame) {
 
 namespace {
 
+/// One quantity of the tools (`value` of each ToolFrameMetrics), over the tool-frames `keep`
+/// takes, pooled and per tool.
+template <typename Value, typename Keep>
+QuantitySummary toolQuantity(const std::vector<const FrameMetrics*>& used, std::size_t tools,
+                             Value value, Keep keep) {
+  Samples all;
+  std::vector<Samples> each(tools);
+  for (const FrameMetrics* f : used)
+    for (std::size_t i = 0; i < f->tools.size(); ++i) {
+      if (!keep(f->tools[i])) continue;
+      const std::optional<double> v = value(f->tools[i]);
+      all.add(v);
+      each[i].add(v);
+    }
+  QuantitySummary q;
+  q.non_finite = all.non_finite;
+  q.all = statisticsOf(std::move(all));
+  for (Samples& samples : each)
+    q.per_tool.push_back(statisticsOf(std::move(samples)));
+  return q;
+}
+
 /// The tissue figures of issue 31 (MetricsSummary::visible_iou_covered and the rest).
 void summariseTissue(const std::vector<const FrameMetrics*>& used, MetricsSummary& out) {
   const auto covered = [](const ToolFrameMetrics& t) {
     return t.tissue_cover_true && *t.tissue_cover_true >= kCoveredShare;
   };
   const auto summarise = [&](auto value, auto keep) {
-    Samples all;
-    std::vector<Samples> each(out.tools);
-    for (const FrameMetrics* f : used)
-      for (std::size_t i = 0; i < f->tools.size(); ++i) {
-        if (!keep(f->tools[i])) continue;
-        const std::optional<double> v = value(f->tools[i]);
-        all.add(v);
-        each[i].add(v);
-      }
-    QuantitySummary q;
-    q.non_finite = all.non_finite;
-    q.all = statisticsOf(std::move(all));
-    for (Samples& s : each)
-      q.per_tool.push_back(statisticsOf(std::move(s)));
-    return q;
+    return toolQuantity(used, out.tools, value, keep);
   };
   const auto both = [](const ToolFrameMetrics& t) {
     return t.tissue_cover_true.has_value() && t.tissue_cover_judged.has_value();
@@ -276,19 +284,9 @@ MetricsSummary MetricsAccumulator::summary() const {
   out.frames_summarised = used.size();
 
   auto perTool = [&](Field field) {
-    Samples all;
-    std::vector<Samples> each(out.tools);
-    for (const FrameMetrics* f : used)
-      for (std::size_t i = 0; i < f->tools.size(); ++i) {
-        all.add(f->tools[i].*field);
-        each[i].add(f->tools[i].*field);
-      }
-    QuantitySummary q;
-    q.non_finite = all.non_finite;
-    q.all = statisticsOf(std::move(all));
-    for (Samples& s : each)
-      q.per_tool.push_back(statisticsOf(std::move(s)));
-    return q;
+    return toolQuantity(
+        used, out.tools, [field](const ToolFrameMetrics& t) { return t.*field; },
+        [](const ToolFrameMetrics&) { return true; });
   };
   auto perFrame = [&](FrameField field) {
     Samples all;
