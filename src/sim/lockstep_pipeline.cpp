@@ -129,6 +129,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   result.run = parts.run;
   result.run.world = scorer.world(parts.run.seed);
   result.run.predictor_fit = scorer.predictorFit();
+  result.run.tissue_depth_displays = scorer.tissueDepthDisplays();
   result.timing.mode = "lockstep";
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =

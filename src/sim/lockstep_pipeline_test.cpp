@@ -142,6 +142,13 @@ TEST(LockstepPipeline, TissueInFrontOfAToolIsFoundInTheDelayedPair) {
       "%.3f\n",
       s.covered_tool_frames, s.visible_iou_covered.all->mean, s.on_top_iou_covered.all->mean,
       *s.tissue_missed_share, s.tissue_cover_error.all->mean);
+  // Every display's status is counted for metrics.json, by its text.
+  const nlohmann::json j = metricsJson(s, r.run);
+  ASSERT_TRUE(j["occlusion"]["depth_status"].contains("measured")) << j["occlusion"].dump();
+  std::size_t displays = 0;
+  for (const auto& [status, n] : r.run.tissue_depth_displays)
+    displays += n;
+  EXPECT_EQ(displays, r.frames.size());
   // Without the console's depth, the same run judges nothing and draws on top.
   o.tissue.enabled = false;
   const PipelineResult on_top = runLockstep(o);

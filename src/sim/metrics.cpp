@@ -416,6 +416,9 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   putQuantity(occlusion, "true_share", summary.tissue_cover_true, 1.0, run);
   putQuantity(occlusion, "judged_share", summary.tissue_cover_judged, 1.0, run);
   putQuantity(occlusion, "share_error", summary.tissue_cover_error, 1.0, run);
+  occlusion["depth_status"] = json::object();
+  for (const auto& [status, displays] : run.tissue_depth_displays)
+    occlusion["depth_status"][status] = displays;
   occlusion["missed_share"] =
       summary.tissue_missed_share ? json(rounded(*summary.tissue_missed_share)) : json(nullptr);
   occlusion["false_share"] =

@@ -263,6 +263,12 @@ TEST(MetricsJson, TissueFiguresAreNullWithoutTissue) {
   EXPECT_TRUE(j["occlusion"]["true_share_mean"].is_null());
   EXPECT_TRUE(j["occlusion"]["missed_share"].is_null());
   EXPECT_EQ(j["occlusion"]["covered_tool_frames"], 0);
+  EXPECT_TRUE(j["occlusion"]["depth_status"].empty());
+  RunInfo with_depth = run();
+  with_depth.tissue_depth_displays = {{"measured", 40}, {"no valid depth", 2}};
+  const json d = metricsJson(sampleSummary(), with_depth);
+  EXPECT_EQ(d["occlusion"]["depth_status"]["no valid depth"], 2);
+  EXPECT_EQ(d["occlusion"]["depth_status"]["measured"], 40);
 }
 
 TEST(MetricsJson, StableKeysUnitsAndNulls) {

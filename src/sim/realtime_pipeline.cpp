@@ -98,7 +98,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   const TimeNs end = parts.end;
   std::vector<FrameMetrics> frames;
   WorldInfo world;  ///< the console thread's scorer's, set as it finishes
-  std::vector<PredictorToolInfo> predictor_fit;  ///< likewise
+  std::vector<PredictorToolInfo> predictor_fit;                            ///< likewise
+  std::vector<std::pair<std::string, std::size_t>> tissue_depth_displays;  ///< likewise
   sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
@@ -218,6 +219,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           frames = scorer.takeFrames();
           world = scorer.world(parts.run.seed);
           predictor_fit = scorer.predictorFit();
+          tissue_depth_displays = scorer.tissueDepthDisplays();
         });
   });
 
@@ -237,6 +239,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.run = parts.run;
   result.run.world = std::move(world);
   result.run.predictor_fit = std::move(predictor_fit);
+  result.run.tissue_depth_displays = std::move(tissue_depth_displays);
   result.timing.mode = "realtime";
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =

@@ -44,6 +44,13 @@ RunScorer::RunScorer(const WorldSetup& world, double delay_s)
 
 RunScorer::~RunScorer() = default;
 
+std::vector<std::pair<std::string, std::size_t>> RunScorer::tissueDepthDisplays() const {
+  std::vector<std::pair<std::string, std::size_t>> out;
+  for (const auto& [status, displays] : tissue_depth_)
+    out.emplace_back(std::string(console::toString(status)), displays);
+  return out;
+}
+
 std::vector<PredictorToolInfo> RunScorer::predictorFit() const {
   std::vector<PredictorToolInfo> out;
   if (std::none_of(predictor_.begin(), predictor_.end(),
@@ -83,6 +90,7 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     if (shown.tools[a].predictor_model == teleop::PredictorModel::kDynamic) ++tally.dynamic;
     if (shown.tools[a].response) tally.last = shown.tools[a].response;
   }
+  if (shown.tissue_depth != console::TissueDepthStatus::kOff) ++tissue_depth_[shown.tissue_depth];
   const FrameTruth& truth = shown_truth_;
   FrameMetrics fm;
   fm.t = shown.t;

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -161,6 +162,10 @@ struct RunInfo {
   std::string predictor = "setpoint";   ///< --predictor
   /// Per tool, with the dynamic predictor (empty otherwise).
   std::vector<PredictorToolInfo> predictor_fit;
+  /// With the console's tissue depth on: how many displays ended in each of its statuses, by
+  /// the status's text (console::TissueDepthStatus: "measured", "no valid depth", ...), in the
+  /// enum's order; empty when it was off. metrics.json's occlusion.depth_status.
+  std::vector<std::pair<std::string, std::size_t>> tissue_depth_displays;
   std::optional<VideoFileInfo> video;  ///< when the run wrote one
 };
 

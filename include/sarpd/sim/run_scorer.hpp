@@ -52,6 +52,9 @@ class RunScorer {
   /// The dynamic predictor's fit per tool, over the frames displayed(); empty when no display
   /// had one.
   [[nodiscard]] std::vector<PredictorToolInfo> predictorFit() const;
+  /// The displays per status of the console's tissue depth (RunInfo::tissue_depth_displays);
+  /// empty when every display had it off.
+  [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> tissueDepthDisplays() const;
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
 
  private:
@@ -88,7 +91,8 @@ class RunScorer {
     std::size_t dynamic = 0;
     std::optional<teleop::SlaveResponseState> last;
   };
-  std::vector<PredictorTally> predictor_;  ///< per arm
+  std::vector<PredictorTally> predictor_;                           ///< per arm
+  std::map<console::TissueDepthStatus, std::size_t> tissue_depth_;  ///< displays per status
 };
 
 }  // namespace sarpd::sim
