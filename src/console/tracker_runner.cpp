@@ -62,6 +62,10 @@ void TrackerRunner::trackNow(const TrackerFrame& frame) {
   const auto start = std::chrono::steady_clock::now();
   std::vector<tracking::ToolTrackResult> results;
   try {
+    if (frame.T_cam_camref.matrix() != T_cam_camref_tracked_.matrix()) {
+      tracker_.cameraMoved(frame.T_cam_camref * T_cam_camref_tracked_.inverse());
+      T_cam_camref_tracked_ = frame.T_cam_camref;
+    }
     results = tracker_.track(frame.stamp_ns, frame.left, frame.right, frame.tools);
   } catch (const std::exception& e) {
     // Per-frame problems are results, not exceptions: this is a bug. The display goes on with
@@ -75,6 +79,7 @@ void TrackerRunner::trackNow(const TrackerFrame& frame) {
   const std::lock_guard lock(mutex_);
   snapshot_.results = std::move(results);
   snapshot_.stamp_ns = frame.stamp_ns;
+  snapshot_.T_cam_camref = frame.T_cam_camref;
   ++snapshot_.frames_tracked;
   total_track_s_ += seconds;
   snapshot_.mean_track_s = total_track_s_ / static_cast<double>(snapshot_.frames_tracked);

@@ -42,6 +42,13 @@ HandEyeFilterUpdate HandEyeFilter::update(const Pose& T_cam_base_measured) {
   return HandEyeFilterUpdate::kUpdated;
 }
 
+void HandEyeFilter::moveCamera(const Pose& T_camnew_camold) {
+  if (!state_.initialised) return;
+  const Pose moved = T_camnew_camold * makePose(state_.q_cam_base, state_.p_cam_base);
+  state_.q_cam_base = Quat(moved.linear()).normalized();
+  state_.p_cam_base = moved.translation();
+}
+
 std::optional<Pose> HandEyeFilter::estimate() const {
   if (!state_.initialised) return std::nullopt;
   return makePose(state_.q_cam_base, state_.p_cam_base);

@@ -134,5 +134,22 @@ TEST(HandEyeFilter, ResetForgetsTheState) {
   EXPECT_EQ(f.update(poseAt(0.1, Vec3::Zero())), HandEyeFilterUpdate::kInitialised);
 }
 
+// A moving camera: the smoothed hand-eye moves with it, and the smoothing goes on from there (a
+// measurement equal to the moved estimate leaves it where it is).
+TEST(HandEyeFilter, TheEstimateMovesWithTheCamera) {
+  HandEyeFilter f(HandEyeFilterOptions{0.5});
+  std::mt19937 rng(7);
+  const Pose T_cam_base = test::randomPose(rng);
+  const Pose T_camnew_camold = test::randomPose(rng);
+  f.moveCamera(T_camnew_camold);  // nothing to move yet
+  EXPECT_FALSE(f.estimate().has_value());
+  (void)f.update(T_cam_base);
+  f.moveCamera(T_camnew_camold);
+  ASSERT_TRUE(f.estimate().has_value());
+  EXPECT_TRUE(f.estimate()->isApprox(T_camnew_camold * T_cam_base, 1e-12));
+  EXPECT_EQ(f.update(T_camnew_camold * T_cam_base), HandEyeFilterUpdate::kUpdated);
+  EXPECT_TRUE(f.estimate()->isApprox(T_camnew_camold * T_cam_base, 1e-12));
+}
+
 }  // namespace
 }  // namespace sarpd::geometry

@@ -58,6 +58,12 @@ void predictHandEye(HandEyeEkfState& state, double dt_s, const HandEyeEkfOptions
                       options.sigma_rotation_per_sqrt_s * options.sigma_rotation_per_sqrt_s);
 }
 
+void moveHandEyeCamera(HandEyeEkfState& state, const Pose& T_camnew_camold) {
+  const Mat6 Ad = geometry::se3Adjoint(T_camnew_camold);
+  state.T_cam_base = T_camnew_camold * state.T_cam_base;
+  state.P = Ad * state.P * Ad.transpose();
+}
+
 HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& camera,
                                   std::span<const KeypointMeasurement> keypoints,
                                   const HandEyeEkfOptions& options) {

@@ -44,6 +44,31 @@ bool positiveDefinite(const Mat6& P) {
          Eigen::SelfAdjointEigenSolver<Mat6>(P).eigenvalues().minCoeff() > 0.0;
 }
 
+// A known camera motion moves the estimate, and the covariance so that any perturbation of the
+// old estimate, carried by the motion, is as likely under the new covariance as it was under the
+// old one (the Mahalanobis distance is kept).
+TEST(HandEyeEkf, AKnownCameraMotionMovesTheEstimateAndItsCovariance) {
+  std::mt19937 rng(31);
+  HandEyeEkfState state;
+  state.T_cam_base = test::randomCorrection(rng, 5.0, 3.0) * calibrated();
+  Mat6 L = Mat6::Random();
+  state.P = 1e-4 * (L * L.transpose() + Mat6::Identity());
+  const Mat6 P_old = state.P;
+  const Pose T_old = state.T_cam_base;
+  const Pose T_camnew_camold = test::randomCorrection(rng, 20.0, 15.0);
+  moveHandEyeCamera(state, T_camnew_camold);
+  EXPECT_TRUE(state.T_cam_base.isApprox(T_camnew_camold * T_old, 1e-12));
+  EXPECT_TRUE(positiveDefinite(state.P));
+  for (int i = 0; i < 20; ++i) {
+    Vec6 delta;
+    delta << 0.005 * randomUnit(rng), 0.02 * randomUnit(rng);
+    const Pose perturbed = T_camnew_camold * geometry::se3Exp(delta) * T_old;
+    const Vec6 delta_new = geometry::se3Log(perturbed * state.T_cam_base.inverse());
+    EXPECT_NEAR(delta_new.dot(state.P.inverse() * delta_new), delta.dot(P_old.inverse() * delta),
+                1e-6 * delta.dot(P_old.inverse() * delta));
+  }
+}
+
 // With the calibration 8 mm / 4 degrees off, a few frames of keypoints bring the estimate to the
 // true hand-eye within a fraction of a millimetre, for many random errors.
 TEST(HandEyeEkf, FindsAKnownCorrection) {

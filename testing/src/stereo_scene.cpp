@@ -65,6 +65,12 @@ std::pair<cv::Mat, cv::Mat> StereoScene::images(const std::vector<FrontoPlane>& 
           view(rig_.right, rig_.T_right_left, planes)};
 }
 
+std::pair<cv::Mat, cv::Mat> StereoScene::imagesFrom(const std::vector<FrontoPlane>& planes,
+                                                    const geometry::Pose& T_cam_scene) const {
+  return {view(rig_.left, T_cam_scene, planes),
+          view(rig_.right, rig_.T_right_left * T_cam_scene, planes)};
+}
+
 double StereoScene::trueDepth(double u, double v, const std::vector<FrontoPlane>& planes) const {
   const std::vector<cv::Point2f> ray =
       raysOf(rig_.left, {cv::Point2f(static_cast<float>(u), static_cast<float>(v))});

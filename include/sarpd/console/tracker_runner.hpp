@@ -26,12 +26,19 @@ struct TrackerFrame {
   cv::Mat left;
   cv::Mat right;
   std::vector<tracking::ToolObservation> tools;
+  /// Where the camera that took the frame is, in the camera the hand-eyes were calibrated in
+  /// (T_cam_camref: the ECM's joints give it; the identity for a fixed camera). The tracker is
+  /// told how far it moved since the last frame it tracked (HandEyeTracker::cameraMoved).
+  geometry::Pose T_cam_camref = geometry::Pose::Identity();
 };
 
 /// What the tracker last produced, and for which frame.
 struct TrackerSnapshot {
   std::vector<tracking::ToolTrackResult> results;  ///< one per tool
   std::optional<std::int64_t> stamp_ns;            ///< the frame tracked; nullopt before any
+  /// The camera of the frame tracked (TrackerFrame::T_cam_camref): the results' hand-eyes are in
+  /// it.
+  geometry::Pose T_cam_camref = geometry::Pose::Identity();
   std::uint64_t frames_tracked = 0;
   std::uint64_t frames_dropped = 0;  ///< handed over but replaced before the worker got to them
   double mean_track_s = 0.0;         ///< wall time per tracked frame
@@ -69,6 +76,8 @@ class TrackerRunner {
   bool stop_ = false;
   TrackerSnapshot snapshot_;
   double total_track_s_ = 0.0;
+  /// The camera of the last frame given to tracker_ (only the tracking thread touches it).
+  geometry::Pose T_cam_camref_tracked_ = geometry::Pose::Identity();
   std::thread worker_;
 };
 

@@ -42,6 +42,9 @@ class HandEyeFilter {
   [[nodiscard]] const HandEyeFilterState& state() const { return state_; }
   [[nodiscard]] const HandEyeFilterOptions& options() const { return options_; }
   void reset() { state_ = HandEyeFilterState{}; }
+  /// The camera moved by a known T_camnew_camold: the filtered hand-eye moves with it, so that
+  /// the smoothing goes on in the new camera (nothing before the first measurement).
+  void moveCamera(const Pose& T_camnew_camold);
 
  private:
   HandEyeFilterOptions options_;

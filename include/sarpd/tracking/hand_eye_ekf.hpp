@@ -73,6 +73,12 @@ struct HandEyeUpdateReport {
 /// The random walk over dt seconds: P += Q dt. Throws sarpd::Error for a negative or non-finite dt.
 void predictHandEye(HandEyeEkfState& state, double dt_s, const HandEyeEkfOptions& options);
 
+/// The camera moved by a known T_camnew_camold (a moving endoscope, issue 31): the estimate moves
+/// with it (T_cam_base <- T_camnew_camold * T_cam_base) and the covariance of its left
+/// perturbation with it, P <- Ad(T) P Ad(T)^T, since T Exp(delta) T_cam_base = Exp(Ad(T) delta) T
+/// T_cam_base.
+void moveHandEyeCamera(HandEyeEkfState& state, const Pose& T_camnew_camold);
+
 /// One batch update with the keypoints seen by `camera` (the frame of T_cam_base); measurements
 /// with a non-finite entry count as gated. State unchanged when none is used.
 HandEyeUpdateReport updateHandEye(HandEyeEkfState& state, const camera::CameraModel& camera,

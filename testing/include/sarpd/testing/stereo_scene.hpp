@@ -28,6 +28,10 @@ class StereoScene {
   [[nodiscard]] const camera::StereoRig& rig() const { return rig_; }
   /// Both distorted images (CV_8UC3, grey levels) of the planes, the nearest seen.
   [[nodiscard]] std::pair<cv::Mat, cv::Mat> images(const std::vector<FrontoPlane>& planes) const;
+  /// The same from the rig moved to T_cam_scene: the moved left camera from the planes' frame
+  /// (the unmoved left camera's).
+  [[nodiscard]] std::pair<cv::Mat, cv::Mat> imagesFrom(const std::vector<FrontoPlane>& planes,
+                                                       const geometry::Pose& T_cam_scene) const;
   /// The depth the left camera sees at its pixel (u, v); +inf for none.
   [[nodiscard]] double trueDepth(double u, double v, const std::vector<FrontoPlane>& planes) const;
 
