@@ -49,6 +49,11 @@ Console::Console(ConsoleConfig config)
   }
   if (config_.options.tissue.enabled)
     tissue_.emplace(config_.rig, std::move(tool_parts), config_.options.tissue);
+  if (config_.ecm) {
+    ecm_.emplace(*config_.ecm);
+    if (config_.options.camera.view == CameraView::kPredicted)
+      view_warp_.emplace(config_.rig, config_.options.camera.warp);
+  }
   if (config_.options.tracking) {
     tracker_ = std::make_unique<TrackerRunner>(
         tracking::HandEyeTracker(config_.rig, std::move(tools), config_.options.trackerOptions()),
@@ -104,6 +109,22 @@ ArmCommand Console::target(std::size_t arm, const teleop::SlaveTarget& target) {
   if (command.status == CommandStatus::kRefused)
     refused(arm, target.stamp, "target refused (not finite or out of order)");
   return command;
+}
+
+std::optional<kinematics::EcmJoints> Console::camera(const kinematics::EcmJoints& target,
+                                                     TimeNs t) {
+  if (!ecm_)
+    throw Error("console: a camera command, but the console has no ECM (ConsoleConfig.ecm)");
+  const std::lock_guard lock(mutex_);
+  if (!kinematics::finiteJoints(target)) {
+    last_input_refusal_ = t;
+    event(t, ConsoleEventKind::kInputRefused, std::nullopt,
+          "ECM: camera command refused (not finite)");
+    ++refused_camera_commands_;
+    return std::nullopt;
+  }
+  ecm_commanded_ = target;
+  return target;
 }
 
 void Console::refused(std::size_t arm, TimeNs t, const std::string& why) {
@@ -203,7 +224,8 @@ std::vector<Console::ArmView> Console::armViews() const {
 }
 
 std::optional<TrackerSnapshot> Console::track(const DelayedFrame& frame, bool fresh,
-                                              const std::vector<kinematics::PsmFk>& fk_measured) {
+                                              const std::vector<kinematics::PsmFk>& fk_measured,
+                                              const geometry::Pose& T_cam_camref) {
   if (!tracking()) return std::nullopt;
   // A frame's stamp, not the wall clock: the rate of the robot's time, whatever the link does.
   const double rate = config_.options.tracking_rate_hz;
@@ -212,7 +234,7 @@ std::optional<TrackerSnapshot> Console::track(const DelayedFrame& frame, bool fr
       frame.stamp - *last_tracked_stamp_ >= teleop::secondsToNs(1.0 / rate) - 1'000'000;
   if (fresh && due) {  // a frame shown again has nothing new
     last_tracked_stamp_ = frame.stamp;
-    TrackerFrame job{frame.stamp, frame.left, frame.right, {}};
+    TrackerFrame job{frame.stamp, frame.left, frame.right, {}, T_cam_camref};
     for (const kinematics::PsmFk& fk : fk_measured)
       job.tools.push_back({fk});
     tracker_->submit(std::move(job));
@@ -248,9 +270,20 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
   std::vector<kinematics::PsmFk> fk_measured;
   for (std::size_t a = 0; a < n; ++a)
     fk_measured.push_back(arms_[a].teleop.psm().fk(frame.q[a], frame.jaw[a]));
+  // The frame's camera (a moving endoscope): the hand-eyes are calibrated in the reference one.
+  const FrameCamera frame_camera = ecm_ ? ecm_->frame(frame.q_ecm) : FrameCamera{};
+  rec.camera.frame = frame_camera.status;
   // The tracker gets the frame (with the joints that came with it); the display draws with the
-  // newest hand-eye it has.
-  const std::optional<TrackerSnapshot> tracked = track(frame, fresh, fk_measured);
+  // newest hand-eye it has, moved into this frame's camera.
+  std::optional<TrackerSnapshot> tracked =
+      track(frame, fresh, fk_measured, frame_camera.T_cam_camref);
+  if (tracked) {
+    const Pose T_cam_camtracked = frame_camera.T_cam_camref * tracked->T_cam_camref.inverse();
+    for (tracking::ToolTrackResult& r : tracked->results) {
+      r.T_cam_base = T_cam_camtracked * r.T_cam_base;
+      r.T_cam_base_ekf = T_cam_camtracked * r.T_cam_base_ekf;
+    }
+  }
   if (tracked && !tracked->error.empty() && !tracker_failure_said_) {
     tracker_failure_said_ = true;
     const std::lock_guard lock(mutex_);
@@ -279,9 +312,12 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     shown.response = view.response;
     shown.fk_measured = fk_measured[a];
     shown.T_base_tip_shown = psm.tipPose(frame.q[a]);
+    shown.T_cam_base_calibrated = frame_camera.T_cam_camref * arms_[a].T_cam_base_calibrated;
+    std::optional<Pose> external = view.T_cam_base_external;
+    if (external) external = frame_camera.T_cam_camref * *external;
     const OverlayHandEye handeye =
-        overlayHandEye(arms_[a].T_cam_base_calibrated, tracked ? &*tracked : nullptr, a,
-                       view.T_cam_base_external, view.external_source);
+        overlayHandEye(shown.T_cam_base_calibrated, tracked ? &*tracked : nullptr, a, external,
+                       view.external_source);
     shown.T_cam_base = handeye.T_cam_base;
     shown.source = handeye.source;
     if (tracked) {
@@ -339,9 +375,17 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     hud.alerts.emplace_back("NO OPERATOR: the arms hold");
   for (const std::string& alert : alerts)
     hud.alerts.push_back(alert);
+  if (frame_camera.status == FrameCameraStatus::kJointsMissing ||
+      frame_camera.status == FrameCameraStatus::kJointsNotFinite)
+    hud.alerts.push_back(
+        fmt::format("{}: the camera of the last good joints", toString(frame_camera.status)));
+  // The tissue is judged in the frame's camera, where its depth is.
   if (tissue_) coverByTissue(frame, inputs, fk_measured, rec, hud);
+  const auto [left, right] = chooseCamera(frame, frame_camera, inputs, rec, hud);
+  for (std::size_t a = 0; a < n; ++a)
+    rec.tools[a].T_cam_base_drawn = inputs[a].T_cam_base;
   const auto render_start = std::chrono::steady_clock::now();
-  renderer_.setImages(frame.left, frame.right);
+  renderer_.setImages(left, right);
   // Sized to the eye's image, and never more than a tenth of it.
   renderer_.setHud(
       render::renderHudWithin(render::hudLines(hud), cv::Size(frame.left.cols, frame.left.rows)));
@@ -350,6 +394,49 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
   rec.render_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - render_start).count();
   return rec;
+}
+
+std::pair<cv::Mat, cv::Mat> Console::chooseCamera(const DelayedFrame& frame,
+                                                  const FrameCamera& camera,
+                                                  std::span<render::ToolFrameInput> inputs,
+                                                  DisplayRecord& rec, render::HudInfo& hud) {
+  if (!ecm_) return {frame.left, frame.right};
+  std::optional<Pose> T_campred_camref;
+  {
+    const std::lock_guard lock(mutex_);
+    if (ecm_commanded_) T_campred_camref = ecm_->cameraFromReference(*ecm_commanded_);
+  }
+  std::vector<Vec3> tips;
+  for (const render::ToolFrameInput& in : inputs)
+    if (in.visible) tips.push_back(in.T_cam_base * in.fk.T_base_tip().translation());
+  const ViewChoice choice =
+      chooseView(config_.options.camera, camera.T_cam_camref, T_campred_camref, tips);
+  rec.camera.view = choice.status;
+  rec.camera.ahead_m = choice.ahead_m;
+  rec.camera.ahead_rad = choice.ahead_rad;
+  if (choice.status == ViewStatus::kBehindTools)
+    hud.alerts.emplace_back("CAMERA VIEW: the predicted camera is behind a tool: delayed view");
+  if (choice.status != ViewStatus::kPredicted || !view_warp_) return {frame.left, frame.right};
+
+  for (render::ToolFrameInput& in : inputs)
+    in.T_cam_base = choice.T_view_frame * in.T_cam_base;
+  // Where the pair gives no depth, the view is warped on a plane at the tools' depth.
+  double plane_depth_m = 0.0;
+  for (const Vec3& p : tips)
+    plane_depth_m += p.z() / static_cast<double>(tips.size());
+  if (!(plane_depth_m > 0.0)) plane_depth_m = 0.1;
+  const auto start = std::chrono::steady_clock::now();
+  WarpedView warped = view_warp_->warp(frame.left, frame.right, choice.T_view_frame, plane_depth_m);
+  rec.camera.warp_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  rec.camera.depth = warped.depth;
+  rec.camera.no_data_share = warped.no_data_share;
+  if (warped.depth != ViewDepthStatus::kMeasured)
+    hud.alerts.push_back(fmt::format("VIEW DEPTH: {}: warped on a plane at {:.0f} mm",
+                                     toString(warped.depth), 1e3 * plane_depth_m));
+  // The tissue's depth is the delayed camera's: no fade is drawn in a view moved from it.
+  if (tissue_) renderer_.setOccluderDepth({});
+  return {std::move(warped.left), std::move(warped.right)};
 }
 
 void Console::coverByTissue(const DelayedFrame& frame,
@@ -415,6 +502,7 @@ RejectedInputs Console::rejections() const {
   r.frames = rejected_frames_;
   for (const Arm& a : arms_)
     r.master_commands += a.teleop.refused();
+  r.camera_commands = refused_camera_commands_;
   return r;
 }
 

@@ -36,6 +36,7 @@ void ConsoleOptions::validate() const {
   opacity.validate();
   frame_check.validate();
   tissue.validate();
+  camera.validate();
   requirePositive(stale_after_s, "stale_after_s");
   requirePositive(follow_tolerance_m, "follow_tolerance_m");
   requirePositive(alert_hold_s, "alert_hold_s");
@@ -71,6 +72,7 @@ void ConsoleConfig::validate() const {
   }
   rig.validate();
   options.validate();
+  if (ecm) ecm->validate();
 }
 
 std::vector<std::string> ConsoleConfig::armNames() const {

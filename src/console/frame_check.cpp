@@ -72,7 +72,7 @@ std::string_view toString(FrameRejection r) {
 }
 
 std::size_t RejectedInputs::total() const {
-  std::size_t n = master_commands;
+  std::size_t n = master_commands + camera_commands;
   for (const std::size_t f : frames)
     n += f;
   return n;

@@ -111,15 +111,18 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     // against where it is (the true hand-eye and the true joints, wrist offsets included).
     if (a < truth.p_tip_cam.size())
       m.kinematics_only_tip_error =
-          (arm.T_cam_base_calibrated * tool.T_base_tip_shown.translation() - truth.p_tip_cam[a])
+          (tool.T_cam_base_calibrated * tool.T_base_tip_shown.translation() - truth.p_tip_cam[a])
               .norm();
     if (tool.tracking) {
       // The corrected kinematics of this frame's joints against its truth.
       if (truth.q.size() == arms && truth.jaw.size() == arms) {
-        const TrackingTruth t{true_psms_[a].fk(truth.q[a], truth.jaw[a]), arm.T_cam_base_true,
+        // The frame's own true hand-eye: with a moving camera, the frame's camera's.
+        const Pose& T_cam_base_true =
+            a < truth.scene.tools.size() ? truth.scene.tools[a].T_cam_base : arm.T_cam_base_true;
+        const TrackingTruth t{true_psms_[a].fk(truth.q[a], truth.jaw[a]), T_cam_base_true,
                               camera_true_};
         evaluateTracking(world_.rig_calibrated.left, tool.fk_measured, tool.T_cam_base,
-                         arm.T_cam_base_calibrated, t, keypoints_[a], m);
+                         tool.T_cam_base_calibrated, t, keypoints_[a], m);
       }
       m.tracking_confidence = tool.tracking_confidence;
       m.tracking_status = *tool.tracking;
@@ -127,7 +130,7 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     if (a < truth.occluded.size()) m.occluded = truth.occluded[a];
     m.opacity = tool.opacity;
     m.uncertain = tool.uncertainty != console::Uncertainty::kNone;
-    wait.T_cam_base.push_back(tool.T_cam_base);
+    wait.T_cam_base.push_back(tool.T_cam_base_drawn);
     wait.fk.push_back(tool.fk_predicted);
     wait.behind_tissue.push_back(tool.behind_tissue_mask);
     m.tissue_cover_judged = tool.behind_tissue_share;

@@ -26,6 +26,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -66,6 +67,11 @@ class Console {
   void setArmState(std::size_t arm, const ArmState& state, TimeNs t);
   /// The robot side restarted: every arm starts again from its next measured joints.
   void resync();
+  /// A camera command (the ECM's joints the camera control asks for, at console time t): the
+  /// target to send, and the camera the predicted view will be drawn from once it arrives;
+  /// nullopt when refused (not finite; counted with the master inputs' refusals). sarpd::Error
+  /// for a console without an ECM (ConsoleConfig::ecm).
+  std::optional<kinematics::EcmJoints> camera(const kinematics::EcmJoints& target, TimeNs t);
   /// A hand-eye for `arm` from elsewhere (a tracker on another machine), drawn with when the
   /// console does not track itself, `source` on the HUD.
   void setHandEye(std::size_t arm, const Pose& T_cam_base, const std::string& source);
@@ -144,7 +150,14 @@ class Console {
   [[nodiscard]] std::vector<ArmView> armViews() const;
   /// The new frame to the tracker, when tracking is on and its rate allows; the latest results.
   std::optional<TrackerSnapshot> track(const DelayedFrame& frame, bool fresh,
-                                       const std::vector<kinematics::PsmFk>& fk_measured);
+                                       const std::vector<kinematics::PsmFk>& fk_measured,
+                                       const geometry::Pose& T_cam_camref);
+  /// Which camera the tools are drawn from (camera_view.hpp), and the images to draw them over:
+  /// the frame's, or the frame's warped to the predicted camera. Moves `inputs` to the camera
+  /// drawn from and fills rec.camera and the HUD's alerts.
+  std::pair<cv::Mat, cv::Mat> chooseCamera(const DelayedFrame& frame, const FrameCamera& camera,
+                                           std::span<render::ToolFrameInput> inputs,
+                                           DisplayRecord& rec, render::HudInfo& hud);
   /// The predicted tools against the frame's depth (ConsoleOptions::tissue): the record's
   /// tissue fields, each tool's HUD line and alerts, and the renderer's occluder depth.
   void coverByTissue(const DelayedFrame& frame, std::span<const render::ToolFrameInput> inputs,
@@ -158,8 +171,12 @@ class Console {
   std::vector<Arm> arms_;
   std::deque<ConsoleEvent> events_;
   render::StereoArRenderer renderer_;
-  std::unique_ptr<TrackerRunner> tracker_;  ///< null when the console does not track
-  std::optional<TissueOcclusion> tissue_;   ///< when ConsoleOptions::tissue is enabled
+  std::unique_ptr<TrackerRunner> tracker_;              ///< null when the console does not track
+  std::optional<TissueOcclusion> tissue_;               ///< when ConsoleOptions::tissue is enabled
+  std::optional<EcmViewpoint> ecm_;                     ///< when ConsoleConfig::ecm is given
+  std::optional<ViewWarp> view_warp_;                   ///< with an ECM and the predicted view
+  std::optional<kinematics::EcmJoints> ecm_commanded_;  ///< the last camera command (mutex_)
+  std::size_t refused_camera_commands_ = 0;             ///< (mutex_)
   bool tracking_on_ = true;
   std::optional<TimeNs> last_tracked_stamp_;  ///< the last frame given to the tracker
   bool tracker_failure_said_ = false;

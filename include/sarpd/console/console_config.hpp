@@ -11,6 +11,7 @@
 #include <vector>
 
 #include <sarpd/camera/stereo_rig.hpp>
+#include <sarpd/console/camera_view.hpp>
 #include <sarpd/console/frame_check.hpp>
 #include <sarpd/console/tissue_occlusion.hpp>
 #include <sarpd/kinematics/psm.hpp>
@@ -68,6 +69,8 @@ struct ConsoleOptions {
   FrameCheckOptions frame_check;
   /// Tissue in front of the predicted tools, from the delayed stereo pair (issue 31).
   TissueOcclusionOptions tissue;
+  /// The moving endoscope (ConsoleConfig::ecm): which camera the tools are drawn from.
+  CameraViewOptions camera;
   /// The HUD marks the video stale, and every overlay uncertain, when the frame shown is older
   /// than d/2 + this: three frame periods at 30 Hz, above the jitter of a healthy link.
   double stale_after_s = 0.1;
@@ -87,6 +90,9 @@ struct ConsoleConfig {
   std::vector<ConsoleArm> arms;
   camera::StereoRig rig;
   ConsoleOptions options;
+  /// The endoscope's arm, when the camera moves (issue 31): the frames' ECM joints give their
+  /// camera, camera() commands it. None: a fixed camera, the arms' hand-eyes in it.
+  std::optional<ConsoleEcm> ecm;
 
   /// At least one arm, unique names, known models, finite hand-eyes, a valid rig and options;
   /// throws sarpd::Error naming the arm or field.

@@ -5,10 +5,12 @@
 // nothing else: whatever a simulator knows of the scene stays on its own side of the link.
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/teleop/clock.hpp>
 
@@ -26,6 +28,9 @@ struct DelayedFrame {
   /// The joints the robot's controllers were driving to when the frame was taken (dVRK's
   /// setpoint_js), one per arm; empty when the robot side does not send them.
   std::vector<kinematics::PsmJoints> q_setpoint;
+  /// The endoscope arm's joints measured with the images (a moving camera, issue 31); nullopt
+  /// from a robot side without an ECM, or a frame that came without them.
+  std::optional<kinematics::EcmJoints> q_ecm;
 };
 
 }  // namespace sarpd::console

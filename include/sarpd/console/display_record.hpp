@@ -11,6 +11,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <sarpd/console/camera_view.hpp>
 #include <sarpd/console/console_status.hpp>
 #include <sarpd/console/tissue_occlusion.hpp>
 #include <sarpd/geometry/types.hpp>
@@ -25,7 +26,14 @@ struct ToolShown {
   OverlayState overlay = OverlayState::kShown;
   /// The FK of the prediction drawn (at the prediction's joints and jaw).
   kinematics::PsmFk fk_predicted;
-  geometry::Pose T_cam_base = geometry::Pose::Identity();  ///< the hand-eye it was drawn with
+  /// The hand-eye in the shown frame's camera (the tracker's, the calibration's or the one given)
+  /// and the one the tool was drawn with: the same but in the predicted view, where it is in the
+  /// predicted camera (DisplayRecord::camera).
+  geometry::Pose T_cam_base = geometry::Pose::Identity();
+  geometry::Pose T_cam_base_drawn = geometry::Pose::Identity();
+  /// The calibrated hand-eye in the shown frame's camera (the calibration itself for a fixed
+  /// camera).
+  geometry::Pose T_cam_base_calibrated = geometry::Pose::Identity();
   HandEyeSource source = HandEyeSource::kCalibration;
   /// The FK of the joints that came with the image shown, and its tip: what the image shows,
   /// as the console knows it, which eq. 7-8's opacity compares the prediction with.
@@ -49,6 +57,18 @@ struct ToolShown {
   cv::Mat behind_tissue_mask;
 };
 
+/// The camera of a display (a moving endoscope, issue 31).
+struct CameraShown {
+  FrameCameraStatus frame = FrameCameraStatus::kFixed;  ///< the shown frame's camera
+  ViewStatus view = ViewStatus::kDelayed;               ///< the camera the tools were drawn from
+  double ahead_m = 0.0;  ///< the predicted camera from the frame's (ViewChoice)
+  double ahead_rad = 0.0;
+  /// The warp's depth, and the share of the view the delayed cameras did not see (kPredicted).
+  std::optional<ViewDepthStatus> depth;
+  double no_data_share = 0.0;
+  double warp_time_s = 0.0;  ///< depth and warp (wall clock)
+};
+
 struct DisplayRecord {
   teleop::TimeNs t = 0;            ///< the console's time of the display
   std::uint64_t frame_index = 0;   ///< the frame shown
@@ -67,6 +87,7 @@ struct DisplayRecord {
   double tissue_valid_share = 0.0;
   double tissue_scale = 1.0;
   double tissue_time_s = 0.0;
+  CameraShown camera;
 };
 
 }  // namespace sarpd::console

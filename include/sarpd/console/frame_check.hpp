@@ -50,6 +50,8 @@ struct RejectedInputs {
   std::array<std::size_t, kFrameRejectionCount> frames{};  ///< by FrameRejection; [kNone] is 0
   /// Master commands with a non-finite target: the arm's last good target was sent instead.
   std::size_t master_commands = 0;
+  /// Camera commands with non-finite joints (Console::camera): not sent.
+  std::size_t camera_commands = 0;
   [[nodiscard]] std::size_t total() const;
 };
 
