@@ -45,15 +45,17 @@ CLI::Option* addPredictorOption(CLI::App& command, std::string& predictor);
 
 /// What the console makes of the delayed images in `sarpd demo` and `sarpd replay`: the
 /// tracker's switches --no-tracking, --no-acquisition, --no-window-solve and --tracking-eyes
-/// (mono|stereo), and --tissue-depth (tissue in front of the predicted tools, issue 31).
+/// (mono|stereo), --tissue-depth (tissue in front of the predicted tools, issue 31) and --view
+/// predicted|delayed (the camera a moving endoscope's tools are drawn from).
 struct TrackingArgs {
   bool no_tracking = false;
   bool no_acquisition = false;
   bool no_window_solve = false;
   std::string eyes = "stereo";
   bool tissue_depth = false;
-  /// Sets the pipeline's tracking and tissue fields; sarpd::Error naming --tracking-eyes for a
-  /// bad value.
+  std::string view = "predicted";
+  /// Sets the pipeline's tracking, tissue and view fields; sarpd::Error naming --tracking-eyes
+  /// or --view for a bad value.
   void applyTo(sim::PipelineOptions& options) const;
 };
 void addTrackingOptions(CLI::App& command, TrackingArgs& args);

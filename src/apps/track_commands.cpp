@@ -342,6 +342,13 @@ void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
   command.add_flag("--tissue-depth", args.tissue_depth,
                    "the console measures what lies in front of the predicted tools in the delayed "
                    "stereo pair and fades the tools behind it (docs/tissue.md)");
+  command
+      .add_option("--view", args.view,
+                  "with a moving endoscope (--ecm scripted): predicted (the tools drawn from the "
+                  "camera the commands will produce, over the delayed images warped to it) or "
+                  "delayed (the paper's: drawn in the delayed image's camera; docs/camera.md)")
+      ->check(CLI::IsMember({"predicted", "delayed"}))
+      ->capture_default_str();
 }
 
 void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
@@ -350,6 +357,9 @@ void TrackingArgs::applyTo(sim::PipelineOptions& options) const {
   options.tracking_acquisition = !no_acquisition;
   options.tracking_window_solve = !no_window_solve;
   options.tissue.enabled = tissue_depth;
+  const std::optional<console::CameraView> camera_view = console::cameraViewFromName(view);
+  if (!camera_view) throw Error(fmt::format("--view: '{}' is not one of predicted, delayed", view));
+  options.view = *camera_view;
 }
 
 tracking::TrackingEyes parseTrackingEyes(const std::string& eyes) {

@@ -74,6 +74,7 @@ sim::ScenarioOptions WorldArgs::scenarioOptions() const {
   o.calibrated_handeyes = readArmHandEyes(handeye_files);
   o.world = worldOptions();
   if (tissue_fold) o.tissue_fold = sim::TissueFoldShape{};
+  o.ecm = sim::ecmModeFromName(ecm, "--ecm");
   return o;
 }
 
@@ -225,6 +226,12 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
   command.add_flag("--tissue-fold", args.tissue_fold,
                    "a fold of tissue over the right-hand pegs, which the tools go under at times "
                    "(peg-transfer; docs/tissue.md)");
+  command
+      .add_option("--ecm", args.ecm,
+                  "the endoscope: fixed, or on an ECM that the scripted camera control moves a "
+                  "few times per run (peg-transfer; docs/camera.md)")
+      ->check(CLI::IsMember({"fixed", "scripted"}))
+      ->capture_default_str();
   addRealisticWorldOptions(command, args);
 }
 

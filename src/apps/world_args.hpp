@@ -9,6 +9,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include <sarpd/common/error.hpp>
 #include <sarpd/sim/scenario.hpp>
 
 #include "commands.hpp"
@@ -48,7 +49,8 @@ struct WorldArgs {
   double focal_error_pct = 1.0;
   double k1_error = 0.02;
   double baseline_error_mm = 0.2;
-  bool tissue_fold = false;  ///< --tissue-fold
+  bool tissue_fold = false;   ///< --tissue-fold
+  std::string ecm = "fixed";  ///< --ecm fixed|scripted
 
   /// The checks a CLI user gets as "--option: ..." (sarpd::Error); the rest is the options
   /// structs' validate().
@@ -74,6 +76,12 @@ struct WorldArgs {
     options.calibrated_handeyes = world.calibrated_handeyes;
     options.world = world.world;
     options.tissue_fold = world.tissue_fold;
+    if constexpr (requires { options.ecm; }) {
+      options.ecm = world.ecm;
+    } else if (world.ecm != sim::EcmMode::kFixed) {
+      throw Error(
+          "--ecm scripted: a dataset does not record the ECM's joints yet (docs/camera.md)");
+    }
   }
 };
 

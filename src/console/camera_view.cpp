@@ -122,10 +122,11 @@ ViewChoice chooseView(const CameraViewOptions& options, const geometry::Pose& T_
                       const std::optional<geometry::Pose>& T_campred_camref,
                       std::span<const geometry::Vec3> p_tips_frame_cam) {
   ViewChoice out;
-  if (options.view == CameraView::kDelayed || !T_campred_camref) return out;
+  if (!T_campred_camref) return out;
   const geometry::Pose T_view_frame = *T_campred_camref * T_camframe_camref.inverse();
   out.ahead_m = T_view_frame.inverse().translation().norm();
   out.ahead_rad = angleOf(T_view_frame);
+  if (options.view == CameraView::kDelayed) return out;
   if (out.ahead_m < options.still_below_m && out.ahead_rad < options.still_below_rad) {
     out.status = ViewStatus::kStill;
     return out;

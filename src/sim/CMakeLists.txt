@@ -80,7 +80,7 @@ sarpd_add_module(sim_pipeline
           handeye_capture.cpp
           tracking_evaluation.cpp frame_sequence.cpp zero_delay_drive.cpp
           fault_schedule.cpp fault_metrics.cpp
-          pipeline_drivers.cpp
+          pipeline_drivers.cpp ecm_world.cpp robot_side.cpp
   PUBLIC_DEPS sarpd::console sarpd::sim sarpd::sim_report sarpd::render sarpd::teleop
               sarpd::tracking opencv_core
   PRIVATE_DEPS sarpd::camera sarpd::kinematics sarpd::json_fields sarpd::calibration opencv_imgproc opencv_imgcodecs

@@ -5,13 +5,15 @@
 
 namespace sarpd::sim {
 
-PegTransferCommands::PegTransferCommands(PegTransferOperator op) : op_(std::move(op)) {}
+PegTransferCommands::PegTransferCommands(PegTransferOperator op, std::optional<EcmSetup> ecm)
+    : op_(std::move(op)), ecm_(std::move(ecm)) {}
 
 ConsoleCommand PegTransferCommands::at(TimeNs t) {
   ConsoleCommand c;
   c.stamp = t;
   for (std::size_t a = 0; a < kPegArmCount; ++a)
     c.master.push_back(op_.sample(static_cast<PegArm>(a), t));
+  if (ecm_) c.camera = ecm_->commandAt(teleop::nsToSeconds(t));
   return c;
 }
 

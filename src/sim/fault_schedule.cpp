@@ -73,6 +73,8 @@ double FaultSchedule::lastEnd() const {
     end = std::max(end, f.window.end_s);
   for (const auto& w : joint_nan)
     end = std::max(end, w.end_s);
+  for (const auto& w : ecm_missing)
+    end = std::max(end, w.end_s);
   for (const auto& w : master_nan)
     end = std::max(end, w.end_s);
   for (const auto& o : occlusions)
@@ -88,6 +90,7 @@ void FaultSchedule::validate() const {
     camera_windows.push_back(f.window);
   validateWindows(camera_windows, "camera");
   validateWindows(joint_nan, "joint_nan");
+  validateWindows(ecm_missing, "ecm_missing");
   validateWindows(master_nan, "master_nan");
   for (std::size_t i = 0; i < occlusions.size(); ++i) {
     try {
@@ -127,6 +130,8 @@ FaultSchedule stormSchedule(const std::string& occluded_arm) {
   s.camera.push_back({{20.0, 20.5}, CameraFaultKind::kDropped});
   // A burst of NaN joint values from the robot's encoders, then from the master.
   s.joint_nan.push_back({21.5, 21.8});
+  // With a moving endoscope, frames without the ECM's joints (nothing for a fixed camera).
+  s.ecm_missing.push_back({22.5, 22.8});
   s.master_nan.push_back({23.5, 23.8});
   // One tool behind tissue.
   s.occlusions.push_back({.arm = occluded_arm, .start_s = 25.0, .duration_s = 2.0});
@@ -194,7 +199,9 @@ std::optional<RobotFrame> RobotFaults::apply(RobotFrame frame) {
     for (auto& q : frame.q)
       q.fill(nan);
     std::fill(frame.jaw.begin(), frame.jaw.end(), nan);
+    if (frame.q_ecm) frame.q_ecm->fill(nan);
   }
+  if (inAny(schedule_.ecm_missing, t_s)) frame.q_ecm.reset();
   return frame;
 }
 

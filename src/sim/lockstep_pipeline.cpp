@@ -42,6 +42,9 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   // not change what the predictions are compared with).
   teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot(
       linkOptions(parts, options, LinkDirection::kToRobot));
+  // The camera control's commands (a moving endoscope) travel the same link.
+  teleop::DelayChannel<kinematics::EcmJoints> camera_to_robot(
+      linkOptions(parts, options, LinkDirection::kToRobot));
   teleop::DelayChannel<RobotFrame> to_console(
       linkOptions(parts, options, LinkDirection::kToConsole));
   teleop::DelayChannel<RobotFrame> truth_to_console(
@@ -62,6 +65,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
     const TimeNs next_frame = robot->nextFrameTime().value_or(never);
     TimeNs t = std::min(next_master, next_frame);
     if (const auto d = to_robot.nextDeliveryTime()) t = std::min(t, *d);
+    if (const auto d = camera_to_robot.nextDeliveryTime()) t = std::min(t, *d);
     if (const auto d = to_console.nextDeliveryTime()) t = std::min(t, *d);
     if (const auto d = truth_to_console.nextDeliveryTime()) t = std::min(t, *d);
     if (console.hasFrame()) {
@@ -76,11 +80,17 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
       sendThrough(console, command);
       nan_in_commands += nonFiniteValues(command.targets);
       (void)to_robot.send(std::move(command.targets), t, clock);
+      if (command.camera) {
+        if (const std::optional<kinematics::EcmJoints> sent = console.camera(*command.camera, t))
+          (void)camera_to_robot.send(*sent, t, clock);
+      }
       ++master_index;
     }
     // 2. Robot: commands that arrive now, then its dynamics up to now.
     for (const auto& envelope : to_robot.receive(clock))
       robot->command(envelope.payload, t);
+    for (const auto& envelope : camera_to_robot.receive(clock))
+      robot->commandCamera(envelope.payload, t);
     robot->advance(t);
     // 3. Robot: the camera frame of this instant, with the joints measured with it; the camera's
     // and the encoders' faults happen here.
@@ -130,6 +140,8 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   result.run.world = scorer.world(parts.run.seed);
   result.run.predictor_fit = scorer.predictorFit();
   result.run.tissue_depth_displays = scorer.tissueDepthDisplays();
+  result.run.frame_camera_displays = scorer.frameCameraDisplays();
+  result.run.view_displays = scorer.viewDisplays();
   result.timing.mode = "lockstep";
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =

@@ -104,6 +104,47 @@ TEST(LockstepPipeline, AnOccludedToolIsLostThenReacquired) {
   EXPECT_NE(testing::errorOf([&] { replay.validate(); }).find("occlusions"), std::string::npos);
 }
 
+// Issue 31: the scripted camera control re-frames the view from 3 s (its first move, at up to
+// 20 deg/s). In this exact world (no hand-eye error, tracking off), the tools drawn from the
+// predicted camera over the warped delayed images land on the true future view while the camera
+// moves; drawn in the delayed image's camera (--view delayed), they do not. A window of frames
+// without the ECM's joints is said, and the last good camera kept.
+TEST(LockstepPipeline, AMovingCameraIsPredictedAndTheDelayedViewIsNot) {
+  PipelineOptions o = shortRun();
+  o.duration_s = 5.2;
+  o.delay_s = 0.4;
+  o.warmup_s = 0.5;
+  o.image_width = 360;  // half the calibration's: faster under ASan
+  o.image_height = 288;
+  o.ecm = EcmMode::kScripted;
+  o.faults.name = "ecm-missing";
+  o.faults.ecm_missing.push_back({3.3, 3.5});
+  const PipelineResult predicted = runLockstep(o);
+  const MetricsSummary& s = predicted.summary;
+  ASSERT_GE(s.camera_moving_frames, 10U);
+  ASSERT_TRUE(s.prediction_iou_moving.all);
+  EXPECT_GE(s.prediction_iou_moving.all->mean, 0.85);
+  ASSERT_TRUE(s.view_no_data_share.all);
+  EXPECT_GT(s.view_no_data_share.all->max, 0.0);
+  const nlohmann::json j = metricsJson(s, predicted.run);
+  EXPECT_EQ(j["camera"]["ecm"], "scripted");
+  EXPECT_GT(j["camera"]["view_status"].value("predicted", 0), 0) << j["camera"].dump();
+  EXPECT_GT(j["camera"]["frame_status"].value("ECM joints missing", 0), 0) << j["camera"].dump();
+  EXPECT_GT(j["camera"]["frame_status"].value("measured", 0), 0);
+
+  o.view = sarpd::console::CameraView::kDelayed;
+  const PipelineResult delayed = runLockstep(o);
+  ASSERT_EQ(delayed.summary.camera_moving_frames, s.camera_moving_frames);
+  ASSERT_TRUE(delayed.summary.prediction_iou_moving.all);
+  EXPECT_LT(delayed.summary.prediction_iou_moving.all->mean,
+            s.prediction_iou_moving.all->mean - 0.2);
+  std::printf(
+      "while the camera moves (%zu frames): prediction IoU %.3f predicted view, %.3f "
+      "delayed view; no data up to %.2f of the view\n",
+      s.camera_moving_frames, s.prediction_iou_moving.all->mean,
+      delayed.summary.prediction_iou_moving.all->mean, s.view_no_data_share.all->max);
+}
+
 // Issue 31: a fold of tissue over the right half of the board, where PSM1 starts. The console's
 // depth from the delayed pair finds the tissue in front of the predicted PSM1 (its judged share
 // near the true one, no covered frame missed), and PSM2, in the open, is not judged behind

@@ -334,6 +334,20 @@ MetricsSummary MetricsAccumulator::summary() const {
         static_cast<double>(wrong_locks) / static_cast<double>(out.tracking_frames_scored);
   out.occlusions = occlusionSummaries(frames_, out.tools);
   summariseTissue(used, out);
+  // While the camera moves (issue 31).
+  std::vector<const FrameMetrics*> moving;
+  for (const FrameMetrics* f : used)
+    if (f->camera_moving) moving.push_back(f);
+  out.camera_moving_frames = moving.size();
+  const auto any = [](const ToolFrameMetrics&) { return true; };
+  out.prediction_iou_moving = toolQuantity(
+      moving, out.tools, [](const ToolFrameMetrics& t) { return t.prediction_iou; }, any);
+  out.tracking_tip_error_moving = toolQuantity(
+      moving, out.tools, [](const ToolFrameMetrics& t) { return t.tracking_tip_error; }, any);
+  out.camera_ahead = perFrame(&FrameMetrics::camera_ahead_m);
+  out.camera_ahead_rotation = perFrame(&FrameMetrics::camera_ahead_rad);
+  out.view_no_data_share = perFrame(&FrameMetrics::view_no_data_share);
+  out.warp_time = perFrame(&FrameMetrics::warp_time);
   return out;
 }
 
@@ -423,6 +437,26 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
       summary.tissue_missed_share ? json(rounded(*summary.tissue_missed_share)) : json(nullptr);
   occlusion["false_share"] =
       summary.tissue_false_share ? json(rounded(*summary.tissue_false_share)) : json(nullptr);
+
+  // The moving endoscope (docs/camera.md).
+  json& camera = j["camera"];
+  camera["ecm"] = run.ecm;
+  camera["view"] = run.view;
+  camera["moving_frames"] = summary.camera_moving_frames;
+  camera["moving_above_mm"] = kCameraMovingM * kMm;
+  camera["moving_above_deg"] = kCameraMovingRad * kDeg;
+  camera["per_tool"] = json::object();
+  putQuantity(camera, "prediction_iou_moving", summary.prediction_iou_moving, 1.0, run);
+  putQuantity(camera, "tracking_tip_error_moving_mm", summary.tracking_tip_error_moving, kMm, run);
+  putQuantity(camera, "ahead_mm", summary.camera_ahead, kMm, run);
+  putQuantity(camera, "ahead_deg", summary.camera_ahead_rotation, kDeg, run);
+  putQuantity(camera, "no_data_share", summary.view_no_data_share, 1.0, run);
+  camera["frame_status"] = json::object();
+  for (const auto& [status, displays] : run.frame_camera_displays)
+    camera["frame_status"][status] = displays;
+  camera["view_status"] = json::object();
+  for (const auto& [status, displays] : run.view_displays)
+    camera["view_status"][status] = displays;
 
   json& kinematics_only = j["kinematics_only"];
   kinematics_only["per_tool"] = json::object();

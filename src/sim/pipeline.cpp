@@ -33,6 +33,8 @@ RunInfo runInfo(const PipelineOptions& o, const WorldSetup& world, std::uint64_t
   run.prediction_enabled = o.prediction;
   run.tracking_enabled = o.tracking;
   run.predictor = teleop::toString(o.predictor);
+  run.ecm = std::string(toString(o.ecm));
+  run.view = std::string(console::toString(o.view));
   for (const ArmSetup& arm : world.arms)
     run.tool_names.push_back(arm.name);
   return run;
@@ -51,6 +53,7 @@ PipelineParts fromScenario(const PipelineOptions& o) {
   so.calibrated_handeyes = o.calibrated_handeyes;
   so.world = o.world;
   so.tissue_fold = o.tissue_fold;
+  so.ecm = o.ecm;
   auto scenario = std::make_shared<const Scenario>(makeScenario(so));
   PipelineParts parts;
   parts.world = scenario->world;

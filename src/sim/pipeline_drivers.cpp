@@ -35,7 +35,10 @@ console::ConsoleConfig consoleConfig(const PipelineParts& parts, const PipelineO
   c.tracking_acquisition = options.tracking_acquisition;
   c.tracking_window_solve = options.tracking_window_solve;
   c.tissue = options.tissue;
+  c.camera.view = options.view;
   c.asynchronous_tracking = asynchronous_tracking;
+  if (const std::optional<EcmSetup>& ecm = parts.world.ecm)
+    config.ecm = console::ConsoleEcm{ecm->definition, ecm->T_tip_cam_calibrated, ecm->q_home};
   return config;
 }
 

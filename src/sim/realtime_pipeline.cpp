@@ -35,10 +35,12 @@ constexpr TimeNs kPollNs = 2'000'000;
 struct Shared {
   Shared(const PipelineParts& parts, const PipelineOptions& options)
       : to_robot(linkOptions(parts, options, LinkDirection::kToRobot)),
+        camera_to_robot(linkOptions(parts, options, LinkDirection::kToRobot)),
         to_console(linkOptions(parts, options, LinkDirection::kToConsole)),
         truth_to_console(linkOptions(parts, options, LinkDirection::kTruth)) {}
 
   teleop::DelayChannel<std::vector<teleop::SlaveTarget>> to_robot;
+  teleop::DelayChannel<kinematics::EcmJoints> camera_to_robot;  ///< the camera control's
   teleop::DelayChannel<RobotFrame> to_console;
   /// The frames' ground truth for the metrics, never faulted (lockstep_pipeline.cpp).
   teleop::DelayChannel<RobotFrame> truth_to_console;
@@ -100,6 +102,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   WorldInfo world;  ///< the console thread's scorer's, set as it finishes
   std::vector<PredictorToolInfo> predictor_fit;                            ///< likewise
   std::vector<std::pair<std::string, std::size_t>> tissue_depth_displays;  ///< likewise
+  std::vector<std::pair<std::string, std::size_t>> frame_camera_displays;  ///< likewise
+  std::vector<std::pair<std::string, std::size_t>> view_displays;          ///< likewise
   sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
@@ -122,6 +126,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
             if (now > end) break;
             for (const auto& envelope : shared.to_robot.receive(now))
               robot.command(envelope.payload, now);
+            for (const auto& envelope : shared.camera_to_robot.receive(now))
+              robot.commandCamera(envelope.payload, now);
             robot.advance(now);
             const std::optional<TimeNs> due = robot.nextFrameTime();
             if (!due) break;
@@ -131,8 +137,10 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
               if (std::optional<RobotFrame> sent = faults.apply(std::move(frame)))
                 (void)shared.to_console.send(std::move(*sent), now, now);
             }
-            sleepUntil(clock, std::min(robot.nextFrameTime().value_or(kNever),
-                                       shared.to_robot.nextDeliveryTime().value_or(kNever)));
+            sleepUntil(clock,
+                       std::min({robot.nextFrameTime().value_or(kNever),
+                                 shared.to_robot.nextDeliveryTime().value_or(kNever),
+                                 shared.camera_to_robot.nextDeliveryTime().value_or(kNever)}));
           }
         });
     shared.robot_done = true;
@@ -176,6 +184,11 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
               sendThrough(console, command);
               nan_in_commands += nonFiniteValues(command.targets);
               (void)shared.to_robot.send(std::move(command.targets), now, now);
+              if (command.camera) {
+                if (const std::optional<kinematics::EcmJoints> sent =
+                        console.camera(*command.camera, now))
+                  (void)shared.camera_to_robot.send(*sent, now, now);
+              }
               next_master = (now / period + 1) * period;  // samples missed while busy are skipped
             }
             for (const auto& envelope : shared.truth_to_console.receive(now)) {
@@ -220,6 +233,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           world = scorer.world(parts.run.seed);
           predictor_fit = scorer.predictorFit();
           tissue_depth_displays = scorer.tissueDepthDisplays();
+          frame_camera_displays = scorer.frameCameraDisplays();
+          view_displays = scorer.viewDisplays();
         });
   });
 
@@ -240,6 +255,8 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.run.world = std::move(world);
   result.run.predictor_fit = std::move(predictor_fit);
   result.run.tissue_depth_displays = std::move(tissue_depth_displays);
+  result.run.frame_camera_displays = std::move(frame_camera_displays);
+  result.run.view_displays = std::move(view_displays);
   result.timing.mode = "realtime";
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =

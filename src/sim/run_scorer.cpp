@@ -44,11 +44,30 @@ RunScorer::RunScorer(const WorldSetup& world, double delay_s)
 
 RunScorer::~RunScorer() = default;
 
-std::vector<std::pair<std::string, std::size_t>> RunScorer::tissueDepthDisplays() const {
+namespace {
+
+/// A status map as RunInfo's (status text, displays) list, in the enum's order.
+template <typename Status>
+std::vector<std::pair<std::string, std::size_t>> displaysByStatus(
+    const std::map<Status, std::size_t>& counts) {
   std::vector<std::pair<std::string, std::size_t>> out;
-  for (const auto& [status, displays] : tissue_depth_)
+  for (const auto& [status, displays] : counts)
     out.emplace_back(std::string(console::toString(status)), displays);
   return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, std::size_t>> RunScorer::tissueDepthDisplays() const {
+  return displaysByStatus(tissue_depth_);
+}
+
+std::vector<std::pair<std::string, std::size_t>> RunScorer::frameCameraDisplays() const {
+  return displaysByStatus(frame_camera_);
+}
+
+std::vector<std::pair<std::string, std::size_t>> RunScorer::viewDisplays() const {
+  return displaysByStatus(view_);
 }
 
 std::vector<PredictorToolInfo> RunScorer::predictorFit() const {
@@ -91,6 +110,10 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
     if (shown.tools[a].response) tally.last = shown.tools[a].response;
   }
   if (shown.tissue_depth != console::TissueDepthStatus::kOff) ++tissue_depth_[shown.tissue_depth];
+  if (shown.camera.frame != console::FrameCameraStatus::kFixed) {
+    ++frame_camera_[shown.camera.frame];
+    ++view_[shown.camera.view];
+  }
   const FrameTruth& truth = shown_truth_;
   FrameMetrics fm;
   fm.t = shown.t;
@@ -101,6 +124,16 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
   fm.stale = shown.stale;
   fm.display_fps = shown.display_fps;
   fm.render_time = shown.render_time_s;
+  if (shown.camera.frame != console::FrameCameraStatus::kFixed) {
+    fm.camera_ahead_m = shown.camera.ahead_m;
+    fm.camera_ahead_rad = shown.camera.ahead_rad;
+    fm.camera_moving =
+        shown.camera.ahead_m > kCameraMovingM || shown.camera.ahead_rad > kCameraMovingRad;
+    if (shown.camera.depth) {
+      fm.view_no_data_share = shown.camera.no_data_share;
+      fm.warp_time = shown.camera.warp_time_s;
+    }
+  }
   if (shown.render_time_s > 0.0) fm.render_fps = 1.0 / shown.render_time_s;
   Pending wait{.frame = frames_.size(), .fk = {}, .T_cam_base = {}, .behind_tissue = {}};
   for (std::size_t a = 0; a < arms; ++a) {

@@ -55,6 +55,10 @@ Scenario pegTransfer(const ScenarioOptions& o, const camera::StereoRig& rig) {
   s.world.peg_transfer = setup.layout;
   s.events = op.events();
   s.length = op.duration();
+  if (o.ecm == EcmMode::kScripted)
+    s.world.ecm =
+        scriptedEcm(o.seed, teleop::nsToSeconds(s.length), rig.T_right_left.translation().norm(),
+                    o.world.kind == WorldKind::kRealistic);
   for (std::size_t a = 0; a < kPegArmCount; ++a) {
     const PegTransferArm& arm = setup.arms[a];
     ArmSetup out;
@@ -164,6 +168,11 @@ void ScenarioOptions::validate() const {
                                          "only, not '{}'",
                                          name));
   }
+  if (ecm == EcmMode::kScripted && name != "peg-transfer")
+    throw Error::inOptions(kOptions, "ecm",
+                           fmt::format("the scripted camera control re-frames the peg transfer: "
+                                       "scenario peg-transfer only, not '{}'",
+                                       name));
   if (!std::isfinite(handeye_error_deg) || handeye_error_deg < 0.0 || handeye_error_deg > 90.0)
     throw Error::inOptions(kOptions, "handeye_error_deg",
                            fmt::format("must be in [0, 90] deg, got {}", handeye_error_deg));
@@ -173,7 +182,7 @@ void ScenarioOptions::validate() const {
 }
 
 std::unique_ptr<CommandSource> Scenario::commands() const {
-  if (peg_transfer) return std::make_unique<PegTransferCommands>(*peg_transfer);
+  if (peg_transfer) return std::make_unique<PegTransferCommands>(*peg_transfer, world.ecm);
   return std::make_unique<DavinciCommands>(davinci);
 }
 

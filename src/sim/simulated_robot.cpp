@@ -81,6 +81,10 @@ SimulatedRobot::SimulatedRobot(const WorldSetup& world, std::vector<PegTransferE
       ring_holder_(world.scene.T_cam_ring.size()),
       T_tip_ring_(world.scene.T_cam_ring.size(), Pose::Identity()) {
   if (world.look) electronics_.emplace(*world.look, options_.seed);
+  if (world.ecm) {
+    world.ecm->validate();
+    ecm_.emplace(*world.ecm);
+  }
   look_ = world.look;
   fx_px_ = world.rig.left.K.fx;
   for (std::size_t a = 0; a < world.arms.size(); ++a) {
@@ -147,7 +151,13 @@ void SimulatedRobot::command(const std::vector<teleop::SlaveTarget>& targets, Ti
     slaves_[a].servo(targets[a]);
 }
 
+void SimulatedRobot::commandCamera(const kinematics::EcmJoints& q, TimeNs /*t*/) {
+  if (!ecm_) RobotSide::commandCamera(q, 0);
+  ecm_->command(q);
+}
+
 void SimulatedRobot::advance(TimeNs t) {
+  if (ecm_) ecm_->advance(teleop::nsToSeconds(t - last_t_));
   for (std::size_t a = 0; a < slaves_.size(); ++a) {
     slaves_[a].step(teleop::nsToSeconds(t - last_t_));
     if (dynamics_[a]) {
@@ -282,9 +292,16 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
 
   const EndoscopeOutputs outputs =
       options_.silhouettes ? EndoscopeOutputs::kImagesAndSilhouettes : EndoscopeOutputs::kImages;
-  const std::vector<SceneState> exposure = exposureInstants(t, q_true);
+  // The scene is kept in the camera of the ECM's home joints; the camera sees it from where the
+  // ECM is now (the same over the exposure: the camera's own motion does not blur).
+  const Pose T_cam_camhome = ecm_ ? ecm_->cameraFromHome() : Pose::Identity();
+  std::vector<SceneState> exposure = exposureInstants(t, q_true);
+  if (ecm_)
+    for (SceneState& instant : exposure)
+      instant = seenFrom(instant, T_cam_camhome);
+  const SceneState seen = ecm_ ? seenFrom(world_, T_cam_camhome) : world_;
   SimFrame image = exposure.size() > 1 ? camera_.renderExposure(exposure, outputs)
-                                       : camera_.render(world_, outputs);
+                                       : camera_.render(seen, outputs);
   last_frame_ = LastFrame{t, q_true, {}};
   for (std::size_t a = 0; a < arms; ++a)
     last_frame_->jaw.push_back(slaves_[a].measuredJaw());
@@ -307,11 +324,12 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
     if (dynamics_[a]) out.q_setpoint.push_back(slaves_[a].setpointJoints());
     out.truth.q.push_back(q_true[a]);
     out.truth.jaw.push_back(slaves_[a].measuredJaw());
-    out.truth.p_tip_cam.push_back(T_cam_tip_true[a].translation());
+    out.truth.p_tip_cam.push_back(T_cam_camhome * T_cam_tip_true[a].translation());
   }
+  if (ecm_) out.q_ecm = ecm_->joints();
   out.truth.tool_masks_left = std::move(image.tool_masks_left);
   out.truth.occluded = std::move(occluded);
-  out.truth.scene = world_;
+  out.truth.scene = seen;
   ++next_frame_;
   return out;
 }

@@ -108,8 +108,10 @@ struct ViewChoice {
   /// T_campred_camframe: the drawn camera from the delayed frame's (the identity but for
   /// kPredicted).
   geometry::Pose T_view_frame = geometry::Pose::Identity();
-  double ahead_m = 0.0;    ///< how far the predicted camera is from the frame's
-  double ahead_rad = 0.0;  ///< and how far it turned
+  /// How far the predicted camera is from the frame's, and how far it turned (also with the
+  /// delayed view, whenever a camera command was given).
+  double ahead_m = 0.0;
+  double ahead_rad = 0.0;
 };
 
 /// Which camera to draw from: the predicted one (T_campred_camref; nullopt when none was

@@ -9,9 +9,12 @@
 // the targets sent as well: what a dataset records.
 
 #include <memory>
+#include <optional>
 #include <vector>
 
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/sim/davinci_replay.hpp>
+#include <sarpd/sim/ecm_world.hpp>
 #include <sarpd/sim/peg_transfer_operator.hpp>
 #include <sarpd/teleop/messages.hpp>
 
@@ -22,6 +25,8 @@ struct ConsoleCommand {
   /// One per arm: the targets of a source without masters, or those the console sent.
   std::vector<teleop::SlaveTarget> targets;
   std::vector<teleop::MasterSample> master;  ///< one per arm, or empty (no master)
+  /// The camera control's ECM joints (a moving endoscope, ecm_world.hpp); none for a fixed one.
+  std::optional<kinematics::EcmJoints> camera;
 };
 
 class CommandSource {
@@ -37,11 +42,13 @@ class CommandSource {
 /// The scripted surgeon's master samples, one per arm (the console maps them).
 class PegTransferCommands final : public CommandSource {
  public:
-  explicit PegTransferCommands(PegTransferOperator op);
+  /// `ecm`: the camera control's script as well (WorldSetup::ecm), when the camera moves.
+  explicit PegTransferCommands(PegTransferOperator op, std::optional<EcmSetup> ecm = std::nullopt);
   [[nodiscard]] ConsoleCommand at(TimeNs t) override;
 
  private:
   PegTransferOperator op_;
+  std::optional<EcmSetup> ecm_;
 };
 
 /// The recorded end-effector poses and jaws, resampled at t, as the targets (no master).

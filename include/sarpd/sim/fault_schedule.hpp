@@ -50,8 +50,12 @@ struct FaultSchedule {
   std::vector<teleop::LinkWindow> to_robot;    ///< console time
   std::vector<teleop::LinkWindow> to_console;  ///< robot time
   std::vector<CameraFault> camera;             ///< robot time
-  /// Every measured joint and jaw value of the frames taken in these windows is NaN (robot time).
+  /// Every measured joint and jaw value of the frames taken in these windows is NaN (robot time),
+  /// the ECM's too.
   std::vector<FaultWindow> joint_nan;
+  /// The frames taken in these windows come without the ECM's joints (a moving endoscope; robot
+  /// time).
+  std::vector<FaultWindow> ecm_missing;
   /// The master's commands of these windows are NaN, every target of every arm (console time).
   std::vector<FaultWindow> master_nan;
   /// Tools hidden behind tissue (robot time); the drivers add them to the run's occlusions.
@@ -59,7 +63,7 @@ struct FaultSchedule {
 
   [[nodiscard]] bool empty() const {
     return to_robot.empty() && to_console.empty() && camera.empty() && joint_nan.empty() &&
-           master_nan.empty() && occlusions.empty();
+           ecm_missing.empty() && master_nan.empty() && occlusions.empty();
   }
   /// The latest end of any fault (0 for none), in seconds of its own clock.
   [[nodiscard]] double lastEnd() const;

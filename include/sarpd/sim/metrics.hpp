@@ -92,7 +92,22 @@ struct FrameMetrics {
   bool repeated = false;
   /// The video was older than d/2 + ConsoleOptions::stale_after_s: the HUD marked it stale.
   bool stale = false;
+  /// A moving endoscope (issue 31): how far the camera the commands will produce is from the
+  /// shown frame's (the console's DisplayRecord::camera), and whether that is a moving camera
+  /// (beyond kCameraMovingM or kCameraMovingRad); the share of the predicted view the delayed
+  /// cameras did not see, and the warp's time (wall clock), when it was warped. nullopt with a
+  /// fixed camera.
+  std::optional<double> camera_ahead_m;
+  std::optional<double> camera_ahead_rad;
+  bool camera_moving = false;
+  std::optional<double> view_no_data_share;
+  std::optional<double> warp_time;
 };
+
+/// A display is "while the camera moves" when the camera the commands will produce is this far
+/// from the shown frame's (the delayed image is then not the view the commands will give).
+inline constexpr double kCameraMovingM = 0.0005;
+inline constexpr double kCameraMovingRad = 0.25 * 3.14159265358979 / 180.0;
 
 /// How hard the run's world was (metrics.json's world.*, issue 29): what the console was up
 /// against, measured on the robot's frames and their truth. nullopt: not measured (no setpoints
@@ -166,6 +181,13 @@ struct RunInfo {
   /// the status's text (console::TissueDepthStatus: "measured", "no valid depth", ...), in the
   /// enum's order; empty when it was off. metrics.json's occlusion.depth_status.
   std::vector<std::pair<std::string, std::size_t>> tissue_depth_displays;
+  /// A moving endoscope: "fixed" or "scripted" (--ecm), the view (--view), and how many
+  /// displays ended in each status of the frame's camera and of the view
+  /// (console::FrameCameraStatus, console::ViewStatus texts); empty for a fixed camera.
+  std::string ecm = "fixed";
+  std::string view = "predicted";
+  std::vector<std::pair<std::string, std::size_t>> frame_camera_displays;
+  std::vector<std::pair<std::string, std::size_t>> view_displays;
   std::optional<VideoFileInfo> video;  ///< when the run wrote one
 };
 
@@ -253,6 +275,16 @@ struct MetricsSummary {
   /// share judged at or above it (it said so wrongly). Empty when there are none.
   std::optional<double> tissue_missed_share;
   std::optional<double> tissue_false_share;
+  /// A moving endoscope (issue 31), over the summarised frames while the camera moves
+  /// (FrameMetrics::camera_moving): the prediction IoU and the tracking tip error there, how
+  /// many frames, how far ahead the camera was, and the warp's no-data share and time.
+  std::size_t camera_moving_frames = 0;
+  QuantitySummary prediction_iou_moving;
+  QuantitySummary tracking_tip_error_moving;  ///< m
+  QuantitySummary camera_ahead;               ///< m, per frame
+  QuantitySummary camera_ahead_rotation;      ///< rad, per frame
+  QuantitySummary view_no_data_share;         ///< per frame
+  QuantitySummary warp_time;                  ///< s, per frame (timing.json)
 };
 
 /// A predicted tool truly behind tissue by this share of its silhouette is "covered" (issue 31's

@@ -71,6 +71,11 @@ struct PipelineOptions {
   console::TissueOcclusionOptions tissue;
   /// A fold of tissue over part of the board (ScenarioOptions::tissue_fold).
   std::optional<TissueFoldShape> tissue_fold;
+  /// The endoscope: fixed, or moved by the scripted camera control (ScenarioOptions::ecm).
+  EcmMode ecm = EcmMode::kFixed;
+  /// With a moving camera, the tools drawn from the predicted camera over the warped images, or
+  /// in the delayed image's camera (the paper's; console::CameraViewOptions).
+  console::CameraView view = console::CameraView::kPredicted;
   /// Frames in the first warmup_s of display time are kept but left out of the summary.
   double warmup_s = 1.0;
   /// OpenCV stereo calibration of the endoscope (T in mm), e.g. data/davinci-tooltrack/.

@@ -17,6 +17,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/console/delayed_frame.hpp>
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/sim/command_source.hpp>
 #include <sarpd/sim/scene_state.hpp>
@@ -57,6 +58,9 @@ class RobotSide {
 
   /// Slave targets (one per arm) that reached the robot at robot time t, in send order.
   virtual void command(const std::vector<teleop::SlaveTarget>& targets, TimeNs t) = 0;
+  /// A camera command (the ECM's joints) that reached the robot at robot time t. A robot side
+  /// without an ECM throws sarpd::Error: sending it one is a set-up error.
+  virtual void commandCamera(const kinematics::EcmJoints& q, TimeNs t);
   /// Moves the robot's dynamics to time t (non-decreasing).
   virtual void advance(TimeNs t) = 0;
   /// When the next camera frame is due, or nothing when no more will come.

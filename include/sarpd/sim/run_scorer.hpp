@@ -55,6 +55,10 @@ class RunScorer {
   /// The displays per status of the console's tissue depth (RunInfo::tissue_depth_displays);
   /// empty when every display had it off.
   [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> tissueDepthDisplays() const;
+  /// The displays per status of the frame's camera and of the view (a moving endoscope;
+  /// RunInfo::frame_camera_displays, view_displays); empty for a fixed camera.
+  [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> frameCameraDisplays() const;
+  [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> viewDisplays() const;
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
 
  private:
@@ -93,6 +97,8 @@ class RunScorer {
   };
   std::vector<PredictorTally> predictor_;                           ///< per arm
   std::map<console::TissueDepthStatus, std::size_t> tissue_depth_;  ///< displays per status
+  std::map<console::FrameCameraStatus, std::size_t> frame_camera_;  ///< likewise
+  std::map<console::ViewStatus, std::size_t> view_;                 ///< likewise
 };
 
 }  // namespace sarpd::sim

@@ -56,6 +56,9 @@ struct ScenarioOptions {
   WorldOptions world;
   /// A fold of tissue over part of the board (tissue_fold.hpp; issue 31): the peg transfer only.
   std::optional<TissueFoldShape> tissue_fold;
+  /// The endoscope: fixed, or on an ECM the scripted camera control moves (ecm_world.hpp; issue
+  /// 31): the peg transfer only.
+  EcmMode ecm = EcmMode::kFixed;
 
   /// Throws sarpd::Error::inOptions("ScenarioOptions", field, ...).
   void validate() const;

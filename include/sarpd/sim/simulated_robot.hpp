@@ -57,6 +57,8 @@ class SimulatedRobot final : public RobotSide {
                  SimulatedRobotOptions options);
 
   void command(const std::vector<teleop::SlaveTarget>& targets, TimeNs t) override;
+  /// The ECM's setpoint; sarpd::Error for a world without an ECM (WorldSetup::ecm).
+  void commandCamera(const kinematics::EcmJoints& q, TimeNs t) override;
   void advance(TimeNs t) override;
   [[nodiscard]] std::optional<TimeNs> nextFrameTime() const override;
   [[nodiscard]] RobotFrame capture(TimeNs t) override;
@@ -110,6 +112,7 @@ class SimulatedRobot final : public RobotSide {
   double fx_px_ = 0.0;             ///< the true left camera's focal length: how far a motion blurs
   std::optional<WorldLook> look_;  ///< the realistic world's (its exposure)
   std::optional<PegTransferTask> task_;  ///< interactive_task only
+  std::optional<EcmPlant> ecm_;          ///< a moving camera (WorldSetup::ecm)
 };
 
 /// Frame k's time: the nearest nanosecond to k / rate, so that a delay of a whole number of

@@ -15,6 +15,7 @@
 #include <sarpd/camera/stereo_rig.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/render/tool_mesh.hpp>
+#include <sarpd/sim/ecm_world.hpp>
 #include <sarpd/sim/scene_state.hpp>
 #include <sarpd/sim/tissue_fold.hpp>
 #include <sarpd/sim/world_look.hpp>
@@ -67,6 +68,9 @@ struct WorldSetup {
   /// A fold of tissue over the board (issue 31): drawn with scene_meshes.fold at
   /// scene.T_cam_fold; its shape is kept for a dataset's ground truth.
   std::optional<TissueFoldShape> tissue_fold;
+  /// The endoscope's arm, when the camera moves (issue 31, ecm_world.hpp); none: a fixed camera.
+  /// The scene and each arm's hand-eyes are then in the camera of its home joints.
+  std::optional<EcmSetup> ecm;
   /// The static scene at the start: board, pegs, rings where they begin; no tools.
   SceneState scene;
   /// The peg-transfer layout the scene was built from (scenario "peg-transfer"; none for the
