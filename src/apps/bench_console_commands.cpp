@@ -25,6 +25,7 @@ struct BenchConsoleArgs {
   bool no_tracking = false;
   bool readback = false;
   bool tissue_depth = false;
+  bool view_warp = false;
   std::string eyes = "stereo";
   bool json = false;
 };
@@ -42,6 +43,7 @@ void benchConsole(const BenchConsoleArgs& args) {
   options.tracking = !args.no_tracking;
   options.readback = args.readback;
   options.tissue_depth = args.tissue_depth;
+  options.view_warp = args.view_warp;
   options.eyes = parseTrackingEyes(args.eyes);
   const sim::Dataset dataset = sim::readDataset(args.dataset);
   const sim::ConsoleBenchResult r = sim::benchConsole(dataset, options);
@@ -77,6 +79,18 @@ void benchConsole(const BenchConsoleArgs& args) {
     out["tissue_fps_ratio"] =
         r.console.display_fps > 0.0 ? r.with_tissue->display_fps / r.console.display_fps : 0.0;
   }
+  if (r.with_warp) {
+    // The same replay with the depth and a warped predicted view at every display.
+    out["warp_display_fps"] = r.with_warp->display_fps;
+    out["warp_arrival_to_display_ms_p50"] = r.with_warp->latency_ms_p50;
+    out["warp_arrival_to_display_ms_p95"] = r.with_warp->latency_ms_p95;
+    out["warp_frames_skipped"] = r.with_warp->skipped;
+    out["warp_ms_p50"] = r.with_warp->warp_ms_p50;
+    out["warp_ms_p95"] = r.with_warp->warp_ms_p95;
+    out["warp_tissue_ms_p50"] = r.with_warp->tissue_ms_p50;
+    out["warp_fps_ratio"] =
+        r.console.display_fps > 0.0 ? r.with_warp->display_fps / r.console.display_fps : 0.0;
+  }
   std::cout << (args.json ? out.dump() : out.dump(2)) << '\n';
 }
 
@@ -101,6 +115,9 @@ void addBenchConsoleCommands(CLI::App& app) {
   sub->add_flag("--tissue-depth", args->tissue_depth,
                 "also replay with the console's tissue depth on (docs/tissue.md), against the "
                 "run without it");
+  sub->add_flag("--view-warp", args->view_warp,
+                "also replay with the tissue depth and a moving endoscope's predicted view, every "
+                "display warped (docs/camera.md), against the run without them");
   sub->add_option("--eyes", args->eyes, "the tracker's eyes: stereo or mono")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print one JSON object on one line");

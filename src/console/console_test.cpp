@@ -15,6 +15,7 @@
 #include <sarpd/common/data_dir.hpp>
 #include <sarpd/common/error.hpp>
 #include <sarpd/console/console.hpp>
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/testing/stereo_scene.hpp>
 
@@ -310,6 +311,80 @@ TEST_F(ConsoleTest, WithoutTissueDepthNothingIsJudged) {
   const DisplayRecord& r = console.display(510 * kMs);
   EXPECT_EQ(r.tissue_depth, TissueDepthStatus::kOff);
   EXPECT_FALSE(r.tools[0].behind_tissue_share);
+}
+
+// A moving endoscope (issue 31): the frame's ECM joints give its camera, the last camera command
+// the predicted one; the tools are drawn from it, over the delayed pair warped to it. A frame
+// without the ECM's joints keeps the last good camera; a camera command past the tools is
+// refused and the delayed view shown; --view delayed draws in the frame's camera.
+TEST_F(ConsoleTest, AMovingCameraIsDrawnFromThePredictedCameraAndItsBadInputSaid) {
+  ConsoleConfig c = config(true);
+  c.ecm =
+      ConsoleEcm{kinematics::builtinEcm("ECM-Classic"), Pose::Identity(), {0.0, 0.0, 0.05, 0.0}};
+  Console console(c);
+  const sarpd::testing::StereoScene stereo(davinciRig());
+  auto [left, right] = stereo.images({{0.12}});
+  DelayedFrame f = frame(1, 0, kQ1, kQ2);
+  f.left = left;
+  f.right = right;
+  f.q_ecm = kinematics::EcmJoints{0.0, 0.0, 0.05, 0.0};
+  // No command yet: the frame's own camera.
+  ASSERT_EQ(console.receive(f, 500 * kMs), FrameRejection::kNone);
+  const DisplayRecord& still = console.display(510 * kMs);
+  EXPECT_EQ(still.camera.frame, FrameCameraStatus::kMeasured);
+  EXPECT_EQ(still.camera.view, ViewStatus::kDelayed);
+  EXPECT_TRUE(still.tools[0].T_cam_base_drawn.isApprox(still.tools[0].T_cam_base, 1e-12));
+  // The camera commanded 4 degrees of yaw away: drawn from there, the view warped.
+  const kinematics::EcmJoints turned{4.0 * M_PI / 180.0, 0.0, 0.05, 0.0};
+  ASSERT_TRUE(console.camera(turned, 520 * kMs));
+  f.index = 2;
+  f.stamp = 40 * kMs;
+  ASSERT_EQ(console.receive(f, 540 * kMs), FrameRejection::kNone);
+  const DisplayRecord& moved = console.display(550 * kMs);
+  EXPECT_EQ(moved.camera.view, ViewStatus::kPredicted);
+  EXPECT_NEAR(moved.camera.ahead_rad, 4.0 * M_PI / 180.0, 1e-6);
+  ASSERT_TRUE(moved.camera.depth);
+  EXPECT_EQ(*moved.camera.depth, ViewDepthStatus::kMeasured);
+  EXPECT_GT(moved.camera.no_data_share, 0.0);
+  const EcmViewpoint viewpoint(*c.ecm);
+  const Pose T_view_frame = viewpoint.cameraFromReference(turned);
+  EXPECT_TRUE(
+      moved.tools[0].T_cam_base_drawn.isApprox(T_view_frame * moved.tools[0].T_cam_base, 1e-9));
+  // A frame without the ECM's joints: the last good camera, said.
+  f.index = 3;
+  f.stamp = 80 * kMs;
+  f.q_ecm.reset();
+  ASSERT_EQ(console.receive(f, 580 * kMs), FrameRejection::kNone);
+  const DisplayRecord& missing = console.display(590 * kMs);
+  EXPECT_EQ(missing.camera.frame, FrameCameraStatus::kJointsMissing);
+  EXPECT_EQ(missing.camera.view, ViewStatus::kPredicted);
+  // A camera command with NaN is refused; one 4 cm deeper would put the camera past the tools
+  // (8 cm away): the delayed view instead.
+  EXPECT_FALSE(console.camera({std::nan(""), 0.0, 0.05, 0.0}, 600 * kMs));
+  EXPECT_EQ(console.rejections().camera_commands, 1U);
+  ASSERT_TRUE(console.camera({0.0, 0.0, 0.125, 0.0}, 610 * kMs));
+  f.index = 4;
+  f.stamp = 120 * kMs;
+  f.q_ecm = kinematics::EcmJoints{0.0, 0.0, 0.05, 0.0};
+  ASSERT_EQ(console.receive(f, 620 * kMs), FrameRejection::kNone);
+  const DisplayRecord& behind = console.display(630 * kMs);
+  EXPECT_EQ(behind.camera.view, ViewStatus::kBehindTools);
+  EXPECT_TRUE(behind.tools[0].T_cam_base_drawn.isApprox(behind.tools[0].T_cam_base, 1e-12));
+
+  // The paper's view: the tools in the frame's camera, however far the camera is commanded.
+  c.options.camera.view = CameraView::kDelayed;
+  Console paper(c);
+  ASSERT_TRUE(paper.camera(turned, 0));
+  f.index = 1;
+  f.stamp = 0;
+  ASSERT_EQ(paper.receive(f, 500 * kMs), FrameRejection::kNone);
+  const DisplayRecord& delayed = paper.display(510 * kMs);
+  EXPECT_EQ(delayed.camera.view, ViewStatus::kDelayed);
+  EXPECT_NEAR(delayed.camera.ahead_rad, 4.0 * M_PI / 180.0, 1e-6);
+  EXPECT_TRUE(delayed.tools[0].T_cam_base_drawn.isApprox(delayed.tools[0].T_cam_base, 1e-12));
+  // A console without an ECM takes no camera command.
+  Console fixed(config(true));
+  EXPECT_THROW((void)fixed.camera(turned, 0), Error);
 }
 
 }  // namespace

@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <optional>
 #include <thread>
 
@@ -11,6 +12,7 @@
 
 #include <sarpd/common/error.hpp>
 #include <sarpd/console/console.hpp>
+#include <sarpd/kinematics/builtin.hpp>
 #include <sarpd/render/gl_context.hpp>
 #include <sarpd/sim/console_bench.hpp>
 #include <sarpd/sim/console_setup.hpp>
@@ -72,7 +74,14 @@ struct Replay {
   const ConsoleBenchOptions& options;
   bool full = true;     ///< false: the pass-through console
   bool tissue = false;  ///< the console's tissue depth on
+  bool warp = false;    ///< a moving endoscope's predicted view, every display warped
 };
+
+/// The bench's ECM: at home in every frame, its camera commanded away (ConsoleBenchOptions::
+/// view_warp).
+constexpr kinematics::EcmJoints kBenchEcmHome{0.0, 0.0, 0.05, 0.0};
+constexpr kinematics::EcmJoints kBenchEcmCommanded{5.0 * std::numbers::pi / 180.0,
+                                                   3.0 * std::numbers::pi / 180.0, 0.055, 0.0};
 
 console::ConsoleConfig benchConsoleConfig(const Replay& r) {
   console::ConsoleConfig config;
@@ -86,6 +95,12 @@ console::ConsoleConfig benchConsoleConfig(const Replay& r) {
   o.asynchronous_tracking = true;
   o.tracking_rate_hz = r.options.tracking_rate_hz;
   o.tissue.enabled = r.tissue;
+  if (r.warp) {
+    Pose T_tip_cam = Pose::Identity();
+    T_tip_cam.translation().x() = -0.5 * config.rig.T_right_left.translation().norm();
+    config.ecm =
+        console::ConsoleEcm{kinematics::builtinEcm("ECM-Classic"), T_tip_cam, kBenchEcmHome};
+  }
   return config;
 }
 
@@ -113,6 +128,8 @@ ConsoleReplayTiming replay(const Replay& r) {
   };
   std::vector<double> latency_ms;
   std::vector<double> tissue_ms;
+  std::vector<double> warp_ms;
+  if (r.warp) (void)console.camera(kBenchEcmCommanded, 0);
   std::vector<bool> displayed(r.frames.size(), false);
   std::optional<std::uint64_t> tracked_at_warmup;
   TimeNs next_command = 0;
@@ -128,9 +145,12 @@ ConsoleReplayTiming replay(const Replay& r) {
       if (!arrived) continue;
       const auto [i, at] = *arrived;
       const TimeNs t = since_start();
-      if (console.receive(r.frames[i], t) != console::FrameRejection::kNone) continue;
-      const double tissue_s = console.display(t).tissue_time_s;
-      if (r.tissue && r.frames[i].stamp >= warmup) tissue_ms.push_back(1e3 * tissue_s);
+      console::DelayedFrame frame = r.frames[i];
+      if (r.warp) frame.q_ecm = kBenchEcmHome;
+      if (console.receive(frame, t) != console::FrameRejection::kNone) continue;
+      const console::DisplayRecord& shown = console.display(t);
+      if (r.tissue && r.frames[i].stamp >= warmup) tissue_ms.push_back(1e3 * shown.tissue_time_s);
+      if (r.warp && r.frames[i].stamp >= warmup) warp_ms.push_back(1e3 * shown.camera.warp_time_s);
       // On the surgeon's displays: both eyes side by side into a window's framebuffer (rows
       // bottom-up), as sarpd_console's windows show them; then, for the ROS topics, read back.
       console.renderer().present(render::OutputLayout::kSideBySide, context.defaultFramebuffer(),
@@ -170,6 +190,8 @@ ConsoleReplayTiming replay(const Replay& r) {
   out.latency_ms_p95 = percentile(latency_ms, 0.95);
   out.tissue_ms_p50 = percentile(tissue_ms, 0.5);
   out.tissue_ms_p95 = percentile(tissue_ms, 0.95);
+  out.warp_ms_p50 = percentile(warp_ms, 0.5);
+  out.warp_ms_p95 = percentile(warp_ms, 0.95);
   if (const auto snapshot = console.tracker(); snapshot && tracked_at_warmup)
     out.track_hz = static_cast<double>(snapshot->frames_tracked - *tracked_at_warmup) / timed_s;
   return out;
@@ -219,6 +241,7 @@ ConsoleBenchResult benchConsole(const Dataset& dataset, const ConsoleBenchOption
   out.passthrough = replay({dataset, frames, options, false});
   out.console = replay({dataset, frames, options, true});
   if (options.tissue_depth) out.with_tissue = replay({dataset, frames, options, true, true});
+  if (options.view_warp) out.with_warp = replay({dataset, frames, options, true, true, true});
   return out;
 }
 

@@ -35,6 +35,10 @@ struct ConsoleBenchOptions {
   /// Also replays the console with its tissue depth on (ConsoleOptions::tissue, issue 31), to
   /// compare with the run without it.
   bool tissue_depth = false;
+  /// Also replays the console with a moving endoscope's predicted view (issue 31), the tissue
+  /// depth on as well: the frames' ECM at its home, the camera commanded 5 deg of yaw, 3 of pitch
+  /// and 5 mm of insertion away, so that every display is warped (the worst case).
+  bool view_warp = false;
   /// Throws sarpd::Error::inOptions("ConsoleBenchOptions", field, ...).
   void validate() const;
 };
@@ -51,12 +55,17 @@ struct ConsoleReplayTiming {
   /// The tissue depth's own cost per display (DisplayRecord::tissue_time_s); 0 when off.
   double tissue_ms_p50 = 0.0;
   double tissue_ms_p95 = 0.0;
+  /// The predicted view's depth and warp per display (DisplayRecord::camera.warp_time_s); 0 when
+  /// off.
+  double warp_ms_p50 = 0.0;
+  double warp_ms_p95 = 0.0;
 };
 
 struct ConsoleBenchResult {
   ConsoleReplayTiming console;
   ConsoleReplayTiming passthrough;
   std::optional<ConsoleReplayTiming> with_tissue;  ///< ConsoleBenchOptions::tissue_depth
+  std::optional<ConsoleReplayTiming> with_warp;    ///< ConsoleBenchOptions::view_warp
   int width = 0;                                   ///< per eye
   int height = 0;
   double frame_rate_hz = 0.0;  ///< the dataset's
