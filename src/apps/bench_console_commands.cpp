@@ -117,7 +117,7 @@ void addBenchConsoleCommands(CLI::App& app) {
                 "run without it");
   sub->add_flag("--view-warp", args->view_warp,
                 "also replay with the tissue depth and a moving endoscope's predicted view, every "
-                "display warped (docs/camera.md), against the run without them");
+                "display warped (docs/moving-camera.md), against the run without them");
   sub->add_option("--eyes", args->eyes, "the tracker's eyes: stereo or mono")
       ->capture_default_str();
   sub->add_flag("--json", args->json, "print one JSON object on one line");

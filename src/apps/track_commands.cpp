@@ -343,10 +343,11 @@ void addTrackingOptions(CLI::App& command, TrackingArgs& args) {
                    "the console measures what lies in front of the predicted tools in the delayed "
                    "stereo pair and fades the tools behind it (docs/tissue.md)");
   command
-      .add_option("--view", args.view,
-                  "with a moving endoscope (--ecm scripted): predicted (the tools drawn from the "
-                  "camera the commands will produce, over the delayed images warped to it) or "
-                  "delayed (the paper's: drawn in the delayed image's camera; docs/camera.md)")
+      .add_option(
+          "--view", args.view,
+          "with a moving endoscope (--ecm scripted): predicted (the tools drawn from the "
+          "camera the commands will produce, over the delayed images warped to it) or "
+          "delayed (the paper's: drawn in the delayed image's camera; docs/moving-camera.md)")
       ->check(CLI::IsMember({"predicted", "delayed"}))
       ->capture_default_str();
 }

@@ -229,7 +229,7 @@ void addWorldOptions(CLI::App& command, WorldArgs& args) {
   command
       .add_option("--ecm", args.ecm,
                   "the endoscope: fixed, or on an ECM that the scripted camera control moves a "
-                  "few times per run (peg-transfer; docs/camera.md)")
+                  "few times per run (peg-transfer; docs/moving-camera.md)")
       ->check(CLI::IsMember({"fixed", "scripted"}))
       ->capture_default_str();
   addRealisticWorldOptions(command, args);

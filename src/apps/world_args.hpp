@@ -80,7 +80,7 @@ struct WorldArgs {
       options.ecm = world.ecm;
     } else if (world.ecm != sim::EcmMode::kFixed) {
       throw Error(
-          "--ecm scripted: a dataset does not record the ECM's joints yet (docs/camera.md)");
+          "--ecm scripted: a dataset does not record the ECM's joints yet (docs/moving-camera.md)");
     }
   }
 };

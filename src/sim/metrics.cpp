@@ -438,7 +438,7 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   occlusion["false_share"] =
       summary.tissue_false_share ? json(rounded(*summary.tissue_false_share)) : json(nullptr);
 
-  // The moving endoscope (docs/camera.md).
+  // The moving endoscope (docs/moving-camera.md).
   json& camera = j["camera"];
   camera["ecm"] = run.ecm;
   camera["view"] = run.view;

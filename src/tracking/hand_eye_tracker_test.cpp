@@ -324,6 +324,54 @@ TEST(HandEyeTracker, ALockTheImageDoesNotBearOutIsNotTracking) {
             "HandEyeTrackerOptions.status.min_silhouette_score: must be in [0, 1], got 1.5");
 }
 
+// A moving endoscope (issue 31): from frame 40 the camera turns 0.3 deg and moves 0.2 mm a frame
+// (9 deg / 6 mm over a second, a re-framing at surgical speed). Told each frame's motion, the
+// tracker keeps its lock in each frame's own camera; not told, it loses what it had learnt.
+TEST(HandEyeTracker, ToldTheCameraMotionItTracksWhileTheCameraMoves) {
+  const Scene scene;
+  const camera::StereoRig rig = testRig();
+  Vec6 step;
+  step << 0.0002, 0.0, 0.0, 0.0, 0.3 * M_PI / 180.0, 0.0;
+  const Pose T_step = geometry::se3Exp(step);  // T_camnew_camold, each frame
+  double told_error = 0.0;
+  double untold_error = 0.0;
+  for (const bool told : {true, false}) {
+    HandEyeTracker tracker(testRig(), {scene.tool()});
+    Pose T_cam_camref = Pose::Identity();
+    double sum = 0.0;
+    int counted = 0;
+    for (int k = 0; k < 70; ++k) {
+      if (k >= 40) {
+        T_cam_camref = T_step * T_cam_camref;
+        if (told) tracker.cameraMoved(T_step);
+      }
+      const kinematics::PsmFk f = scene.fk(k);
+      const Pose T_true = T_cam_camref * trueHandEye();
+      const std::vector<ToolObservation> obs{{f}};
+      const auto r = tracker.track(static_cast<std::int64_t>(k) * 33'333'333,
+                                   scene.image(rig.left, T_true, f, k),
+                                   scene.image(rig.right, rig.T_right_left * T_true, f, k), obs);
+      if (k >= 45) {
+        const Vec3 p = f.T_base_tip().translation();
+        sum += (r[0].T_cam_base * p - T_true * p).norm();
+        ++counted;
+      }
+    }
+    (told ? told_error : untold_error) = sum / counted;
+    if (told)
+      EXPECT_TRUE(
+          tracker.tool(0).T_cam_base_calib.isApprox(T_cam_camref * calibratedHandEye(), 1e-9));
+  }
+  std::printf("while the camera moves: tip error %.2f mm told, %.2f mm not told\n",
+              1e3 * told_error, 1e3 * untold_error);
+  EXPECT_LT(told_error, 0.002);
+  EXPECT_LT(told_error, 0.5 * untold_error);
+  HandEyeTracker tracker(testRig(), {scene.tool()});
+  Pose nan = T_step;
+  nan.translation().x() = std::nan("");
+  EXPECT_THROW(tracker.cameraMoved(nan), Error);
+}
+
 TEST(HandEyeTracker, NoDriftOnAStaticScene) {
   const Scene scene;
   HandEyeTracker tracker(testRig(), {scene.tool()});
