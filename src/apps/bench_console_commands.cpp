@@ -68,28 +68,26 @@ void benchConsole(const BenchConsoleArgs& args) {
   out["latency_ratio_p50"] = r.passthrough.latency_ms_p50 > 0.0
                                  ? r.console.latency_ms_p50 / r.passthrough.latency_ms_p50
                                  : 0.0;
-  if (r.with_tissue) {
-    // The same replay with the console's tissue depth on, against the run without it above.
-    out["tissue_display_fps"] = r.with_tissue->display_fps;
-    out["tissue_arrival_to_display_ms_p50"] = r.with_tissue->latency_ms_p50;
-    out["tissue_arrival_to_display_ms_p95"] = r.with_tissue->latency_ms_p95;
-    out["tissue_frames_skipped"] = r.with_tissue->skipped;
+  // A further replay of the same frames, against the console's run above: its display, its
+  // latency and what its extra stage cost.
+  const auto put_replay = [&](const std::string& prefix, const sim::ConsoleReplayTiming& t) {
+    out[prefix + "_display_fps"] = t.display_fps;
+    out[prefix + "_arrival_to_display_ms_p50"] = t.latency_ms_p50;
+    out[prefix + "_arrival_to_display_ms_p95"] = t.latency_ms_p95;
+    out[prefix + "_frames_skipped"] = t.skipped;
+    out[prefix + "_fps_ratio"] =
+        r.console.display_fps > 0.0 ? t.display_fps / r.console.display_fps : 0.0;
+  };
+  if (r.with_tissue) {  // the console's tissue depth on
+    put_replay("tissue", *r.with_tissue);
     out["tissue_ms_p50"] = r.with_tissue->tissue_ms_p50;
     out["tissue_ms_p95"] = r.with_tissue->tissue_ms_p95;
-    out["tissue_fps_ratio"] =
-        r.console.display_fps > 0.0 ? r.with_tissue->display_fps / r.console.display_fps : 0.0;
   }
-  if (r.with_warp) {
-    // The same replay with the depth and a warped predicted view at every display.
-    out["warp_display_fps"] = r.with_warp->display_fps;
-    out["warp_arrival_to_display_ms_p50"] = r.with_warp->latency_ms_p50;
-    out["warp_arrival_to_display_ms_p95"] = r.with_warp->latency_ms_p95;
-    out["warp_frames_skipped"] = r.with_warp->skipped;
+  if (r.with_warp) {  // the tissue depth and a warped predicted view at every display
+    put_replay("warp", *r.with_warp);
     out["warp_ms_p50"] = r.with_warp->warp_ms_p50;
     out["warp_ms_p95"] = r.with_warp->warp_ms_p95;
     out["warp_tissue_ms_p50"] = r.with_warp->tissue_ms_p50;
-    out["warp_fps_ratio"] =
-        r.console.display_fps > 0.0 ? r.with_warp->display_fps / r.console.display_fps : 0.0;
   }
   std::cout << (args.json ? out.dump() : out.dump(2)) << '\n';
 }

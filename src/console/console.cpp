@@ -375,10 +375,10 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
     hud.alerts.emplace_back("NO OPERATOR: the arms hold");
   for (const std::string& alert : alerts)
     hud.alerts.push_back(alert);
-  if (frame_camera.status == FrameCameraStatus::kJointsMissing ||
-      frame_camera.status == FrameCameraStatus::kJointsNotFinite)
-    hud.alerts.push_back(
-        fmt::format("{}: the camera of the last good joints", toString(frame_camera.status)));
+  if (frame_camera.status == FrameCameraStatus::kJointsMissing)
+    hud.alerts.emplace_back("ECM JOINTS MISSING: the camera of the last good joints");
+  else if (frame_camera.status == FrameCameraStatus::kJointsNotFinite)
+    hud.alerts.emplace_back("ECM JOINTS NOT FINITE: the camera of the last good joints");
   // The tissue is judged in the frame's camera, where its depth is.
   if (tissue_) coverByTissue(frame, inputs, fk_measured, rec, hud);
   const auto [left, right] = chooseCamera(frame, frame_camera, inputs, rec, hud);
