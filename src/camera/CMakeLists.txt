@@ -1,6 +1,7 @@
 sarpd_add_module(camera
   SOURCES camera_model.cpp stereo_rig.cpp distortion_maps.cpp calibration_checks.cpp
           camera_info.cpp camera_info_yaml.cpp opencv_stereo_file.cpp stereo_depth.cpp
+          stereo_rectification.cpp
   PUBLIC_DEPS sarpd::geometry sarpd::common opencv_core opencv_imgproc opencv_calib3d
   PRIVATE_DEPS sarpd::file_storage yaml-cpp fmt::fmt)
 

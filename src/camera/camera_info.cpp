@@ -11,6 +11,7 @@
 #include <sarpd/common/error.hpp>
 
 #include "calibration_checks.hpp"
+#include "stereo_rectification.hpp"
 
 namespace sarpd::camera {
 
@@ -93,22 +94,9 @@ std::pair<CameraInfo, CameraInfo> cameraInfosFromStereoRig(const StereoRig& rig,
                                                            std::string right_name) {
   rig.validate();
   rig.requireSameImageSize("stereo rectification");
-  const auto toCv = [](const Eigen::MatrixXd& M) {
-    cv::Mat m;
-    cv::eigen2cv(M, m);
-    return m;
-  };
-  const cv::Mat K1 = toCv(rig.left.K.matrix());
-  const cv::Mat K2 = toCv(rig.right.K.matrix());
-  const cv::Mat D1 = toCv(detail::coefficientsToWrite(rig.left.D));
-  const cv::Mat D2 = toCv(detail::coefficientsToWrite(rig.right.D));
-  const cv::Mat R = toCv(rig.T_right_left.linear());
-  const cv::Mat T = toCv(rig.T_right_left.translation());
-  const cv::Size size(rig.left.width, rig.left.height);
-  cv::Mat R1, R2, P1, P2, Q;
   // alpha = 0: the rectified images contain valid pixels only (camera_calibration's default).
-  cv::stereoRectify(K1, D1, K2, D2, size, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY, 0.0,
-                    size);
+  const detail::StereoRectification r =
+      detail::rectifyStereo(rig, 0.0, cv::Size(rig.left.width, rig.left.height));
 
   std::pair<CameraInfo, CameraInfo> infos{cameraInfoFromModel(rig.left, std::move(left_name)),
                                           cameraInfoFromModel(rig.right, std::move(right_name))};
@@ -120,8 +108,8 @@ std::pair<CameraInfo, CameraInfo> cameraInfosFromStereoRig(const StereoRig& rig,
     info.rectification_matrix = Re;
     info.projection_matrix = Pe;
   };
-  fill(infos.first, R1, P1);
-  fill(infos.second, R2, P2);
+  fill(infos.first, r.R1, r.P1);
+  fill(infos.second, r.R2, r.P2);
   return infos;
 }
 

@@ -14,6 +14,7 @@
 #include <sarpd/common/error.hpp>
 
 #include "calibration_checks.hpp"
+#include "stereo_rectification.hpp"
 
 namespace sarpd::camera {
 
@@ -23,12 +24,6 @@ constexpr const char* kOptions = "StereoDepthOptions";
 /// The rectified canvas's size over the working size's (alpha = 1 shrinks the centre by about
 /// this much for an endoscope's barrel distortion).
 constexpr double kRectifiedUpscale = 1.25;
-
-cv::Mat toCv(const Eigen::MatrixXd& M) {
-  cv::Mat m;
-  cv::eigen2cv(M, m);
-  return m;
-}
 
 /// Grey at the working size (INTER_AREA: a resample that averages, as a camera's binning does).
 cv::Mat greyAt(const cv::Mat& image, const cv::Size& size) {
@@ -91,20 +86,20 @@ StereoDepth::StereoDepth(const StereoRig& rig, const StereoDepthOptions& options
   const StereoRig scaled = rig.resampled(size_scaled_.width, size_scaled_.height);
   left_scaled_ = scaled.left;
 
-  const cv::Mat K1 = toCv(scaled.left.K.matrix());
-  const cv::Mat K2 = toCv(scaled.right.K.matrix());
-  const cv::Mat D1 = toCv(detail::coefficientsToWrite(scaled.left.D));
-  const cv::Mat D2 = toCv(detail::coefficientsToWrite(scaled.right.D));
-  const cv::Mat R = toCv(scaled.T_right_left.linear());
-  const cv::Mat T = toCv(scaled.T_right_left.translation());
-  cv::Mat R1, R2, P1, P2, Q;
   // alpha = 1: the rectified images hold every pixel of the distorted ones, corners included
   // (where the tools' shafts often are), on a canvas kRectifiedUpscale times the size so that
   // the centre keeps about its resolution.
   rect_size_ = cv::Size(static_cast<int>(std::lround(size_scaled_.width * kRectifiedUpscale)),
                         static_cast<int>(std::lround(size_scaled_.height * kRectifiedUpscale)));
-  cv::stereoRectify(K1, D1, K2, D2, size_scaled_, R, T, R1, R2, P1, P2, Q, cv::CALIB_ZERO_DISPARITY,
-                    1.0, rect_size_);
+  const detail::StereoRectification rect = detail::rectifyStereo(scaled, 1.0, rect_size_);
+  const cv::Mat& K1 = rect.K1;
+  const cv::Mat& D1 = rect.D1;
+  const cv::Mat& K2 = rect.K2;
+  const cv::Mat& D2 = rect.D2;
+  const cv::Mat& R1 = rect.R1;
+  const cv::Mat& R2 = rect.R2;
+  const cv::Mat& P1 = rect.P1;
+  const cv::Mat& P2 = rect.P2;
   cv::initUndistortRectifyMap(K1, D1, R1, P1, rect_size_, CV_32FC1, map_left_x_, map_left_y_);
   cv::initUndistortRectifyMap(K2, D2, R2, P2, rect_size_, CV_32FC1, map_right_x_, map_right_y_);
 
