@@ -121,10 +121,10 @@ void HandEyeTrackerOptions::validate() const {
   nested("ekf.pnp_frames", ekf.pnp_frames);
   positive("ekf.pnp_sigma_translation_m", ekf.pnp_sigma_translation_m);
   positive("ekf.pnp_sigma_rotation_rad", ekf.pnp_sigma_rotation_rad);
+  positive("ekf.pnp_camera_moved_m", ekf.pnp_camera_moved_m);
+  positive("ekf.pnp_camera_moved_rad", ekf.pnp_camera_moved_rad);
 
   positive("window.interval_s", window.interval_s);
-  positive("window.camera_moved_m", window.camera_moved_m);
-  positive("window.camera_moved_rad", window.camera_moved_rad);
   positive("window.sigma_pixel_min_px", window.sigma_pixel_min_px);
   if (!(window.sigma_pixel_max_px >= window.sigma_pixel_min_px) ||
       !std::isfinite(window.sigma_pixel_max_px))
@@ -232,16 +232,14 @@ void HandEyeTracker::cameraMoved(const geometry::Pose& T_camnew_camold) {
     throw Error("HandEyeTracker::cameraMoved: the camera's motion is not finite");
   T_cam_camstored_ = T_camnew_camold * T_cam_camstored_;
   const bool moved_far =
-      T_cam_camstored_.translation().norm() > options_.window.camera_moved_m ||
-      Eigen::AngleAxisd(T_cam_camstored_.linear()).angle() > options_.window.camera_moved_rad;
+      T_cam_camstored_.translation().norm() > options_.ekf.pnp_camera_moved_m ||
+      Eigen::AngleAxisd(T_cam_camstored_.linear()).angle() > options_.ekf.pnp_camera_moved_rad;
   for (ToolState& s : tools_) {
     s.tool.T_cam_base_calib = T_camnew_camold * s.tool.T_cam_base_calib;
     moveHandEyeCamera(s.ekf, T_camnew_camold);
     s.filter.moveCamera(T_camnew_camold);
-    if (moved_far) {
-      s.pnp.reset();
-      s.window.reset();
-    }
+    s.window.moveCamera(T_camnew_camold);
+    if (moved_far) s.pnp.reset();
   }
   if (moved_far) T_cam_camstored_ = geometry::Pose::Identity();
 }

@@ -358,9 +358,10 @@ TEST(HandEyeTracker, ToldTheCameraMotionItTracksWhileTheCameraMoves) {
       }
     }
     (told ? told_error : untold_error) = sum / counted;
-    if (told)
+    if (told) {
       EXPECT_TRUE(
           tracker.tool(0).T_cam_base_calib.isApprox(T_cam_camref * calibratedHandEye(), 1e-9));
+    }
   }
   std::printf("while the camera moves: tip error %.2f mm told, %.2f mm not told\n",
               1e3 * told_error, 1e3 * untold_error);

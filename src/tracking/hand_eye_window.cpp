@@ -184,7 +184,7 @@ bool HandEyeWindow::addFrame(std::int64_t stamp_ns,
   for (const WindowMeasurement& m : measurements)
     if (finite(m.keypoint)) frame.push_back(m);
   if (frame.empty()) return false;
-  frames_.push_back(std::move(frame));
+  frames_.push_back({std::move(frame), std::nullopt});
   last_stored_ns_ = stamp_ns;
   while (frames_.size() > options_.max_frames)
     frames_.pop_front();
@@ -193,8 +193,38 @@ bool HandEyeWindow::addFrame(std::int64_t stamp_ns,
 
 std::vector<WindowMeasurement> HandEyeWindow::measurements() const {
   std::vector<WindowMeasurement> out;
-  for (const auto& frame : frames_)
-    out.insert(out.end(), frame.begin(), frame.end());
+  for (const StoredFrame& frame : frames_)
+    out.insert(out.end(), frame.measurements.begin(), frame.measurements.end());
+  return out;
+}
+
+void HandEyeWindow::moveCamera(const geometry::Pose& T_camnew_camold) {
+  if (!T_camnew_camold.matrix().allFinite())
+    throw Error("hand-eye window: the camera's motion is not finite");
+  if (T_camnew_camold.matrix() == geometry::Pose::Identity().matrix()) return;
+  const geometry::Pose T_camold_camnew = T_camnew_camold.inverse();
+  for (StoredFrame& frame : frames_)
+    frame.T_framecam_cam =
+        frame.T_framecam_cam.value_or(geometry::Pose::Identity()) * T_camold_camnew;
+}
+
+WindowProblem HandEyeWindow::problem(std::span<const WindowEye> eyes) const {
+  WindowProblem out;
+  out.eyes.assign(eyes.begin(), eyes.end());
+  for (const StoredFrame& frame : frames_) {
+    // A frame from the current camera uses the rig's eyes; one from another camera its own.
+    std::size_t first_eye = 0;
+    if (frame.T_framecam_cam) {
+      first_eye = out.eyes.size();
+      for (const WindowEye& e : eyes)
+        out.eyes.push_back({e.camera, e.T_eye_cam * *frame.T_framecam_cam});
+    }
+    for (WindowMeasurement m : frame.measurements) {
+      requireEye(m, eyes);
+      m.eye += first_eye;
+      out.measurements.push_back(m);
+    }
+  }
   return out;
 }
 

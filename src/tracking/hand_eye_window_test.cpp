@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <limits>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -203,6 +204,65 @@ TEST(HandEyeWindow, BadInputIsNamed) {
   HandEyeWindowOptions bad;
   bad.iterations = 0;
   EXPECT_NE(testing::errorOf([&] { HandEyeWindow w(bad); }).find("HandEyeWindowOptions"),
+            std::string::npos);
+}
+
+// A moving endoscope: frames stored before the camera moved (9 degrees, 6 mm) are kept, seen from
+// where their camera now is. Just after the move (ten earlier frames, one new) the solve lands
+// on the hand-eye in the new camera, and the residuals at it are the noise's; the same frames
+// left where they were outweigh the new one and pull the solve back to the old camera's.
+TEST(HandEyeWindow, FramesFromBeforeACameraMoveStayUsable) {
+  const std::vector<WindowEye> eyes = stereoEyes();
+  const HandEyeWindowOptions options;
+  std::mt19937 rng(13);
+  const Pose T_old_base = randomCorrection(rng, 15.0, 8.0) * calibrated();
+  const Pose T_new_old = geometry::makePose(
+      Eigen::AngleAxisd(9.0 * 3.14159 / 180.0, Vec3(0.3, 1.0, 0.1).normalized()).toRotationMatrix(),
+      Vec3(0.002, -0.003, 0.0047));
+  const Pose T_new_base = T_new_old * T_old_base;
+  HandEyeWindow window(options);
+  HandEyeWindow stale(options);
+  const auto at = [](int f) { return static_cast<std::int64_t>(f) * 200'000'000; };
+  for (int f = 0; f < 10; ++f) {
+    const std::vector<WindowMeasurement> frame = windowFrames(T_old_base, rng, 1, 0.5, 0.1);
+    ASSERT_TRUE(window.addFrame(at(f), frame));
+    ASSERT_TRUE(stale.addFrame(at(f), frame));
+  }
+  window.moveCamera(T_new_old);
+  for (int f = 10; f < 11; ++f) {
+    const std::vector<WindowMeasurement> frame = windowFrames(T_new_base, rng, 1, 0.5, 0.1);
+    ASSERT_TRUE(window.addFrame(at(f), frame));
+    ASSERT_TRUE(stale.addFrame(at(f), frame));
+  }
+  const WindowProblem moved = window.problem(eyes);
+  EXPECT_EQ(moved.eyes.size(), 2U + 10U * 2U);  // the rig's, then each earlier frame's own
+  EXPECT_EQ(moved.measurements.size(), window.measurements().size());
+  const Pose T_start = randomCorrection(rng, 3.0, 2.0) * T_new_base;
+  const auto solved = solveHandEyeWindow(moved.eyes, moved.measurements, T_start, options);
+  ASSERT_TRUE(solved.has_value());
+  const double moved_error = worstErrorMm(solved->T_cam_base, T_new_base);
+  EXPECT_LT(moved_error, 0.2);
+  EXPECT_LT(*handEyeWindowResidualScale(moved.eyes, moved.measurements, solved->T_cam_base), 1.0);
+  const WindowProblem left = stale.problem(eyes);
+  EXPECT_EQ(left.eyes.size(), 2U);  // never moved: the rig's eyes only
+  const auto wrong = solveHandEyeWindow(left.eyes, left.measurements, T_start, options);
+  ASSERT_TRUE(wrong.has_value());
+  const double stale_error = worstErrorMm(wrong->T_cam_base, T_new_base);
+  EXPECT_GT(stale_error, 5.0);
+  std::printf(
+      "window solve after a 9 deg / 6 mm camera move: %.3f mm with the frames moved, "
+      "%.1f mm with them left in the old camera\n",
+      moved_error, stale_error);
+
+  EXPECT_NE(testing::errorOf([&] {
+              Pose nan = Pose::Identity();
+              nan.translation().x() = std::numeric_limits<double>::quiet_NaN();
+              window.moveCamera(nan);
+            }).find("not finite"),
+            std::string::npos);
+  EXPECT_NE(testing::errorOf([&] {
+              (void)window.problem(std::span<const WindowEye>(eyes).first(1));
+            }).find("eye 1 of a measurement, the rig has 1"),
             std::string::npos);
 }
 

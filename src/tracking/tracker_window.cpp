@@ -29,14 +29,17 @@ void HandEyeTracker::solveWindows(detail::TrackFrame& frame) {
                      1e-9 * static_cast<double>(stamp_ns - *s.last_window_solve_ns) >= o.interval_s;
     if (!due || !s.window.ready()) continue;
     s.last_window_solve_ns = stamp_ns;
-    const std::vector<WindowMeasurement> stored = s.window.measurements();
-    const auto solved = solveHandEyeWindow(window_eyes_, stored, s.ekf.T_cam_base, o.solve);
+    // The stored frames, those from before a camera move seen from where their camera was.
+    const WindowProblem stored = s.window.problem(window_eyes_);
+    const auto solved =
+        solveHandEyeWindow(stored.eyes, stored.measurements, s.ekf.T_cam_base, o.solve);
     if (solved && solved->cost < solved->cost_start) {
       s.ekf.T_cam_base = solved->T_cam_base;
       frame.results[t].window_solved = true;
     }
     if (o.adapt_sigma_pixel) {
-      const auto scale = handEyeWindowResidualScale(window_eyes_, stored, s.ekf.T_cam_base);
+      const auto scale =
+          handEyeWindowResidualScale(stored.eyes, stored.measurements, s.ekf.T_cam_base);
       if (scale) s.sigma_pixel = std::clamp(*scale, o.sigma_pixel_min_px, o.sigma_pixel_max_px);
     }
   }

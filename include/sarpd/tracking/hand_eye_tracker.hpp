@@ -181,6 +181,11 @@ struct TrackerEkfOptions {
   /// The covariance after a PnP start, as standard deviations.
   double pnp_sigma_translation_m = 0.002;
   double pnp_sigma_rotation_rad = 0.02;
+  /// The PnP start's stored frames hold in the camera they were taken from: once a moving
+  /// endoscope has moved this far (m, rad) since the oldest of them, they are dropped
+  /// (cameraMoved(); the window's stored frames are kept, moved with the camera).
+  double pnp_camera_moved_m = 0.0005;
+  double pnp_camera_moved_rad = 0.0035;
 };
 
 /// Stage 7, the EKF's relinearisation (hand_eye_window.hpp): a tool's kept measurements of the
@@ -202,11 +207,6 @@ struct TrackerWindowOptions {
   double sigma_pixel_min_px = 2.0;
   double sigma_pixel_max_px = 6.0;
   double interval_s = 0.5;
-  /// A frame's measurements hold in the camera it was taken from: once a moving endoscope has
-  /// moved this far (m, rad) since the oldest frame the window or the PnP start holds, they are
-  /// dropped and the EKF, moved with the camera, carries on alone (cameraMoved()).
-  double camera_moved_m = 0.0005;
-  double camera_moved_rad = 0.0035;
   /// The window (frames stored) and its solve.
   HandEyeWindowOptions solve;
 };
@@ -347,9 +347,10 @@ class HandEyeTracker {
   void reset();
   /// The camera moved by a known T_camnew_camold since the last frame (a moving endoscope, issue
   /// 31: the ECM's joints give it): each tool's calibration, EKF and filter move with it, so that
-  /// the next frame is tracked in its own camera; the stored frames of the window and the PnP
-  /// start are dropped once the camera has moved beyond TrackerWindowOptions::camera_moved_m /
-  /// _rad since they began. sarpd::Error for a non-finite motion.
+  /// the next frame is tracked in its own camera; the window's stored frames are kept, each seen
+  /// from where its camera is from the new one (HandEyeWindow::moveCamera), and the PnP start's
+  /// are dropped once the camera has moved beyond TrackerEkfOptions::pnp_camera_moved_m / _rad
+  /// since they began. sarpd::Error for a non-finite motion.
   void cameraMoved(const geometry::Pose& T_camnew_camold);
 
  private:
@@ -423,7 +424,7 @@ class HandEyeTracker {
   std::optional<std::int64_t> last_stamp_ns_;
   /// No search before this stamp (acquisition.max_share).
   std::optional<std::int64_t> next_acquisition_ns_;
-  /// How far the camera moved since the window's and the PnP start's stored frames began.
+  /// How far the camera moved since the PnP start's stored frames began.
   geometry::Pose T_cam_camstored_ = geometry::Pose::Identity();
 };
 

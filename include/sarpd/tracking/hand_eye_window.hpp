@@ -97,6 +97,15 @@ struct WindowCost {
     std::span<const WindowEye> eyes, std::span<const WindowMeasurement> measurements,
     const geometry::Pose& T_cam_base_start, const HandEyeWindowOptions& options);
 
+/// The stored frames as one problem for solveHandEyeWindow in the current camera: the rig's eyes
+/// first, then, for each stored frame taken from another camera (a moving endoscope), its own
+/// copies of them placed where that camera was (T_eye_cam * T_framecam_cam), its measurements
+/// pointing at those.
+struct WindowProblem {
+  std::vector<WindowEye> eyes;
+  std::vector<WindowMeasurement> measurements;
+};
+
 /// The stored frames of one tool (one hand-eye).
 class HandEyeWindow {
  public:
@@ -109,14 +118,28 @@ class HandEyeWindow {
   bool addFrame(std::int64_t stamp_ns, std::span<const WindowMeasurement> measurements);
   [[nodiscard]] std::size_t frameCount() const { return frames_.size(); }
   [[nodiscard]] bool ready() const { return frames_.size() >= options_.min_frames; }
-  /// All the stored measurements, oldest frame first.
+  /// All the stored measurements, oldest frame first, each in the eye that saw it (whatever the
+  /// camera's motion since).
   [[nodiscard]] std::vector<WindowMeasurement> measurements() const;
+  /// The camera moved by a known T_camnew_camold (the ECM's joints give it): the stored frames
+  /// stay, each now seen from where its camera is from the new one, so a solve after the move
+  /// still uses them (the EKF's estimate moves with the camera, HandEyeTracker::cameraMoved).
+  /// sarpd::Error for a non-finite motion.
+  void moveCamera(const geometry::Pose& T_camnew_camold);
+  /// The stored frames as a problem in the current camera over the rig's `eyes`. sarpd::Error
+  /// for a stored measurement's eye out of their range.
+  [[nodiscard]] WindowProblem problem(std::span<const WindowEye> eyes) const;
   [[nodiscard]] const HandEyeWindowOptions& options() const { return options_; }
   void reset();
 
  private:
+  struct StoredFrame {
+    std::vector<WindowMeasurement> measurements;
+    /// Where the camera that took the frame is from the current one; nullopt: the current one.
+    std::optional<geometry::Pose> T_framecam_cam;
+  };
   HandEyeWindowOptions options_;
-  std::deque<std::vector<WindowMeasurement>> frames_;
+  std::deque<StoredFrame> frames_;
   std::optional<std::int64_t> last_stored_ns_;
 };
 
