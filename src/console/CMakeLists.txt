@@ -5,7 +5,8 @@
 find_package(Threads REQUIRED)
 sarpd_add_module(console
   SOURCES console_config.cpp console_status.cpp arm_teleop.cpp frame_check.cpp tracker_runner.cpp
-          overlay_rule.cpp tissue_occlusion.cpp view_warp.cpp camera_view.cpp console.cpp
+          overlay_rule.cpp tissue_occlusion.cpp view_warp.cpp camera_view.cpp camera_predictor.cpp
+          console.cpp
   PUBLIC_DEPS sarpd::tracking sarpd::render sarpd::teleop sarpd::camera sarpd::kinematics
               sarpd::geometry sarpd::common opencv_core Threads::Threads
   PRIVATE_DEPS fmt::fmt)
@@ -15,6 +16,7 @@ if(SARPD_BUILD_TESTS)
   sarpd_add_test(console_test
     SOURCES arm_teleop_test.cpp frame_check_test.cpp overlay_rule_test.cpp console_config_test.cpp
             tissue_occlusion_test.cpp view_warp_test.cpp camera_view_test.cpp
+            camera_predictor_test.cpp
     DEPS sarpd::console sarpd::testing_stereo opencv_core opencv_imgproc)
   # GL (headless EGL): the whole console on synthetic frames.
   sarpd_add_test(console_gl_test SOURCES console_test.cpp

@@ -51,6 +51,7 @@ Console::Console(ConsoleConfig config)
     tissue_.emplace(config_.rig, std::move(tool_parts), config_.options.tissue);
   if (config_.ecm) {
     ecm_.emplace(*config_.ecm);
+    camera_predictor_.emplace(config_.options.predictor.model, config_.options.predictor.response);
     if (config_.options.camera.view == CameraView::kPredicted)
       view_warp_.emplace(config_.rig, config_.options.camera.warp);
   }
@@ -123,7 +124,7 @@ std::optional<kinematics::EcmJoints> Console::camera(const kinematics::EcmJoints
     ++refused_camera_commands_;
     return std::nullopt;
   }
-  ecm_commanded_ = target;
+  camera_predictor_->command(t, target);
   return target;
 }
 
@@ -192,6 +193,7 @@ FrameRejection Console::receive(const DelayedFrame& frame, TimeNs t) {
   // prediction of that moment said where the tip would be. The 1 us slack absorbs the rounding
   // of frame times to whole nanoseconds.
   const TimeNs predicted_at = frame.stamp - halfDelay() + 1000;
+  if (camera_predictor_) camera_predictor_->observe(frame);
   for (std::size_t a = 0; a < arms_.size(); ++a) {
     Arm& arm = arms_[a];
     if (!frame.q_setpoint.empty())
@@ -404,7 +406,11 @@ std::pair<cv::Mat, cv::Mat> Console::chooseCamera(const DelayedFrame& frame,
   std::optional<Pose> T_campred_camref;
   {
     const std::lock_guard lock(mutex_);
-    if (ecm_commanded_) T_campred_camref = ecm_->cameraFromReference(*ecm_commanded_);
+    if (const std::optional<CameraPrediction> predicted = camera_predictor_->predict()) {
+      T_campred_camref = ecm_->cameraFromReference(predicted->q);
+      rec.camera.predictor_model = predicted->model;
+    }
+    rec.camera.response = camera_predictor_->state();
   }
   std::vector<Vec3> tips;
   for (const render::ToolFrameInput& in : inputs)

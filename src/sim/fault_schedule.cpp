@@ -201,7 +201,10 @@ std::optional<RobotFrame> RobotFaults::apply(RobotFrame frame) {
     std::fill(frame.jaw.begin(), frame.jaw.end(), nan);
     if (frame.q_ecm) frame.q_ecm->fill(nan);
   }
-  if (inAny(schedule_.ecm_missing, t_s)) frame.q_ecm.reset();
+  if (inAny(schedule_.ecm_missing, t_s)) {
+    frame.q_ecm.reset();
+    frame.q_ecm_setpoint.reset();
+  }
   return frame;
 }
 

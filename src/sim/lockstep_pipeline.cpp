@@ -142,6 +142,7 @@ PipelineResult runLockstep(const PipelineParts& parts, const PipelineOptions& op
   result.run.tissue_depth_displays = scorer.tissueDepthDisplays();
   result.run.frame_camera_displays = scorer.frameCameraDisplays();
   result.run.view_displays = scorer.viewDisplays();
+  result.run.camera_predictor_fit = scorer.cameraPredictorFit();
   result.timing.mode = "lockstep";
   result.timing.simulated_s = teleop::nsToSeconds(parts.end);
   result.timing.wall_s =

@@ -457,6 +457,13 @@ json metricsJson(const MetricsSummary& summary, const RunInfo& run) {
   camera["view_status"] = json::object();
   for (const auto& [status, displays] : run.view_displays)
     camera["view_status"][status] = displays;
+  if (run.camera_predictor_fit) {
+    const PredictorToolInfo& p = *run.camera_predictor_fit;
+    camera["dynamic"] = {{"dynamic_share", rounded(p.dynamic_share)},
+                         {"joints_usable", p.joints_usable},
+                         {"updates", p.updates},
+                         {"lag_ms", p.lag_ms ? json(rounded(*p.lag_ms)) : json(nullptr)}};
+  }
 
   json& kinematics_only = j["kinematics_only"];
   kinematics_only["per_tool"] = json::object();

@@ -104,6 +104,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   std::vector<std::pair<std::string, std::size_t>> tissue_depth_displays;  ///< likewise
   std::vector<std::pair<std::string, std::size_t>> frame_camera_displays;  ///< likewise
   std::vector<std::pair<std::string, std::size_t>> view_displays;          ///< likewise
+  std::optional<PredictorToolInfo> camera_predictor_fit;                   ///< likewise
   sarpd::console::RejectedInputs rejected;
   std::size_t nan_in_commands = 0;
 
@@ -235,6 +236,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
           tissue_depth_displays = scorer.tissueDepthDisplays();
           frame_camera_displays = scorer.frameCameraDisplays();
           view_displays = scorer.viewDisplays();
+          camera_predictor_fit = scorer.cameraPredictorFit();
         });
   });
 
@@ -257,6 +259,7 @@ PipelineResult runRealtime(const PipelineParts& parts, const PipelineOptions& op
   result.run.tissue_depth_displays = std::move(tissue_depth_displays);
   result.run.frame_camera_displays = std::move(frame_camera_displays);
   result.run.view_displays = std::move(view_displays);
+  result.run.camera_predictor_fit = std::move(camera_predictor_fit);
   result.timing.mode = "realtime";
   result.timing.simulated_s = teleop::nsToSeconds(end);
   result.timing.wall_s =

@@ -70,22 +70,36 @@ std::vector<std::pair<std::string, std::size_t>> RunScorer::viewDisplays() const
   return displaysByStatus(view_);
 }
 
+namespace {
+
+PredictorToolInfo fitInfo(std::size_t displayed, std::size_t dynamic,
+                          const std::optional<teleop::SlaveResponseState>& last) {
+  PredictorToolInfo info;
+  info.dynamic_share =
+      displayed == 0 ? 0.0 : static_cast<double>(dynamic) / static_cast<double>(displayed);
+  if (last) {
+    info.joints_usable = last->joints_usable;
+    info.updates = last->updates;
+    info.lag_ms = last->lag_ms;
+  }
+  return info;
+}
+
+}  // namespace
+
+std::optional<PredictorToolInfo> RunScorer::cameraPredictorFit() const {
+  const PredictorTally& t = camera_predictor_;
+  if (!t.last) return std::nullopt;
+  return fitInfo(t.displayed, t.dynamic, t.last);
+}
+
 std::vector<PredictorToolInfo> RunScorer::predictorFit() const {
   std::vector<PredictorToolInfo> out;
   if (std::none_of(predictor_.begin(), predictor_.end(),
                    [](const PredictorTally& t) { return t.last.has_value(); }))
     return out;
-  for (const PredictorTally& t : predictor_) {
-    PredictorToolInfo info;
-    info.dynamic_share =
-        t.displayed == 0 ? 0.0 : static_cast<double>(t.dynamic) / static_cast<double>(t.displayed);
-    if (t.last) {
-      info.joints_usable = t.last->joints_usable;
-      info.updates = t.last->updates;
-      info.lag_ms = t.last->lag_ms;
-    }
-    out.push_back(info);
-  }
+  for (const PredictorTally& t : predictor_)
+    out.push_back(fitInfo(t.displayed, t.dynamic, t.last));
   return out;
 }
 
@@ -113,6 +127,12 @@ FrameMetrics& RunScorer::displayed(const console::DisplayRecord& shown) {
   if (shown.camera.frame != console::FrameCameraStatus::kFixed) {
     ++frame_camera_[shown.camera.frame];
     ++view_[shown.camera.view];
+    if (shown.camera.view == console::ViewStatus::kPredicted) {
+      ++camera_predictor_.displayed;
+      if (shown.camera.predictor_model == teleop::PredictorModel::kDynamic)
+        ++camera_predictor_.dynamic;
+    }
+    if (shown.camera.response) camera_predictor_.last = shown.camera.response;
   }
   const FrameTruth& truth = shown_truth_;
   FrameMetrics fm;

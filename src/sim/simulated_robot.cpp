@@ -326,7 +326,10 @@ RobotFrame SimulatedRobot::capture(TimeNs t) {
     out.truth.jaw.push_back(slaves_[a].measuredJaw());
     out.truth.p_tip_cam.push_back(T_cam_camhome * T_cam_tip_true[a].translation());
   }
-  if (ecm_) out.q_ecm = ecm_->joints();
+  if (ecm_) {
+    out.q_ecm = ecm_->joints();
+    out.q_ecm_setpoint = ecm_->setpoint();
+  }
   out.truth.tool_masks_left = std::move(image.tool_masks_left);
   out.truth.occluded = std::move(occluded);
   out.truth.scene = seen;

@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <cmath>
+#include <tuple>
 
 #include <fmt/format.h>
 
@@ -24,13 +25,15 @@ void SlaveResponseOptions::validate() const {
                            fmt::format("must be in (0, 1), got {}", gap_tolerance));
 }
 
-SlaveResponsePredictor::SlaveResponsePredictor(SlaveResponseOptions options)
-    : options_(options), joints_(6, JointResponseModel(options.joint)) {
+template <typename Joints>
+JointsResponsePredictor<Joints>::JointsResponsePredictor(SlaveResponseOptions options)
+    : options_(options), joints_(std::tuple_size_v<Joints>, JointResponseModel(options.joint)) {
   options_.validate();
   if (options_.sample_period_s > 0.0) period_ = secondsToNs(options_.sample_period_s);
 }
 
-void SlaveResponsePredictor::learnPeriod(TimeNs gap) {
+template <typename Joints>
+void JointsResponsePredictor<Joints>::learnPeriod(TimeNs gap) {
   first_gaps_.push_back(gap);
   if (first_gaps_.size() < kPeriodFrames) return;
   std::nth_element(first_gaps_.begin(), first_gaps_.begin() + kPeriodFrames / 2, first_gaps_.end());
@@ -38,8 +41,9 @@ void SlaveResponsePredictor::learnPeriod(TimeNs gap) {
   first_gaps_.clear();
 }
 
-void SlaveResponsePredictor::observe(TimeNs stamp, const kinematics::PsmJoints& setpoint,
-                                     const kinematics::PsmJoints& measured) {
+template <typename Joints>
+void JointsResponsePredictor<Joints>::observe(TimeNs stamp, const Joints& setpoint,
+                                              const Joints& measured) {
   if (last_frame_ && stamp <= *last_frame_) return;
   const std::optional<TimeNs> gap =
       last_frame_ ? std::optional<TimeNs>(stamp - *last_frame_) : std::nullopt;
@@ -56,7 +60,8 @@ void SlaveResponsePredictor::observe(TimeNs stamp, const kinematics::PsmJoints& 
   }
 }
 
-void SlaveResponsePredictor::command(TimeNs stamp, const kinematics::PsmJoints& q_setpoint) {
+template <typename Joints>
+void JointsResponsePredictor<Joints>::command(TimeNs stamp, const Joints& q_setpoint) {
   if (!commands_.empty() && stamp <= commands_.back().first) return;
   commands_.emplace_back(stamp, q_setpoint);
   // Keep the horizon on the grid, and one command before it (the one in force at its start).
@@ -66,12 +71,14 @@ void SlaveResponsePredictor::command(TimeNs stamp, const kinematics::PsmJoints& 
     commands_.pop_front();
 }
 
-void SlaveResponsePredictor::clearCommands() {
+template <typename Joints>
+void JointsResponsePredictor<Joints>::clearCommands() {
   commands_.clear();
 }
 
-std::vector<double> SlaveResponsePredictor::setpointsOnGrid(std::size_t joint,
-                                                            TimeNs period) const {
+template <typename Joints>
+std::vector<double> JointsResponsePredictor<Joints>::setpointsOnGrid(std::size_t joint,
+                                                                     TimeNs period) const {
   // The command in force at each grid instant, oldest first, ending at the newest command.
   const std::size_t n = options_.joint.horizon_samples;
   std::vector<double> u(n);
@@ -86,9 +93,10 @@ std::vector<double> SlaveResponsePredictor::setpointsOnGrid(std::size_t joint,
   return u;
 }
 
-std::optional<kinematics::PsmJoints> SlaveResponsePredictor::predict() const {
+template <typename Joints>
+std::optional<Joints> JointsResponsePredictor<Joints>::predict() const {
   if (commands_.empty() || !period_) return std::nullopt;
-  kinematics::PsmJoints q = commands_.back().second;
+  Joints q = commands_.back().second;
   bool any = false;
   for (std::size_t j = 0; j < joints_.size(); ++j) {
     if (!joints_[j].usable()) continue;
@@ -98,7 +106,8 @@ std::optional<kinematics::PsmJoints> SlaveResponsePredictor::predict() const {
   return any ? std::optional(q) : std::nullopt;
 }
 
-SlaveResponseState SlaveResponsePredictor::state() const {
+template <typename Joints>
+SlaveResponseState JointsResponsePredictor<Joints>::state() const {
   SlaveResponseState s;
   s.updates = joints_.front().fit().updates;
   double lag = 0.0;
@@ -115,5 +124,8 @@ SlaveResponseState SlaveResponsePredictor::state() const {
   }
   return s;
 }
+
+template class JointsResponsePredictor<kinematics::PsmJoints>;
+template class JointsResponsePredictor<kinematics::EcmJoints>;
 
 }  // namespace sarpd::teleop

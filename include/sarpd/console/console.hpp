@@ -32,6 +32,7 @@
 #include <opencv2/core.hpp>
 
 #include <sarpd/console/arm_teleop.hpp>
+#include <sarpd/console/camera_predictor.hpp>
 #include <sarpd/console/console_config.hpp>
 #include <sarpd/console/console_events.hpp>
 #include <sarpd/console/delayed_frame.hpp>
@@ -171,12 +172,12 @@ class Console {
   std::vector<Arm> arms_;
   std::deque<ConsoleEvent> events_;
   render::StereoArRenderer renderer_;
-  std::unique_ptr<TrackerRunner> tracker_;              ///< null when the console does not track
-  std::optional<TissueOcclusion> tissue_;               ///< when ConsoleOptions::tissue is enabled
-  std::optional<EcmViewpoint> ecm_;                     ///< when ConsoleConfig::ecm is given
-  std::optional<ViewWarp> view_warp_;                   ///< with an ECM and the predicted view
-  std::optional<kinematics::EcmJoints> ecm_commanded_;  ///< the last camera command (mutex_)
-  std::size_t refused_camera_commands_ = 0;             ///< (mutex_)
+  std::unique_ptr<TrackerRunner> tracker_;           ///< null when the console does not track
+  std::optional<TissueOcclusion> tissue_;            ///< when ConsoleOptions::tissue is enabled
+  std::optional<EcmViewpoint> ecm_;                  ///< when ConsoleConfig::ecm is given
+  std::optional<ViewWarp> view_warp_;                ///< with an ECM and the predicted view
+  std::optional<CameraPredictor> camera_predictor_;  ///< with an ECM (mutex_)
+  std::size_t refused_camera_commands_ = 0;          ///< (mutex_)
   bool tracking_on_ = true;
   std::optional<TimeNs> last_tracked_stamp_;  ///< the last frame given to the tracker
   bool tracker_failure_said_ = false;

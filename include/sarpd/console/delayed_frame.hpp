@@ -31,6 +31,9 @@ struct DelayedFrame {
   /// The endoscope arm's joints measured with the images (a moving camera, issue 31); nullopt
   /// from a robot side without an ECM, or a frame that came without them.
   std::optional<kinematics::EcmJoints> q_ecm;
+  /// The joints the ECM's controller was driving to when the frame was taken (dVRK's
+  /// ECM/setpoint_js); nullopt when the robot side does not send them.
+  std::optional<kinematics::EcmJoints> q_ecm_setpoint;
 };
 
 }  // namespace sarpd::console

@@ -67,6 +67,10 @@ struct CameraShown {
   std::optional<ViewDepthStatus> depth;
   double no_data_share = 0.0;
   double warp_time_s = 0.0;  ///< depth and warp (wall clock)
+  /// Where the predicted camera came from (CameraPredictor): the command, or the ECM's response
+  /// model; and that model's fit (--predictor dynamic only).
+  teleop::PredictorModel predictor_model = teleop::PredictorModel::kSetpoint;
+  std::optional<teleop::SlaveResponseState> response;
 };
 
 struct DisplayRecord {

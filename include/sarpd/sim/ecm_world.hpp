@@ -77,6 +77,7 @@ class EcmPlant {
   void command(const kinematics::EcmJoints& setpoint) { setpoint_ = setpoint; }
   void advance(double dt_s);
   [[nodiscard]] const kinematics::EcmJoints& joints() const { return q_; }
+  [[nodiscard]] const kinematics::EcmJoints& setpoint() const { return setpoint_; }
   /// T_camnow_camhome: how the scene, fixed in the home camera, reads in the camera now.
   [[nodiscard]] Pose cameraFromHome() const;
 

@@ -188,6 +188,9 @@ struct RunInfo {
   std::string view = "predicted";
   std::vector<std::pair<std::string, std::size_t>> frame_camera_displays;
   std::vector<std::pair<std::string, std::size_t>> view_displays;
+  /// The predicted camera's response model (--predictor dynamic with a moving endoscope):
+  /// dynamic_share over the displays with a predicted camera; nullopt otherwise.
+  std::optional<PredictorToolInfo> camera_predictor_fit;
   std::optional<VideoFileInfo> video;  ///< when the run wrote one
 };
 

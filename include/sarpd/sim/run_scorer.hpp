@@ -59,6 +59,9 @@ class RunScorer {
   /// RunInfo::frame_camera_displays, view_displays); empty for a fixed camera.
   [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> frameCameraDisplays() const;
   [[nodiscard]] std::vector<std::pair<std::string, std::size_t>> viewDisplays() const;
+  /// The predicted camera's response model over the displays with a predicted camera; nullopt
+  /// when none had one (the setpoint predictor, a fixed camera).
+  [[nodiscard]] std::optional<PredictorToolInfo> cameraPredictorFit() const;
   [[nodiscard]] std::vector<FrameMetrics> takeFrames() { return std::move(frames_); }
 
  private:
@@ -95,7 +98,8 @@ class RunScorer {
     std::size_t dynamic = 0;
     std::optional<teleop::SlaveResponseState> last;
   };
-  std::vector<PredictorTally> predictor_;                           ///< per arm
+  std::vector<PredictorTally> predictor_;  ///< per arm
+  PredictorTally camera_predictor_;        ///< the displays with a predicted camera
   std::map<console::TissueDepthStatus, std::size_t> tissue_depth_;  ///< displays per status
   std::map<console::FrameCameraStatus, std::size_t> frame_camera_;  ///< likewise
   std::map<console::ViewStatus, std::size_t> view_;                 ///< likewise

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include <sarpd/kinematics/ecm.hpp>
 #include <sarpd/kinematics/psm.hpp>
 #include <sarpd/teleop/clock.hpp>
 #include <sarpd/teleop/joint_response.hpp>
@@ -34,29 +35,31 @@ struct SlaveResponseOptions {
 
 /// What the HUD and metrics.json say of the fit.
 struct SlaveResponseState {
-  std::size_t joints_usable = 0;  ///< of the 6
+  std::size_t joints_usable = 0;  ///< of the arm's joints
   std::size_t updates = 0;        ///< the fewest samples any joint has learnt from
   /// The lag behind the setpoint, the mean over the usable joints (ms); nullopt with none.
   std::optional<double> lag_ms;
   std::optional<double> sample_period_s;  ///< nullopt until it is known
 };
 
-class SlaveResponsePredictor {
+/// One arm's joints (`Joints`: a std::array of its joints): a PSM's (SlaveResponsePredictor) or
+/// the endoscope's (EcmResponsePredictor, whose lag moves the camera, docs/moving-camera.md).
+template <typename Joints>
+class JointsResponsePredictor {
  public:
-  explicit SlaveResponsePredictor(SlaveResponseOptions options = {});
+  explicit JointsResponsePredictor(SlaveResponseOptions options = {});
 
   /// A delayed frame's joints: the setpoints the robot was driving to and the joints it
   /// measured, at robot time `stamp` (frames in order; an older one is ignored).
-  void observe(TimeNs stamp, const kinematics::PsmJoints& setpoint,
-               const kinematics::PsmJoints& measured);
+  void observe(TimeNs stamp, const Joints& setpoint, const Joints& measured);
   /// The setpoint prediction j_hat for the command of input time `stamp` (in order).
-  void command(TimeNs stamp, const kinematics::PsmJoints& q_setpoint);
+  void command(TimeNs stamp, const Joints& q_setpoint);
   /// Forget every command (the predictor was re-seeded), keeping what the models learnt.
   void clearCommands();
 
   /// The joints the slave will measure when the newest command has been executed; nullopt
   /// before any command or while no joint's model is usable.
-  [[nodiscard]] std::optional<kinematics::PsmJoints> predict() const;
+  [[nodiscard]] std::optional<Joints> predict() const;
   [[nodiscard]] SlaveResponseState state() const;
   [[nodiscard]] const JointResponseModel& joint(std::size_t j) const { return joints_.at(j); }
 
@@ -69,7 +72,12 @@ class SlaveResponsePredictor {
   std::optional<TimeNs> period_;
   std::vector<TimeNs> first_gaps_;  ///< until the period is known
   std::optional<TimeNs> last_frame_;
-  std::deque<std::pair<TimeNs, kinematics::PsmJoints>> commands_;  ///< by input time
+  std::deque<std::pair<TimeNs, Joints>> commands_;  ///< by input time
 };
+
+using SlaveResponsePredictor = JointsResponsePredictor<kinematics::PsmJoints>;
+using EcmResponsePredictor = JointsResponsePredictor<kinematics::EcmJoints>;
+extern template class JointsResponsePredictor<kinematics::PsmJoints>;
+extern template class JointsResponsePredictor<kinematics::EcmJoints>;
 
 }  // namespace sarpd::teleop
