@@ -3,9 +3,13 @@
 // and inputs, a stale video, a robot off its prediction, an arm the robot does not take commands
 // for, a hand-eye from another machine, and the tracker's status on every arm.
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <deque>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -385,6 +389,68 @@ TEST_F(ConsoleTest, AMovingCameraIsDrawnFromThePredictedCameraAndItsBadInputSaid
   // A console without an ECM takes no camera command.
   Console fixed(config(true));
   EXPECT_THROW((void)fixed.camera(turned, 0), Error);
+}
+
+// With --predictor dynamic the predicted camera is where the lagging ECM will be, learnt from the
+// frames' ECM (setpoint, measured) pairs: after a few camera moves the tools are drawn from the
+// model's joints, nearer the camera the ECM will really have than the command's.
+TEST_F(ConsoleTest, TheDynamicPredictorPredictsTheEcmsLag) {
+  ConsoleConfig c = config(true);
+  c.options.predictor.model = teleop::PredictorModel::kDynamic;
+  c.ecm =
+      ConsoleEcm{kinematics::builtinEcm("ECM-Classic"), Pose::Identity(), {0.0, 0.0, 0.05, 0.0}};
+  Console console(c);
+  // The operator's camera control: a minimum-jerk yaw of 6 degrees every 2 s, 1.2 s long.
+  const auto yawAt = [](double t) {
+    const double s = std::min(1.0, std::fmod(t, 2.0) / 1.2);
+    const double from = static_cast<int>(t / 2.0) % 2 == 0 ? -0.05 : 0.05;
+    return from - 2.0 * from * s * s * s * (10.0 - 15.0 * s + 6.0 * s * s);
+  };
+  // The ECM's yaw follows its setpoint through a 30 ms lag (1 kHz), which the console does not
+  // know; commands at 100 Hz, frames at 30 Hz, each arriving a second after the commands it
+  // answers (the round trip), the display at the end, in the middle of a move.
+  double u = yawAt(0.0);
+  double y = u;
+  const TimeNs end = 10'600 * kMs;
+  std::uint64_t index = 1;
+  TimeNs next_frame = 33 * kMs;
+  std::deque<std::pair<double, double>> in_flight;  // (u, y) of the frames a second old
+  DelayedFrame f = frame(0, 0, kQ1, kQ2);
+  for (TimeNs t = 0; t <= end; t += kMs) {
+    if (t % (10 * kMs) == 0) {
+      u = yawAt(1e-9 * static_cast<double>(t));
+      ASSERT_TRUE(console.camera({u, 0.0, 0.05, 0.0}, t));
+    }
+    y += (u - y) / 30.0;
+    if (t < next_frame) continue;
+    next_frame += 33'333'333;
+    in_flight.emplace_back(u, y);
+    if (in_flight.size() <= 30) continue;
+    const auto [u_then, y_then] = in_flight.front();
+    in_flight.pop_front();
+    f.index = index++;
+    f.stamp = t - 1000 * kMs;
+    f.left.at<cv::Vec3b>(0, static_cast<int>(f.index % 100)) =
+        cv::Vec3b(0, 0, static_cast<std::uint8_t>(f.index % 255));
+    f.q_ecm = kinematics::EcmJoints{y_then, 0.0, 0.05, 0.0};
+    f.q_ecm_setpoint = kinematics::EcmJoints{u_then, 0.0, 0.05, 0.0};
+    ASSERT_EQ(console.receive(f, t), FrameRejection::kNone);
+  }
+  const DisplayRecord& shown = console.display(end + kMs);
+  ASSERT_EQ(shown.camera.view, ViewStatus::kPredicted);
+  EXPECT_EQ(shown.camera.predictor_model, teleop::PredictorModel::kDynamic);
+  ASSERT_TRUE(shown.camera.response.has_value());
+  EXPECT_EQ(shown.camera.response->joints_usable, 1U);  // the yaw: the others never moved
+  // Where the tools would be drawn from the command, and from the camera the ECM will have.
+  const EcmViewpoint viewpoint(*c.ecm);
+  const Pose& T_camref_base = c.arms[0].T_cam_base_calibrated;
+  const Vec3 p_drawn = shown.tools[0].T_cam_base_drawn.translation();
+  const Vec3 p_command =
+      (viewpoint.cameraFromReference({u, 0.0, 0.05, 0.0}) * T_camref_base).translation();
+  const Vec3 p_true =
+      (viewpoint.cameraFromReference({y, 0.0, 0.05, 0.0}) * T_camref_base).translation();
+  EXPECT_GT((p_command - p_true).norm(), 1e-4);  // the lag shows
+  EXPECT_LT((p_drawn - p_true).norm(), 0.3 * (p_command - p_true).norm());
 }
 
 }  // namespace
