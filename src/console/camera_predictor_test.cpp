@@ -92,6 +92,7 @@ TEST(CameraPredictor, TheDynamicModelPredictsWhereALaggingEcmWillBe) {
   EXPECT_EQ(p->model, teleop::PredictorModel::kDynamic);
   const std::optional<teleop::SlaveResponseState> state = predictor.state();
   ASSERT_TRUE(state.has_value());
+  EXPECT_EQ(state->joints, 4U);
   EXPECT_EQ(state->joints_usable, 3U);  // the roll never moved: at its command
   EXPECT_EQ(p->q[3], ecm.u[3]);
   ASSERT_TRUE(state->lag_ms.has_value());

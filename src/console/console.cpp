@@ -294,7 +294,8 @@ const DisplayRecord& Console::display(TimeNs t, std::span<const std::string> ale
   }
 
   std::vector<render::ToolFrameInput> inputs(n);
-  render::HudInfo hud{.delay_s = o.delay_s, .fps = hud_fps_, .tools = {}, .alerts = {}};
+  render::HudInfo hud{
+      .delay_s = o.delay_s, .fps = hud_fps_, .tools = {}, .camera = {}, .alerts = {}};
   if (rec.stale) hud.alerts.push_back(fmt::format("VIDEO STALE: {:.1f} s late", late_s));
   {
     const std::lock_guard lock(mutex_);
@@ -418,6 +419,9 @@ std::pair<cv::Mat, cv::Mat> Console::chooseCamera(const DelayedFrame& frame,
   const ViewChoice choice =
       chooseView(config_.options.camera, camera.T_cam_camref, T_campred_camref, tips);
   rec.camera.view = choice.status;
+  hud.camera = fmt::format("camera: {}", toString(choice.status));
+  if (choice.status == ViewStatus::kPredicted && rec.camera.response)
+    hud.camera += ", " + responseText(*rec.camera.response);
   rec.camera.ahead_m = choice.ahead_m;
   rec.camera.ahead_rad = choice.ahead_rad;
   if (choice.status == ViewStatus::kBehindTools)

@@ -89,7 +89,7 @@ std::string responseText(const teleop::SlaveResponseState& r) {
   if (!r.sample_period_s) return "dynamic: learning the frame rate";
   if (r.joints_usable == 0 || !r.lag_ms)
     return fmt::format("dynamic: fitting ({} samples)", r.updates);
-  return fmt::format("dynamic {:.0f} ms, {}/6 joints", *r.lag_ms, r.joints_usable);
+  return fmt::format("dynamic {:.0f} ms, {}/{} joints", *r.lag_ms, r.joints_usable, r.joints);
 }
 
 }  // namespace sarpd::console

@@ -33,6 +33,7 @@ std::vector<HudLine> hudLines(const HudInfo& info) {
                        true});
     }
   }
+  if (!info.camera.empty()) lines.push_back({info.camera});
   for (const auto& alert : info.alerts)
     lines.push_back({alert, true});
   return lines;

@@ -34,6 +34,20 @@ TEST(Hud, AnUncertainToolAndTheAlertsAreAlertLinesAfterTheStatus) {
   EXPECT_EQ(lines[4].text, "VIDEO STALE 1.2 s");
 }
 
+// A moving endoscope's line: after the tools, before the alerts, white; none without it.
+TEST(Hud, TheCameraLineComesBeforeTheAlerts) {
+  HudInfo info;
+  info.tools = {{"PSM1", "tracking 90%", 0.5F, ""}};
+  info.alerts = {"VIDEO STALE 1.2 s"};
+  EXPECT_EQ(hudLines(info).size(), 4U);
+  info.camera = "camera: predicted, dynamic 21 ms, 3/4 joints";
+  const auto lines = hudLines(info);
+  ASSERT_EQ(lines.size(), 5U);
+  EXPECT_EQ(lines[3].text, info.camera);
+  EXPECT_FALSE(lines[3].alert);
+  EXPECT_EQ(lines[4].text, "VIDEO STALE 1.2 s");
+}
+
 TEST(Hud, AlertLinesAreRedAndTheOthersWhite) {
   const cv::Mat hud = renderHud({{"PSM1: ok", false}, {"VIDEO STALE 1.2 s", true}});
   ASSERT_FALSE(hud.empty());

@@ -109,6 +109,7 @@ std::optional<Joints> JointsResponsePredictor<Joints>::predict() const {
 template <typename Joints>
 SlaveResponseState JointsResponsePredictor<Joints>::state() const {
   SlaveResponseState s;
+  s.joints = joints_.size();
   s.updates = joints_.front().fit().updates;
   double lag = 0.0;
   for (const JointResponseModel& m : joints_) {

@@ -53,6 +53,7 @@ TEST(SlaveResponsePredictor, PredictsWhereALaggingSlaveWillMeasure) {
   }
   const SlaveResponseState state = predictor.state();
   EXPECT_EQ(state.joints_usable, 6U);
+  EXPECT_EQ(state.joints, 6U);
   ASSERT_TRUE(state.sample_period_s);
   EXPECT_NEAR(*state.sample_period_s, 1e-9 * static_cast<double>(kFrame), 1e-6);
   // The lag of a first-order lag of 40 ms, and of the 100 Hz commands' hold (5 ms).

@@ -28,6 +28,9 @@ struct HudInfo {
   double delay_s = 0.0;
   double fps = 0.0;
   std::vector<HudToolLine> tools;
+  /// A moving endoscope: which camera the tools are drawn from, e.g. "camera: predicted,
+  /// dynamic 21 ms, 3/4 joints" (empty with a fixed camera: no line).
+  std::string camera{};
   std::vector<std::string> alerts{};  ///< drawn in red after the tools, e.g. "VIDEO STALE 1.2 s"
 };
 
@@ -44,7 +47,7 @@ struct HudOptions {
   void validate() const;
 };
 
-/// "delay 250 ms", "fps 60.0", "PSM1: ok, alpha 0.50", ..., then the alerts;
+/// "delay 250 ms", "fps 60.0", "PSM1: ok, alpha 0.50", ..., the camera's line, then the alerts;
 /// "PSM1: UNCERTAIN (lost), lost 20%, alpha 0.50" for an uncertain tool (an alert).
 [[nodiscard]] std::vector<HudLine> hudLines(const HudInfo& info);
 

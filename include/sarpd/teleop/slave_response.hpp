@@ -35,7 +35,8 @@ struct SlaveResponseOptions {
 
 /// What the HUD and metrics.json say of the fit.
 struct SlaveResponseState {
-  std::size_t joints_usable = 0;  ///< of the arm's joints
+  std::size_t joints_usable = 0;  ///< of `joints`
+  std::size_t joints = 0;         ///< the arm's
   std::size_t updates = 0;        ///< the fewest samples any joint has learnt from
   /// The lag behind the setpoint, the mean over the usable joints (ms); nullopt with none.
   std::optional<double> lag_ms;
