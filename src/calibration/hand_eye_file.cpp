@@ -76,7 +76,11 @@ HandEyeFile readHandEyeYaml(const std::filesystem::path& path) {
     throw Error::inFile(file, "arm", "missing (the arm's name, e.g. PSM1)");
   out.arm = arm.as<std::string>();
   out.T_cam_base = poseFromYaml(root["T_cam_base"], file, "T_cam_base");
-  if (root["board_link"]) out.board_link = root["board_link"].as<std::string>();
+  if (const YAML::Node link = root["board_link"]) {
+    if (!link.IsScalar())
+      throw Error::inFile(file, "board_link", "must be a link's name, e.g. tool_wrist_link");
+    out.board_link = link.as<std::string>();
+  }
   if (root["T_link_board"])
     out.T_link_board = poseFromYaml(root["T_link_board"], file, "T_link_board");
   try {

@@ -47,6 +47,11 @@ TEST(HandEyeFile, ErrorsNameTheField) {
             std::string::npos);
   EXPECT_NE(e("arm: PSM1\nT_cam_base: [[1,0,0,0],[0,1,0,0],[0,0,1,0]]\n").find("4 rows"),
             std::string::npos);
+  // A link's name that is not a name (the fuzzer's find: a matrix there).
+  EXPECT_NE(e("arm: PSM1\nT_cam_base: [[1,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n"
+              "board_link: [[1, 2]]\n")
+                .find("board_link"),
+            std::string::npos);
   EXPECT_NE(sarpd::testing::errorOf([&] {
               (void)readHandEyeYaml(dir / "none.yaml");
             }).find("cannot be opened"),
